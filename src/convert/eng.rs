@@ -1,0 +1,374 @@
+//! RASP `.eng` motor files, the format ThrustCurve.org, OpenRocket and RocketPy share.
+//!
+//! ```text
+//! ; comment lines start with a semicolon
+//! M1939W 98 732 0 5.656 8.98822 AT      <- name diameter_mm length_mm delays propellant_kg total_kg manufacturer
+//!    0.134 1905.185                     <- time_s thrust_N, one pair a line
+//!    ...
+//! ```
+//!
+//! A file may hold several motors: a header line after data starts the next one.
+
+use super::error::ConvertError;
+use super::thrust::{MotorFacts, PointsBuilder, ThrustCurve};
+use super::units::{KILOGRAMS_PER_LB, MILLIMETRES_PER_INCH, NEWTONS_PER_LBF};
+
+/// What a header line must look like, quoted in errors.
+const HEADER_SHAPE: &str =
+    "\"name diameter_mm length_mm delays propellant_kg total_kg manufacturer\"";
+
+/// Reads every motor of a RASP `.eng` file; `source` names the file in errors.
+///
+/// Thrust is converted from N to lbf and weights from kg to lb; a curve whose first point is
+/// after t = 0 starts from (0, 0). The format states no total impulse, burn time or thrust
+/// summary, so only the header's weights, dimensions, delays and manufacturer are
+/// [`ThrustCurve::stated`]. The delays field is split at `-` (`6-10-14`); `0` and `P` (plugged)
+/// are kept as written. Text after a `;` on any line is a comment.
+pub fn parse_eng(text: &str, source: &str) -> Result<Vec<ThrustCurve>, ConvertError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut motors = Vec::new();
+    let mut current: Option<Motor> = None;
+    for (index, raw) in text.lines().enumerate() {
+        let line = index + 1;
+        let content = raw.split(';').next().unwrap_or("");
+        let tokens: Vec<&str> = content.split_whitespace().collect();
+        let Some(first) = tokens.first() else {
+            continue;
+        };
+        if first.parse::<f64>().is_err() {
+            if let Some(motor) = current.take() {
+                motors.push(motor.finish()?);
+            }
+            current = Some(Motor::from_header(&tokens, source, line)?);
+            continue;
+        }
+        let Some(motor) = current.as_mut() else {
+            return Err(ConvertError::syntax(
+                source,
+                Some(line),
+                format!("expected a motor header line {HEADER_SHAPE} before the thrust data"),
+            ));
+        };
+        let [time, thrust] = tokens.as_slice() else {
+            return Err(ConvertError::syntax(
+                source,
+                Some(line),
+                format!(
+                    "expected a \"time thrust\" pair, found {:?}",
+                    content.trim()
+                ),
+            ));
+        };
+        let time = number(time, "time", source, line)?;
+        let thrust = number(thrust, "thrust", source, line)?;
+        motor.points.push(time, thrust, line)?;
+    }
+    match current {
+        Some(motor) => motors.push(motor.finish()?),
+        None => {
+            return Err(ConvertError::value(
+                source,
+                None,
+                format!("no motor found: expected a header line {HEADER_SHAPE} and thrust data"),
+            ))
+        }
+    }
+    Ok(motors)
+}
+
+/// A motor whose header has been read and whose points are being collected.
+struct Motor<'a> {
+    curve: ThrustCurve,
+    points: PointsBuilder<'a>,
+    line: usize,
+}
+
+impl<'a> Motor<'a> {
+    fn from_header(tokens: &[&str], source: &'a str, line: usize) -> Result<Self, ConvertError> {
+        let [name, diameter, length, delays, propellant, total, manufacturer @ ..] = tokens else {
+            return Err(ConvertError::syntax(
+                source,
+                Some(line),
+                format!(
+                    "expected a motor header {HEADER_SHAPE}, found {:?}",
+                    tokens.join(" ")
+                ),
+            ));
+        };
+        let positive = |token: &str, what: &str| -> Result<f64, ConvertError> {
+            let value = number(token, what, source, line)?;
+            if value < 0.0 {
+                return Err(ConvertError::value(
+                    source,
+                    Some(line),
+                    format!("{what} {value} is negative"),
+                ));
+            }
+            Ok(value)
+        };
+        let stated = MotorFacts {
+            diameter_in: Some(positive(diameter, "diameter (mm)")? / MILLIMETRES_PER_INCH),
+            length_in: Some(positive(length, "length (mm)")? / MILLIMETRES_PER_INCH),
+            propellant_weight_lb: Some(
+                positive(propellant, "propellant weight (kg)")? / KILOGRAMS_PER_LB,
+            ),
+            total_weight_lb: Some(positive(total, "total weight (kg)")? / KILOGRAMS_PER_LB),
+            manufacturer: (!manufacturer.is_empty()).then(|| manufacturer.join(" ")),
+            delays: delays.split('-').map(str::to_owned).collect(),
+            ..MotorFacts::default()
+        };
+        Ok(Self {
+            curve: ThrustCurve {
+                motor_name: (*name).to_owned(),
+                points: Vec::new(),
+                stated,
+            },
+            points: PointsBuilder::new(source, 1.0, 1.0 / NEWTONS_PER_LBF),
+            line,
+        })
+    }
+
+    fn finish(self) -> Result<ThrustCurve, ConvertError> {
+        let points = self
+            .points
+            .finish(&self.curve.motor_name, Some(self.line))?;
+        Ok(ThrustCurve {
+            points,
+            ..self.curve
+        })
+    }
+}
+
+fn number(token: &str, what: &str, source: &str, line: usize) -> Result<f64, ConvertError> {
+    token.parse().map_err(|_| {
+        ConvertError::syntax(
+            source,
+            Some(line),
+            format!("expected a number for {what}, found {token:?}"),
+        )
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::thrust::ThrustPoint;
+    use super::*;
+
+    /// Every RASP file of the test data with its motor's designation.
+    const FILES: [(&str, &str); 6] = [
+        (
+            "AeroTech_K1000T.eng",
+            include_str!("../../tests/data/AeroTech_K1000T.eng"),
+        ),
+        (
+            "AeroTech_L1940X.eng",
+            include_str!("../../tests/data/AeroTech_L1940X.eng"),
+        ),
+        (
+            "AeroTech_M1340W.eng",
+            include_str!("../../tests/data/AeroTech_M1340W.eng"),
+        ),
+        (
+            "AeroTech_M1939W.eng",
+            include_str!("../../tests/data/AeroTech_M1939W.eng"),
+        ),
+        (
+            "Cesaroni_M1670.eng",
+            include_str!("../../tests/data/Cesaroni_M1670.eng"),
+        ),
+        (
+            "Loki_M3464LB.eng",
+            include_str!("../../tests/data/Loki_M3464LB.eng"),
+        ),
+    ];
+
+    /// Letter and average thrust (N) of a designation such as `M1939W` or `K1000T-P`.
+    fn designation(name: &str) -> (char, f64) {
+        let mut chars = name.chars();
+        let letter = chars.next().unwrap();
+        let digits: String = chars.take_while(char::is_ascii_digit).collect();
+        (letter, digits.parse().unwrap())
+    }
+
+    /// The NAR/TRA impulse class range of a letter, N·s: A is 1.25–2.5, each letter doubles.
+    fn class_range(letter: char) -> (f64, f64) {
+        let steps = i32::from(u8::try_from(letter).unwrap() - b'A');
+        let upper = 2.5 * 2f64.powi(steps);
+        (upper / 2.0, upper)
+    }
+
+    /// Average thrust over the action time, N: the span between thrust first rising to and
+    /// last falling to 5 % of peak, the burn time certification designations are based on.
+    fn action_average_n(curve: &ThrustCurve) -> f64 {
+        let summary = curve.integrated();
+        let threshold = 0.05 * summary.peak_thrust_lbf;
+        let crossing = |a: &ThrustPoint, b: &ThrustPoint| {
+            ((a.thrust_lbf < threshold) != (b.thrust_lbf < threshold)).then(|| {
+                a.time_s
+                    + (threshold - a.thrust_lbf) * (b.time_s - a.time_s)
+                        / (b.thrust_lbf - a.thrust_lbf)
+            })
+        };
+        let mut crossings = curve
+            .points
+            .windows(2)
+            .filter_map(|w| crossing(&w[0], &w[1]));
+        let start = crossings.next().unwrap();
+        let end = crossings.next_back().unwrap();
+        summary.total_impulse_lbf_s * NEWTONS_PER_LBF / (end - start)
+    }
+
+    #[test]
+    fn every_motor_converts_within_its_designation() {
+        for (file, text) in FILES {
+            let curves = parse_eng(text, file).unwrap();
+            assert_eq!(curves.len(), 1, "{file}");
+            let curve = &curves[0];
+            let (letter, average_n) = designation(&curve.motor_name);
+            let impulse_n_s = curve.integrated().total_impulse_lbf_s * NEWTONS_PER_LBF;
+            let (low, high) = class_range(letter);
+            // AeroTech's 1998 test-stand curve of the M1939W integrates to 10 369 N·s, 1.3 %
+            // above class M; allow that much beyond the class bounds.
+            assert!(
+                impulse_n_s > low * 0.98 && impulse_n_s < high * 1.02,
+                "{file}: {impulse_n_s:.0} N·s is not class {letter} ({low}–{high})"
+            );
+            // The same curve's long tail-off stretches its action time to 6.2 s against the
+            // 5.3 s AeroTech certified; every other file is within 8 % of its designation.
+            let tolerance = if curve.motor_name == "M1939W" {
+                0.15
+            } else {
+                0.08
+            };
+            let average = action_average_n(curve);
+            assert!(
+                (average - average_n).abs() < tolerance * average_n,
+                "{file}: average thrust {average:.0} N, designation says {average_n} N"
+            );
+            assert_eq!(curve.points[0].time_s, 0.0, "{file}");
+            assert!(curve.points.windows(2).all(|w| w[0].time_s < w[1].time_s));
+        }
+    }
+
+    #[test]
+    fn m1939w_header_and_curve() {
+        let curve = &parse_eng(FILES[3].1, FILES[3].0).unwrap()[0];
+        let stated = &curve.stated;
+        // The manual's value: 5.656 kg of propellant is 12.47 lb.
+        assert!((stated.propellant_weight_lb.unwrap() - 12.47).abs() < 0.005);
+        assert!((stated.total_weight_lb.unwrap() - 8.98822 / 0.45359237).abs() < 1e-9);
+        assert!((stated.diameter_in.unwrap() - 98.0 / 25.4).abs() < 1e-12);
+        assert!((stated.length_in.unwrap() - 732.0 / 25.4).abs() < 1e-12);
+        assert_eq!(stated.manufacturer.as_deref(), Some("AT"));
+        assert_eq!(stated.delays, ["0"]);
+        assert_eq!(stated.total_impulse_lbf_s, None);
+        // The file starts at 0.134 s; the curve starts from (0, 0) before it.
+        assert_eq!(curve.points[0].time_s, 0.0);
+        assert_eq!(curve.points[0].thrust_lbf, 0.0);
+        assert_eq!(curve.points[1].time_s, 0.134);
+        assert!((curve.points[1].thrust_lbf - 1905.185 / NEWTONS_PER_LBF).abs() < 1e-9);
+        assert_eq!(curve.points.len(), 27);
+        let summary = curve.integrated();
+        assert_eq!(summary.burn_time_s, 6.95);
+        assert_eq!(summary.last_thrust_time_s, 6.677);
+        assert!((summary.peak_thrust_lbf * NEWTONS_PER_LBF - 2229.881).abs() < 1e-6);
+        // White Lightning delivers about 187 s.
+        let isp = summary.specific_impulse_s.unwrap();
+        assert!((isp - 187.0).abs() < 1.0, "{isp}");
+        assert!(curve.discrepancies().is_empty());
+    }
+
+    #[test]
+    fn plugged_and_listed_delays_and_a_trailing_comment() {
+        let k = &parse_eng(FILES[0].1, FILES[0].0).unwrap()[0];
+        assert_eq!(k.motor_name, "K1000T-P");
+        assert_eq!(k.stated.delays, ["P"]);
+        let loki = &parse_eng(FILES[5].1, FILES[5].0).unwrap()[0];
+        assert_eq!(loki.stated.manufacturer.as_deref(), Some("Loki"));
+        let text = "G80 29 124 6-10-14 0.0625 0.1248 AT\n0 80\n1.5 0\n";
+        let g = &parse_eng(text, "g.eng").unwrap()[0];
+        assert_eq!(g.stated.delays, ["6", "10", "14"]);
+        assert_eq!(g.points[0].thrust_lbf, 80.0 / NEWTONS_PER_LBF);
+    }
+
+    #[test]
+    fn reads_several_motors_from_one_file() {
+        let text = "; two motors\nA8 18 70 3-5 0.00312 0.0161 E\n0.1 10\n0.7 0\n\
+                    ; second\nB6 18 70 0-2-4 0.0062 0.0193 E\n0 5\n0.8 0 ; tail\n";
+        let curves = parse_eng(text, "two.eng").unwrap();
+        let names: Vec<&str> = curves.iter().map(|c| c.motor_name.as_str()).collect();
+        assert_eq!(names, ["A8", "B6"]);
+        assert_eq!(curves[0].points.len(), 3);
+        assert_eq!(curves[1].points.len(), 2);
+    }
+
+    fn error(text: &str) -> ConvertError {
+        parse_eng(text, "bad.eng").unwrap_err()
+    }
+
+    #[test]
+    fn malformed_files_name_file_and_line() {
+        let header = "; c\nX100 29 100 P 0.1 0.2 Z\n";
+        let cases: [(String, Option<usize>, &str); 9] = [
+            (
+                format!("{header}0 5\n0.5\n1 0\n"),
+                Some(4),
+                "expected a \"time thrust\" pair, found \"0.5\"",
+            ),
+            (format!("{header}0 5\n-0.5 3\n"), Some(4), "negative"),
+            (
+                format!("{header}0 5\n0.5 3\n0.5 2\n"),
+                Some(5),
+                "does not increase",
+            ),
+            (
+                format!("{header}0 5\n0.6 3\n0.5 2\n"),
+                Some(5),
+                "does not increase",
+            ),
+            (
+                format!("{header}0 5\n0.5 -3\n"),
+                Some(4),
+                "thrust -3 is negative",
+            ),
+            (format!("{header}0 5\n0.5 NaN\n"), Some(4), "finite"),
+            (format!("{header}0 5\n0.5 3 4\n"), Some(4), "pair"),
+            (
+                format!("{header}0 5\n0.5 3x\n"),
+                Some(4),
+                "expected a number for thrust",
+            ),
+            (header.to_owned(), Some(2), "has no thrust points"),
+        ];
+        for (text, line, message) in cases {
+            let e = error(&text);
+            assert_eq!(e.line(), line, "{e}");
+            assert_eq!(e.file(), Some("bad.eng"));
+            assert!(e.to_string().contains(message), "{e}");
+            assert!(e
+                .to_string()
+                .starts_with(&format!("bad.eng:{}: ", line.unwrap())));
+        }
+    }
+
+    #[test]
+    fn empty_files_headerless_data_and_short_headers_are_errors() {
+        let empty = error("");
+        assert_eq!(empty.line(), None);
+        assert!(
+            empty.to_string().starts_with("bad.eng: no motor found"),
+            "{empty}"
+        );
+        assert_eq!(error("; only a comment\n\n").line(), None);
+        assert_eq!(error("0 5\n1 0\n").line(), Some(1));
+        let short = error("X100 29 100 P\n0 5\n");
+        assert_eq!(short.line(), Some(1));
+        assert!(
+            short.to_string().contains("expected a motor header"),
+            "{short}"
+        );
+        assert_eq!(error("X100 29 100 P -1 0.2 Z\n0 1\n").line(), Some(1));
+        let two_headers = error("X100 29 100 P 0.1 0.2 Z\nY100 29 100 P 0.1 0.2 Z\n0 1\n");
+        assert_eq!(two_headers.line(), Some(1));
+    }
+}

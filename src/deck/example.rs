@@ -1,0 +1,142 @@
+//! The manual's example rocket (User's Manual §2, Figures 2–12) as a deck: the template is
+//! pre-filled with it and the tests fly it. Values the manual prints are used as printed; the
+//! M1939 thrust curve is the ThrustCurve.org RASP file (AeroTech_M1939W.eng, N converted to lbf,
+//! (0, 0) prepended as RASP readers do), and the drag curve is RocketPy's Calisto power-on curve
+//! (decimated) with an assumed constant base pressure coefficient of 0.15, because the manual does
+//! not print its drag table.
+
+use super::*;
+
+/// AeroTech M1939W, time from ignition (s) and sea-level thrust (lbf).
+const M1939_LBF: [(f64, f64); 27] = [
+    (0.0, 0.0),
+    (0.134, 428.3026),
+    (0.406, 454.3737),
+    (0.679, 471.1771),
+    (0.952, 485.1573),
+    (1.225, 494.1775),
+    (1.498, 499.0071),
+    (1.77, 501.0189),
+    (2.042, 501.2972),
+    (2.315, 500.3440),
+    (2.587, 497.2129),
+    (2.86, 486.6493),
+    (3.133, 460.1871),
+    (3.405, 430.7874),
+    (3.677, 405.9294),
+    (3.95, 372.8432),
+    (4.223, 336.6973),
+    (4.496, 301.1208),
+    (4.769, 272.7070),
+    (5.041, 247.7687),
+    (5.313, 217.2796),
+    (5.585, 150.6789),
+    (5.858, 99.8096),
+    (6.131, 34.9252),
+    (6.404, 9.2976),
+    (6.677, 1.2983),
+    (6.95, 0.0),
+];
+
+/// Calisto power-on Cd vs Mach (RocketPy), decimated.
+const CALISTO_CD: [(f64, f64); 20] = [
+    (0.01, 0.3339),
+    (0.1, 0.4019),
+    (0.2, 0.3882),
+    (0.3, 0.3815),
+    (0.4, 0.3795),
+    (0.5, 0.3812),
+    (0.6, 0.3895),
+    (0.7, 0.4060),
+    (0.8, 0.4011),
+    (0.85, 0.4290),
+    (0.9, 0.4570),
+    (0.95, 0.5267),
+    (1.0, 0.6274),
+    (1.05, 0.7282),
+    (1.1, 0.7123),
+    (1.2, 0.6837),
+    (1.3, 0.6557),
+    (1.5, 0.5991),
+    (1.75, 0.5473),
+    (2.0, 0.5119),
+];
+
+/// Nozzle exit area that reproduces the manual's 84.7183 → 120.0593 lbf vacuum correction:
+/// A_e = 35.341 lbf / 2116.229 lbf/ft² (model §5).
+pub const MANUAL_NOZZLE_EXIT_AREA_FT2: f64 = 35.341 / 2116.229;
+
+/// The manual's M1939 thrust table in lbf (sea level).
+pub fn m1939_thrust() -> Vec<ThrustPoint> {
+    M1939_LBF
+        .iter()
+        .map(|&(time_s, thrust_lbf)| ThrustPoint { time_s, thrust_lbf })
+        .collect()
+}
+
+/// Calisto drag table with Cp_base = 0.15.
+pub fn calisto_drag() -> Vec<DragPoint> {
+    CALISTO_CD
+        .iter()
+        .map(|&(mach, cd_power_on)| DragPoint {
+            mach,
+            cd_power_on,
+            cp_base: 0.15,
+        })
+        .collect()
+}
+
+/// A phase table with the given (phase number, duration) pairs enabled and the rest FALSE.
+pub fn phase_table(enabled: &[(u8, f64)]) -> Vec<PhaseSetting> {
+    PhaseId::all()
+        .map(|id| {
+            let found = enabled.iter().find(|(n, _)| *n == id.0);
+            PhaseSetting {
+                enabled: found.is_some(),
+                duration_s: found.map_or(0.0, |(_, d)| *d),
+            }
+        })
+        .collect()
+}
+
+/// The manual's single-stage rocket: 100 °F, 1898 ft, 34° N, QE 85°, 12 ft rail, 350 ft yaw
+/// wavelength, W_p/W_s/W_PL = 10/41/10 lb, M1939 motor, drogue and main chutes from the schedule.
+pub fn manual_single_stage() -> Deck {
+    Deck {
+        title: "SKYAERO manual example: single stage, AeroTech M1939, drogue and main".into(),
+        site: Site {
+            launch_temperature_f: 100.0,
+            latitude_deg: 34.0,
+        },
+        initial: InitialConditions {
+            altitude_ft: 1898.0,
+            range_ft: 0.0,
+            vx_fps: 0.0,
+            vz_fps: 0.0,
+            quadrant_elevation_deg: 85.0,
+            physical_launcher_length_ft: 12.0,
+            yaw_wavelength_ft: 350.0,
+            impact_altitude_ft: 1898.0,
+            azimuth_deg: 0.0,
+            simulation_launcher_length_ft: None,
+        },
+        phases: phase_table(&[(3, 0.0), (4, 6.95), (5, 23.4), (12, 135.0), (13, 9999.0)]),
+        steps: TimeSteps::default(),
+        chutes: Parachutes::default(),
+        stages: vec![Stage {
+            propellant_weight_lb: 10.0,
+            structure_weight_lb: 41.0,
+            payload_weight_lb: 10.0,
+            motor_name: "AeroTech M1939".into(),
+            thrust_is_vacuum: false,
+            nozzle_exit_area_ft2: MANUAL_NOZZLE_EXIT_AREA_FT2,
+            thrust: m1939_thrust(),
+            drag: calisto_drag(),
+            reference_area_ft2: std::f64::consts::PI * (5.0_f64 / 12.0).powi(2) / 4.0,
+        }],
+        wind: Wind::default(),
+        options: Options::default(),
+        origins: BTreeMap::new(),
+        cached: BTreeMap::new(),
+    }
+}

@@ -1,0 +1,419 @@
+//! The deck: the typed, validated input of one SKYAERO run (model §12), in SKYAERO's English
+//! units. A deck is plain data — cheap to clone and vary for batch and dispersion runs — and
+//! (de)serialises to JSON and TOML. Every value may remember the workbook cell it came from
+//! (`origins`), so validation errors can point the user at `Input!C12`.
+
+mod phase;
+mod validate;
+
+pub use phase::{PhaseId, PhaseKind, StepKind, PHASE_COUNT, PHASE_NAMES};
+pub use validate::{DeckError, Issue};
+
+use crate::physics::atmosphere::AtmosphereModel;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// One complete run. Field groups follow the workbook's input tables (model §12).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Deck {
+    /// Free text naming the run (the workbook file or rocket).
+    #[serde(default)]
+    pub title: String,
+    /// Launch site and atmosphere (manual Figure 2, Figure 5).
+    pub site: Site,
+    /// Initial and final conditions (manual Figure 5).
+    pub initial: InitialConditions,
+    /// The thirteen phases: enabled flag and duration (manual Figure 6).
+    pub phases: Vec<PhaseSetting>,
+    /// Integration time steps (manual Figure 7).
+    #[serde(default)]
+    pub steps: TimeSteps,
+    /// Parachutes (manual Figure 8).
+    #[serde(default)]
+    pub chutes: Parachutes,
+    /// Stages 1..=3, bottom first (manual Figures 9–10).
+    pub stages: Vec<Stage>,
+    /// Wind profile and which component to fly (manual Figure 3).
+    #[serde(default)]
+    pub wind: Wind,
+    /// Engine options that SKYAERO does not have as cells.
+    #[serde(default)]
+    pub options: Options,
+    /// Where each value came from, keyed by field path (`initial.quadrant_elevation_deg`), e.g.
+    /// `Input!C12 (initial Quadrant Elevation Angle (QE))`.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub origins: BTreeMap<String, String>,
+    /// Computed (white) cells a workbook carried, keyed like the JSON `derived` names; the engine
+    /// compares them with its own values, and VBA-compatible mode flies the cached simulation
+    /// launcher length (model §8).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub cached: BTreeMap<String, f64>,
+}
+
+/// Launch site inputs (model §3, §4).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Site {
+    /// Launch site temperature, °F, measured about 6 ft above ground (manual Figure 2).
+    pub launch_temperature_f: f64,
+    /// Geodetic latitude, degrees north.
+    pub latitude_deg: f64,
+}
+
+/// Initial and final conditions (manual Figure 5).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialConditions {
+    /// Initial altitude, ft MSL: the launch site, or the drop altitude of an air launch.
+    pub altitude_ft: f64,
+    /// Initial range, ft.
+    #[serde(default)]
+    pub range_ft: f64,
+    /// Initial inertial horizontal velocity, ft/s (aircraft speed for an air launch).
+    #[serde(default)]
+    pub vx_fps: f64,
+    /// Initial vertical velocity, ft/s.
+    #[serde(default)]
+    pub vz_fps: f64,
+    /// Launcher quadrant elevation QE, degrees above horizontal.
+    pub quadrant_elevation_deg: f64,
+    /// Physical launcher (rail) length, ft; about 0.25 ft for air and balloon launches (M3.4).
+    pub physical_launcher_length_ft: f64,
+    /// Initial pitch/yaw wavelength, ft; λ = 2π / wavelength (model §8).
+    pub yaw_wavelength_ft: f64,
+    /// Desired impact altitude, ft MSL: the ground at the impact point.
+    pub impact_altitude_ft: f64,
+    /// Desired trajectory azimuth, degrees clockwise from north.
+    #[serde(default)]
+    pub azimuth_deg: f64,
+    /// A given simulation launcher length, ft, overriding the exact Φ(λL)/λ (model §8).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub simulation_launcher_length_ft: Option<f64>,
+}
+
+/// One row of the phase table (manual Figure 6).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PhaseSetting {
+    /// TRUE/FALSE in the workbook.
+    pub enabled: bool,
+    /// Duration, s. The launcher phase ends by launcher exit and counts 0 towards the schedule;
+    /// the last enabled phase runs until impact whatever its duration (model §7).
+    pub duration_s: f64,
+}
+
+/// Integration time steps per phase type (manual Figure 7, model §2).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeSteps {
+    /// General step, s (launcher, powered and coasting phases).
+    pub general_s: f64,
+    /// Step for the pre-ignition chute and drogue phases, s.
+    pub drogue_s: f64,
+    /// Step for the main-chute phase, s.
+    pub main_s: f64,
+}
+
+impl Default for TimeSteps {
+    fn default() -> Self {
+        TimeSteps {
+            general_s: 0.05,
+            drogue_s: 0.001,
+            main_s: 0.001,
+        }
+    }
+}
+
+/// One parachute: diameter, drag coefficient and an optional deployment time.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Chute {
+    /// Nominal diameter D, ft; S = πD²/4.
+    pub diameter_ft: f64,
+    /// Drag coefficient on S.
+    pub cd: f64,
+    /// Deployment time, s TALO (DT_MC, DT_DC, Dt1); `None` is the workbook's FALSE: the chute
+    /// opens when its phase starts.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub deploy_time_s: Option<f64>,
+}
+
+impl Chute {
+    /// Full reference area S = πD²/4, ft² (model §6, ✔ 78.5398 ft² for D = 10 ft).
+    pub fn area_ft2(&self) -> f64 {
+        std::f64::consts::PI * self.diameter_ft * self.diameter_ft / 4.0
+    }
+}
+
+/// When a modern dual-deploy recovery opens a chute; SKYAERO itself only has times (model §7).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case", tag = "at")]
+pub enum DeployTrigger {
+    /// Where the phase table (or a deployment time) puts it.
+    #[default]
+    Schedule,
+    /// At apogee.
+    Apogee,
+    /// On descent, when the altitude above the impact altitude falls to `altitude_agl_ft`.
+    DescentAltitude {
+        /// Trigger altitude above the desired impact altitude, ft.
+        altitude_agl_ft: f64,
+    },
+}
+
+/// The three parachutes and their shared inflation time constant (manual Figure 8).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Parachutes {
+    /// Main chute (D_MC, DT_MC).
+    pub main: Chute,
+    /// Drogue chute (D_DC, DT_DC).
+    pub drogue: Chute,
+    /// Pre-ignition (stabilisation) chute for air and balloon launches (D_D, Dt1).
+    pub pre_ignition: Chute,
+    /// Inflation time constant τ, s: S(t) = S_full·(1 − exp(−(t − t_deploy)/τ)).
+    pub inflation_time_constant_s: f64,
+    /// Drogue trigger beyond SKYAERO's times.
+    #[serde(default)]
+    pub drogue_trigger: DeployTrigger,
+    /// Main trigger beyond SKYAERO's times.
+    #[serde(default)]
+    pub main_trigger: DeployTrigger,
+}
+
+impl Default for Parachutes {
+    fn default() -> Self {
+        Parachutes {
+            main: Chute {
+                diameter_ft: 10.0,
+                cd: 0.89,
+                deploy_time_s: None,
+            },
+            drogue: Chute {
+                diameter_ft: 3.0,
+                cd: 0.87,
+                deploy_time_s: None,
+            },
+            pre_ignition: Chute {
+                diameter_ft: 3.5,
+                cd: 1.0,
+                deploy_time_s: None,
+            },
+            inflation_time_constant_s: 2.0,
+            drogue_trigger: DeployTrigger::Schedule,
+            main_trigger: DeployTrigger::Schedule,
+        }
+    }
+}
+
+/// One point of a thrust table: time from ignition and thrust as input (sea level or vacuum).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThrustPoint {
+    /// Time from ignition, s.
+    pub time_s: f64,
+    /// Thrust, lbf, sea-level or vacuum as the stage's flag says.
+    pub thrust_lbf: f64,
+}
+
+/// One point of a drag table (manual Figure 10).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DragPoint {
+    /// Mach number.
+    pub mach: f64,
+    /// Power-on drag coefficient.
+    pub cd_power_on: f64,
+    /// Base pressure coefficient; Cd_off = Cd_on + Cp_base·A_e/S_ref (model §6).
+    #[serde(default)]
+    pub cp_base: f64,
+}
+
+/// One stage: weights, motor and drag (manual Figures 9–10, model §5–§6).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Stage {
+    /// Propellant weight W_p, lb (0 for a dart).
+    pub propellant_weight_lb: f64,
+    /// Structure weight W_s, lb.
+    pub structure_weight_lb: f64,
+    /// Payload weight attached to the stage W_PL, lb.
+    #[serde(default)]
+    pub payload_weight_lb: f64,
+    /// Motor name, as text in the workbook.
+    #[serde(default)]
+    pub motor_name: String,
+    /// "Is the Input Vacuum Thrust?": false means sea-level thrust, Tvac = T_SL + p0·A_e.
+    #[serde(default)]
+    pub thrust_is_vacuum: bool,
+    /// Nozzle exit area A_e, ft².
+    #[serde(default)]
+    pub nozzle_exit_area_ft2: f64,
+    /// Thrust table, time from ignition; empty for a stage with no motor.
+    #[serde(default)]
+    pub thrust: Vec<ThrustPoint>,
+    /// Drag table, power-on Cd and Cp_base vs Mach.
+    pub drag: Vec<DragPoint>,
+    /// Reference area S_ref, ft².
+    pub reference_area_ft2: f64,
+}
+
+impl Stage {
+    /// Gross weight W_p + W_s + W_PL, lb.
+    pub fn gross_weight_lb(&self) -> f64 {
+        self.propellant_weight_lb + self.structure_weight_lb + self.payload_weight_lb
+    }
+
+    /// True when the stage has a motor (a thrust table with some thrust).
+    pub fn has_motor(&self) -> bool {
+        self.thrust.iter().any(|p| p.thrust_lbf > 0.0)
+    }
+}
+
+/// One row of the wind input (manual Figure 3b): components as WIND CALCULATOR writes them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WindPoint {
+    /// Altitude above ground (the desired impact altitude), ft.
+    pub altitude_agl_ft: f64,
+    /// Wind velocity towards north, ft/s (negative: blowing towards south).
+    pub north_fps: f64,
+    /// Wind velocity towards east, ft/s.
+    pub east_fps: f64,
+}
+
+/// Which wind component a run flies (manual Figure 3a: TRUE, FALSE, none).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum WindComponent {
+    /// TRUE: the in-plane component, positive blowing downrange along the azimuth.
+    InPlane,
+    /// FALSE: the cross-plane component, positive blowing to the right of the trajectory
+    /// plane, flown in the plane as SKYAERO does; the resulting range is the cross displacement.
+    CrossPlane,
+    /// none: no wind.
+    #[default]
+    None,
+}
+
+/// The wind input (model §9).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Wind {
+    /// Which component to fly.
+    #[serde(default)]
+    pub component: WindComponent,
+    /// The profile, sorted by altitude.
+    #[serde(default)]
+    pub profile: Vec<WindPoint>,
+}
+
+/// How events are timed (model §7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum EventMode {
+    /// Organic events exactly on their times, adaptive events root-found inside the step.
+    #[default]
+    Precise,
+    /// SKYAERO's own: events at the end of the step, the slides' apogee and impact estimates,
+    /// the table's time steps throughout, the pure two-layer atmosphere.
+    VbaCompatible,
+}
+
+/// Engine options beyond SKYAERO's cells.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Options {
+    /// Atmosphere model (model §4); the default extends the two-layer model with US76.
+    #[serde(default)]
+    pub atmosphere: AtmosphereModel,
+    /// Event timing.
+    #[serde(default)]
+    pub event_mode: EventMode,
+    /// Solution rows are printed at this TALO interval, s (event rows always); 0 prints every step.
+    #[serde(default = "default_print_interval")]
+    pub print_interval_s: f64,
+    /// The simulation stops with an error past this TALO, s, so no deck can run forever.
+    #[serde(default = "default_max_time")]
+    pub max_time_s: f64,
+    /// In precise mode, return to the general step this many inflation time constants after a
+    /// chute opens (model §2); 0 keeps the chute step throughout, as VBA does.
+    #[serde(default = "default_fine_window")]
+    pub chute_fine_step_time_constants: f64,
+}
+
+fn default_print_interval() -> f64 {
+    0.1
+}
+fn default_max_time() -> f64 {
+    100_000.0
+}
+fn default_fine_window() -> f64 {
+    0.25
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            atmosphere: AtmosphereModel::default(),
+            event_mode: EventMode::default(),
+            print_interval_s: default_print_interval(),
+            max_time_s: default_max_time(),
+            chute_fine_step_time_constants: default_fine_window(),
+        }
+    }
+}
+
+impl Deck {
+    /// The setting of one phase.
+    pub fn phase(&self, id: PhaseId) -> PhaseSetting {
+        self.phases
+            .get(id.index())
+            .copied()
+            .unwrap_or(PhaseSetting {
+                enabled: false,
+                duration_s: 0.0,
+            })
+    }
+
+    /// The stage with 1-based number `n`, if the deck has it.
+    pub fn stage(&self, n: usize) -> Option<&Stage> {
+        n.checked_sub(1).and_then(|i| self.stages.get(i))
+    }
+
+    /// Pitch/yaw wave number λ = 2π / wavelength, rad/ft (model §8, ✔ 0.0180 for 350 ft).
+    pub fn wavenumber_rad_per_ft(&self) -> f64 {
+        2.0 * std::f64::consts::PI / self.initial.yaw_wavelength_ft
+    }
+
+    /// "Input!C12 (label)" for a field, or the field path itself when the deck has no origin.
+    pub fn origin_of(&self, field: &str) -> String {
+        self.origins
+            .get(field)
+            .cloned()
+            .unwrap_or_else(|| field.to_string())
+    }
+
+    /// Read a deck from JSON text.
+    pub fn from_json(text: &str) -> Result<Deck, serde_json::Error> {
+        serde_json::from_str(text)
+    }
+
+    /// Read a deck from TOML text.
+    pub fn from_toml(text: &str) -> Result<Deck, toml::de::Error> {
+        toml::from_str(text)
+    }
+
+    /// The deck as pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// The deck as TOML.
+    pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
+        toml::to_string_pretty(self)
+    }
+}
+
+pub mod example;

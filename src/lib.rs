@@ -1,0 +1,11 @@
+//! skyaero: runs SKYAERO sounding-rocket trajectory workbooks natively.
+//!
+//! A workbook goes in, a workbook comes out, and the physics never sees a cell
+//! (`docs` of the repository, architecture): [`deck::Deck`] → [`sim::run`] → [`sim::Flight`].
+
+pub mod deck;
+pub mod physics;
+pub mod sim;
+
+pub use deck::Deck;
+pub use sim::{run, Flight, RunError};

@@ -1,0 +1,11 @@
+//! The physics: pure functions and small per-run models, no I/O (architecture.md).
+
+pub mod aero;
+pub mod atmosphere;
+pub mod coriolis;
+pub mod gravity;
+pub mod inertia;
+pub mod launcher_angles;
+pub mod propulsion;
+pub mod table;
+pub mod wind;

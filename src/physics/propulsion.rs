@@ -1,0 +1,205 @@
+//! Propulsion and mass (model §5): the vacuum thrust table, thrust at altitude, Isp from the
+//! table, and the propellant burned as an exact function of time. Because dm/dt = −Tvac/(Isp·g_s)
+//! with Isp = ∫Tvac dt / W_p, the burned weight is W_p·I(t)/I_total, where I(t) is the (exactly
+//! integrable) impulse of the piecewise-linear table: the propellant is used up exactly at the end
+//! of the table, whatever the time step.
+
+use super::atmosphere::SEA_LEVEL_PRESSURE_PSF;
+use super::table::segment_within;
+use crate::deck::Stage;
+
+/// A stage's motor, prepared for the integration loop.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Motor {
+    times_s: Vec<f64>,
+    vacuum_thrust_lbf: Vec<f64>,
+    /// Cumulative vacuum impulse at each table point, lbf·s.
+    impulse_lbf_s: Vec<f64>,
+    exit_area_ft2: f64,
+    propellant_weight_lb: f64,
+}
+
+/// Vacuum thrust from an input thrust: sea-level input gains p0·A_e where the motor is firing
+/// (model §5; the manual's table keeps its zero rows at zero: 0 → 0, 84.7183 → 120.0593).
+pub fn vacuum_thrust_lbf(input_lbf: f64, input_is_vacuum: bool, exit_area_ft2: f64) -> f64 {
+    if input_is_vacuum || input_lbf <= 0.0 {
+        input_lbf
+    } else {
+        input_lbf + SEA_LEVEL_PRESSURE_PSF * exit_area_ft2
+    }
+}
+
+impl Motor {
+    /// The stage's motor, or `None` when it has no thrust (a dart).
+    pub fn from_stage(stage: &Stage) -> Option<Motor> {
+        if !stage.has_motor() {
+            return None;
+        }
+        let times_s: Vec<f64> = stage.thrust.iter().map(|p| p.time_s).collect();
+        let vacuum_thrust_lbf: Vec<f64> = stage
+            .thrust
+            .iter()
+            .map(|p| {
+                vacuum_thrust_lbf(
+                    p.thrust_lbf,
+                    stage.thrust_is_vacuum,
+                    stage.nozzle_exit_area_ft2,
+                )
+            })
+            .collect();
+        let mut impulse_lbf_s = Vec::with_capacity(times_s.len());
+        let mut total = 0.0;
+        for i in 0..times_s.len() {
+            if i > 0 {
+                total += 0.5
+                    * (vacuum_thrust_lbf[i] + vacuum_thrust_lbf[i - 1])
+                    * (times_s[i] - times_s[i - 1]);
+            }
+            impulse_lbf_s.push(total);
+        }
+        Some(Motor {
+            times_s,
+            vacuum_thrust_lbf,
+            impulse_lbf_s,
+            exit_area_ft2: stage.nozzle_exit_area_ft2,
+            propellant_weight_lb: stage.propellant_weight_lb,
+        })
+    }
+
+    /// The vacuum thrust table (the workbook's "Vacuum Thrust, lbs" column).
+    pub fn vacuum_table(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        self.times_s
+            .iter()
+            .copied()
+            .zip(self.vacuum_thrust_lbf.iter().copied())
+    }
+
+    /// Time of the last table point: burnout, s from ignition.
+    pub fn burn_time_s(&self) -> f64 {
+        self.times_s.last().copied().unwrap_or(0.0)
+    }
+
+    /// Total vacuum impulse ∫Tvac dt, lbf·s (the workbook's "total impulse" cell).
+    pub fn total_impulse_lbf_s(&self) -> f64 {
+        self.impulse_lbf_s.last().copied().unwrap_or(0.0)
+    }
+
+    /// Vacuum specific impulse, s: Isp = ∫Tvac dt / W_p (model §5).
+    pub fn vacuum_isp_s(&self) -> f64 {
+        self.total_impulse_lbf_s() / self.propellant_weight_lb
+    }
+
+    /// Vacuum thrust at `t` s after ignition: linear between points, zero outside the table.
+    pub fn vacuum_thrust_at(&self, t: f64) -> f64 {
+        match segment_within(&self.times_s, t) {
+            Some(i) => super::table::lerp(
+                self.times_s[i],
+                self.vacuum_thrust_lbf[i],
+                self.times_s[i + 1],
+                self.vacuum_thrust_lbf[i + 1],
+                t,
+            ),
+            None => 0.0,
+        }
+    }
+
+    /// Thrust at altitude: T = Tvac − p·A_e, never negative (model §5).
+    pub fn thrust_at(&self, t: f64, pressure_psf: f64) -> f64 {
+        let tvac = self.vacuum_thrust_at(t);
+        if tvac <= 0.0 {
+            0.0
+        } else {
+            (tvac - pressure_psf * self.exit_area_ft2).max(0.0)
+        }
+    }
+
+    /// Vacuum impulse delivered from ignition to `t`, lbf·s, exact for the linear table.
+    pub fn impulse_at(&self, t: f64) -> f64 {
+        let n = self.times_s.len();
+        if n == 0 || t <= self.times_s[0] {
+            return 0.0;
+        }
+        match segment_within(&self.times_s, t) {
+            Some(i) => {
+                let f = self.vacuum_thrust_at(t);
+                self.impulse_lbf_s[i]
+                    + 0.5 * (self.vacuum_thrust_lbf[i] + f) * (t - self.times_s[i])
+            }
+            None => self.total_impulse_lbf_s(),
+        }
+    }
+
+    /// Propellant weight burned by `t` s after ignition, lb: W_p·I(t)/I_total.
+    pub fn burned_weight_lb(&self, t: f64) -> f64 {
+        let total = self.total_impulse_lbf_s();
+        if total <= 0.0 {
+            0.0
+        } else {
+            self.propellant_weight_lb * self.impulse_at(t) / total
+        }
+    }
+
+    /// Mass flow, slug/s: Tvac/(Isp·g_s) (model §5, for the Solution sheet).
+    pub fn mass_flow_slug_per_s(&self, t: f64) -> f64 {
+        let isp = self.vacuum_isp_s();
+        if isp > 0.0 {
+            self.vacuum_thrust_at(t) / (isp * super::atmosphere::STANDARD_GRAVITY_FPS2)
+        } else {
+            0.0
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::deck::example::{manual_single_stage, MANUAL_NOZZLE_EXIT_AREA_FT2};
+
+    #[test]
+    fn manual_vacuum_correction() {
+        // ✔ model §5: 84.7183 lbf sea level → 120.0593 lbf vacuum; zero stays zero.
+        let v = vacuum_thrust_lbf(84.7183, false, MANUAL_NOZZLE_EXIT_AREA_FT2);
+        assert_eq!((v * 1e4).round() / 1e4, 120.0593);
+        assert_eq!(
+            vacuum_thrust_lbf(0.0, false, MANUAL_NOZZLE_EXIT_AREA_FT2),
+            0.0
+        );
+        assert_eq!(vacuum_thrust_lbf(84.7183, true, 1.0), 84.7183);
+    }
+
+    #[test]
+    fn propellant_is_used_up_exactly_at_the_end_of_the_table() {
+        let deck = manual_single_stage();
+        let m = Motor::from_stage(&deck.stages[0]).unwrap();
+        assert_eq!(m.burned_weight_lb(m.burn_time_s()), 10.0);
+        assert_eq!(m.burned_weight_lb(m.burn_time_s() + 5.0), 10.0);
+        assert_eq!(m.burned_weight_lb(0.0), 0.0);
+        // The cumulative impulse is the integral of the interpolated thrust: compare with a
+        // fine midpoint quadrature.
+        let t_end = 3.3;
+        let n = 200_000;
+        let h = t_end / n as f64;
+        let q: f64 = (0..n)
+            .map(|k| m.vacuum_thrust_at((k as f64 + 0.5) * h) * h)
+            .sum();
+        assert!(
+            (q - m.impulse_at(t_end)).abs() < 1e-6,
+            "{q} vs {}",
+            m.impulse_at(t_end)
+        );
+    }
+
+    #[test]
+    fn thrust_at_altitude_subtracts_exit_pressure() {
+        let deck = manual_single_stage();
+        let m = Motor::from_stage(&deck.stages[0]).unwrap();
+        let t = 1.0;
+        let sl = m.thrust_at(t, SEA_LEVEL_PRESSURE_PSF);
+        let vac = m.thrust_at(t, 0.0);
+        assert!((vac - sl - SEA_LEVEL_PRESSURE_PSF * MANUAL_NOZZLE_EXIT_AREA_FT2).abs() < 1e-9);
+        assert_eq!(m.thrust_at(-0.1, 0.0), 0.0);
+        assert_eq!(m.thrust_at(7.0, 0.0), 0.0);
+        // Isp of the manual motor: about 2200 lbf·s of vacuum impulse over 10 lb.
+        assert!(m.vacuum_isp_s() > 200.0 && m.vacuum_isp_s() < 300.0);
+    }
+}

@@ -1,0 +1,347 @@
+//! Recording the flight as it is flown: Solution rows at the print interval and at events, the
+//! critical events, maxima, and SKYAERO's own apogee and impact estimates for VBA-compatible
+//! mode (model §7, S9–S10).
+
+use super::flight::{
+    CriticalEvent, Derived, EventPoint, Flight, PhaseSummary, SolutionRow, StageDerived,
+};
+use super::model::{Config, Eval, Model, State, H, VX, VZ, X};
+use crate::deck::{Deck, PHASE_COUNT};
+use crate::physics::coriolis::corrections;
+use crate::physics::wind::resolved_table;
+
+/// Why a segment of integration stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StopReason {
+    /// It reached its end time.
+    Time,
+    /// The rocket left the (real or virtual) launcher.
+    RailExit,
+    /// A trigger opens the chute phase at this index of the enabled list.
+    Trigger(usize),
+    /// The altitude returned to the desired impact altitude.
+    Impact,
+}
+
+/// Collects the output of a run.
+pub struct Recorder {
+    pub(crate) rows: Vec<SolutionRow>,
+    events: Vec<CriticalEvent>,
+    pub(crate) warnings: Vec<String>,
+    pub(crate) lifted: bool,
+    pub(crate) phase_times: [Option<(f64, f64)>; PHASE_COUNT],
+    apogee: Option<CriticalEvent>,
+    impact: Option<CriticalEvent>,
+    max_q: Option<CriticalEvent>,
+    max_mach: Option<CriticalEvent>,
+    print_interval_s: f64,
+    next_print_s: f64,
+    print_count: u64,
+}
+
+impl Recorder {
+    /// An empty recorder for a deck's print interval.
+    pub fn new(deck: &Deck) -> Recorder {
+        let p = deck.options.print_interval_s;
+        // Room for the rows of a typical flight; growth beyond is amortised.
+        let capacity = if p > 0.0 { 4096 } else { 16_384 };
+        Recorder {
+            rows: Vec::with_capacity(capacity),
+            events: Vec::with_capacity(32),
+            warnings: Vec::new(),
+            lifted: false,
+            phase_times: [None; PHASE_COUNT],
+            apogee: None,
+            impact: None,
+            max_q: None,
+            max_mach: None,
+            print_interval_s: p,
+            next_print_s: 0.0,
+            print_count: 0,
+        }
+    }
+
+    /// The critical-event view of a state.
+    pub fn snapshot(
+        &self,
+        name: &str,
+        model: &Model,
+        cfg: &Config,
+        t: f64,
+        y: &State,
+    ) -> CriticalEvent {
+        let e = model.evaluate(cfg, t, y);
+        event_from(name, cfg.phase, t, y, &e)
+    }
+
+    /// Record a named event at (t, y) with a Solution row.
+    pub fn event(&mut self, name: &str, model: &Model, cfg: &Config, t: f64, y: &State) {
+        if name == "liftoff" {
+            if self.events.iter().any(|e| e.event == "liftoff") {
+                return;
+            }
+            self.lifted = true;
+        }
+        let ev = self.snapshot(name, model, cfg, t, y);
+        self.events.push(ev);
+        self.row(model, cfg, t, y, true);
+    }
+
+    /// Record the apogee located inside a step (precise mode); the highest apogee wins.
+    pub fn apogee(&mut self, model: &Model, cfg: &Config, t: f64, y: &State) {
+        let ev = self.snapshot("apogee", model, cfg, t, y);
+        if self
+            .apogee
+            .as_ref()
+            .map_or(true, |a| ev.altitude_ft > a.altitude_ft)
+        {
+            self.apogee = Some(ev);
+        }
+        self.row(model, cfg, t, y, true);
+    }
+
+    /// SKYAERO's apogee estimate from the last row before Vz changes sign (S9):
+    /// dt = Vz_i/g, H = H_i + Vz_i²/(2g), and γ advanced by dγ/dt = −g·cos γ / V (S10).
+    pub fn apogee_estimate(&mut self, model: &Model, cfg: &Config, t: f64, y: &State) {
+        let e = model.evaluate(cfg, t, y);
+        let g = e.gravity_fps2;
+        let vz = y[VZ];
+        let dt = vz / g;
+        let altitude = y[H] + vz * vz / (2.0 * g);
+        let gamma_rate = if e.velocity_fps > 0.0 {
+            -g * e.cos_gamma / e.velocity_fps
+        } else {
+            0.0
+        };
+        let air = model.atmosphere.at(altitude);
+        let v = e.vxr_fps.abs();
+        let ev = CriticalEvent {
+            event: "apogee".into(),
+            time_s: t + dt,
+            altitude_ft: altitude,
+            range_ft: y[X] + y[VX] * dt,
+            velocity_fps: v,
+            mach: v / air.speed_of_sound_fps,
+            flight_path_deg: (e.flight_path_rad() + gamma_rate * dt).to_degrees(),
+            dynamic_pressure_psf: 0.5 * air.density_slug_ft3 * v * v,
+            phase: cfg.phase,
+        };
+        if self
+            .apogee
+            .as_ref()
+            .map_or(true, |a| ev.altitude_ft > a.altitude_ft)
+        {
+            self.apogee = Some(ev);
+        }
+    }
+
+    /// Record impact at (t, y). In VBA-compatible mode the step's end is the impact time and the
+    /// range is the mean of the two rows around it, R = ½(R_j + R_j+1) (S10).
+    pub fn impact(
+        &mut self,
+        model: &Model,
+        cfg: &Config,
+        t: f64,
+        y: &State,
+        before: &State,
+        vba: bool,
+    ) {
+        let mut ev = self.snapshot("impact", model, cfg, t, y);
+        if vba {
+            ev.range_ft = 0.5 * (before[X] + y[X]);
+            ev.altitude_ft = model.ground_altitude_ft;
+        }
+        self.impact = Some(ev);
+        self.row(model, cfg, t, y, true);
+    }
+
+    /// A Solution row at (t, y) when the print interval says so, or always when `force`; the
+    /// maxima are updated at every accepted state.
+    pub fn row(&mut self, model: &Model, cfg: &Config, t: f64, y: &State, force: bool) {
+        let e = model.evaluate(cfg, t, y);
+        self.row_eval(cfg, t, y, &e, force);
+    }
+
+    /// `row` with the state already evaluated.
+    pub fn row_eval(&mut self, cfg: &Config, t: f64, y: &State, e: &Eval, force: bool) {
+        let due = self.print_interval_s <= 0.0 || t >= self.next_print_s - 1e-9;
+        self.update_maxima(cfg, t, y, e);
+        if !(due || force) {
+            return;
+        }
+        if due && self.print_interval_s > 0.0 {
+            // The next print time from an integer count, never by accumulation (model §2).
+            while self.next_print_s <= t + 1e-9 {
+                self.print_count += 1;
+                self.next_print_s = self.print_count as f64 * self.print_interval_s;
+            }
+        }
+        if let Some(last) = self.rows.last() {
+            if last.talo_s == t && last.phase == cfg.phase {
+                return;
+            }
+        }
+        self.rows.push(SolutionRow {
+            talo_s: t,
+            phase: cfg.phase,
+            vz_fps: y[VZ],
+            vx_fps: y[VX],
+            vxr_fps: e.vxr_fps,
+            range_ft: y[X],
+            mass_slug: e.mass_slug,
+            altitude_ft: y[H],
+            wind_physical_fps: e.wind_physical_fps,
+            wind_factor: e.wind_factor,
+            wind_simulated_fps: e.wind_simulated_fps,
+            flight_path_deg: e.flight_path_rad().to_degrees(),
+            acceleration_fps2: e.acceleration_fps2,
+            thrust_lbf: e.thrust_lbf,
+            drag_lbf: e.drag_lbf,
+            velocity_fps: e.velocity_fps,
+            mach: e.mach,
+            dynamic_pressure_psf: e.dynamic_pressure_psf,
+        });
+    }
+
+    fn update_maxima(&mut self, cfg: &Config, t: f64, y: &State, e: &Eval) {
+        if self
+            .max_q
+            .as_ref()
+            .map_or(true, |m| e.dynamic_pressure_psf > m.dynamic_pressure_psf)
+        {
+            self.max_q = Some(event_from("max_q", cfg.phase, t, y, e));
+        }
+        if self.max_mach.as_ref().map_or(true, |m| e.mach > m.mach) {
+            self.max_mach = Some(event_from("max_mach", cfg.phase, t, y, e));
+        }
+    }
+
+    /// Assemble the flight.
+    pub fn finish(
+        mut self,
+        deck: &Deck,
+        model: &Model,
+        lsim: f64,
+        phases: Vec<PhaseSummary>,
+    ) -> Flight {
+        let derived = Derived {
+            sea_level_temperature_r: model.atmosphere.sea_level_temperature_r(),
+            tropopause_altitude_ft: model.atmosphere.tropopause_altitude_ft(),
+            tropopause_temperature_r: model.atmosphere.tropopause_temperature_r(),
+            tropopause_pressure_psf: model.atmosphere.tropopause_pressure_psf(),
+            sea_level_density_slug_ft3: model.atmosphere.sea_level_density_slug_ft3(),
+            launch_site_g_fps2: model.gravity.sea_level_fps2,
+            launch_site_earth_radius_ft: model.gravity.earth_radius_ft,
+            pitch_yaw_wavenumber_rad_per_ft: model.wavenumber_rad_per_ft,
+            simulation_launcher_length_ft: lsim,
+        };
+        self.compare_cached(deck, &derived);
+        let mut events = std::mem::take(&mut self.events);
+        events.extend(self.apogee.clone());
+        events.extend(self.max_q.clone());
+        events.extend(self.max_mach.clone());
+        events.extend(self.impact.clone());
+        events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+        let point = |e: &Option<CriticalEvent>| {
+            e.as_ref().map_or(
+                EventPoint {
+                    time_s: f64::NAN,
+                    altitude_ft: f64::NAN,
+                    range_ft: f64::NAN,
+                    velocity_fps: f64::NAN,
+                },
+                |e| EventPoint {
+                    time_s: e.time_s,
+                    altitude_ft: e.altitude_ft,
+                    range_ft: e.range_ft,
+                    velocity_fps: e.velocity_fps,
+                },
+            )
+        };
+        let apogee = point(&self.apogee);
+        let impact = point(&self.impact);
+        if self.apogee.is_none() {
+            self.warnings
+                .push("no apogee: the vertical velocity never changed sign in free flight".into());
+        }
+        let coriolis = corrections(
+            apogee.altitude_ft - deck.initial.altitude_ft,
+            impact.range_ft - deck.initial.range_ft,
+            deck.initial.azimuth_deg,
+            deck.site.latitude_deg,
+            model.gravity.sea_level_fps2,
+        );
+        let stages = model
+            .motors
+            .iter()
+            .enumerate()
+            .map(|(i, m)| StageDerived {
+                stage: i + 1,
+                total_impulse_lbf_s: m.as_ref().map_or(0.0, |m| m.total_impulse_lbf_s()),
+                vacuum_isp_s: m.as_ref().map_or(0.0, |m| m.vacuum_isp_s()),
+                burn_time_s: m.as_ref().map_or(0.0, |m| m.burn_time_s()),
+            })
+            .collect();
+        Flight {
+            event_mode: deck.options.event_mode,
+            rows: self.rows,
+            events,
+            phases,
+            derived,
+            stages,
+            wind_table: resolved_table(&deck.wind, deck.initial.azimuth_deg),
+            apogee,
+            impact,
+            coriolis,
+            warnings: self.warnings,
+        }
+    }
+
+    /// Every computed cell a workbook carried that differs from ours becomes a warning naming
+    /// the cell, theirs and ours (model §12).
+    fn compare_cached(&mut self, deck: &Deck, d: &Derived) {
+        let ours = [
+            ("sea_level_temperature_r", d.sea_level_temperature_r),
+            ("tropopause_altitude_ft", d.tropopause_altitude_ft),
+            ("tropopause_temperature_r", d.tropopause_temperature_r),
+            ("tropopause_pressure_psf", d.tropopause_pressure_psf),
+            ("sea_level_density_slug_ft3", d.sea_level_density_slug_ft3),
+            ("launch_site_g_fps2", d.launch_site_g_fps2),
+            ("launch_site_earth_radius_ft", d.launch_site_earth_radius_ft),
+            (
+                "pitch_yaw_wavenumber_rad_per_ft",
+                d.pitch_yaw_wavenumber_rad_per_ft,
+            ),
+            (
+                "simulation_launcher_length_ft",
+                d.simulation_launcher_length_ft,
+            ),
+        ];
+        for (key, value) in ours {
+            if let Some(&theirs) = deck.cached.get(key) {
+                let scale = value.abs().max(theirs.abs()).max(1e-12);
+                if (theirs - value).abs() / scale > 1e-4 {
+                    self.warnings.push(format!(
+                        "{}: the workbook carries {theirs} but skyaero computes {value} ({key})",
+                        deck.origin_of(&format!("cached.{key}"))
+                    ));
+                }
+            }
+        }
+    }
+}
+
+/// A critical event from an evaluated state.
+fn event_from(name: &str, phase: u8, t: f64, y: &State, e: &Eval) -> CriticalEvent {
+    CriticalEvent {
+        event: name.to_string(),
+        time_s: t,
+        altitude_ft: y[H],
+        range_ft: y[X],
+        velocity_fps: e.velocity_fps,
+        mach: e.mach,
+        flight_path_deg: e.flight_path_rad().to_degrees(),
+        dynamic_pressure_psf: e.dynamic_pressure_psf,
+        phase,
+    }
+}

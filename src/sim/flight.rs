@@ -1,0 +1,185 @@
+//! The result of a run: the Solution rows, the critical events, the phase weight/mass summary
+//! (manual Figure 12), the derived constants (the workbook's white cells), the off-line Coriolis
+//! corrections and warnings (model §12, architecture.md "Flight").
+
+use crate::deck::EventMode;
+use crate::physics::coriolis::CoriolisCorrections;
+use crate::physics::wind::ResolvedWind;
+use serde::Serialize;
+
+/// One row of the Solution sheet: the state vector and what acts on it at one TALO (M3.2).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SolutionRow {
+    /// Time after lift-off (from the start of the first phase), s.
+    pub talo_s: f64,
+    /// Phase number 1..=13.
+    pub phase: u8,
+    /// Vertical velocity Vz, ft/s.
+    pub vz_fps: f64,
+    /// Inertial horizontal velocity Vx, ft/s.
+    pub vx_fps: f64,
+    /// Air-relative horizontal velocity Vx − W, ft/s.
+    pub vxr_fps: f64,
+    /// Range x, ft.
+    pub range_ft: f64,
+    /// Mass, slug.
+    pub mass_slug: f64,
+    /// Altitude h, ft MSL.
+    pub altitude_ft: f64,
+    /// Physical wind of the flown component, ft/s.
+    pub wind_physical_fps: f64,
+    /// Finite-inertia wind factor F(σ) (1 on descent), model §8.
+    pub wind_factor: f64,
+    /// Simulated wind F·W, ft/s.
+    pub wind_simulated_fps: f64,
+    /// Flight path angle γ above horizontal, deg (air-relative).
+    pub flight_path_deg: f64,
+    /// Acceleration along the flight path dV/dt, ft/s².
+    pub acceleration_fps2: f64,
+    /// Thrust at altitude, lbf.
+    pub thrust_lbf: f64,
+    /// Drag (body plus chutes), lbf.
+    pub drag_lbf: f64,
+    /// Air-relative speed V, ft/s.
+    pub velocity_fps: f64,
+    /// Mach number.
+    pub mach: f64,
+    /// Dynamic pressure q = ½ρV², lbf/ft².
+    pub dynamic_pressure_psf: f64,
+}
+
+/// A critical event: its name and the flight's state at that moment.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CriticalEvent {
+    /// Stable event name: `liftoff`, `launcher_exit`, `ignition_N`, `burnout_N`,
+    /// `separation_N`, `pre_ignition_chute`, `apogee`, `drogue_deploy`, `main_deploy`, `max_q`,
+    /// `max_mach`, `impact`.
+    pub event: String,
+    /// TALO, s.
+    pub time_s: f64,
+    /// Altitude, ft MSL.
+    pub altitude_ft: f64,
+    /// Range, ft.
+    pub range_ft: f64,
+    /// Air-relative speed, ft/s.
+    pub velocity_fps: f64,
+    /// Mach number.
+    pub mach: f64,
+    /// Flight path angle, deg.
+    pub flight_path_deg: f64,
+    /// Dynamic pressure, lbf/ft².
+    pub dynamic_pressure_psf: f64,
+    /// Phase in which the event happened.
+    pub phase: u8,
+}
+
+impl CriticalEvent {
+    /// The event with this name, if it happened.
+    pub fn named<'a>(events: &'a [CriticalEvent], name: &str) -> Option<&'a CriticalEvent> {
+        events.iter().find(|e| e.event == name)
+    }
+}
+
+/// One row of Figure 12 plus when the phase was actually flown.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PhaseSummary {
+    /// Phase number 1..=13.
+    pub number: u8,
+    /// Phase name (Figure 12).
+    pub name: String,
+    /// Whether the phase table enables it.
+    pub enabled: bool,
+    /// Actual TALO at which the phase started; `None` if it was not flown.
+    pub start_s: Option<f64>,
+    /// Actual TALO at which it ended.
+    pub end_s: Option<f64>,
+    /// Figure 12: initial weight, lb (`None` is the workbook's #N/A).
+    pub initial_weight_lb: Option<f64>,
+    /// Figure 12: initial mass, slug.
+    pub initial_mass_slug: Option<f64>,
+    /// Figure 12: final weight, lb.
+    pub final_weight_lb: Option<f64>,
+}
+
+/// The computed (white) cells of the Input sheet.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Derived {
+    /// Sea-level temperature T0 of the adapted troposphere, °R.
+    pub sea_level_temperature_r: f64,
+    /// Tropopause altitude, ft.
+    pub tropopause_altitude_ft: f64,
+    /// Tropopause temperature, °R.
+    pub tropopause_temperature_r: f64,
+    /// Tropopause pressure, lbf/ft².
+    pub tropopause_pressure_psf: f64,
+    /// Sea-level density, slug/ft³.
+    pub sea_level_density_slug_ft3: f64,
+    /// g at the launch site, ft/s² (sea-level Potsdam value, as the workbook prints it).
+    pub launch_site_g_fps2: f64,
+    /// Launch site Earth radius, ft.
+    pub launch_site_earth_radius_ft: f64,
+    /// Pitch/yaw wave number λ, rad/ft.
+    pub pitch_yaw_wavenumber_rad_per_ft: f64,
+    /// Simulation launcher length flown, ft.
+    pub simulation_launcher_length_ft: f64,
+}
+
+/// Per-stage computed cells: total impulse and vacuum Isp under the thrust table (Figure 10).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StageDerived {
+    /// Stage number 1..=3.
+    pub stage: usize,
+    /// Total vacuum impulse, lbf·s (0 without a motor).
+    pub total_impulse_lbf_s: f64,
+    /// Vacuum Isp, s (0 without a motor).
+    pub vacuum_isp_s: f64,
+    /// Burn time: last thrust table time, s.
+    pub burn_time_s: f64,
+}
+
+/// Apogee or impact in brief.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EventPoint {
+    /// TALO, s.
+    pub time_s: f64,
+    /// Altitude, ft MSL.
+    pub altitude_ft: f64,
+    /// Range, ft.
+    pub range_ft: f64,
+    /// Air-relative speed, ft/s.
+    pub velocity_fps: f64,
+}
+
+/// Everything one run produces.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Flight {
+    /// How events were timed.
+    pub event_mode: EventMode,
+    /// The Solution rows, at the print interval and at every event.
+    pub rows: Vec<SolutionRow>,
+    /// Critical events in time order (max q and max Mach where they fall).
+    pub events: Vec<CriticalEvent>,
+    /// Figure 12 and the flown phase times.
+    pub phases: Vec<PhaseSummary>,
+    /// The white cells.
+    pub derived: Derived,
+    /// Per-stage computed cells.
+    pub stages: Vec<StageDerived>,
+    /// The resolved wind table (Figure 3a).
+    pub wind_table: Vec<ResolvedWind>,
+    /// Apogee.
+    pub apogee: EventPoint,
+    /// Impact.
+    pub impact: EventPoint,
+    /// Off-line Coriolis corrections for this apogee and impact (model §10).
+    pub coriolis: CoriolisCorrections,
+    /// Everything the user should know about the run.
+    pub warnings: Vec<String>,
+}
+
+impl Flight {
+    /// The event with this name, if it happened.
+    pub fn event(&self, name: &str) -> Option<&CriticalEvent> {
+        CriticalEvent::named(&self.events, name)
+    }
+}

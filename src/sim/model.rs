@@ -1,0 +1,272 @@
+//! The right-hand side of the equations of motion (model §2) for one segment of flight: the
+//! vehicle in the current phase, the environment, and the forces. Everything here is prepared
+//! once per run; `evaluate` is the hot loop and allocates nothing.
+
+use crate::deck::{Deck, Stage};
+use crate::physics::aero::{inflation_fraction, DragModel};
+use crate::physics::atmosphere::{
+    Atmosphere, AtmosphereModel, AtmosphereSite, STANDARD_GRAVITY_FPS2,
+};
+use crate::physics::gravity::Gravity;
+use crate::physics::inertia::wind_factor;
+use crate::physics::propulsion::Motor;
+use crate::physics::wind::WindProfile;
+
+/// State vector: altitude h (ft), vertical velocity Vz (ft/s), range x (ft), inertial horizontal
+/// velocity Vx (ft/s). Mass is an exact function of time (see `propulsion`), not a state.
+pub type State = [f64; 4];
+/// Index of h in `State`.
+pub const H: usize = 0;
+/// Index of Vz.
+pub const VZ: usize = 1;
+/// Index of x.
+pub const X: usize = 2;
+/// Index of Vx.
+pub const VX: usize = 3;
+
+/// The environment and vehicle tables of one run.
+#[derive(Debug, Clone)]
+pub struct Model {
+    /// Atmosphere (model §4).
+    pub atmosphere: Atmosphere,
+    /// Gravity (model §3).
+    pub gravity: Gravity,
+    /// Motor of each stage (index 0 = stage 1); `None` without a motor.
+    pub motors: Vec<Option<Motor>>,
+    /// Drag of each stage.
+    pub drags: Vec<DragModel>,
+    /// Gross weight of each stage, lb.
+    pub gross_weight_lb: Vec<f64>,
+    /// The flown wind component.
+    pub wind: WindProfile,
+    /// Pitch/yaw wave number λ, rad/ft.
+    pub wavenumber_rad_per_ft: f64,
+    /// sin QE of the launcher, for σ = λ·(h − h0)/sin QE.
+    pub sin_qe: f64,
+    /// Initial altitude h0, ft.
+    pub launch_altitude_ft: f64,
+    /// Ground (desired impact) altitude, ft: wind altitudes are above it.
+    pub ground_altitude_ft: f64,
+}
+
+/// A rail: the real launcher or the virtual one at an air-launch ignition (model §7).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rail {
+    /// Where the rail starts: (x, h), ft.
+    pub origin: (f64, f64),
+    /// cos QE.
+    pub cos: f64,
+    /// sin QE.
+    pub sin: f64,
+    /// Simulation launcher length, ft.
+    pub length_ft: f64,
+}
+
+impl Rail {
+    /// Distance travelled along the rail, ft.
+    pub fn travelled_ft(&self, y: &State) -> f64 {
+        (y[X] - self.origin.0) * self.cos + (y[H] - self.origin.1) * self.sin
+    }
+}
+
+/// An open (or opening) parachute.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OpenChute {
+    /// Cd·S of the fully open canopy, ft².
+    pub cd_area_ft2: f64,
+    /// Deployment TALO, s.
+    pub deployed_s: f64,
+}
+
+/// The vehicle's configuration during one segment of one phase.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Config {
+    /// Phase number.
+    pub phase: u8,
+    /// Lowest attached stage, 0-based index.
+    pub stage_index: usize,
+    /// Stack weight before this phase's burn, lb.
+    pub weight_lb: f64,
+    /// Burning motor: (stage index, ignition TALO), while the phase is powered.
+    pub burn: Option<(usize, f64)>,
+    /// Constrained to a rail.
+    pub rail: Option<Rail>,
+    /// Up to two open chutes (the drogue stays on when the main opens, model §6).
+    pub chutes: [Option<OpenChute>; 2],
+    /// Chute inflation time constant τ, s.
+    pub inflation_time_constant_s: f64,
+}
+
+/// Everything the equations of motion compute at one (t, y): the derivative and the Solution
+/// columns.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Eval {
+    /// dy/dt.
+    pub deriv: State,
+    /// Thrust at altitude, lbf.
+    pub thrust_lbf: f64,
+    /// Total drag, lbf.
+    pub drag_lbf: f64,
+    /// Mass, slug.
+    pub mass_slug: f64,
+    /// Air-relative speed, ft/s.
+    pub velocity_fps: f64,
+    /// Air-relative horizontal velocity, ft/s.
+    pub vxr_fps: f64,
+    /// Mach number.
+    pub mach: f64,
+    /// Dynamic pressure, lbf/ft².
+    pub dynamic_pressure_psf: f64,
+    /// Physical wind, ft/s.
+    pub wind_physical_fps: f64,
+    /// Wind factor F(σ).
+    pub wind_factor: f64,
+    /// Simulated wind, ft/s.
+    pub wind_simulated_fps: f64,
+    /// Acceleration along the path, ft/s².
+    pub acceleration_fps2: f64,
+    /// sin γ of the direction thrust and drag act along (the rail's QE on a rail).
+    pub sin_gamma: f64,
+    /// cos γ of that direction.
+    pub cos_gamma: f64,
+    /// Local gravity, ft/s².
+    pub gravity_fps2: f64,
+    /// Rail acceleration before clamping (positive: the rocket moves), ft/s².
+    pub rail_drive_fps2: f64,
+}
+
+impl Eval {
+    /// Flight path angle γ above horizontal, rad (computed on demand: the hot loop needs only
+    /// its sine and cosine).
+    pub fn flight_path_rad(&self) -> f64 {
+        self.sin_gamma.atan2(self.cos_gamma)
+    }
+}
+
+impl Model {
+    /// Prepare the tables of a validated deck.
+    pub fn new(deck: &Deck, atmosphere: AtmosphereModel) -> Model {
+        let site = AtmosphereSite {
+            launch_temperature_f: deck.site.launch_temperature_f,
+            site_altitude_ft: deck.initial.altitude_ft,
+            latitude_deg: deck.site.latitude_deg,
+        };
+        Model {
+            atmosphere: Atmosphere::new(atmosphere, site),
+            gravity: Gravity::new(deck.site.latitude_deg),
+            motors: deck.stages.iter().map(Motor::from_stage).collect(),
+            drags: deck.stages.iter().map(DragModel::from_stage).collect(),
+            gross_weight_lb: deck.stages.iter().map(Stage::gross_weight_lb).collect(),
+            wind: WindProfile::new(&deck.wind, deck.initial.azimuth_deg),
+            wavenumber_rad_per_ft: deck.wavenumber_rad_per_ft(),
+            sin_qe: deck.initial.quadrant_elevation_deg.to_radians().sin(),
+            launch_altitude_ft: deck.initial.altitude_ft,
+            ground_altitude_ft: deck.initial.impact_altitude_ft,
+        }
+    }
+
+    /// Propellant burned by the configuration's motor at TALO `t`, lb.
+    pub fn burned_lb(&self, cfg: &Config, t: f64) -> f64 {
+        match cfg.burn {
+            Some((s, ign)) => self
+                .motors
+                .get(s)
+                .and_then(Option::as_ref)
+                .map_or(0.0, |m| m.burned_weight_lb(t - ign)),
+            None => 0.0,
+        }
+    }
+
+    /// The equations of motion at (t, y) (model §2, §5, §6, §8).
+    pub fn evaluate(&self, cfg: &Config, t: f64, y: &State) -> Eval {
+        let h = y[H];
+        let (vz, vx) = (y[VZ], y[VX]);
+        let air = self.atmosphere.at(h);
+        let g = self.gravity.at(h);
+
+        // Wind: the finite-inertia factor applies on the ascending leg only (model §8).
+        let w_phys = self.wind.at(h - self.ground_altitude_ft);
+        let factor = if vz > 0.0 && w_phys != 0.0 {
+            let s = (h - self.launch_altitude_ft).max(0.0) / self.sin_qe;
+            wind_factor(self.wavenumber_rad_per_ft * s)
+        } else {
+            1.0
+        };
+        let w_sim = factor * w_phys;
+        let vxr = vx - w_sim;
+        let v = (vxr * vxr + vz * vz).sqrt();
+        let mach = v / air.speed_of_sound_fps;
+        let q = 0.5 * air.density_slug_ft3 * v * v;
+
+        let (thrust, mass) = self.thrust_and_mass(cfg, t, air.pressure_psf);
+        let drag_model = &self.drags[cfg.stage_index];
+        let mut cd_area = drag_model.cd(mach, thrust > 0.0) * drag_model.reference_area_ft2;
+        for chute in cfg.chutes.iter().flatten() {
+            cd_area += chute.cd_area_ft2
+                * inflation_fraction(t - chute.deployed_s, cfg.inflation_time_constant_s);
+        }
+        let drag = q * cd_area;
+
+        let mut e = Eval {
+            thrust_lbf: thrust,
+            drag_lbf: drag,
+            mass_slug: mass,
+            velocity_fps: v,
+            vxr_fps: vxr,
+            mach,
+            dynamic_pressure_psf: q,
+            wind_physical_fps: w_phys,
+            wind_factor: factor,
+            wind_simulated_fps: w_sim,
+            gravity_fps2: g,
+            ..Eval::default()
+        };
+        match cfg.rail {
+            Some(rail) => {
+                // Constrained motion along the rail (model §2): the rocket sits until the drive
+                // exceeds gravity's component along the rail, and never slides back.
+                let drive = (thrust - drag) / mass - g * rail.sin;
+                let speed = vx * rail.cos + vz * rail.sin;
+                let a = if drive <= 0.0 && speed <= 0.0 {
+                    0.0
+                } else {
+                    drive
+                };
+                e.rail_drive_fps2 = drive;
+                e.deriv = [vz, a * rail.sin, vx, a * rail.cos];
+                e.acceleration_fps2 = a;
+                e.sin_gamma = rail.sin;
+                e.cos_gamma = rail.cos;
+            }
+            None => {
+                // Free flight: thrust and drag along the air-relative velocity (zero lift).
+                let (sin_g, cos_g) = if v > 1e-9 {
+                    (vz / v, vxr / v)
+                } else {
+                    (1.0, 0.0)
+                };
+                let f = (thrust - drag) / mass;
+                e.deriv = [vz, f * sin_g - g, vx, f * cos_g];
+                e.acceleration_fps2 = f - g * sin_g;
+                e.sin_gamma = sin_g;
+                e.cos_gamma = cos_g;
+            }
+        }
+        e
+    }
+
+    /// Thrust at altitude (lbf) and mass (slug) of the configuration at TALO `t`.
+    fn thrust_and_mass(&self, cfg: &Config, t: f64, pressure_psf: f64) -> (f64, f64) {
+        match cfg.burn {
+            Some((s, ign)) => match self.motors.get(s).and_then(Option::as_ref) {
+                Some(m) => {
+                    let tau = t - ign;
+                    let w = cfg.weight_lb - m.burned_weight_lb(tau);
+                    (m.thrust_at(tau, pressure_psf), w / STANDARD_GRAVITY_FPS2)
+                }
+                None => (0.0, cfg.weight_lb / STANDARD_GRAVITY_FPS2),
+            },
+            None => (0.0, cfg.weight_lb / STANDARD_GRAVITY_FPS2),
+        }
+    }
+}
