@@ -6,6 +6,7 @@
 pub mod deck;
 pub mod physics;
 pub mod sim;
+pub mod workbook;
 
 pub use deck::Deck;
 pub use sim::{run, Flight, RunError};
