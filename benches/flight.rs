@@ -1,1 +1,26 @@
-fn main() {}
+//! The manual's single-stage rocket (AeroTech M1939, drogue and main) at the manual's default
+//! steps, whole flight. Target (issue 2): median under 2 ms.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use skyaero::deck::example::manual_single_stage;
+use skyaero::deck::EventMode;
+
+fn flights(c: &mut Criterion) {
+    let deck = manual_single_stage();
+    c.bench_function("manual single stage, precise", |b| {
+        b.iter(|| skyaero::run(std::hint::black_box(&deck)).expect("the manual deck flies"))
+    });
+    let mut vba = deck.clone();
+    vba.options.event_mode = EventMode::VbaCompatible;
+    c.bench_function(
+        "manual single stage, VBA-compatible (chute steps throughout)",
+        |b| b.iter(|| skyaero::run(std::hint::black_box(&vba)).expect("the manual deck flies")),
+    );
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(30);
+    targets = flights
+}
+criterion_main!(benches);

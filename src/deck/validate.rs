@@ -93,10 +93,16 @@ impl Deck {
     }
 
     /// The stages that fly: those with at least one enabled phase (1-based numbers).
+    /// A deck that enables only recovery phases flies its whole stack under the chute.
     pub fn stages_flown(&self) -> Vec<usize> {
-        (1..=3)
+        let flown: Vec<usize> = (1..=3)
             .filter(|&n| PhaseId::all().any(|id| id.stage() == Some(n) && self.phase(id).enabled))
-            .collect()
+            .collect();
+        if flown.is_empty() {
+            (1..=self.stages.len().min(3)).collect()
+        } else {
+            flown
+        }
     }
 }
 
@@ -176,6 +182,13 @@ fn check_site(c: &mut Checker) {
 
 fn check_phases(c: &mut Checker) {
     let d = c.deck;
+    if d.stages.is_empty() || d.stages.len() > 3 {
+        c.fail(
+            "stages",
+            format!("expected 1 to 3 stage tables, found {}", d.stages.len()),
+        );
+        return;
+    }
     if d.phases.len() != PHASE_COUNT {
         c.fail(
             "phases",

@@ -79,6 +79,11 @@ impl Motor {
         self.times_s.last().copied().unwrap_or(0.0)
     }
 
+    /// The first table time strictly after `t` s from ignition (where the thrust curve kinks).
+    pub fn point_after(&self, t: f64) -> Option<f64> {
+        self.times_s.iter().copied().find(|&k| k > t)
+    }
+
     /// Total vacuum impulse ∫Tvac dt, lbf·s (the workbook's "total impulse" cell).
     pub fn total_impulse_lbf_s(&self) -> f64 {
         self.impulse_lbf_s.last().copied().unwrap_or(0.0)

@@ -61,7 +61,7 @@ mod tests {
         assert_eq!(interpolate_clamped(&xs, &ys, 3.0), 30.0);
         assert_eq!(interpolate_clamped(&[], &[], 1.0), 0.0);
         assert_eq!(interpolate_clamped(&[2.0], &[7.0], 1.0), 7.0);
-        assert!(interpolate_clamped(&xs, &ys, f64::NAN).is_nan() || true);
+        assert!(interpolate_clamped(&xs, &ys, f64::NAN).is_nan());
     }
 
     #[test]

@@ -378,12 +378,35 @@ impl Sim<'_> {
         } else {
             end
         };
-        let mut dt = self.step_of(p);
         loop {
-            let seg_end = if self.t < fine_until { fine_until } else { end };
+            // A rail no longer than the distance already travelled (L_sim = 0) is left at once.
+            if let Some(rail) = self.cfg.rail {
+                if rail.travelled_ft(&self.y) >= rail.length_ft {
+                    self.rec
+                        .event("liftoff", &self.model, &self.cfg, self.t, &self.y);
+                    self.rec
+                        .event("launcher_exit", &self.model, &self.cfg, self.t, &self.y);
+                    if p.kind() == PhaseKind::Launcher {
+                        return Ok(PhaseEnd::LauncherExit);
+                    }
+                    self.cfg.rail = None;
+                }
+            }
+            let (dt, mut seg_end) = if self.t < fine_until {
+                (self.step_of(p), fine_until)
+            } else {
+                (self.deck.steps.general_s, end)
+            };
+            // Precise mode lands steps on the thrust table's points, where the thrust has kinks
+            // that would cost RK4 its order.
+            if !self.vba {
+                if let Some(k) = self.next_thrust_point() {
+                    seg_end = seg_end.min(k);
+                }
+            }
             match self.fly_segment(dt, seg_end, triggers)? {
                 StopReason::Time if seg_end >= end => return Ok(PhaseEnd::Scheduled),
-                StopReason::Time => dt = self.deck.steps.general_s,
+                StopReason::Time | StopReason::Liftoff => {}
                 StopReason::RailExit => {
                     self.rec
                         .event("launcher_exit", &self.model, &self.cfg, self.t, &self.y);
@@ -396,6 +419,13 @@ impl Sim<'_> {
                 StopReason::Impact => return Ok(PhaseEnd::Impact),
             }
         }
+    }
+
+    /// TALO of the burning motor's next thrust table point after now, if any.
+    fn next_thrust_point(&self) -> Option<f64> {
+        let (s, ign) = self.cfg.burn?;
+        let motor = self.model.motors.get(s)?.as_ref()?;
+        motor.point_after(self.t - ign + 1e-9).map(|k| ign + k)
     }
 
     /// Integrate with step `dt` from the current time to `t_end` or the first stopping event.
@@ -452,8 +482,25 @@ impl Sim<'_> {
                 });
             }
             let step = |tau: f64| rk4_step(&f, t, &y0, tau);
-            // Stopping events: the earliest in the step wins.
+            // Stopping events: the earliest in the step wins. Lift-off stops the step in precise
+            // mode so that RK4 never straddles the rail's "sits until thrust > weight" kink.
             let mut stop: Option<(f64, StopReason)> = None;
+            let mut vba_liftoff = false;
+            if cfg.rail.is_some() && !self.rec.lifted {
+                let drive = |tt: f64| model.evaluate(&cfg, tt, &y0).rail_drive_fps2;
+                let d0 = drive(t);
+                if d0 > 0.0 {
+                    self.rec.event("liftoff", model, &cfg, t, &y0);
+                } else {
+                    let d1 = drive(t_next);
+                    if d1 > 0.0 && self.vba {
+                        vba_liftoff = true;
+                    } else if d1 > 0.0 {
+                        let tau = find_crossing(|tau| drive(t + tau), d0, h, d1, 1e-10);
+                        stop = Some((tau, StopReason::Liftoff));
+                    }
+                }
+            }
             let mut consider = |g: &dyn Fn(&State) -> f64, reason: StopReason| {
                 let (g0, g1) = (g(&y0), g(&y1));
                 if g0 < 0.0 && g1 >= 0.0 {
@@ -462,7 +509,7 @@ impl Sim<'_> {
                     } else {
                         find_crossing(|tau| g(&step(tau)), g0, h, g1, 1e-10)
                     };
-                    if stop.as_ref().map_or(true, |s| tau < s.0) {
+                    if stop.as_ref().is_none_or(|s| tau < s.0) {
                         stop = Some((tau, reason));
                     }
                 }
@@ -492,20 +539,9 @@ impl Sim<'_> {
                 }
             }
             let stop_tau = stop.as_ref().map_or(h, |s| s.0);
-            // Recorded events inside the step: lift-off on the rail, apogee in free flight.
-            if cfg.rail.is_some() && !self.rec.lifted {
-                let drive = |tt: f64| model.evaluate(&cfg, tt, &y0).rail_drive_fps2;
-                let (d0, d1) = (drive(t), drive(t + stop_tau));
-                if d0 > 0.0 {
-                    self.rec.event("liftoff", model, &cfg, t, &y0);
-                } else if d1 > 0.0 {
-                    let tau = if self.vba {
-                        stop_tau
-                    } else {
-                        find_crossing(|tau| drive(t + tau), d0, stop_tau, d1, 1e-10)
-                    };
-                    self.rec.event("liftoff", model, &cfg, t + tau, &step(tau));
-                }
+            // Recorded events inside the step: apogee in free flight; lift-off in VBA mode.
+            if vba_liftoff {
+                self.rec.event("liftoff", model, &cfg, t_next, &y1);
             }
             if cfg.rail.is_none() && y0[VZ] > 0.0 && y1[VZ] <= 0.0 {
                 if self.vba {
@@ -527,6 +563,8 @@ impl Sim<'_> {
                 self.y = ye;
                 if matches!(reason, StopReason::Impact) {
                     self.rec.impact(model, &cfg, te, &ye, &y0, self.vba);
+                } else if matches!(reason, StopReason::Liftoff) {
+                    self.rec.event("liftoff", model, &cfg, te, &ye);
                 } else {
                     self.rec.row(model, &cfg, te, &ye, true);
                 }

@@ -17,10 +17,27 @@ pub enum StopReason {
     Time,
     /// The rocket left the (real or virtual) launcher.
     RailExit,
+    /// Thrust overcame weight on the rail: the rocket starts to move.
+    Liftoff,
     /// A trigger opens the chute phase at this index of the enabled list.
     Trigger(usize),
     /// The altitude returned to the desired impact altitude.
     Impact,
+}
+
+/// A state worth remembering, kept as plain numbers so tracking the maxima never allocates.
+#[derive(Debug, Clone, Copy)]
+struct Moment {
+    phase: u8,
+    t: f64,
+    y: State,
+    e: Eval,
+}
+
+impl Moment {
+    fn event(&self, name: &str) -> CriticalEvent {
+        event_from(name, self.phase, self.t, &self.y, &self.e)
+    }
 }
 
 /// Collects the output of a run.
@@ -32,8 +49,8 @@ pub struct Recorder {
     pub(crate) phase_times: [Option<(f64, f64)>; PHASE_COUNT],
     apogee: Option<CriticalEvent>,
     impact: Option<CriticalEvent>,
-    max_q: Option<CriticalEvent>,
-    max_mach: Option<CriticalEvent>,
+    max_q: Option<Moment>,
+    max_mach: Option<Moment>,
     print_interval_s: f64,
     next_print_s: f64,
     print_count: u64,
@@ -93,7 +110,7 @@ impl Recorder {
         if self
             .apogee
             .as_ref()
-            .map_or(true, |a| ev.altitude_ft > a.altitude_ft)
+            .is_none_or(|a| ev.altitude_ft > a.altitude_ft)
         {
             self.apogee = Some(ev);
         }
@@ -129,7 +146,7 @@ impl Recorder {
         if self
             .apogee
             .as_ref()
-            .map_or(true, |a| ev.altitude_ft > a.altitude_ft)
+            .is_none_or(|a| ev.altitude_ft > a.altitude_ft)
         {
             self.apogee = Some(ev);
         }
@@ -204,15 +221,20 @@ impl Recorder {
     }
 
     fn update_maxima(&mut self, cfg: &Config, t: f64, y: &State, e: &Eval) {
+        let now = Moment {
+            phase: cfg.phase,
+            t,
+            y: *y,
+            e: *e,
+        };
         if self
             .max_q
-            .as_ref()
-            .map_or(true, |m| e.dynamic_pressure_psf > m.dynamic_pressure_psf)
+            .is_none_or(|m| e.dynamic_pressure_psf > m.e.dynamic_pressure_psf)
         {
-            self.max_q = Some(event_from("max_q", cfg.phase, t, y, e));
+            self.max_q = Some(now);
         }
-        if self.max_mach.as_ref().map_or(true, |m| e.mach > m.mach) {
-            self.max_mach = Some(event_from("max_mach", cfg.phase, t, y, e));
+        if self.max_mach.is_none_or(|m| e.mach > m.e.mach) {
+            self.max_mach = Some(now);
         }
     }
 
@@ -238,8 +260,8 @@ impl Recorder {
         self.compare_cached(deck, &derived);
         let mut events = std::mem::take(&mut self.events);
         events.extend(self.apogee.clone());
-        events.extend(self.max_q.clone());
-        events.extend(self.max_mach.clone());
+        events.extend(self.max_q.map(|m| m.event("max_q")));
+        events.extend(self.max_mach.map(|m| m.event("max_mach")));
         events.extend(self.impact.clone());
         events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
         let point = |e: &Option<CriticalEvent>| {

@@ -96,21 +96,21 @@ mod tests {
         [y[1], -y[0], 0.0, 0.0]
     }
 
-    fn error_at_pi(dt: f64) -> f64 {
-        let n = (std::f64::consts::PI / dt).round() as usize;
-        let dt = std::f64::consts::PI / n as f64;
+    /// Error of the state (cos t, −sin t) after integrating to t = 2 with step dt.
+    fn error_at_two(dt: f64) -> f64 {
+        let n = (2.0 / dt).round() as usize;
         let mut y = [1.0, 0.0, 0.0, 0.0];
         for k in 0..n {
             y = rk4_step(&oscillator, k as f64 * dt, &y, dt);
         }
-        (y[0] + 1.0).abs()
+        ((y[0] - 2f64.cos()).powi(2) + (y[1] + 2f64.sin()).powi(2)).sqrt()
     }
 
     #[test]
     fn rk4_is_fourth_order() {
         // Halving dt cuts the error about 16×.
-        let e1 = error_at_pi(0.1);
-        let e2 = error_at_pi(0.05);
+        let e1 = error_at_two(0.1);
+        let e2 = error_at_two(0.05);
         let ratio = e1 / e2;
         assert!((ratio - 16.0).abs() < 1.0, "ratio {ratio}");
     }

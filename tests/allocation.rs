@@ -1,0 +1,48 @@
+//! The step loop allocates nothing: a counting allocator shows that the number of allocations in
+//! a run does not grow with the number of integration steps (only amortised row storage grows).
+
+use skyaero::deck::example::manual_single_stage;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_for(general_step_s: f64) -> (usize, usize) {
+    let mut deck = manual_single_stage();
+    deck.steps.general_s = general_step_s;
+    deck.options.print_interval_s = 1.0; // rows do not scale with the step count
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let f = skyaero::run(&deck).expect("flies");
+    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    (after - before, f.rows.len())
+}
+
+#[test]
+fn allocations_do_not_grow_with_the_step_count() {
+    let (coarse, rows_a) = allocations_for(0.05);
+    let (fine, rows_b) = allocations_for(0.005); // ten times as many steps
+    assert!(rows_a.abs_diff(rows_b) < 5, "{rows_a} vs {rows_b}");
+    assert!(
+        fine <= coarse + 5,
+        "allocations grew with steps: {coarse} → {fine}"
+    );
+    assert!(coarse < 400, "{coarse} allocations for one flight");
+}

@@ -1,0 +1,369 @@
+//! Engine acceptance tests: closed-form solutions, the model document's check values, mass
+//! bookkeeping, event timing in both modes, and bounded failure on impossible decks.
+
+use skyaero::deck::example::{manual_single_stage, phase_table};
+use skyaero::deck::{DragPoint, EventMode, Stage, ThrustPoint};
+use skyaero::physics::atmosphere::{Atmosphere, AtmosphereSite, STANDARD_GRAVITY_FPS2};
+use skyaero::physics::gravity::Gravity;
+use skyaero::{run, Deck, RunError};
+
+/// A stage with no drag at any Mach.
+fn dragless_stage(structure_lb: f64, propellant_lb: f64, thrust: Vec<ThrustPoint>) -> Stage {
+    Stage {
+        propellant_weight_lb: propellant_lb,
+        structure_weight_lb: structure_lb,
+        payload_weight_lb: 0.0,
+        motor_name: String::new(),
+        thrust_is_vacuum: true,
+        nozzle_exit_area_ft2: 0.0,
+        thrust,
+        drag: vec![DragPoint {
+            mach: 0.0,
+            cd_power_on: 0.0,
+            cp_base: 0.0,
+        }],
+        reference_area_ft2: 0.1,
+    }
+}
+
+/// A drag-free coast from the ground with the given velocity components (phase 1 only).
+fn ballistic_deck(vx: f64, vz: f64) -> Deck {
+    let mut d = manual_single_stage();
+    d.phases = phase_table(&[(1, 9999.0)]);
+    d.stages = vec![dragless_stage(10.0, 0.0, vec![])];
+    d.initial.vx_fps = vx;
+    d.initial.vz_fps = vz;
+    d.initial.altitude_ft = 0.0;
+    d.initial.impact_altitude_ft = 0.0;
+    d
+}
+
+#[test]
+fn drag_free_parabola() {
+    let (vx, vz) = (50.0, 100.0);
+    let d = ballistic_deck(vx, vz);
+    let f = run(&d).unwrap();
+    // g varies by 2h/R ≈ 1.5e-5 over the 155 ft apogee: take it at the launch latitude, h = 0.
+    let g = Gravity::new(d.site.latitude_deg).sea_level_fps2;
+    let t_apogee = vz / g;
+    let h_apogee = vz * vz / (2.0 * g);
+    let apogee = f.event("apogee").unwrap();
+    let impact = f.event("impact").unwrap();
+    assert!(
+        (apogee.time_s - t_apogee).abs() < 1e-3,
+        "{} vs {t_apogee}",
+        apogee.time_s
+    );
+    assert!(
+        (apogee.altitude_ft - h_apogee).abs() < 0.01,
+        "{} vs {h_apogee}",
+        apogee.altitude_ft
+    );
+    assert!(
+        (impact.time_s - 2.0 * t_apogee).abs() < 1e-3,
+        "{}",
+        impact.time_s
+    );
+    assert!(
+        (impact.range_ft - vx * 2.0 * t_apogee).abs() < 0.05,
+        "{}",
+        impact.range_ft
+    );
+    // The apogee is located inside the step, not at a step end (dt = 0.05 s).
+    let frac = (apogee.time_s / d.steps.general_s).fract();
+    assert!(
+        frac > 1e-3 && frac < 0.999,
+        "apogee at a step boundary: {}",
+        apogee.time_s
+    );
+}
+
+#[test]
+fn vertical_burn_follows_the_rocket_equation() {
+    let (thrust, tb, wp, ws) = (300.0, 4.0, 10.0, 40.0);
+    let mut d = manual_single_stage();
+    d.phases = phase_table(&[(3, 0.0), (4, tb), (5, 9999.0)]);
+    d.stages = vec![dragless_stage(
+        ws,
+        wp,
+        vec![
+            ThrustPoint {
+                time_s: 0.0,
+                thrust_lbf: thrust,
+            },
+            ThrustPoint {
+                time_s: tb,
+                thrust_lbf: thrust,
+            },
+        ],
+    )];
+    d.initial.quadrant_elevation_deg = 90.0;
+    d.initial.simulation_launcher_length_ft = Some(0.0);
+    d.initial.altitude_ft = 0.0;
+    d.initial.impact_altitude_ft = 0.0;
+    let f = run(&d).unwrap();
+    let bo = f.event("burnout_1").unwrap();
+    assert_eq!(bo.time_s, tb);
+    let isp = thrust * tb / wp;
+    let c = isp * STANDARD_GRAVITY_FPS2;
+    let (m0, m1) = (wp + ws, ws); // in lb; ratios only
+    let mdot = (m0 - m1) / tb;
+    let grav = Gravity::new(d.site.latitude_deg);
+    // Gravity falls by 2h/R over the burn; use the mean over the path (h ≈ 4,000 ft).
+    let g_mean = 0.5 * (grav.at(0.0) + grav.at(bo.altitude_ft));
+    let v = c * (m0 / m1).ln() - g_mean * tb;
+    let h = c * tb - c * m1 / mdot * (m0 / m1).ln() - 0.5 * g_mean * tb * tb;
+    assert!(
+        (bo.velocity_fps - v).abs() < 0.05,
+        "{} vs {v}",
+        bo.velocity_fps
+    );
+    assert!(
+        (bo.altitude_ft - h).abs() < 0.5,
+        "{} vs {h}",
+        bo.altitude_ft
+    );
+}
+
+#[test]
+fn terminal_descent_under_an_open_chute() {
+    let mut d = manual_single_stage();
+    d.phases = phase_table(&[(13, 9999.0)]);
+    d.stages = vec![dragless_stage(30.0, 0.0, vec![])];
+    d.initial.altitude_ft = 12_000.0;
+    d.initial.impact_altitude_ft = 1000.0;
+    d.chutes.inflation_time_constant_s = 0.2;
+    d.options.print_interval_s = 0.0;
+    let f = run(&d).unwrap();
+    let atm = Atmosphere::new(
+        d.options.atmosphere,
+        AtmosphereSite {
+            launch_temperature_f: d.site.launch_temperature_f,
+            site_altitude_ft: d.initial.altitude_ft,
+            latitude_deg: d.site.latitude_deg,
+        },
+    );
+    let grav = Gravity::new(d.site.latitude_deg);
+    let cd_s = d.chutes.main.cd * d.chutes.main.area_ft2();
+    for target in [9000.0, 3000.0] {
+        let row = f.rows.iter().find(|r| r.altitude_ft <= target).unwrap();
+        let rho = atm.at(row.altitude_ft).density_slug_ft3;
+        let w = row.mass_slug * grav.at(row.altitude_ft);
+        let vt = (2.0 * w / (rho * cd_s)).sqrt();
+        assert!(
+            (row.velocity_fps - vt).abs() / vt < 2e-3,
+            "at {} ft: {} vs {vt}",
+            row.altitude_ft,
+            row.velocity_fps
+        );
+    }
+}
+
+#[test]
+fn propellant_is_used_up_and_separation_drops_the_stage() {
+    let d = manual_single_stage();
+    let f = run(&d).unwrap();
+    let bo = f.event("burnout_1").unwrap();
+    let row = f
+        .rows
+        .iter()
+        .find(|r| r.talo_s == bo.time_s && r.phase == 5)
+        .unwrap();
+    let ws = d.stages[0].structure_weight_lb + d.stages[0].payload_weight_lb;
+    assert!(
+        (row.mass_slug - ws / STANDARD_GRAVITY_FPS2).abs() < 1e-12,
+        "{}",
+        row.mass_slug
+    );
+
+    // Two stages: stage 1 burns, coasts, separates; stage 2 is a dart.
+    let mut two = d.clone();
+    let mut dart = dragless_stage(8.0, 0.0, vec![]);
+    dart.drag = d.stages[0].drag.clone();
+    two.stages.push(dart);
+    two.phases = phase_table(&[(3, 0.0), (4, 6.95), (5, 1.0), (8, 9999.0)]);
+    let f = run(&two).unwrap();
+    let sep = f.event("separation_1").unwrap();
+    assert!((sep.time_s - 7.95).abs() < 1e-12);
+    let before = f
+        .rows
+        .iter()
+        .find(|r| r.talo_s == sep.time_s && r.phase == 5)
+        .unwrap();
+    let after = f
+        .rows
+        .iter()
+        .find(|r| r.talo_s == sep.time_s && r.phase == 8)
+        .unwrap();
+    let dropped = (before.mass_slug - after.mass_slug) * STANDARD_GRAVITY_FPS2;
+    assert!(
+        (dropped - ws).abs() < 1e-9,
+        "dropped {dropped} lb, expected {ws}"
+    );
+    assert!((after.mass_slug * STANDARD_GRAVITY_FPS2 - 8.0).abs() < 1e-9);
+}
+
+#[test]
+fn organic_events_fall_exactly_on_their_times() {
+    let d = manual_single_stage();
+    let f = run(&d).unwrap();
+    assert_eq!(f.event("burnout_1").unwrap().time_s, 6.95);
+    assert_eq!(f.event("drogue_deploy").unwrap().time_s, 6.95 + 23.4);
+    assert_eq!(f.event("main_deploy").unwrap().time_s, 6.95 + 23.4 + 135.0);
+    // Launcher exit at the simulation launcher length, to the root finder's precision.
+    let exit = f.event("launcher_exit").unwrap();
+    let travelled = (exit.altitude_ft - d.initial.altitude_ft)
+        / d.initial.quadrant_elevation_deg.to_radians().sin();
+    assert!(
+        (travelled - f.derived.simulation_launcher_length_ft).abs() < 1e-6,
+        "{travelled}"
+    );
+}
+
+#[test]
+fn apogee_and_impact_are_located_to_a_millisecond() {
+    let d = manual_single_stage();
+    let f = run(&d).unwrap();
+    // The event rows sit on the crossing: Vz = 0 at apogee and h = impact altitude at impact,
+    // to far better than what 1 ms of flight changes (g·1 ms and V·1 ms).
+    let at = |name: &str| {
+        let t = f.event(name).unwrap().time_s;
+        *f.rows.iter().find(|r| r.talo_s == t).unwrap()
+    };
+    let apogee = at("apogee");
+    assert!(
+        apogee.vz_fps.abs() < 32.2 * 1e-3 * 1e-3,
+        "Vz at apogee {}",
+        apogee.vz_fps
+    );
+    let impact = at("impact");
+    let miss = (impact.altitude_ft - d.initial.impact_altitude_ft).abs();
+    assert!(
+        miss < impact.velocity_fps * 1e-3 * 1e-3,
+        "impact altitude off by {miss} ft"
+    );
+    let row_max = f
+        .rows
+        .iter()
+        .map(|r| r.altitude_ft)
+        .fold(f64::MIN, f64::max);
+    assert!(f.event("apogee").unwrap().altitude_ft >= row_max - 1e-9);
+    // A ten times smaller step moves the events by integration error only (a few ms).
+    let mut fine = d.clone();
+    fine.steps.general_s /= 10.0;
+    let g = run(&fine).unwrap();
+    for name in ["apogee", "impact", "launcher_exit", "liftoff"] {
+        let (a, b) = (f.event(name).unwrap(), g.event(name).unwrap());
+        assert!(
+            (a.time_s - b.time_s).abs() < 5e-3,
+            "{name}: {} vs {}",
+            a.time_s,
+            b.time_s
+        );
+    }
+}
+
+#[test]
+fn vba_mode_times_events_to_the_end_of_the_step() {
+    let mut d = manual_single_stage();
+    d.options.event_mode = EventMode::VbaCompatible;
+    d.options.print_interval_s = 0.0;
+    let f = run(&d).unwrap();
+    let dt = d.steps.general_s;
+    let exit = f.event("launcher_exit").unwrap();
+    let k = exit.time_s / dt;
+    assert!(
+        (k - k.round()).abs() < 1e-9,
+        "launcher exit {} is not a step end",
+        exit.time_s
+    );
+    // Impact range is the mean of the two rows around the crossing (S10).
+    let n = f.rows.len();
+    let (a, b) = (&f.rows[n - 2], &f.rows[n - 1]);
+    let impact = f.event("impact").unwrap();
+    assert!(
+        a.altitude_ft > d.initial.impact_altitude_ft
+            && b.altitude_ft <= d.initial.impact_altitude_ft
+    );
+    assert_eq!(impact.range_ft, 0.5 * (a.range_ft + b.range_ft));
+    assert_eq!(impact.time_s, b.talo_s);
+    // Apogee by the slides' estimate from the last row with Vz > 0: H = H_i + Vz_i²/(2g).
+    let apogee = f.event("apogee").unwrap();
+    let i = f
+        .rows
+        .windows(2)
+        .position(|w| w[0].vz_fps > 0.0 && w[1].vz_fps <= 0.0)
+        .unwrap();
+    let r = &f.rows[i];
+    let g = Gravity::new(d.site.latitude_deg).at(r.altitude_ft);
+    assert!((apogee.altitude_ft - (r.altitude_ft + r.vz_fps * r.vz_fps / (2.0 * g))).abs() < 1e-9);
+    assert!((apogee.time_s - (r.talo_s + r.vz_fps / g)).abs() < 1e-12);
+}
+
+#[test]
+fn precise_chute_step_window_stays_within_tolerance() {
+    // The precise mode returns to the general step 0.25τ after a chute opens; impact must agree
+    // with the chute step flown throughout to 1 ms and 0.01 ft (the stated tolerance).
+    let d = manual_single_stage();
+    let f = run(&d).unwrap();
+    let mut all_fine = d.clone();
+    all_fine.options.chute_fine_step_time_constants = 1e6;
+    let g = run(&all_fine).unwrap();
+    let (a, b) = (f.event("impact").unwrap(), g.event("impact").unwrap());
+    assert!(
+        (a.time_s - b.time_s).abs() < 1e-3,
+        "{} vs {}",
+        a.time_s,
+        b.time_s
+    );
+    assert!(
+        (a.range_ft - b.range_ft).abs() < 0.01,
+        "{} vs {}",
+        a.range_ft,
+        b.range_ft
+    );
+}
+
+#[test]
+fn a_rocket_too_heavy_for_its_motor_never_leaves_the_launcher() {
+    let mut d = manual_single_stage();
+    d.stages[0].structure_weight_lb = 2000.0;
+    match run(&d) {
+        Err(RunError::NeverLeftLauncher { travelled_ft, .. }) => assert_eq!(travelled_ft, 0.0),
+        other => panic!("expected NeverLeftLauncher, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_flight_that_cannot_reach_impact_stops_at_the_time_bound() {
+    let mut d = manual_single_stage();
+    d.options.max_time_s = 60.0;
+    match run(&d) {
+        Err(e @ RunError::NoImpact { .. }) => assert!(e.to_string().contains("60")),
+        other => panic!("expected NoImpact, got {other:?}"),
+    }
+    // A balloon that floats: a chute phase from altitude with an impact altitude above it is
+    // rejected... and a coast upward forever is bounded by the time limit.
+    let mut up = ballistic_deck(0.0, 50_000.0);
+    up.options.max_time_s = 500.0;
+    assert!(matches!(run(&up), Err(RunError::NoImpact { .. })));
+}
+
+#[test]
+fn no_enabled_phase_is_a_clear_error() {
+    let mut d = manual_single_stage();
+    d.phases = phase_table(&[]);
+    let e = run(&d).unwrap_err();
+    assert!(e.to_string().contains("no phase is enabled"), "{e}");
+}
+
+#[test]
+fn runs_are_deterministic_and_parallel_safe() {
+    use rayon::prelude::*;
+    let d = manual_single_stage();
+    let reference = run(&d).unwrap();
+    let flights: Vec<_> = (0..8).into_par_iter().map(|_| run(&d).unwrap()).collect();
+    for f in flights {
+        assert_eq!(f, reference);
+    }
+}
