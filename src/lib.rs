@@ -5,6 +5,7 @@
 
 pub mod deck;
 pub mod physics;
+pub mod report;
 pub mod sim;
 pub mod workbook;
 

@@ -140,3 +140,172 @@ pub fn manual_single_stage() -> Deck {
         cached: BTreeMap::new(),
     }
 }
+
+/// Two stages: the manual's M1939 booster pushing a dart-like unpowered upper stage (its own
+/// slender drag, no motor) that separates one second after burnout and coasts to impact.
+pub fn two_stage_dart() -> Deck {
+    let mut d = manual_single_stage();
+    d.title = "Two stages: M1939 booster and an unpowered dart".into();
+    d.phases = phase_table(&[(3, 0.0), (4, 6.95), (5, 1.0), (8, 9999.0)]);
+    d.stages[0].structure_weight_lb = 30.0;
+    d.stages[0].payload_weight_lb = 0.0;
+    d.stages.push(Stage {
+        propellant_weight_lb: 0.0,
+        structure_weight_lb: 12.0,
+        payload_weight_lb: 3.0,
+        motor_name: "(dart: no motor)".into(),
+        thrust_is_vacuum: false,
+        nozzle_exit_area_ft2: 0.0,
+        thrust: Vec::new(),
+        drag: [
+            (0.1, 0.30),
+            (0.8, 0.30),
+            (1.0, 0.45),
+            (1.2, 0.42),
+            (2.0, 0.32),
+        ]
+        .iter()
+        .map(|&(mach, cd_power_on)| DragPoint {
+            mach,
+            cd_power_on,
+            cp_base: 0.0,
+        })
+        .collect(),
+        reference_area_ft2: std::f64::consts::PI * (3.0_f64 / 12.0).powi(2) / 4.0,
+    });
+    d
+}
+
+/// Air launch from an aircraft at 15,000 ft MSL and 250 ft/s: one second of free fall, four
+/// seconds on the pre-ignition chute, ignition on a 3-inch virtual launcher (manual §3.4), then
+/// drogue at apogee and main at 1,500 ft above the ground (skyaero's dual-deploy triggers).
+pub fn air_launch() -> Deck {
+    let mut d = manual_single_stage();
+    d.title = "Air launch with a pre-ignition chute (manual §3.4)".into();
+    d.initial.altitude_ft = 15_000.0;
+    d.initial.vx_fps = 250.0;
+    d.initial.impact_altitude_ft = 2_000.0;
+    d.initial.quadrant_elevation_deg = 80.0;
+    d.initial.physical_launcher_length_ft = 0.25;
+    d.phases = phase_table(&[
+        (1, 1.0),
+        (2, 4.0),
+        (4, 6.95),
+        (5, 9999.0),
+        (12, 9999.0),
+        (13, 9999.0),
+    ]);
+    d.chutes.drogue_trigger = DeployTrigger::Apogee;
+    d.chutes.main_trigger = DeployTrigger::DescentAltitude {
+        altitude_agl_ft: 1_500.0,
+    };
+    d
+}
+
+/// Rockoon: launched from a balloon at 60,000 ft MSL over the sea with a 3-inch rail (manual
+/// §3.4); the extended atmosphere carries it above the two-layer model's validity.
+pub fn rockoon() -> Deck {
+    let mut d = manual_single_stage();
+    d.title = "Rockoon: balloon launch at 60,000 ft with a 3-inch rail (manual §3.4)".into();
+    d.site.launch_temperature_f = 59.0;
+    d.initial.altitude_ft = 60_000.0;
+    d.initial.impact_altitude_ft = 0.0;
+    d.initial.quadrant_elevation_deg = 85.0;
+    d.initial.physical_launcher_length_ft = 0.25;
+    d.phases = phase_table(&[(1, 0.5), (4, 6.95), (5, 9999.0)]);
+    d
+}
+
+/// Generic slender sounding-rocket drag, ASSUMED for the RX-450 sample (the thesis does not
+/// publish its Missile DATCOM curve): Cd 0.24 subsonic, a transonic peak of 0.38, falling to
+/// 0.18 at Mach 5; base pressure coefficient 0.1.
+const SOUNDING_ROCKET_CD: [(f64, f64); 11] = [
+    (0.0, 0.24),
+    (0.6, 0.24),
+    (0.9, 0.28),
+    (1.1, 0.38),
+    (1.3, 0.36),
+    (1.6, 0.32),
+    (2.0, 0.28),
+    (2.5, 0.25),
+    (3.0, 0.22),
+    (4.0, 0.19),
+    (5.0, 0.18),
+];
+
+/// The LAPAN RX-450 (seeds/003: 1201 kg, 450 mm, 16 s burn at about 95 kN, Isp 240 s, about 90 km
+/// apogee). Propellant 95 kN·16 s/(240 s·g0) = 646 kg = 1423.7 lb; motor case 834 − 646 = 188 kg
+/// and structure 186.5 kg give W_s = 825.6 lb; the remaining 180.5 kg (398 lb) is payload. The
+/// thrust is given as vacuum thrust; the drag curve is assumed (`SOUNDING_ROCKET_CD`).
+pub fn rx450() -> Deck {
+    let n_to_lbf = 1.0 / 4.448_221_615_260_5;
+    let f = 95_000.0 * n_to_lbf;
+    let thrust = [(0.0, 0.0), (0.3, f), (15.7, f), (16.0, 0.0)];
+    // Scale the plateau so the total impulse is exactly 95 kN × 16 s.
+    let impulse: f64 = thrust
+        .windows(2)
+        .map(|w| 0.5 * (w[0].1 + w[1].1) * (w[1].0 - w[0].0))
+        .sum();
+    let scale = f * 16.0 / impulse;
+    Deck {
+        title: "LAPAN RX-450 sounding rocket (seeds/003); drag curve assumed".into(),
+        site: Site {
+            launch_temperature_f: 86.0,
+            latitude_deg: -7.65,
+        },
+        initial: InitialConditions {
+            altitude_ft: 30.0,
+            range_ft: 0.0,
+            vx_fps: 0.0,
+            vz_fps: 0.0,
+            quadrant_elevation_deg: 80.0,
+            physical_launcher_length_ft: 33.0,
+            yaw_wavelength_ft: 1500.0,
+            impact_altitude_ft: 0.0,
+            azimuth_deg: 180.0,
+            simulation_launcher_length_ft: None,
+        },
+        phases: phase_table(&[(3, 0.0), (4, 16.0), (5, 9999.0)]),
+        steps: TimeSteps::default(),
+        chutes: Parachutes::default(),
+        stages: vec![Stage {
+            propellant_weight_lb: 646.0 / 0.453_592_37,
+            structure_weight_lb: (186.5 + 188.0) / 0.453_592_37,
+            payload_weight_lb: 180.5 / 0.453_592_37,
+            motor_name: "RX-450 (95 kN, 16 s)".into(),
+            thrust_is_vacuum: true,
+            nozzle_exit_area_ft2: 1.0,
+            thrust: thrust
+                .iter()
+                .map(|&(time_s, t)| ThrustPoint {
+                    time_s,
+                    thrust_lbf: t * scale,
+                })
+                .collect(),
+            drag: SOUNDING_ROCKET_CD
+                .iter()
+                .map(|&(mach, cd_power_on)| DragPoint {
+                    mach,
+                    cd_power_on,
+                    cp_base: 0.1,
+                })
+                .collect(),
+            reference_area_ft2: std::f64::consts::PI * (0.45_f64 / 0.3048).powi(2) / 4.0,
+        }],
+        wind: Wind::default(),
+        options: Options::default(),
+        origins: BTreeMap::new(),
+        cached: BTreeMap::new(),
+    }
+}
+
+/// Every bundled sample: (file stem, deck).
+pub fn samples() -> Vec<(&'static str, Deck)> {
+    vec![
+        ("manual-single-stage", manual_single_stage()),
+        ("two-stage-dart", two_stage_dart()),
+        ("air-launch", air_launch()),
+        ("rockoon", rockoon()),
+        ("rx450", rx450()),
+    ]
+}
