@@ -95,24 +95,24 @@ impl<'a> Motor<'a> {
                 ),
             ));
         };
-        let positive = |token: &str, what: &str| -> Result<f64, ConvertError> {
+        let size = |token: &str, what: &str| -> Result<f64, ConvertError> {
             let value = number(token, what, source, line)?;
-            if value < 0.0 {
+            if !value.is_finite() || value < 0.0 {
                 return Err(ConvertError::value(
                     source,
                     Some(line),
-                    format!("{what} {value} is negative"),
+                    format!("{what} is {value}; expected a finite number, not negative"),
                 ));
             }
             Ok(value)
         };
         let stated = MotorFacts {
-            diameter_in: Some(positive(diameter, "diameter (mm)")? / MILLIMETRES_PER_INCH),
-            length_in: Some(positive(length, "length (mm)")? / MILLIMETRES_PER_INCH),
+            diameter_in: Some(size(diameter, "diameter (mm)")? / MILLIMETRES_PER_INCH),
+            length_in: Some(size(length, "length (mm)")? / MILLIMETRES_PER_INCH),
             propellant_weight_lb: Some(
-                positive(propellant, "propellant weight (kg)")? / KILOGRAMS_PER_LB,
+                size(propellant, "propellant weight (kg)")? / KILOGRAMS_PER_LB,
             ),
-            total_weight_lb: Some(positive(total, "total weight (kg)")? / KILOGRAMS_PER_LB),
+            total_weight_lb: Some(size(total, "total weight (kg)")? / KILOGRAMS_PER_LB),
             manufacturer: (!manufacturer.is_empty()).then(|| manufacturer.join(" ")),
             delays: delays.split('-').map(str::to_owned).collect(),
             ..MotorFacts::default()
@@ -154,7 +154,7 @@ mod tests {
     use super::super::thrust::ThrustPoint;
     use super::*;
 
-    /// Every RASP file of the test data with its motor's designation.
+    /// Every RASP file of the test data: its name and its text.
     const FILES: [(&str, &str); 6] = [
         (
             "AeroTech_K1000T.eng",

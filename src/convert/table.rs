@@ -25,7 +25,7 @@ pub(super) struct Table<'a> {
 impl<'a> Table<'a> {
     /// Splits `text` into rows.
     ///
-    /// The delimiter is sniffed from the first data line: a semicolon if it has one (a semicolon
+    /// The delimiter is sniffed from the first non-comment line: a semicolon if it has one (a semicolon
     /// is never a decimal mark), else a tab if it has one, else a comma. With a semicolon or tab
     /// delimiter a field such as `3,25` is read as 3.25, as European spreadsheets write it.
     /// Lines whose first non-blank character is `#` are comments wherever they stand.

@@ -275,40 +275,32 @@ pub fn select_motor(
     name: Option<&str>,
 ) -> Result<ThrustCurve, ConvertError> {
     let names: Vec<String> = curves.iter().map(|c| c.motor_name.clone()).collect();
-    let matches = |test: &dyn Fn(&str) -> bool| -> Vec<usize> {
-        (0..names.len()).filter(|&i| test(&names[i])).collect()
-    };
-    let (found, message) = match name {
-        None => (
-            (0..names.len()).collect::<Vec<_>>(),
-            format!("the file holds {} motors; name one", names.len()),
-        ),
+    let mut chosen = match name {
+        None => curves,
         Some(wanted) => {
-            let wanted_lower = wanted.to_lowercase();
-            let exact = matches(&|n| n.to_lowercase() == wanted_lower);
-            let found = if exact.is_empty() {
-                matches(&|n| n.to_lowercase().starts_with(&wanted_lower))
+            let wanted = wanted.to_lowercase();
+            let (exact, others): (Vec<_>, Vec<_>) = curves
+                .into_iter()
+                .partition(|c| c.motor_name.to_lowercase() == wanted);
+            if exact.is_empty() {
+                others
+                    .into_iter()
+                    .filter(|c| c.motor_name.to_lowercase().starts_with(&wanted))
+                    .collect()
             } else {
                 exact
-            };
-            let message = if found.is_empty() {
-                format!("no motor is named {wanted:?}")
-            } else {
-                format!("{wanted:?} matches {} motors", found.len())
-            };
-            (found, message)
+            }
         }
     };
-    match found.as_slice() {
-        [index] => curves
-            .into_iter()
-            .nth(*index)
-            .ok_or_else(|| ConvertError::Selection {
-                message: message.clone(),
-                available: names.clone(),
-            }),
+    let count = chosen.len();
+    match chosen.pop() {
+        Some(curve) if count == 1 => Ok(curve),
         _ => Err(ConvertError::Selection {
-            message,
+            message: match name {
+                None => format!("the file holds {count} motors; name one"),
+                Some(wanted) if count == 0 => format!("no motor is named {wanted:?}"),
+                Some(wanted) => format!("{wanted:?} matches {count} motors"),
+            },
             available: names,
         }),
     }
@@ -421,7 +413,12 @@ mod tests {
             "L1940X"
         );
         let e = select_motor(curves(), Some("M")).unwrap_err();
-        assert!(e.to_string().contains("K1000T-P, K1000T, L1940X"), "{e}");
+        assert_eq!(
+            e.to_string(),
+            "no motor is named \"M\"; available motors: K1000T-P, K1000T, L1940X"
+        );
+        let e = select_motor(curves(), Some("K1")).unwrap_err();
+        assert!(e.to_string().starts_with("\"K1\" matches 2 motors"), "{e}");
         assert!(select_motor(curves(), None).is_err());
         assert_eq!(
             select_motor(vec![curve("X", &[])], None)

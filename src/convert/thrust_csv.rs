@@ -10,15 +10,15 @@ use super::units::NEWTONS_PER_LBF;
 /// Reads a thrust table from delimited text; `source` names the file in errors, and its stem
 /// names the motor.
 ///
-/// The delimiter (comma, semicolon or tab) is sniffed from the first data line. A first line
+/// The delimiter (comma, semicolon or tab) is sniffed from the first non-comment line. A first line
 /// that does not start with a number is a header: it must name a time column (`time`, `t`) and
 /// a thrust column (`thrust`, `force`, `f`), each optionally with a unit in brackets or after an
 /// underscore or blank — `Time (s),Thrust (N)`, `time_ms,thrust_lbf`, `t [ms]; F [N]`. Time units
 /// are s (`s`, `sec`, `seconds`) or ms (`ms`, `msec`); thrust units are N (`n`, `newton(s)`), kN
 /// (`kn`) or lbf (`lbf`, `lb`, `lbs`). Other columns are ignored. A column without a unit, and a
 /// table without a header (which must have exactly two columns, time then thrust), is taken to
-/// be in seconds and newtons, the units of ThrustCurve.org's and RocketPy's CSV curves. Lines
-/// starting with `#` are comments. A curve whose first point is after t = 0 starts from (0, 0).
+/// be in seconds and newtons, the units RocketPy's CSV thrust curves use. Lines starting with
+/// `#` are comments. A curve whose first point is after t = 0 starts from (0, 0).
 pub fn parse_thrust_csv(text: &str, source: &str) -> Result<ThrustCurve, ConvertError> {
     let table = Table::read(text, source)?;
     let motor_name = Path::new(source)

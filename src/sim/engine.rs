@@ -105,7 +105,7 @@ pub fn run(deck: &Deck) -> Result<Flight, RunError> {
 
 /// The simulation launcher length flown (model §8): a given value, the workbook's cached value
 /// in VBA-compatible mode, or the exact Φ(λL)/λ.
-fn launcher_length(deck: &Deck, vba: bool) -> f64 {
+pub(crate) fn launcher_length(deck: &Deck, vba: bool) -> f64 {
     let cached = deck.cached.get("simulation_launcher_length_ft").copied();
     match (deck.initial.simulation_launcher_length_ft, cached) {
         (Some(given), _) => given,

@@ -2,9 +2,7 @@
 //! critical events, maxima, and SKYAERO's own apogee and impact estimates for VBA-compatible
 //! mode (model §7, S9–S10).
 
-use super::flight::{
-    CriticalEvent, Derived, EventPoint, Flight, PhaseSummary, SolutionRow, StageDerived,
-};
+use super::flight::{CriticalEvent, EventPoint, Flight, PhaseSummary, SolutionRow, StageDerived};
 use super::model::{Config, Eval, Model, State, H, VX, VZ, X};
 use crate::deck::{Deck, PHASE_COUNT};
 use crate::physics::coriolis::corrections;
@@ -246,18 +244,9 @@ impl Recorder {
         lsim: f64,
         phases: Vec<PhaseSummary>,
     ) -> Flight {
-        let derived = Derived {
-            sea_level_temperature_r: model.atmosphere.sea_level_temperature_r(),
-            tropopause_altitude_ft: model.atmosphere.tropopause_altitude_ft(),
-            tropopause_temperature_r: model.atmosphere.tropopause_temperature_r(),
-            tropopause_pressure_psf: model.atmosphere.tropopause_pressure_psf(),
-            sea_level_density_slug_ft3: model.atmosphere.sea_level_density_slug_ft3(),
-            launch_site_g_fps2: model.gravity.sea_level_fps2,
-            launch_site_earth_radius_ft: model.gravity.earth_radius_ft,
-            pitch_yaw_wavenumber_rad_per_ft: model.wavenumber_rad_per_ft,
-            simulation_launcher_length_ft: lsim,
-        };
-        self.compare_cached(deck, &derived);
+        let derived = super::derived::derive(model, lsim);
+        self.warnings
+            .extend(super::derived::cached_differences(deck, &derived));
         let mut events = std::mem::take(&mut self.events);
         events.extend(self.apogee.clone());
         events.extend(self.max_q.map(|m| m.event("max_q")));
@@ -316,39 +305,6 @@ impl Recorder {
             impact,
             coriolis,
             warnings: self.warnings,
-        }
-    }
-
-    /// Every computed cell a workbook carried that differs from ours becomes a warning naming
-    /// the cell, theirs and ours (model §12).
-    fn compare_cached(&mut self, deck: &Deck, d: &Derived) {
-        let ours = [
-            ("sea_level_temperature_r", d.sea_level_temperature_r),
-            ("tropopause_altitude_ft", d.tropopause_altitude_ft),
-            ("tropopause_temperature_r", d.tropopause_temperature_r),
-            ("tropopause_pressure_psf", d.tropopause_pressure_psf),
-            ("sea_level_density_slug_ft3", d.sea_level_density_slug_ft3),
-            ("launch_site_g_fps2", d.launch_site_g_fps2),
-            ("launch_site_earth_radius_ft", d.launch_site_earth_radius_ft),
-            (
-                "pitch_yaw_wavenumber_rad_per_ft",
-                d.pitch_yaw_wavenumber_rad_per_ft,
-            ),
-            (
-                "simulation_launcher_length_ft",
-                d.simulation_launcher_length_ft,
-            ),
-        ];
-        for (key, value) in ours {
-            if let Some(&theirs) = deck.cached.get(key) {
-                let scale = value.abs().max(theirs.abs()).max(1e-12);
-                if (theirs - value).abs() / scale > 1e-4 {
-                    self.warnings.push(format!(
-                        "{}: the workbook carries {theirs} but skyaero computes {value} ({key})",
-                        deck.origin_of(&format!("cached.{key}"))
-                    ));
-                }
-            }
         }
     }
 }

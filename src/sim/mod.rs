@@ -1,6 +1,7 @@
 //! The simulation: the phase/event machine, the RK4 stepper and the flight record
 //! (architecture.md). Pure functions of a deck; no I/O.
 
+mod derived;
 mod engine;
 mod events;
 pub mod flight;
@@ -8,6 +9,7 @@ pub mod model;
 mod plan;
 pub mod stepper;
 
+pub use derived::{cached_differences, derived_constants};
 pub use engine::{run, RunError};
 pub use flight::{
     CriticalEvent, Derived, EventPoint, Flight, PhaseSummary, SolutionRow, StageDerived,

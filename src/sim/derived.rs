@@ -1,0 +1,117 @@
+//! The workbook's computed (white) cells and their cross-check against the values a workbook
+//! carries (model §12: "computed (white) cells that a workbook carries are cross-checked").
+
+use super::flight::Derived;
+use super::model::Model;
+use crate::deck::{Deck, EventMode};
+
+/// The white cells of a prepared run.
+pub fn derive(model: &Model, simulation_launcher_length_ft: f64) -> Derived {
+    Derived {
+        sea_level_temperature_r: model.atmosphere.sea_level_temperature_r(),
+        tropopause_altitude_ft: model.atmosphere.tropopause_altitude_ft(),
+        tropopause_temperature_r: model.atmosphere.tropopause_temperature_r(),
+        tropopause_pressure_psf: model.atmosphere.tropopause_pressure_psf(),
+        sea_level_density_slug_ft3: model.atmosphere.sea_level_density_slug_ft3(),
+        launch_site_g_fps2: model.gravity.sea_level_fps2,
+        launch_site_earth_radius_ft: model.gravity.earth_radius_ft,
+        pitch_yaw_wavenumber_rad_per_ft: model.wavenumber_rad_per_ft,
+        simulation_launcher_length_ft,
+    }
+}
+
+/// The white cells of a deck without flying it (for `inspect` and the template).
+pub fn derived_constants(deck: &Deck) -> Derived {
+    let vba = deck.options.event_mode == EventMode::VbaCompatible;
+    let model = Model::new(deck, deck.options.atmosphere);
+    derive(&model, super::engine::launcher_length(deck, vba))
+}
+
+/// One warning per carried computed cell that differs from ours by more than 1e-6 relative (cached cells hold full doubles),
+/// naming the cell, theirs and ours.
+pub fn cached_differences(deck: &Deck, d: &Derived) -> Vec<String> {
+    let ours = [
+        ("sea_level_temperature_r", d.sea_level_temperature_r),
+        ("tropopause_altitude_ft", d.tropopause_altitude_ft),
+        ("tropopause_temperature_r", d.tropopause_temperature_r),
+        ("tropopause_pressure_psf", d.tropopause_pressure_psf),
+        ("sea_level_density_slug_ft3", d.sea_level_density_slug_ft3),
+        ("launch_site_g_fps2", d.launch_site_g_fps2),
+        ("launch_site_earth_radius_ft", d.launch_site_earth_radius_ft),
+        (
+            "pitch_yaw_wavenumber_rad_per_ft",
+            d.pitch_yaw_wavenumber_rad_per_ft,
+        ),
+        (
+            "simulation_launcher_length_ft",
+            d.simulation_launcher_length_ft,
+        ),
+    ];
+    ours.iter()
+        .filter_map(|&(key, value)| {
+            let theirs = *deck.cached.get(key)?;
+            let scale = value.abs().max(theirs.abs()).max(1e-12);
+            ((theirs - value).abs() / scale > 1e-6).then(|| {
+                format!(
+                    "{}: the workbook carries {theirs} but skyaero computes {value} ({key})",
+                    deck.origin_of(&format!("cached.{key}"))
+                )
+            })
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::deck::example::manual_single_stage;
+
+    #[test]
+    fn the_manual_white_cells() {
+        // ✔ model §3, §4, §8.
+        let d = derived_constants(&manual_single_stage());
+        let r = |x: f64, k: f64| (x * k).round() / k;
+        assert_eq!(r(d.sea_level_temperature_r, 1e4), 566.4386);
+        assert_eq!(r(d.tropopause_altitude_ft, 1e3), 39_190.868);
+        assert_eq!(r(d.tropopause_temperature_r, 1e4), 426.6762);
+        assert_eq!(r(d.tropopause_pressure_psf, 1e4), 477.0892);
+        assert_eq!(r(d.sea_level_density_slug_ft3, 1e4), 0.0022);
+        assert_eq!(r(d.launch_site_g_fps2, 1e4), 32.1392);
+        assert_eq!(r(d.pitch_yaw_wavenumber_rad_per_ft, 1e4), 0.0180);
+    }
+
+    #[test]
+    fn carried_cells_that_differ_are_reported() {
+        let mut deck = manual_single_stage();
+        // The manual's printed radius and fitted launcher length (model §3, §8).
+        deck.cached
+            .insert("launch_site_earth_radius_ft".into(), 20_902_678.394);
+        deck.cached
+            .insert("simulation_launcher_length_ft".into(), 23.5362);
+        deck.cached
+            .insert("tropopause_altitude_ft".into(), 39_190.868);
+        deck.origins.insert(
+            "cached.launch_site_earth_radius_ft".into(),
+            "Input!C20 (Launch Site Earth radius)".into(),
+        );
+        let w = cached_differences(&deck, &derived_constants(&deck));
+        assert_eq!(w.len(), 2, "{w:?}");
+        assert!(
+            w[0].contains("Input!C20") && w[0].contains("20902678.394"),
+            "{w:?}"
+        );
+    }
+
+    #[test]
+    fn vba_mode_flies_the_carried_launcher_length() {
+        let mut deck = manual_single_stage();
+        deck.cached
+            .insert("simulation_launcher_length_ft".into(), 23.5362);
+        assert!((derived_constants(&deck).simulation_launcher_length_ft - 23.5362).abs() > 0.05);
+        deck.options.event_mode = EventMode::VbaCompatible;
+        assert_eq!(
+            derived_constants(&deck).simulation_launcher_length_ft,
+            23.5362
+        );
+    }
+}
