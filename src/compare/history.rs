@@ -1,0 +1,296 @@
+//! A trajectory history in comparable form — TALO plus named columns — from either a flight of
+//! ours or a Solution sheet, and the column vocabulary both share (model §12, manual §3.2).
+
+use crate::sim::{Flight, SolutionRow};
+
+/// A Solution column that can be compared.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Column {
+    /// Vertical velocity, ft/s.
+    VzFps,
+    /// Inertial horizontal velocity, ft/s.
+    VxFps,
+    /// Relative horizontal velocity, ft/s.
+    VxrFps,
+    /// Range, ft.
+    RangeFt,
+    /// Mass, slug.
+    MassSlug,
+    /// Altitude, ft.
+    AltitudeFt,
+    /// Physical wind, ft/s.
+    WindPhysicalFps,
+    /// Wind correction factor.
+    WindFactor,
+    /// Simulated wind, ft/s.
+    WindSimulatedFps,
+    /// Phase number.
+    Phase,
+    /// Flight path angle, deg.
+    FlightPathDeg,
+    /// Acceleration, ft/s².
+    AccelerationFps2,
+    /// Thrust, lbf.
+    ThrustLbf,
+    /// Drag, lbf.
+    DragLbf,
+    /// Air-relative speed, ft/s.
+    VelocityFps,
+    /// Mach number.
+    Mach,
+    /// Dynamic pressure, lbf/ft².
+    DynamicPressurePsf,
+}
+
+impl Column {
+    /// Every column, in Solution order.
+    pub const ALL: [Column; 17] = [
+        Column::VzFps,
+        Column::VxFps,
+        Column::VxrFps,
+        Column::RangeFt,
+        Column::MassSlug,
+        Column::AltitudeFt,
+        Column::WindPhysicalFps,
+        Column::WindFactor,
+        Column::WindSimulatedFps,
+        Column::Phase,
+        Column::FlightPathDeg,
+        Column::AccelerationFps2,
+        Column::ThrustLbf,
+        Column::DragLbf,
+        Column::VelocityFps,
+        Column::Mach,
+        Column::DynamicPressurePsf,
+    ];
+
+    /// Stable name, as in the CSV and JSON outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Column::VzFps => "vz_fps",
+            Column::VxFps => "vx_fps",
+            Column::VxrFps => "vxr_fps",
+            Column::RangeFt => "range_ft",
+            Column::MassSlug => "mass_slug",
+            Column::AltitudeFt => "altitude_ft",
+            Column::WindPhysicalFps => "wind_physical_fps",
+            Column::WindFactor => "wind_factor",
+            Column::WindSimulatedFps => "wind_simulated_fps",
+            Column::Phase => "phase",
+            Column::FlightPathDeg => "flight_path_deg",
+            Column::AccelerationFps2 => "acceleration_fps2",
+            Column::ThrustLbf => "thrust_lbf",
+            Column::DragLbf => "drag_lbf",
+            Column::VelocityFps => "velocity_fps",
+            Column::Mach => "mach",
+            Column::DynamicPressurePsf => "dynamic_pressure_psf",
+        }
+    }
+
+    /// The value of this column in one of our rows.
+    pub fn of(self, r: &SolutionRow) -> f64 {
+        match self {
+            Column::VzFps => r.vz_fps,
+            Column::VxFps => r.vx_fps,
+            Column::VxrFps => r.vxr_fps,
+            Column::RangeFt => r.range_ft,
+            Column::MassSlug => r.mass_slug,
+            Column::AltitudeFt => r.altitude_ft,
+            Column::WindPhysicalFps => r.wind_physical_fps,
+            Column::WindFactor => r.wind_factor,
+            Column::WindSimulatedFps => r.wind_simulated_fps,
+            Column::Phase => f64::from(r.phase),
+            Column::FlightPathDeg => r.flight_path_deg,
+            Column::AccelerationFps2 => r.acceleration_fps2,
+            Column::ThrustLbf => r.thrust_lbf,
+            Column::DragLbf => r.drag_lbf,
+            Column::VelocityFps => r.velocity_fps,
+            Column::Mach => r.mach,
+            Column::DynamicPressurePsf => r.dynamic_pressure_psf,
+        }
+    }
+
+    /// Recognise a Solution header, as SKYAERO's VBA or skyaero writes it. `h` is normalised
+    /// (lowercase letters and digits only).
+    pub fn from_header(h: &str) -> Option<Column> {
+        let has = |w: &str| h.contains(w);
+        let horizontal = has("vx") || has("horizontal");
+        Some(if has("vz") || has("vertical") {
+            Column::VzFps
+        } else if horizontal && (has("rel") || has("vxr")) {
+            Column::VxrFps
+        } else if horizontal {
+            Column::VxFps
+        } else if has("range") {
+            Column::RangeFt
+        } else if has("mass") {
+            Column::MassSlug
+        } else if has("altitude") || has("height") {
+            Column::AltitudeFt
+        } else if has("factor") || has("correction") {
+            Column::WindFactor
+        } else if has("wind") && has("sim") {
+            Column::WindSimulatedFps
+        } else if has("wind") {
+            Column::WindPhysicalFps
+        } else if has("phase") {
+            Column::Phase
+        } else if has("flightpath") || has("gamma") {
+            Column::FlightPathDeg
+        } else if has("accel") {
+            Column::AccelerationFps2
+        } else if has("thrust") {
+            Column::ThrustLbf
+        } else if has("drag") {
+            Column::DragLbf
+        } else if has("mach") {
+            Column::Mach
+        } else if has("dynamicpressure") || h == "q" || h.starts_with("qlb") || has("qbar") {
+            Column::DynamicPressurePsf
+        } else if has("velocity") || has("speed") {
+            Column::VelocityFps
+        } else {
+            return None;
+        })
+    }
+}
+
+/// Lowercase letters and digits only: "Vx (relative), ft/s" → "vxrelativefts".
+pub fn normalise(text: &str) -> String {
+    text.chars()
+        .filter(|c| c.is_alphanumeric())
+        .flat_map(char::to_lowercase)
+        .collect()
+}
+
+/// True when a normalised header names TALO.
+pub fn is_talo_header(h: &str) -> bool {
+    h.starts_with("talo") || h.starts_with("time") || h == "t" || h == "ts"
+}
+
+/// TALO and the columns a source has, row by row (sorted by TALO, ties kept in order).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct History {
+    /// TALO of each row, s.
+    pub talo_s: Vec<f64>,
+    /// The columns present, with one value per row (NaN where a cell was empty).
+    pub columns: Vec<(Column, Vec<f64>)>,
+    /// Where each row came from, for messages (e.g. "Solution!A12").
+    pub row_labels: Vec<String>,
+}
+
+/// One critical event: name (normalised) and its time, altitude and range.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct EventValues {
+    /// Normalised event name (`apogee`, `burnout1`, …).
+    pub name: String,
+    /// TALO, s.
+    pub time_s: f64,
+    /// Altitude, ft.
+    pub altitude_ft: f64,
+    /// Range, ft.
+    pub range_ft: f64,
+}
+
+impl History {
+    /// Our flight as a history.
+    pub fn from_flight(flight: &Flight) -> History {
+        History {
+            talo_s: flight.rows.iter().map(|r| r.talo_s).collect(),
+            columns: Column::ALL
+                .iter()
+                .map(|&c| (c, flight.rows.iter().map(|r| c.of(r)).collect()))
+                .collect(),
+            row_labels: (0..flight.rows.len())
+                .map(|i| format!("row {}", i + 1))
+                .collect(),
+        }
+    }
+
+    /// The values of a column, if present.
+    pub fn column(&self, c: Column) -> Option<&[f64]> {
+        self.columns
+            .iter()
+            .find(|(k, _)| *k == c)
+            .map(|(_, v)| v.as_slice())
+    }
+
+    /// Column `c` at TALO `t` by linear interpolation between the rows around it; at a TALO
+    /// that several rows share (an event), the last of them. `None` outside the history.
+    pub fn value_at(&self, c: Column, t: f64) -> Option<f64> {
+        let v = self.column(c)?;
+        let n = self.talo_s.len();
+        let first = *self.talo_s.first()?;
+        let last = *self.talo_s.last()?;
+        if !(t >= first - 1e-9 && t <= last + 1e-9) {
+            return None;
+        }
+        let upper = self.talo_s.partition_point(|&x| x <= t + 1e-12);
+        if upper == 0 {
+            return v.first().copied();
+        }
+        let i = upper - 1;
+        if (self.talo_s[i] - t).abs() <= 1e-9 || i + 1 >= n {
+            return v.get(i).copied();
+        }
+        Some(crate::physics::table::lerp(
+            self.talo_s[i],
+            v[i],
+            self.talo_s[i + 1],
+            v[i + 1],
+            t,
+        ))
+    }
+}
+
+/// Our events in comparable form.
+pub fn events_of(flight: &Flight) -> Vec<EventValues> {
+    flight
+        .events
+        .iter()
+        .map(|e| EventValues {
+            name: normalise(&e.event),
+            time_s: e.time_s,
+            altitude_ft: e.altitude_ft,
+            range_ft: e.range_ft,
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn headers_are_recognised() {
+        let c = |h: &str| Column::from_header(&normalise(h));
+        assert_eq!(c("Vertical Velocity, ft/s"), Some(Column::VzFps));
+        assert_eq!(c("Vx (relative), ft/s"), Some(Column::VxrFps));
+        assert_eq!(c("Inertial Horizontal Velocity"), Some(Column::VxFps));
+        assert_eq!(c("Wind (simulated), ft/s"), Some(Column::WindSimulatedFps));
+        assert_eq!(c("Wind Correction Factor"), Some(Column::WindFactor));
+        assert_eq!(
+            c("Dynamic Pressure, lbf/ft²"),
+            Some(Column::DynamicPressurePsf)
+        );
+        assert_eq!(c("Velocity, ft/s"), Some(Column::VelocityFps));
+        assert_eq!(c("Altitude (ft)"), Some(Column::AltitudeFt));
+        assert_eq!(c("Notes"), None);
+        assert!(is_talo_header(&normalise("TALO, s")));
+    }
+
+    #[test]
+    fn interpolates_on_talo() {
+        let h = History {
+            talo_s: vec![0.0, 1.0, 1.0, 2.0],
+            columns: vec![(Column::AltitudeFt, vec![0.0, 10.0, 12.0, 20.0])],
+            row_labels: vec![],
+        };
+        assert_eq!(h.value_at(Column::AltitudeFt, 0.5), Some(5.0));
+        assert_eq!(h.value_at(Column::AltitudeFt, 1.0), Some(12.0));
+        assert_eq!(h.value_at(Column::AltitudeFt, 1.5), Some(16.0));
+        assert_eq!(h.value_at(Column::AltitudeFt, 2.5), None);
+        assert_eq!(h.value_at(Column::Mach, 1.0), None);
+    }
+}

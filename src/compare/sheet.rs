@@ -1,0 +1,239 @@
+//! Reading a Solution sheet — SKYAERO's VBA output or ours — by its headers: the header row is
+//! the first row that names TALO and at least two other known columns; data runs until the first
+//! row without a TALO. The values at critical events are found by their names anywhere on the
+//! sheet (SKYAERO puts them at the far right).
+
+use super::history::{is_talo_header, normalise, Column, EventValues, History};
+use calamine::{Data, Range};
+
+/// A cell as a number: numbers, and numbers stored as text.
+fn number(cell: Option<&Data>) -> Option<f64> {
+    match cell? {
+        Data::Float(f) => Some(*f),
+        Data::Int(i) => Some(*i as f64),
+        Data::String(s) => s.trim().parse().ok(),
+        _ => None,
+    }
+}
+
+fn text(cell: Option<&Data>) -> Option<String> {
+    match cell? {
+        Data::String(s) => Some(s.clone()),
+        _ => None,
+    }
+}
+
+/// Excel column letters for a 0-based index.
+pub fn column_letters(mut col: usize) -> String {
+    let mut s = String::new();
+    loop {
+        s.insert(0, (b'A' + (col % 26) as u8) as char);
+        if col < 26 {
+            break;
+        }
+        col = col / 26 - 1;
+    }
+    s
+}
+
+/// The cell at a position relative to the range's start.
+fn at(range: &Range<Data>, r: usize, c: usize) -> Option<&Data> {
+    range.get((r, c))
+}
+
+/// The sheet's address of a relative position ("A1" style, 1-based row).
+fn address(range: &Range<Data>, r: usize, c: usize) -> String {
+    let (r0, c0) = range.start().unwrap_or((0, 0));
+    format!("{}{}", column_letters(c + c0 as usize), r + r0 as usize + 1)
+}
+
+/// The header row: (row, TALO column, recognised columns), relative to the range start.
+fn header(range: &Range<Data>) -> Option<(usize, usize, Vec<(usize, Column)>)> {
+    let (height, width) = range.get_size();
+    for r in 0..height.min(30) {
+        let mut talo = None;
+        let mut cols: Vec<(usize, Column)> = Vec::new();
+        for c in 0..width {
+            let Some(h) = text(at(range, r, c)) else {
+                continue;
+            };
+            let h = normalise(&h);
+            if talo.is_none() && is_talo_header(&h) {
+                talo = Some(c);
+            } else if let Some(col) = Column::from_header(&h) {
+                if !cols.iter().any(|(_, k)| *k == col) {
+                    cols.push((c, col));
+                }
+            }
+        }
+        if let Some(t) = talo {
+            if cols.len() >= 2 {
+                return Some((r, t, cols));
+            }
+        }
+    }
+    None
+}
+
+/// The Solution history of a sheet.
+pub fn read_history(range: &Range<Data>, sheet: &str) -> Result<History, String> {
+    let (hr, tc, cols) = header(range).ok_or_else(|| {
+        format!(
+            "sheet '{sheet}': no header row naming TALO (or Time) and at least two Solution \
+             columns (Altitude, Range, Vz, …) in its first 30 rows"
+        )
+    })?;
+    let (height, _) = range.get_size();
+    let mut h = History {
+        columns: cols.iter().map(|&(_, c)| (c, Vec::new())).collect(),
+        ..History::default()
+    };
+    for r in hr + 1..height {
+        let Some(t) = number(at(range, r, tc)) else {
+            break;
+        };
+        h.talo_s.push(t);
+        h.row_labels
+            .push(format!("{sheet}!{}", address(range, r, tc)));
+        for (k, &(c, _)) in cols.iter().enumerate() {
+            h.columns[k]
+                .1
+                .push(number(at(range, r, c)).unwrap_or(f64::NAN));
+        }
+    }
+    if h.talo_s.is_empty() {
+        return Err(format!(
+            "sheet '{sheet}': the Solution table under {} is empty",
+            address(range, hr, tc)
+        ));
+    }
+    if h.talo_s.windows(2).any(|w| w[1] < w[0] - 1e-9) {
+        return Err(format!(
+            "sheet '{sheet}': TALO decreases down the Solution table"
+        ));
+    }
+    Ok(h)
+}
+
+/// Normalised event name of a label, if it names a critical event.
+fn event_name(label: &str) -> Option<String> {
+    let n = normalise(label);
+    let known = [
+        ("liftoff", "liftoff"),
+        ("launcherexit", "launcherexit"),
+        ("railexit", "launcherexit"),
+        ("leavelauncher", "launcherexit"),
+        ("ignition", "ignition"),
+        ("burnout", "burnout"),
+        ("separation", "separation"),
+        ("preignitionchute", "preignitionchute"),
+        ("apogee", "apogee"),
+        ("droguedeploy", "droguedeploy"),
+        ("drogue", "droguedeploy"),
+        ("maindeploy", "maindeploy"),
+        ("main", "maindeploy"),
+        ("maxq", "maxq"),
+        ("maximumdynamicpressure", "maxq"),
+        ("maxmach", "maxmach"),
+        ("maximummach", "maxmach"),
+        ("impact", "impact"),
+    ];
+    for (key, name) in known {
+        if n.starts_with(key) {
+            let digits: String = n[key.len()..]
+                .chars()
+                .filter(|c| c.is_ascii_digit())
+                .take(1)
+                .collect();
+            let staged = matches!(name, "ignition" | "burnout" | "separation");
+            return Some(if staged {
+                format!("{name}{}", if digits.is_empty() { "1" } else { &digits })
+            } else {
+                name.to_string()
+            });
+        }
+    }
+    None
+}
+
+/// The values at critical events: every cell naming an event, with the time, altitude and range
+/// read from the columns whose header (the nearest header row above) names them.
+pub fn read_events(range: &Range<Data>) -> Vec<EventValues> {
+    let (height, width) = range.get_size();
+    let mut out: Vec<EventValues> = Vec::new();
+    for r in 0..height {
+        for c in 0..width {
+            let Some(label) = text(at(range, r, c)) else {
+                continue;
+            };
+            let Some(name) = event_name(&label) else {
+                continue;
+            };
+            if out.iter().any(|e| e.name == name) {
+                continue;
+            }
+            if let Some((tc, ac, rc)) = event_columns(range, r, c) {
+                let get = |col: usize| number(at(range, r, col));
+                if let (Some(t), Some(a), Some(x)) = (get(tc), get(ac), get(rc)) {
+                    out.push(EventValues {
+                        name,
+                        time_s: t,
+                        altitude_ft: a,
+                        range_ft: x,
+                    });
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Columns of time, altitude and range for an event label at (r, c): from the nearest row above
+/// whose cells to the right of `c` name them.
+fn event_columns(range: &Range<Data>, r: usize, c: usize) -> Option<(usize, usize, usize)> {
+    let (_, width) = range.get_size();
+    for hr in (0..r).rev().take(40) {
+        let (mut t, mut a, mut x) = (None, None, None);
+        for col in c + 1..width.min(c + 13) {
+            let Some(h) = text(at(range, hr, col)) else {
+                continue;
+            };
+            let h = normalise(&h);
+            if t.is_none() && (is_talo_header(&h) || h.starts_with("talo")) {
+                t = Some(col);
+            } else if a.is_none() && (h.starts_with("altitude") || h.starts_with("height")) {
+                a = Some(col);
+            } else if x.is_none() && h.starts_with("range") {
+                x = Some(col);
+            }
+        }
+        if let (Some(t), Some(a), Some(x)) = (t, a, x) {
+            return Some((t, a, x));
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn letters() {
+        assert_eq!(column_letters(0), "A");
+        assert_eq!(column_letters(25), "Z");
+        assert_eq!(column_letters(26), "AA");
+        assert_eq!(column_letters(701), "ZZ");
+    }
+
+    #[test]
+    fn event_labels() {
+        assert_eq!(event_name("Apogee").as_deref(), Some("apogee"));
+        assert_eq!(event_name("burnout_1").as_deref(), Some("burnout1"));
+        assert_eq!(event_name("Stage 2 Burnout"), None);
+        assert_eq!(event_name("Burnout 2").as_deref(), Some("burnout2"));
+        assert_eq!(event_name("Launcher Exit").as_deref(), Some("launcherexit"));
+        assert_eq!(event_name("max_q").as_deref(), Some("maxq"));
+        assert_eq!(event_name("Mach"), None);
+    }
+}
