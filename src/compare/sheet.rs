@@ -47,8 +47,11 @@ fn address(range: &Range<Data>, r: usize, c: usize) -> String {
     format!("{}{}", column_letters(c + c0 as usize), r + r0 as usize + 1)
 }
 
-/// The header row: (row, TALO column, recognised columns), relative to the range start.
-fn header(range: &Range<Data>) -> Option<(usize, usize, Vec<(usize, Column)>)> {
+/// A located header row: (row, TALO column, recognised (column, kind) pairs).
+type Header = (usize, usize, Vec<(usize, Column)>);
+
+/// The header row, relative to the range start.
+fn header(range: &Range<Data>) -> Option<Header> {
     let (height, width) = range.get_size();
     for r in 0..height.min(30) {
         let mut talo = None;
@@ -139,8 +142,8 @@ fn event_name(label: &str) -> Option<String> {
         ("impact", "impact"),
     ];
     for (key, name) in known {
-        if n.starts_with(key) {
-            let digits: String = n[key.len()..]
+        if let Some(rest) = n.strip_prefix(key) {
+            let digits: String = rest
                 .chars()
                 .filter(|c| c.is_ascii_digit())
                 .take(1)
