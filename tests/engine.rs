@@ -367,3 +367,50 @@ fn runs_are_deterministic_and_parallel_safe() {
         assert_eq!(f, reference);
     }
 }
+
+#[test]
+fn ascent_flies_the_finite_inertia_wind_and_descent_the_physical_wind() {
+    use skyaero::deck::{Wind, WindComponent, WindPoint};
+    use skyaero::physics::inertia::wind_factor;
+    let mut d = manual_single_stage();
+    d.wind = Wind {
+        component: WindComponent::InPlane,
+        profile: vec![
+            WindPoint {
+                altitude_agl_ft: 0.0,
+                north_fps: 10.0,
+                east_fps: 0.0,
+            },
+            WindPoint {
+                altitude_agl_ft: 20_000.0,
+                north_fps: 30.0,
+                east_fps: 0.0,
+            },
+        ],
+    };
+    d.options.print_interval_s = 0.0;
+    let f = run(&d).unwrap();
+    let lambda = d.wavenumber_rad_per_ft();
+    let sin_qe = d.initial.quadrant_elevation_deg.to_radians().sin();
+    let mut ascent = 0;
+    let mut descent = 0;
+    for r in f.rows.iter().filter(|r| r.phase != 3) {
+        let w = 10.0 + 20.0 * (r.altitude_ft - d.initial.impact_altitude_ft) / 20_000.0;
+        assert!((r.wind_physical_fps - w).abs() < 1e-9, "{r:?}");
+        if r.vz_fps > 0.0 {
+            let sigma = lambda * (r.altitude_ft - d.initial.altitude_ft) / sin_qe;
+            assert!((r.wind_factor - wind_factor(sigma)).abs() < 1e-12);
+            assert!((r.wind_simulated_fps - r.wind_factor * w).abs() < 1e-9);
+            ascent += 1;
+        } else {
+            assert_eq!(r.wind_simulated_fps, r.wind_physical_fps);
+            descent += 1;
+        }
+    }
+    assert!(ascent > 100 && descent > 100);
+    // The rocket weathercocks into the wind on ascent and drifts with it under the chutes:
+    // compared with no wind, apogee range is smaller and the impact is further downwind.
+    let calm = run(&manual_single_stage()).unwrap();
+    assert!(f.apogee.range_ft < calm.apogee.range_ft);
+    assert!(f.impact.range_ft > calm.impact.range_ft + 1000.0);
+}

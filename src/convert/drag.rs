@@ -9,17 +9,8 @@ use serde::Serialize;
 
 use super::error::ConvertError;
 
-/// One row of a SKYAERO drag table.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct DragPoint {
-    /// Mach number.
-    pub mach: f64,
-    /// Drag coefficient while the motor burns.
-    pub cd_power_on: f64,
-    /// Base pressure coefficient: how much the base drag grows when the plume stops filling the
-    /// base, per unit of nozzle exit area over reference area. Zero when the source gives none.
-    pub cp_base: f64,
-}
+/// One row of a SKYAERO drag table: the deck's own type.
+pub use crate::deck::DragPoint;
 
 /// A drag table sorted by strictly increasing Mach, ready for SKYAERO's interpolation.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]

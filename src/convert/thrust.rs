@@ -5,14 +5,9 @@ use serde::Serialize;
 
 use super::error::ConvertError;
 
-/// One point of a thrust table, in SKYAERO's units.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct ThrustPoint {
-    /// Time from ignition, s.
-    pub time_s: f64,
-    /// Thrust, lbf (the files' own sea-level or vacuum thrust, unchanged).
-    pub thrust_lbf: f64,
-}
+/// One point of a thrust table, in SKYAERO's units: the deck's own type, so a converted curve
+/// drops straight into a stage.
+pub use crate::deck::ThrustPoint;
 
 /// What a motor file says about its motor besides the curve, converted to English units.
 ///
