@@ -255,3 +255,34 @@ fn writing_is_fast() {
     // Generous: debug builds are ~10× slower than release, where this takes a few ms.
     assert!(elapsed.as_secs_f64() < 5.0, "{elapsed:?}");
 }
+
+#[test]
+fn non_finite_values_are_written_as_empty_cells() {
+    let deck = manual_single_stage();
+    let mut flight = skyaero::run(&deck).unwrap();
+    let nan = f64::NAN;
+    flight.apogee = skyaero::sim::EventPoint {
+        time_s: nan,
+        altitude_ft: nan,
+        range_ft: nan,
+        velocity_fps: f64::INFINITY,
+    };
+    flight.rows[1].mach = nan;
+    flight.events[0].dynamic_pressure_psf = f64::NEG_INFINITY;
+    flight.coriolis.impact_east_change_ft = nan;
+    let mut wb = Workbook::new();
+    add_flight_sheets(&mut wb, &deck, &flight).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("nan.xlsx");
+    save_workbook(&mut wb, &path, &[]).unwrap();
+
+    let s = sheet(&path, "Solution");
+    let mach = header_col(&s, 0, "Mach");
+    assert!(matches!(s.get((2, mach)), None | Some(Data::Empty)));
+    let e = sheet(&path, "Critical Events");
+    let apogee = row_labelled(&e, "Apogee");
+    let talo = header_col(&e, row_labelled(&e, "Event"), "TALO, s");
+    assert!(matches!(e.get((apogee, talo)), None | Some(Data::Empty)));
+    let east = row_labelled(&e, "Eastward impact change ΔE, ft");
+    assert!(matches!(e.get((east, talo)), None | Some(Data::Empty)));
+}
