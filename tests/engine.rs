@@ -414,3 +414,22 @@ fn ascent_flies_the_finite_inertia_wind_and_descent_the_physical_wind() {
     assert!(f.apogee.range_ft < calm.apogee.range_ft);
     assert!(f.impact.range_ft > calm.impact.range_ft + 1000.0);
 }
+
+#[test]
+fn every_event_has_a_solution_row() {
+    for (name, deck) in skyaero::deck::example::samples() {
+        let f = run(&deck).unwrap();
+        assert!(
+            f.rows.windows(2).all(|w| w[0].talo_s <= w[1].talo_s),
+            "{name}: rows out of order"
+        );
+        for e in &f.events {
+            assert!(
+                f.rows.iter().any(|r| r.talo_s == e.time_s),
+                "{name}: no Solution row at {} ({} s)",
+                e.event,
+                e.time_s
+            );
+        }
+    }
+}

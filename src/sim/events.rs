@@ -196,26 +196,7 @@ impl Recorder {
                 return;
             }
         }
-        self.rows.push(SolutionRow {
-            talo_s: t,
-            phase: cfg.phase,
-            vz_fps: y[VZ],
-            vx_fps: y[VX],
-            vxr_fps: e.vxr_fps,
-            range_ft: y[X],
-            mass_slug: e.mass_slug,
-            altitude_ft: y[H],
-            wind_physical_fps: e.wind_physical_fps,
-            wind_factor: e.wind_factor,
-            wind_simulated_fps: e.wind_simulated_fps,
-            flight_path_deg: e.flight_path_rad().to_degrees(),
-            acceleration_fps2: e.acceleration_fps2,
-            thrust_lbf: e.thrust_lbf,
-            drag_lbf: e.drag_lbf,
-            velocity_fps: e.velocity_fps,
-            mach: e.mach,
-            dynamic_pressure_psf: e.dynamic_pressure_psf,
-        });
+        self.rows.push(solution_row(cfg.phase, t, y, e));
     }
 
     fn update_maxima(&mut self, cfg: &Config, t: f64, y: &State, e: &Eval) {
@@ -244,6 +225,13 @@ impl Recorder {
         lsim: f64,
         phases: Vec<PhaseSummary>,
     ) -> Flight {
+        // Max q and max Mach are found at step ends between print times: give them their rows.
+        for m in [self.max_q, self.max_mach].into_iter().flatten() {
+            let at = self.rows.partition_point(|r| r.talo_s <= m.t);
+            if !self.rows.iter().any(|r| r.talo_s == m.t) {
+                self.rows.insert(at, solution_row(m.phase, m.t, &m.y, &m.e));
+            }
+        }
         let derived = super::derived::derive(model, lsim);
         self.warnings
             .extend(super::derived::cached_differences(deck, &derived));
@@ -306,6 +294,30 @@ impl Recorder {
             coriolis,
             warnings: self.warnings,
         }
+    }
+}
+
+/// A Solution row from an evaluated state.
+fn solution_row(phase: u8, t: f64, y: &State, e: &Eval) -> SolutionRow {
+    SolutionRow {
+        talo_s: t,
+        phase,
+        vz_fps: y[VZ],
+        vx_fps: y[VX],
+        vxr_fps: e.vxr_fps,
+        range_ft: y[X],
+        mass_slug: e.mass_slug,
+        altitude_ft: y[H],
+        wind_physical_fps: e.wind_physical_fps,
+        wind_factor: e.wind_factor,
+        wind_simulated_fps: e.wind_simulated_fps,
+        flight_path_deg: e.flight_path_rad().to_degrees(),
+        acceleration_fps2: e.acceleration_fps2,
+        thrust_lbf: e.thrust_lbf,
+        drag_lbf: e.drag_lbf,
+        velocity_fps: e.velocity_fps,
+        mach: e.mach,
+        dynamic_pressure_psf: e.dynamic_pressure_psf,
     }
 }
 
