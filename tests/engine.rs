@@ -433,3 +433,81 @@ fn every_event_has_a_solution_row() {
         }
     }
 }
+
+#[test]
+fn three_stages_fly_all_thirteen_phases() {
+    let mut d = manual_single_stage();
+    let motor = d.stages[0].clone();
+    d.stages = vec![motor.clone(), motor.clone(), motor];
+    d.stages[0].structure_weight_lb = 60.0;
+    d.stages[1].structure_weight_lb = 20.0;
+    d.stages[2].structure_weight_lb = 8.0;
+    d.stages[2].payload_weight_lb = 2.0;
+    // 1–2: drop and hang on the pre-ignition chute; 4: first burn on a virtual launcher; then
+    // every coast, ignition and burn of stages 2 and 3, drogue and main.
+    d.phases = phase_table(&[
+        (1, 1.0),
+        (2, 3.0),
+        (4, 6.95),
+        (5, 1.0),
+        (6, 0.5),
+        (7, 6.95),
+        (8, 1.0),
+        (9, 0.5),
+        (10, 6.95),
+        (11, 60.0),
+        (12, 120.0),
+        (13, 9999.0),
+    ]);
+    d.initial.altitude_ft = 20_000.0;
+    d.initial.impact_altitude_ft = 1000.0;
+    d.initial.physical_launcher_length_ft = 0.25;
+    d.options.max_time_s = 20_000.0;
+    let f = run(&d).unwrap();
+    for name in [
+        "liftoff",
+        "pre_ignition_chute",
+        "ignition_1",
+        "launcher_exit",
+        "burnout_1",
+        "separation_1",
+        "ignition_2",
+        "burnout_2",
+        "separation_2",
+        "ignition_3",
+        "burnout_3",
+        "apogee",
+        "drogue_deploy",
+        "main_deploy",
+        "impact",
+    ] {
+        assert!(f.event(name).is_some(), "missing {name}");
+    }
+    let flown: Vec<u8> = f
+        .phases
+        .iter()
+        .filter(|p| p.start_s.is_some())
+        .map(|p| p.number)
+        .collect();
+    assert_eq!(flown, vec![1, 2, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13]);
+    // Stage 3 alone after the second separation: 10 lb propellant, 8 lb structure, 2 lb payload.
+    let sep2 = f.event("separation_2").unwrap().time_s;
+    let after = f
+        .rows
+        .iter()
+        .find(|r| r.talo_s == sep2 && r.phase == 9)
+        .unwrap();
+    assert!((after.mass_slug * STANDARD_GRAVITY_FPS2 - 20.0).abs() < 1e-9);
+    let last = f.rows.last().unwrap();
+    assert!((last.mass_slug * STANDARD_GRAVITY_FPS2 - 10.0).abs() < 1e-9);
+}
+
+#[test]
+fn decks_round_trip_through_json_and_toml() {
+    for (name, deck) in skyaero::deck::example::samples() {
+        let json = Deck::from_json(&deck.to_json()).unwrap();
+        assert_eq!(json, deck, "{name} via JSON");
+        let toml = Deck::from_toml(&deck.to_toml().unwrap()).unwrap();
+        assert_eq!(toml, deck, "{name} via TOML");
+    }
+}
