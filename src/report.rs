@@ -2,73 +2,18 @@
 //! (`run --json`) and CSV tables (`run --csv`). Text only; writing files is the caller's job.
 
 use crate::physics::coriolis::CoriolisCorrections;
-use crate::sim::{CriticalEvent, Derived, EventPoint, Flight};
+use crate::sim::{CriticalEvent, Derived, EventPoint, Flight, PhaseSummary};
 use serde::Serialize;
-
-/// One phase in the summary (Figure 12 plus when it flew).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct PhaseRow {
-    /// Phase number 1..=13.
-    pub number: u8,
-    /// Phase name.
-    pub name: String,
-    /// TALO the phase started, s (null if not flown).
-    pub start_s: Option<f64>,
-    /// TALO it ended, s.
-    pub end_s: Option<f64>,
-    /// Figure 12 initial weight, lb (null is #N/A).
-    pub initial_weight_lb: Option<f64>,
-    /// Figure 12 initial mass, slug.
-    pub initial_mass_slug: Option<f64>,
-    /// Figure 12 final weight, lb.
-    pub final_weight_lb: Option<f64>,
-}
-
-/// One event in the summary.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct EventRow {
-    /// Stable event name (`liftoff`, `apogee`, `burnout_1`, …).
-    pub event: String,
-    /// TALO, s.
-    pub time_s: f64,
-    /// Altitude, ft MSL.
-    pub altitude_ft: f64,
-    /// Range, ft.
-    pub range_ft: f64,
-    /// Air-relative speed, ft/s.
-    pub velocity_fps: f64,
-    /// Mach number.
-    pub mach: f64,
-    /// Flight path angle, deg.
-    pub flight_path_deg: f64,
-    /// Dynamic pressure, lbf/ft².
-    pub dynamic_pressure_psf: f64,
-}
-
-impl From<&CriticalEvent> for EventRow {
-    fn from(e: &CriticalEvent) -> Self {
-        EventRow {
-            event: e.event.clone(),
-            time_s: e.time_s,
-            altitude_ft: e.altitude_ft,
-            range_ft: e.range_ft,
-            velocity_fps: e.velocity_fps,
-            mach: e.mach,
-            flight_path_deg: e.flight_path_deg,
-            dynamic_pressure_psf: e.dynamic_pressure_psf,
-        }
-    }
-}
 
 /// The `run --json` document. Key names are a stable interface for scripts (issue 3).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
     /// The workbook's white cells.
     pub derived: Derived,
-    /// The thirteen phases.
-    pub phases: Vec<PhaseRow>,
+    /// The thirteen phases (Figure 12 and when each flew).
+    pub phases: Vec<PhaseSummary>,
     /// Critical events in time order.
-    pub events: Vec<EventRow>,
+    pub events: Vec<CriticalEvent>,
     /// Apogee.
     pub apogee: EventPoint,
     /// Impact.
@@ -83,20 +28,8 @@ pub struct Summary {
 pub fn summary(flight: &Flight) -> Summary {
     Summary {
         derived: flight.derived,
-        phases: flight
-            .phases
-            .iter()
-            .map(|p| PhaseRow {
-                number: p.number,
-                name: p.name.clone(),
-                start_s: p.start_s,
-                end_s: p.end_s,
-                initial_weight_lb: p.initial_weight_lb,
-                initial_mass_slug: p.initial_mass_slug,
-                final_weight_lb: p.final_weight_lb,
-            })
-            .collect(),
-        events: flight.events.iter().map(EventRow::from).collect(),
+        phases: flight.phases.clone(),
+        events: flight.events.clone(),
         apogee: flight.apogee,
         impact: flight.impact,
         coriolis: flight.coriolis,
@@ -117,8 +50,7 @@ pub fn solution_csv(flight: &Flight) -> Result<String, csv::Error> {
 
 /// The critical events as CSV.
 pub fn events_csv(flight: &Flight) -> Result<String, csv::Error> {
-    let rows: Vec<EventRow> = flight.events.iter().map(EventRow::from).collect();
-    to_csv(&rows)
+    to_csv(&flight.events)
 }
 
 fn to_csv<T: Serialize>(rows: &[T]) -> Result<String, csv::Error> {
