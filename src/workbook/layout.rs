@@ -196,7 +196,7 @@ impl Colours {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Normalise {
-    /// Unit suffixes stripped from the end of a label (", ft", "(deg)", "[lb]").
+    /// Unit suffixes stripped from the end of a label (`, ft`, `(deg)`, `[lb]`).
     pub units: Vec<String>,
     /// Header words over a scalar block's label column.
     pub parameter: Vec<String>,
@@ -555,7 +555,7 @@ impl Normalise {
     /// A label reduced to what identifies it, so that the manual's text, other versions' texts
     /// and hand edits compare equal: Greek letters spelled out (τ → tau), super- and subscript
     /// digits made plain, ° → deg, lower case, trailing unit suffixes removed (", ft", "(deg)",
-    /// "[lb]", repeatedly), then everything but letters and digits dropped (W_p = Wp = "W p").
+    /// `[lb]`, repeatedly), then everything but letters and digits dropped (W_p = Wp = "W p").
     pub fn label(&self, text: &str) -> String {
         let mut s: String = text.to_lowercase().chars().map(spell_out).collect();
         while let Some(stripped) = self.strip_unit_suffix(&s) {

@@ -817,9 +817,10 @@ impl<'a> SheetReader<'a> {
             return;
         };
         let at = self.value_cell(hit.at, &r.units);
-        match classify(self.grid.get(at)) {
-            Cell::Blank => {}
-            Cell::Number(v) if v.is_finite() => {
+        let cell = classify(self.grid.get(at));
+        match number(&cell, "a number") {
+            Ok(None) => {}
+            Ok(Some(v)) => {
                 cached.insert(name.to_string(), v);
                 let key = format!("cached.{name}");
                 c.origins.insert(
@@ -833,11 +834,11 @@ impl<'a> SheetReader<'a> {
                     value: v.to_string(),
                 });
             }
-            other => c.warnings.push(format!(
+            Err(_) => c.warnings.push(format!(
                 "{} ({}): the computed cell shows {}; not cross-checked",
                 self.cell_name(at),
                 hit.text,
-                shown(&other)
+                shown(&cell)
             )),
         }
     }
