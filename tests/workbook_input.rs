@@ -268,6 +268,14 @@ fn the_template_reads_back_as_the_manual_deck() {
 }
 
 #[test]
+fn a_macro_workbook_reads_like_an_xlsx() {
+    let dir = tempfile::tempdir().unwrap();
+    let xlsm = dir.path().join("SKYAERO v7.6.1.XLSM");
+    std::fs::copy(repo(TEMPLATE), &xlsm).unwrap();
+    assert_eq!(bare(read_ok(&xlsm).deck), manual_single_stage());
+}
+
+#[test]
 fn the_template_flies_without_cached_cell_warnings() {
     // The white cells the template caches are the engine's own values, so a run of the read
     // deck has nothing to warn about them.

@@ -49,26 +49,30 @@ impl CellRef {
         Some(CellRef::new(row.checked_sub(1)?, col))
     }
 
-    /// This cell moved by a relative position (a stage block's origin plus an offset).
+    /// This cell moved by a relative position (a stage block's origin plus an offset). Moves
+    /// saturate at the sheet's edge: a hostile file's cell in the last column cannot overflow.
     pub fn offset(self, by: CellRef) -> CellRef {
-        CellRef::new(self.row + by.row, self.col + by.col)
+        CellRef::new(
+            self.row.saturating_add(by.row),
+            self.col.saturating_add(by.col),
+        )
     }
 
-    /// The cell `n` columns to the right.
+    /// The cell `n` columns to the right (saturating).
     pub fn right(self, n: u16) -> CellRef {
-        CellRef::new(self.row, self.col + n)
+        CellRef::new(self.row, self.col.saturating_add(n))
     }
 
-    /// The cell `n` rows below.
+    /// The cell `n` rows below (saturating).
     pub fn down(self, n: u32) -> CellRef {
-        CellRef::new(self.row + n, self.col)
+        CellRef::new(self.row.saturating_add(n), self.col)
     }
 }
 
 impl fmt::Display for CellRef {
     /// The A1 form, as Excel names the cell.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}{}", column_name(self.col), self.row + 1)
+        write!(f, "{}{}", column_name(self.col), u64::from(self.row) + 1)
     }
 }
 
@@ -268,6 +272,9 @@ pub struct Row {
     /// Excel number format of the value cell.
     #[serde(default)]
     pub format: Option<String>,
+    /// Template row height in points for a long label, which then wraps.
+    #[serde(default)]
+    pub height: Option<f64>,
     /// Whether the reader must find it (inputs only).
     #[serde(default = "default_true")]
     pub required: bool,
@@ -321,6 +328,9 @@ pub struct Table {
     /// Formatted empty input rows the template leaves below the data.
     #[serde(default)]
     pub spare_rows: u32,
+    /// Template height of the header row in points, for wrapped headers.
+    #[serde(default)]
+    pub header_height: Option<f64>,
     /// The columns, left to right.
     pub columns: Vec<Column>,
 }
@@ -480,6 +490,8 @@ pub struct LauncherAnglesLayout {
     pub title: String,
     /// Guidance (A2).
     pub guidance: String,
+    /// Height of the (wrapped) header rows, points.
+    pub header_height: f64,
     /// Header row of the cross-plane table.
     pub cross_at: CellRef,
     /// Group labels above the cross-plane headers.

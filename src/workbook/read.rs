@@ -278,10 +278,11 @@ impl Grid {
                 if matches!(d, Data::Empty) {
                     continue;
                 }
-                let row = u32::try_from(r).ok().map(|r| r + start.0);
+                let row = u32::try_from(r).ok().and_then(|r| r.checked_add(start.0));
                 let col = u32::try_from(c)
                     .ok()
-                    .and_then(|c| u16::try_from(c + start.1).ok());
+                    .and_then(|c| c.checked_add(start.1))
+                    .and_then(|c| u16::try_from(c).ok());
                 if let (Some(row), Some(col)) = (row, col) {
                     cells.insert(CellRef::new(row, col), (*d).clone());
                     last_row = last_row.max(row);
@@ -635,7 +636,7 @@ impl<'a> SheetReader<'a> {
         let mut cached = BTreeMap::new();
         for r in &self.layout.rows {
             if r.class == Class::Input {
-                self.read_row(r, None, r.key.clone(), &mut c);
+                self.read_row(r, &mut c);
             } else if let Some(name) = r.key.strip_prefix("cached.") {
                 self.read_cached(r, name, &mut c, &mut cached);
             }
@@ -737,16 +738,14 @@ impl<'a> SheetReader<'a> {
         Vec::new()
     }
 
-    /// One scalar input: find, parse, record. `key` is the full deck path for origins.
-    fn read_row(&self, r: &Row, hits: Option<&[Hit]>, key: String, c: &mut Collected) {
-        let found;
-        let hits = match hits {
-            Some(h) => h,
-            None => {
-                found = self.find_label(r.labels());
-                &found
-            }
-        };
+    /// One scalar input outside the stage blocks: find its label, then read it.
+    fn read_row(&self, r: &Row, c: &mut Collected) {
+        let hits = self.find_label(r.labels());
+        self.read_row_at(r, &hits, r.key.clone(), c);
+    }
+
+    /// One scalar input at its label hits: parse, record. `key` is the full deck path.
+    fn read_row_at(&self, r: &Row, hits: &[Hit], key: String, c: &mut Collected) {
         let Some(hit) = hits.first() else {
             if r.is_required_input() {
                 c.problems
@@ -901,9 +900,9 @@ impl<'a> SheetReader<'a> {
                 .push(self.problem("phases", None, &table_searched(t), table_missing(t)));
             return flown;
         };
-        self.table_origin(t, &hit, "phases", c);
         self.check_phase_numbers(t, &hit, c);
         let rows = self.read_table_rows(t, &hit, "phases", "the phase table", c);
+        self.record_table(t, &hit, "phases", rows.len(), c);
         if rows.len() != PHASE_COUNT {
             return flown;
         }
@@ -932,7 +931,7 @@ impl<'a> SheetReader<'a> {
             return;
         };
         for (i, id) in (0u32..).zip(PhaseId::all()) {
-            let at = CellRef::new(hit.anchor.row + 1 + i, k);
+            let at = CellRef::new(hit.anchor.row, k).down(1 + i);
             let Some(text) = self.grid.text(at) else {
                 continue;
             };
@@ -954,8 +953,8 @@ impl<'a> SheetReader<'a> {
         let Some(hit) = self.find_tables(t).into_iter().next() else {
             return;
         };
-        self.table_origin(t, &hit, "wind.profile", c);
         let rows = self.read_table_rows(t, &hit, "wind.profile", "the wind table", c);
+        self.record_table(t, &hit, "wind.profile", rows.len(), c);
         let profile = Json::Array(rows.into_iter().map(Json::Object).collect());
         set_path(&mut c.json, "wind.profile", profile);
     }
@@ -1000,13 +999,18 @@ impl<'a> SheetReader<'a> {
         out
     }
 
-    /// The table's own origin: its header cell.
-    fn table_origin(&self, t: &Table, hit: &TableHit, key: &str, c: &mut Collected) {
+    /// A table read: its origin (the header cell) and a found entry with its row count.
+    fn record_table(&self, t: &Table, hit: &TableHit, key: &str, rows: usize, c: &mut Collected) {
         let label = self.grid.text(hit.anchor).unwrap_or(&t.anchor);
-        c.origins.insert(
-            key.to_string(),
-            format!("{} ({})", self.cell_name(hit.anchor), label),
-        );
+        let cell = self.cell_name(hit.anchor);
+        c.origins
+            .insert(key.to_string(), format!("{cell} ({label})"));
+        c.found.push(FoundInput {
+            key: key.to_string(),
+            label: label.to_string(),
+            cell,
+            value: format!("{rows} rows"),
+        });
     }
 
     /// The data rows under a table's header: until the first empty row, or the fixed count.
@@ -1039,19 +1043,16 @@ impl<'a> SheetReader<'a> {
             .find(|col| col.class == Class::Label && !col.is_spacer())
             .and_then(|col| hit.columns.get(&col.id).copied());
         let mut rows = Vec::new();
-        let mut row = hit.anchor.row + 1;
-        while row <= self.grid.last_row && t.rows.is_none_or(|n| rows.len() < n) {
-            let blank = inputs
-                .iter()
-                .map(|(_, k)| *k)
-                .chain(label_col)
-                .all(|k| self.grid.is_blank(CellRef::new(row, k)));
-            if blank {
+        for row in hit.anchor.row.saturating_add(1)..=self.grid.last_row {
+            if t.rows.is_some_and(|n| rows.len() >= n) {
+                break;
+            }
+            let mut cols = inputs.iter().map(|(_, k)| *k).chain(label_col);
+            if cols.all(|k| self.grid.is_blank(CellRef::new(row, k))) {
                 break;
             }
             let index = rows.len();
             rows.push(self.read_table_row(&inputs, row, index, (key, what), c));
-            row += 1;
         }
         if let Some(n) = t.rows.filter(|n| rows.len() < *n) {
             c.problems.push(self.problem(
@@ -1223,7 +1224,7 @@ impl<'a> SheetReader<'a> {
                 .get(&(n, r.key.clone()))
                 .map_or(&[][..], Vec::as_slice);
             let before = sc.problems.len();
-            self.read_row(r, Some(found), format!("stages[{i}].{}", r.key), sc);
+            self.read_row_at(r, found, format!("stages[{i}].{}", r.key), sc);
             for p in &mut sc.problems[before..] {
                 p.label = format!("stage {n} {}", p.label);
             }
@@ -1242,8 +1243,8 @@ impl<'a> SheetReader<'a> {
                 anchor,
                 columns: self.table_columns(t, anchor),
             };
-            self.table_origin(t, &hit, &key, sc);
             let rows = self.read_table_rows(t, &hit, &key, &what, sc);
+            self.record_table(t, &hit, &key, rows.len(), sc);
             sc.json.insert(
                 t.key.clone(),
                 Json::Array(rows.into_iter().map(Json::Object).collect()),

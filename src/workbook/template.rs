@@ -264,7 +264,12 @@ impl<'a> Plan<'a> {
         note: String,
     ) -> Result<(), XlsxError> {
         let l = self.layout;
-        ws.write_string_with_format(at.row, at.col, &r.label, &class_format(l, Class::Label))?;
+        let mut label = class_format(l, Class::Label);
+        if let Some(h) = r.height {
+            ws.set_row_height(at.row, h)?;
+            label = label.set_text_wrap();
+        }
+        ws.write_string_with_format(at.row, at.col, &r.label, &label)?;
         let v = at.right(1);
         let fmt = value_format(l, r.class, r.format.as_deref());
         let formula = match scope.stage {
@@ -356,6 +361,9 @@ impl<'a> Plan<'a> {
         let header = class_format(l, Class::Header);
         let rows = self.table_rows(t, stage);
         let count = t.rows.unwrap_or(rows.len());
+        if let Some(h) = t.header_height {
+            ws.set_row_height(at.row, h)?;
+        }
         for (k, c) in (0u16..).zip(&t.columns) {
             if c.is_spacer() {
                 continue;
@@ -364,17 +372,13 @@ impl<'a> Plan<'a> {
             ws.write_string_with_format(at.row, col, &c.header, &header)?;
             let fmt = value_format(l, c.class, c.format.as_deref());
             for row in 0..count {
-                let cell = CellRef::new(at.row + 1 + row as u32, col);
-                let scope = Scope {
-                    stage,
-                    table: Some(TableScope {
-                        table: t,
-                        at,
-                        row,
-                        count,
-                    }),
+                let here = TableScope {
+                    table: t,
+                    at,
+                    row,
+                    count,
                 };
-                self.write_table_cell(ws, t, c, cell, rows.get(row), scope, &fmt)?;
+                self.write_table_cell(ws, (k, c), rows.get(row), stage, here, &fmt)?;
             }
             for spare in 0..t.spare_rows {
                 let r = at.row + 1 + count as u32 + spare;
@@ -384,18 +388,19 @@ impl<'a> Plan<'a> {
         Ok(())
     }
 
-    #[allow(clippy::too_many_arguments)]
+    /// One data cell of column `k`: an input from the deck's row, a phase label, or a computed
+    /// cell (formula and value).
     fn write_table_cell(
         &self,
         ws: &mut Worksheet,
-        t: &Table,
-        c: &Column,
-        cell: CellRef,
+        (k, c): (u16, &Column),
         row: Option<&Json>,
-        scope: Scope,
+        stage: Option<usize>,
+        here: TableScope,
         fmt: &Format,
     ) -> Result<(), XlsxError> {
-        let index = scope.table.map_or(0, |s| s.row);
+        let index = here.row;
+        let cell = here.at.right(k).down(1 + index as u32);
         match (c.class, &c.field) {
             (Class::Input, Some(field)) => {
                 let v = row
@@ -413,8 +418,12 @@ impl<'a> Plan<'a> {
                 )
             }
             _ => {
-                let value = self.computed_table_cell(&t.key, &c.id, scope.stage, index);
-                let formula = scope.table.and_then(|s| c.formula_for_row(s.row, s.count));
+                let value = self.computed_table_cell(&here.table.key, &c.id, stage, index);
+                let formula = c.formula_for_row(index, here.count);
+                let scope = Scope {
+                    stage,
+                    table: Some(here),
+                };
                 self.write_computed(ws, cell, formula, &value, scope, fmt)
             }
         }
@@ -829,6 +838,7 @@ fn write_headers(
     for (k, h) in (0u16..).zip(headers) {
         ws.write_string_with_format(at.row, at.col + k, h, &header)?;
     }
+    ws.set_row_height(at.row, l.launcher_angles.header_height)?;
     Ok(())
 }
 
