@@ -1,1 +1,7 @@
-fn main() {}
+//! The `skyaero` binary: see `skyaero --help`.
+
+mod cli;
+
+fn main() -> std::process::ExitCode {
+    cli::main()
+}

@@ -5,6 +5,7 @@
 
 pub mod history;
 pub mod sheet;
+pub mod workbook;
 
 use history::{Column, EventValues, History};
 use serde::Serialize;

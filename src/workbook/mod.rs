@@ -4,7 +4,40 @@
 
 pub mod atomic;
 pub mod charts;
+pub mod comparison;
 pub mod layout;
+pub mod range;
 pub mod read;
 pub mod template;
 pub mod write;
+
+use crate::compare::Comparison;
+use crate::sim::Flight;
+use crate::Deck;
+use anyhow::Result;
+use rust_xlsxwriter::Workbook;
+use std::path::Path;
+
+/// The output workbook of a run: Input (the deck in the template layout, so it runs again to
+/// the same flight), launcher angles, Solution, Critical Events, Phases, Chart Data and Charts;
+/// written atomically and never over one of `inputs`.
+pub fn write_output(output: &Path, inputs: &[&Path], deck: &Deck, flight: &Flight) -> Result<()> {
+    let mut wb = Workbook::new();
+    template::add_input_sheets(&mut wb, deck)?;
+    write::add_flight_sheets(&mut wb, deck, flight)?;
+    atomic::save_workbook(&mut wb, output, inputs)
+}
+
+/// A workbook holding only the deck's Input sheets (what `convert --into` writes).
+pub fn write_input_workbook(output: &Path, inputs: &[&Path], deck: &Deck) -> Result<()> {
+    let mut wb = Workbook::new();
+    template::add_input_sheets(&mut wb, deck)?;
+    atomic::save_workbook(&mut wb, output, inputs)
+}
+
+/// The `compare -o` workbook.
+pub fn write_comparison(output: &Path, inputs: &[&Path], c: &Comparison) -> Result<()> {
+    let mut wb = Workbook::new();
+    comparison::add_comparison_sheet(&mut wb, c)?;
+    atomic::save_workbook(&mut wb, output, inputs)
+}

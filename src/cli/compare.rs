@@ -1,0 +1,62 @@
+//! `skyaero compare`: exit 0 within tolerance, 1 outside, 2 on unreadable input (issue 4).
+
+use skyaero::compare::workbook::compare_workbook;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `skyaero compare`.
+#[derive(Debug, clap::Args)]
+#[command(after_help = "Examples:\n  skyaero compare vba-run.xlsm\n  \
+skyaero compare vba-run.xlsm --ours vba-run.skyaero.xlsx --tol-rel 1e-2 --json\n  \
+skyaero compare vba-run.xlsm -o comparison.xlsx\n\n\
+Exit status: 0 within tolerance, 1 outside, 2 unreadable input.")]
+pub struct Args {
+    /// A workbook SKYAERO's VBA has run: its Input and Solution sheets.
+    vba_workbook: PathBuf,
+    /// Compare with this skyaero output instead of flying the inputs in VBA-compatible mode.
+    #[arg(long)]
+    ours: Option<PathBuf>,
+    /// Relative tolerance.
+    #[arg(long, default_value_t = 1e-3)]
+    tol_rel: f64,
+    /// Print the comparison as JSON.
+    #[arg(long)]
+    json: bool,
+    /// Also write the comparison as a workbook sheet.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+}
+
+/// Run the subcommand.
+pub fn run(a: Args) -> ExitCode {
+    let c = match compare_workbook(&a.vba_workbook, a.ours.as_deref(), a.tol_rel) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let text = if a.json {
+        serde_json::to_string_pretty(&c).unwrap_or_default() + "\n"
+    } else {
+        c.render()
+    };
+    // A closed pipe is the reader's choice; the exit status still reports the comparison.
+    let _ = std::io::Write::write_all(&mut std::io::stdout().lock(), text.as_bytes());
+    if let Some(out) = &a.output {
+        let mut inputs = vec![a.vba_workbook.as_path()];
+        if let Some(o) = &a.ours {
+            inputs.push(o);
+        }
+        if let Err(e) = skyaero::workbook::write_comparison(out, &inputs, &c) {
+            eprintln!("error: {e:#}");
+            return ExitCode::from(2);
+        }
+        eprintln!("wrote {}", out.display());
+    }
+    if c.ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
+}

@@ -1,0 +1,284 @@
+//! `skyaero convert thrust|drag`: motor and drag files (or a table inside an old workbook) into
+//! SKYAERO tables, printed as CSV or put into a stage of a workbook.
+
+use anyhow::{bail, Context, Result};
+use skyaero::convert::{
+    drag_table_csv, parse_drag_csv, parse_thrust_csv, read_drag_file, read_thrust_file,
+    select_motor, thrust_table_csv, BaseGeometry, CdKind, DragCurve, DragOptions, ThrustCurve,
+};
+use skyaero::workbook::read::read_deck_file;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// The two converters.
+#[derive(Debug, clap::Subcommand)]
+pub enum Command {
+    /// A thrust curve (.eng, .rse, .csv, or a workbook table with --from) into lbf.
+    #[command(
+        after_help = "Examples:\n  skyaero convert thrust AeroTech_M1939W.eng\n  \
+skyaero convert thrust motors.eng --motor K1000T --into my-rocket.xlsx --stage 1 -o my-rocket-k1000.xlsx\n  \
+skyaero convert thrust old.xls --from 'Motor!A1:B40'"
+    )]
+    Thrust(ThrustArgs),
+    /// A drag curve (plain, RASAero II or OpenRocket CSV, or a workbook table) into Mach, Cd, Cp_base.
+    #[command(
+        after_help = "Examples:\n  skyaero convert drag rasaero-export.csv\n  \
+skyaero convert drag cd.csv --into my-rocket.xlsx --stage 1 -o my-rocket-new-drag.xlsx\n  \
+skyaero convert drag 'DRAG COEFFICIENT3.2.xls' --from 'Output!A5:C60'"
+    )]
+    Drag(DragArgs),
+}
+
+/// Where a converted table goes, shared by both converters.
+#[derive(Debug, clap::Args)]
+pub struct Target {
+    /// Put the table into this workbook (or deck) instead of printing CSV.
+    #[arg(long, requires_all = ["stage", "output"])]
+    into: Option<PathBuf>,
+    /// Stage number 1..=3 for --into.
+    #[arg(long, value_parser = clap::value_parser!(u8).range(1..=3))]
+    stage: Option<u8>,
+    /// The new workbook (.xlsx) for --into; never the --into file itself.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Take the table from a workbook range ('Sheet!A1:C40') or a whole sheet ('Sheet').
+    #[arg(long, value_name = "SHEET!RANGE")]
+    from: Option<String>,
+}
+
+/// Arguments of `convert thrust`.
+#[derive(Debug, clap::Args)]
+pub struct ThrustArgs {
+    /// The motor file.
+    file: PathBuf,
+    /// Which motor of a multi-motor file.
+    #[arg(long)]
+    motor: Option<String>,
+    /// The curve is sea-level thrust (manufacturers' data; the default).
+    #[arg(long, conflicts_with = "vacuum")]
+    sea_level: bool,
+    /// The curve is vacuum thrust.
+    #[arg(long)]
+    vacuum: bool,
+    #[command(flatten)]
+    target: Target,
+}
+
+/// Arguments of `convert drag`.
+#[derive(Debug, clap::Args)]
+pub struct DragArgs {
+    /// The drag file.
+    file: PathBuf,
+    /// The single Cd column is power-off Cd (converted with --cp-base and the stage's A_e, S_ref).
+    #[arg(long)]
+    power_off: bool,
+    /// Base pressure coefficient for every row when the file has none.
+    #[arg(long)]
+    cp_base: Option<f64>,
+    /// Nozzle exit area, ft² (for power-off conversion without --into).
+    #[arg(long)]
+    exit_area_ft2: Option<f64>,
+    /// Reference area, ft² (for power-off conversion without --into).
+    #[arg(long)]
+    sref_ft2: Option<f64>,
+    #[command(flatten)]
+    target: Target,
+}
+
+/// Run a converter.
+pub fn run(cmd: Command) -> Result<()> {
+    match cmd {
+        Command::Thrust(a) => thrust(a),
+        Command::Drag(a) => drag(a),
+    }
+}
+
+fn thrust(a: ThrustArgs) -> Result<()> {
+    let curves = match &a.target.from {
+        Some(spec) => vec![parse_thrust_csv(
+            &range_csv(&a.file, spec)?,
+            &source(&a.file, spec),
+        )?],
+        None => read_thrust_file(&a.file)?,
+    };
+    let curve = select_motor(curves, a.motor.as_deref())?;
+    report_motor(&curve);
+    let Some(into) = &a.target.into else {
+        std::io::stdout()
+            .lock()
+            .write_all(thrust_table_csv(&curve).as_bytes())?;
+        return Ok(());
+    };
+    let (stage, output) = stage_and_output(&a.target)?;
+    let mut deck = read_deck_file(into)
+        .with_context(|| format!("cannot read {}", into.display()))?
+        .deck;
+    let s = stage_mut(&mut deck, stage)?;
+    s.thrust = curve.points.clone();
+    s.motor_name = curve.motor_name.clone();
+    s.thrust_is_vacuum = a.vacuum;
+    if let Some(wp) = curve.stated.propellant_weight_lb {
+        if (wp - s.propellant_weight_lb).abs() > 0.01 * wp {
+            eprintln!(
+                "warning: the motor file states {wp:.3} lb of propellant but stage {stage} has W_p = {:.3} lb; \
+                 Isp is ∫T dt / W_p, so check W_p",
+                s.propellant_weight_lb
+            );
+        }
+    }
+    write_deck(&output, &[&a.file, into], &deck, stage, "thrust")
+}
+
+fn drag(a: DragArgs) -> Result<()> {
+    let mut options = DragOptions {
+        kind: if a.power_off {
+            CdKind::PowerOff
+        } else {
+            CdKind::PowerOn
+        },
+        cp_base: a.cp_base,
+        geometry: match (a.exit_area_ft2, a.sref_ft2) {
+            (Some(e), Some(s)) => Some(BaseGeometry {
+                exit_area_ft2: e,
+                sref_ft2: s,
+            }),
+            _ => None,
+        },
+    };
+    let deck = match &a.target.into {
+        Some(into) => Some(
+            read_deck_file(into)
+                .with_context(|| format!("cannot read {}", into.display()))?
+                .deck,
+        ),
+        None => None,
+    };
+    if let (Some(deck), Some(n), None) = (&deck, a.target.stage, options.geometry) {
+        if let Some(s) = deck.stage(usize::from(n)) {
+            options.geometry = Some(BaseGeometry {
+                exit_area_ft2: s.nozzle_exit_area_ft2,
+                sref_ft2: s.reference_area_ft2,
+            });
+        }
+    }
+    let curve: DragCurve = match &a.target.from {
+        Some(spec) => parse_drag_csv(&range_csv(&a.file, spec)?, &source(&a.file, spec), &options)?,
+        None => read_drag_file(&a.file, &options)?,
+    };
+    for w in &curve.warnings {
+        eprintln!("warning: {w}");
+    }
+    eprintln!(
+        "{}: {} rows, Mach {:.3} to {:.3}",
+        a.file.display(),
+        curve.points.len(),
+        curve.points.first().map_or(f64::NAN, |p| p.mach),
+        curve.points.last().map_or(f64::NAN, |p| p.mach)
+    );
+    let (Some(mut deck), Some(into)) = (deck, &a.target.into) else {
+        std::io::stdout()
+            .lock()
+            .write_all(drag_table_csv(&curve).as_bytes())?;
+        return Ok(());
+    };
+    let (stage, output) = stage_and_output(&a.target)?;
+    stage_mut(&mut deck, stage)?.drag = curve.points.clone();
+    write_deck(&output, &[&a.file, into], &deck, stage, "drag")
+}
+
+/// The motor's facts as the file states them and as the table integrates them.
+fn report_motor(c: &ThrustCurve) {
+    let i = c.integrated();
+    let s = &c.stated;
+    let show = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.3}"));
+    eprintln!("motor {}", c.motor_name);
+    eprintln!("  {:<28} {:>14} {:>14}", "", "file states", "table gives");
+    eprintln!(
+        "  {:<28} {:>14} {:>14.3}",
+        "total impulse, lbf·s",
+        show(s.total_impulse_lbf_s),
+        i.total_impulse_lbf_s
+    );
+    eprintln!(
+        "  {:<28} {:>14} {:>14.3}",
+        "burn time, s",
+        show(s.burn_time_s),
+        i.burn_time_s
+    );
+    eprintln!(
+        "  {:<28} {:>14} {:>14.3}",
+        "average thrust, lbf",
+        show(s.average_thrust_lbf),
+        i.average_thrust_lbf
+    );
+    eprintln!(
+        "  {:<28} {:>14} {:>14.3}",
+        "peak thrust, lbf",
+        show(s.peak_thrust_lbf),
+        i.peak_thrust_lbf
+    );
+    eprintln!(
+        "  {:<28} {:>14} {:>14}",
+        "propellant weight, lb",
+        show(s.propellant_weight_lb),
+        "—"
+    );
+    for d in c.discrepancies() {
+        eprintln!("warning: {d}");
+    }
+}
+
+fn stage_and_output(t: &Target) -> Result<(usize, PathBuf)> {
+    match (t.stage, &t.output) {
+        (Some(s), Some(o)) => Ok((usize::from(s), o.clone())),
+        _ => bail!("--into needs --stage N and -o OUTPUT.xlsx"),
+    }
+}
+
+fn stage_mut(deck: &mut skyaero::Deck, n: usize) -> Result<&mut skyaero::deck::Stage> {
+    let have = deck.stages.len();
+    if n > have + 1 {
+        bail!(
+            "the workbook has {have} stage table(s); fill stage {} first",
+            have + 1
+        );
+    }
+    if n == have + 1 {
+        let template = deck
+            .stages
+            .last()
+            .cloned()
+            .context("the workbook has no stage table")?;
+        deck.stages.push(template);
+    }
+    Ok(&mut deck.stages[n - 1])
+}
+
+fn write_deck(
+    output: &Path,
+    inputs: &[&Path],
+    deck: &skyaero::Deck,
+    stage: usize,
+    what: &str,
+) -> Result<()> {
+    skyaero::workbook::write_input_workbook(output, inputs, deck)?;
+    eprintln!(
+        "wrote {} with the {what} table in stage {stage}",
+        output.display()
+    );
+    Ok(())
+}
+
+fn source(file: &Path, spec: &str) -> String {
+    format!("{}[{spec}]", file.display())
+}
+
+/// A workbook range as CSV text, so the file parsers read it with their own header logic.
+fn range_csv(file: &Path, spec: &str) -> Result<String> {
+    let rows = skyaero::workbook::range::read_range(file, spec)?;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for row in rows {
+        w.write_record(&row)?;
+    }
+    Ok(String::from_utf8_lossy(&w.into_inner()?).into_owned())
+}

@@ -1,0 +1,65 @@
+//! The `skyaero` command line (clap): thin subcommands that parse arguments, call the library and
+//! report. Every error reaches the user as one clear message and a non-zero exit status.
+
+mod compare;
+mod convert;
+mod inspect;
+mod run;
+mod template;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Run SKYAERO sounding-rocket trajectory workbooks natively.
+#[derive(Debug, Parser)]
+#[command(name = "skyaero", version, about, long_about = None)]
+#[command(
+    after_help = "Example:\n  skyaero run samples/manual-single-stage.xlsx\n  skyaero template -o my-rocket.xlsx"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Fly a workbook (or a JSON/TOML deck) and write the Solution, events and charts.
+    Run(run::Args),
+    /// List every input found in a workbook, the derived constants and warnings.
+    Inspect(inspect::Args),
+    /// Write the input template pre-filled with the manual's example rocket.
+    Template(template::Args),
+    /// Convert motor thrust curves and drag curves into SKYAERO tables.
+    #[command(subcommand)]
+    Convert(convert::Command),
+    /// Cross-check against a workbook SKYAERO's VBA has already run.
+    Compare(compare::Args),
+}
+
+/// Parse the command line and run it.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run(a) => run::run(a),
+        Command::Inspect(a) => inspect::run(a),
+        Command::Template(a) => template::run(a),
+        Command::Convert(c) => convert::run(c),
+        Command::Compare(a) => return compare::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        // A closed pipe (`skyaero inspect x.xlsx | head`) is the reader's choice, not an error.
+        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}

@@ -1,0 +1,119 @@
+//! `skyaero run`: read a deck, fly it, write the output workbook (and JSON / CSV on request).
+
+use anyhow::{bail, Context, Result};
+use skyaero::deck::EventMode;
+use skyaero::workbook::atomic::write_atomically;
+use skyaero::workbook::read::read_deck_file;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `skyaero run`.
+#[derive(Debug, clap::Args)]
+#[command(
+    after_help = "Examples:\n  skyaero run samples/manual-single-stage.xlsx\n  \
+skyaero run my-rocket.xlsm -o results.xlsx --json - --csv out/\n  \
+skyaero run old-vba-run.xlsx --vba-compatible"
+)]
+pub struct Args {
+    /// Input: .xlsx, .xlsm, .xls, .ods workbook, or a .json/.toml deck.
+    input: PathBuf,
+    /// Output workbook [default: <input stem>.skyaero.xlsx beside the input].
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Also write the JSON summary to FILE, or to standard output with "-".
+    #[arg(long, value_name = "FILE|-")]
+    json: Option<PathBuf>,
+    /// Also write solution.csv and events.csv into DIR.
+    #[arg(long, value_name = "DIR")]
+    csv: Option<PathBuf>,
+    /// Time events as SKYAERO's VBA does (end of step, the slides' estimates, two-layer air).
+    #[arg(long)]
+    vba_compatible: bool,
+}
+
+/// `<stem>.skyaero.xlsx` beside the input.
+pub fn default_output(input: &Path) -> PathBuf {
+    let stem = input
+        .file_stem()
+        .map_or_else(|| "skyaero".into(), |s| s.to_string_lossy().into_owned());
+    input.with_file_name(format!("{stem}.skyaero.xlsx"))
+}
+
+/// Run the subcommand.
+pub fn run(args: Args) -> Result<()> {
+    let started = std::time::Instant::now();
+    let read = read_deck_file(&args.input)
+        .with_context(|| format!("cannot read {}", args.input.display()))?;
+    let mut deck = read.deck;
+    if args.vba_compatible {
+        deck.options.event_mode = EventMode::VbaCompatible;
+    }
+    let flight =
+        skyaero::run(&deck).with_context(|| format!("cannot fly {}", args.input.display()))?;
+    let output = args
+        .output
+        .clone()
+        .unwrap_or_else(|| default_output(&args.input));
+    if output
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+        != Some("xlsx")
+    {
+        bail!(
+            "the output workbook must be an .xlsx file, got {}",
+            output.display()
+        );
+    }
+    skyaero::workbook::write_output(&output, &[&args.input], &deck, &flight)?;
+    let to_stdout = args.json.as_deref() == Some(Path::new("-"));
+    if let Some(json) = &args.json {
+        let text = skyaero::report::summary_json(&flight);
+        if to_stdout {
+            writeln!(std::io::stdout().lock(), "{text}")?;
+        } else {
+            write_atomically(json, &[&args.input], text.as_bytes())?;
+        }
+    }
+    if let Some(dir) = &args.csv {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        let solution = skyaero::report::solution_csv(&flight)?;
+        let events = skyaero::report::events_csv(&flight)?;
+        write_atomically(
+            &dir.join("solution.csv"),
+            &[&args.input],
+            solution.as_bytes(),
+        )?;
+        write_atomically(&dir.join("events.csv"), &[&args.input], events.as_bytes())?;
+    }
+    let mut out: Box<dyn Write> = if to_stdout {
+        Box::new(std::io::stderr())
+    } else {
+        Box::new(std::io::stdout())
+    };
+    let a = &flight.apogee;
+    let i = &flight.impact;
+    writeln!(out, "{}: {}", args.input.display(), deck.title)?;
+    writeln!(
+        out,
+        "  apogee {:.1} ft MSL at {:.3} s, range {:.1} ft",
+        a.altitude_ft, a.time_s, a.range_ft
+    )?;
+    writeln!(
+        out,
+        "  impact at {:.3} s, range {:.1} ft, {:.1} ft/s",
+        i.time_s, i.range_ft, i.velocity_fps
+    )?;
+    for w in read.warnings.iter().chain(&flight.warnings) {
+        writeln!(out, "  warning: {w}")?;
+    }
+    writeln!(
+        out,
+        "  wrote {} ({} Solution rows) in {:.1} ms",
+        output.display(),
+        flight.rows.len(),
+        started.elapsed().as_secs_f64() * 1e3
+    )?;
+    Ok(())
+}

@@ -1,0 +1,115 @@
+//! A table taken from any workbook calamine opens — `Sheet!A1:C40` or a whole sheet — as rows of
+//! text, so the converters can read thrust and drag sheets inside old workbooks (issue 4).
+
+use anyhow::{bail, Context, Result};
+use calamine::{open_workbook_auto, Data, Reader};
+use std::path::Path;
+
+/// Parse "A1" into 0-based (row, column).
+fn cell_ref(a1: &str) -> Option<(u32, u32)> {
+    let a1 = a1.trim().replace('$', "");
+    let split = a1.find(|c: char| c.is_ascii_digit())?;
+    let (letters, digits) = a1.split_at(split);
+    if letters.is_empty() || !letters.chars().all(|c| c.is_ascii_alphabetic()) {
+        return None;
+    }
+    let col = letters
+        .to_ascii_uppercase()
+        .bytes()
+        .try_fold(0u32, |acc, b| {
+            acc.checked_mul(26)?.checked_add(u32::from(b - b'A' + 1))
+        })?;
+    let row: u32 = digits.parse().ok()?;
+    Some((row.checked_sub(1)?, col.checked_sub(1)?))
+}
+
+/// Split `'Sheet name'!A1:C40` into the sheet and the optional corners.
+fn parse_spec(spec: &str) -> Result<(String, Option<((u32, u32), (u32, u32))>)> {
+    let (sheet, range) = match spec.rsplit_once('!') {
+        Some((s, r)) => (s, Some(r)),
+        None => (spec, None),
+    };
+    let sheet = sheet.trim().trim_matches('\'').to_string();
+    if sheet.is_empty() {
+        bail!("'{spec}': expected SHEET!A1:C40 or a sheet name");
+    }
+    let corners = match range {
+        None => None,
+        Some(r) => {
+            let (a, b) = r.split_once(':').unwrap_or((r, r));
+            match (cell_ref(a), cell_ref(b)) {
+                (Some(a), Some(b)) => {
+                    Some(((a.0.min(b.0), a.1.min(b.1)), (a.0.max(b.0), a.1.max(b.1))))
+                }
+                _ => bail!("'{spec}': '{r}' is not a cell range like A1:C40"),
+            }
+        }
+    };
+    Ok((sheet, corners))
+}
+
+fn cell_text(d: &Data) -> String {
+    match d {
+        Data::Empty => String::new(),
+        Data::Float(f) => format!("{f}"),
+        Data::Int(i) => i.to_string(),
+        Data::Bool(b) => b.to_string().to_uppercase(),
+        other => other.to_string(),
+    }
+}
+
+/// The rows of a workbook table as text (trailing empty rows dropped).
+pub fn read_range(file: &Path, spec: &str) -> Result<Vec<Vec<String>>> {
+    let (sheet, corners) = parse_spec(spec)?;
+    let mut wb = open_workbook_auto(file)
+        .with_context(|| format!("cannot open {} as a workbook", file.display()))?;
+    let names = wb.sheet_names();
+    let Some(name) = names
+        .iter()
+        .find(|n| n.trim().eq_ignore_ascii_case(&sheet))
+        .cloned()
+    else {
+        bail!(
+            "{}: no sheet '{sheet}' (sheets: {})",
+            file.display(),
+            names.join(", ")
+        );
+    };
+    let range = wb
+        .worksheet_range(&name)
+        .with_context(|| format!("{}: cannot read sheet '{name}'", file.display()))?;
+    let range = match corners {
+        Some((a, b)) => range.range(a, b),
+        None => range,
+    };
+    let mut rows: Vec<Vec<String>> = range
+        .rows()
+        .map(|r| r.iter().map(cell_text).collect())
+        .collect();
+    while rows.last().is_some_and(|r| r.iter().all(String::is_empty)) {
+        rows.pop();
+    }
+    if rows.is_empty() {
+        bail!("{}: {spec} is empty", file.display());
+    }
+    Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn specs() {
+        assert_eq!(cell_ref("A1"), Some((0, 0)));
+        assert_eq!(cell_ref("$C$40"), Some((39, 2)));
+        assert_eq!(cell_ref("AA10"), Some((9, 26)));
+        assert_eq!(cell_ref("10"), None);
+        assert_eq!(cell_ref("A0"), None);
+        let (s, c) = parse_spec("'Drag Data'!B2:C9").unwrap();
+        assert_eq!(s, "Drag Data");
+        assert_eq!(c, Some(((1, 1), (8, 2))));
+        assert!(parse_spec("Motor").unwrap().1.is_none());
+        assert!(parse_spec("X!A1:ZZ").is_err());
+    }
+}

@@ -1,0 +1,165 @@
+//! `compare` on workbooks written the way VBA SKYAERO writes them: an Input sheet and a Solution
+//! sheet with its own title and header row and the critical-event values at the far right.
+
+use rust_xlsxwriter::Workbook;
+use skyaero::compare::workbook::compare_workbook;
+use skyaero::deck::example::manual_single_stage;
+use skyaero::deck::EventMode;
+use std::path::Path;
+use std::process::Command;
+
+const HEADERS: [&str; 17] = [
+    "TALO (sec)",
+    "Vertical Velocity (ft/s)",
+    "Inertial Horizontal Velocity (ft/s)",
+    "Relative Horizontal Velocity (ft/s)",
+    "Range (ft)",
+    "Mass (sl)",
+    "Altitude (ft)",
+    "Wind (ft/s)",
+    "Correction Factor",
+    "Simulated Wind (ft/s)",
+    "Phase",
+    "Flight Path Angle (deg)",
+    "Acceleration (ft/s^2)",
+    "Thrust (lb)",
+    "Drag (lb)",
+    "Mach Number",
+    "Dynamic Pressure (lb/ft^2)",
+];
+
+/// A VBA-style workbook of the manual deck's VBA-compatible flight, with `perturb(row, col)`
+/// applied to the Solution values.
+fn vba_workbook(path: &Path, perturb: impl Fn(usize, usize, f64) -> f64) {
+    let mut deck = manual_single_stage();
+    deck.options.event_mode = EventMode::VbaCompatible;
+    deck.options.print_interval_s = 0.0;
+    let f = skyaero::run(&deck).unwrap();
+    let mut wb = Workbook::new();
+    skyaero::workbook::template::add_input_sheets(&mut wb, &manual_single_stage()).unwrap();
+    let ws = wb.add_worksheet().set_name("Solution").unwrap();
+    ws.write_string(0, 0, "SKYAERO 7.6.1 Solution").unwrap();
+    for (c, h) in HEADERS.iter().enumerate() {
+        ws.write_string(2, c as u16, *h).unwrap();
+    }
+    for (i, r) in f.rows.iter().enumerate() {
+        let v = [
+            r.talo_s,
+            r.vz_fps,
+            r.vx_fps,
+            r.vxr_fps,
+            r.range_ft,
+            r.mass_slug,
+            r.altitude_ft,
+            r.wind_physical_fps,
+            r.wind_factor,
+            r.wind_simulated_fps,
+            f64::from(r.phase),
+            r.flight_path_deg,
+            r.acceleration_fps2,
+            r.thrust_lbf,
+            r.drag_lbf,
+            r.mach,
+            r.dynamic_pressure_psf,
+        ];
+        for (c, x) in v.iter().enumerate() {
+            ws.write_number(3 + i as u32, c as u16, perturb(i, c, *x))
+                .unwrap();
+        }
+    }
+    let ec = 20u16;
+    for (k, h) in ["Critical Event", "TALO", "Altitude", "Range"]
+        .iter()
+        .enumerate()
+    {
+        ws.write_string(2, ec + k as u16, *h).unwrap();
+    }
+    for (i, (label, name)) in [
+        ("Launcher Exit", "launcher_exit"),
+        ("Burnout", "burnout_1"),
+        ("Apogee", "apogee"),
+        ("Impact", "impact"),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let e = f.event(name).unwrap();
+        let r = 3 + i as u32;
+        ws.write_string(r, ec, *label).unwrap();
+        ws.write_number(r, ec + 1, e.time_s).unwrap();
+        ws.write_number(r, ec + 2, e.altitude_ft).unwrap();
+        ws.write_number(r, ec + 3, e.range_ft).unwrap();
+    }
+    wb.save(path).unwrap();
+}
+
+#[test]
+fn an_unperturbed_vba_run_passes() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("vba.xlsx");
+    vba_workbook(&p, |_, _, x| x);
+    let c = compare_workbook(&p, None, 1e-3).unwrap();
+    assert!(c.ok, "{}", c.render());
+    assert!(c.columns.len() >= 15, "{}", c.render());
+    assert_eq!(c.events.len(), 4, "{}", c.render());
+    let o = Command::new(env!("CARGO_BIN_EXE_skyaero"))
+        .args(["compare", p.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+}
+
+#[test]
+fn a_planted_difference_is_found_at_its_talo_and_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("vba.xlsx");
+    // Altitude (column 6) of Solution row 300 (sheet row 304) is 2 % high.
+    vba_workbook(&p, |i, c, x| if i == 300 && c == 6 { x * 1.02 } else { x });
+    let c = compare_workbook(&p, None, 1e-3).unwrap();
+    assert!(!c.ok);
+    let alt = c
+        .columns
+        .iter()
+        .find(|d| d.column == "altitude_ft")
+        .unwrap();
+    assert!(!alt.ok, "{}", c.render());
+    assert_eq!(alt.at_row, "Solution!A304");
+    let mut deck = manual_single_stage();
+    deck.options.event_mode = EventMode::VbaCompatible;
+    deck.options.print_interval_s = 0.0;
+    let f = skyaero::run(&deck).unwrap();
+    assert_eq!(alt.at_talo_s, f.rows[300].talo_s);
+    assert!(
+        c.columns
+            .iter()
+            .filter(|d| d.column != "altitude_ft")
+            .all(|d| d.ok),
+        "{}",
+        c.render()
+    );
+    let out = dir.path().join("cmp.xlsx");
+    let o = Command::new(env!("CARGO_BIN_EXE_skyaero"))
+        .args(["compare", p.to_str().unwrap(), "-o", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("OUTSIDE TOLERANCE"));
+    assert!(out.exists());
+}
+
+#[test]
+fn unreadable_input_exits_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("junk.xlsx");
+    std::fs::write(&p, b"not a workbook").unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_skyaero"))
+        .args(["compare", p.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+}
