@@ -606,6 +606,37 @@ fn files_that_are_not_workbooks_give_errors() {
 }
 
 #[test]
+fn labels_at_the_edges_of_the_sheet_give_errors_not_crashes() {
+    // Cells in the last row and column: no overflow, and no dense 17-billion-cell range.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("edges.xlsx");
+    let (last_row, last_col) = (1_048_575, 16_383);
+    let cells = [
+        (last_row, last_col, "Geodetic Latitude"),
+        (last_row, last_col - 3, "TRUE/FALSE"),
+        (last_row - 1, last_col, "Stage 2"),
+        (last_row, last_col - 1, "W_p"),
+        (last_row, 0, "Mach"),
+        (0, last_col, "Parameters"),
+        (1, last_col, "Initial Range"),
+    ];
+    save_sheets(
+        &[Sheet {
+            name: "Input".into(),
+            cells: cells
+                .iter()
+                .map(|(r, c, t)| (*r, *c, Data::String(t.to_string())))
+                .collect(),
+        }],
+        &path,
+    );
+    assert!(matches!(
+        read_deck_file(&path),
+        Err(ReadError::Inputs { .. })
+    ));
+}
+
+#[test]
 fn a_workbook_without_an_input_sheet_says_so() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("other.xlsx");

@@ -208,6 +208,8 @@ pub struct Normalise {
     pub value: Vec<String>,
     /// How many columns right of a label the reader looks for the value.
     pub value_search_columns: u16,
+    /// How many rows above a label the reader looks for its block's header row.
+    pub header_search_rows: u32,
 }
 
 /// A template column width, in Excel character units.

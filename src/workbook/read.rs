@@ -22,10 +22,11 @@
 
 use super::layout::{layout, CellRef, Class, Column, Kind, Layout, Row, Table};
 use crate::deck::{Deck, DeckError, PhaseId, PHASE_COUNT};
-use calamine::{open_workbook_auto, Data, Range, Reader};
+use calamine::{open_workbook_auto, Data, Range, Reader, Sheets, Xlsx, XlsxError};
 use serde_json::{Map, Value as Json};
 use std::collections::{BTreeMap, HashMap, HashSet};
 use std::fmt;
+use std::io::{Read, Seek};
 use std::path::Path;
 
 /// One input found in a workbook, for the user to check what was read.
@@ -202,7 +203,8 @@ fn read_workbook_file(path: &Path, shown: &str) -> Result<ReadResult, ReadError>
     validated(shown, deck, found, warnings)
 }
 
-/// The sheet named "Input" (any case or spacing), else the one with the most known labels.
+/// The sheet named "Input" (any case or spacing), else the one with the most known labels
+/// (sheets that cannot be loaded, such as chart sheets, count none).
 fn input_sheet(path: &Path, shown: &str) -> Result<Grid, ReadError> {
     let unreadable = |e: calamine::Error| ReadError::Unreadable {
         path: shown.to_string(),
@@ -213,14 +215,14 @@ fn input_sheet(path: &Path, shown: &str) -> Result<Grid, ReadError> {
     let names = wb.sheet_names();
     let wanted = squash(&l.sheet);
     if let Some(name) = names.iter().find(|n| squash(n) == wanted) {
-        let range = wb.worksheet_range(name).map_err(unreadable)?;
-        return Ok(Grid::from_range(name, &range));
+        return load_grid(&mut wb, name).map_err(unreadable);
     }
     let labels = known_labels(l);
     let mut best: Option<(usize, Grid)> = None;
     for name in &names {
-        let range = wb.worksheet_range(name).map_err(unreadable)?;
-        let grid = Grid::from_range(name, &range);
+        let Ok(grid) = load_grid(&mut wb, name) else {
+            continue;
+        };
         let score = grid.count_labels(l, &labels);
         if score > 0 && best.as_ref().is_none_or(|(s, _)| score > *s) {
             best = Some((score, grid));
@@ -230,6 +232,28 @@ fn input_sheet(path: &Path, shown: &str) -> Result<Grid, ReadError> {
         path: shown.to_string(),
         sheets: names.join(", "),
     })
+}
+
+/// One sheet's cells. An .xlsx/.xlsm sheet is streamed cell by cell, so a file with two cells
+/// at opposite corners of the sheet costs two cells, not calamine's dense 17-billion-cell range;
+/// the other formats come as calamine ranges.
+fn load_grid<RS: Read + Seek>(wb: &mut Sheets<RS>, name: &str) -> Result<Grid, calamine::Error> {
+    match wb {
+        Sheets::Xlsx(x) => xlsx_grid(x, name).map_err(calamine::Error::Xlsx),
+        other => other
+            .worksheet_range(name)
+            .map(|range| Grid::from_range(name, &range)),
+    }
+}
+
+fn xlsx_grid<RS: Read + Seek>(x: &mut Xlsx<RS>, name: &str) -> Result<Grid, XlsxError> {
+    let mut reader = x.worksheet_cells_reader(name)?;
+    let mut grid = Grid::empty(name);
+    while let Some(cell) = reader.next_cell()? {
+        let (row, col) = cell.get_position();
+        grid.insert(row, col, Data::from(cell.get_value().clone()));
+    }
+    Ok(grid)
 }
 
 /// Lower-case letters and digits only: how sheet names compare.
@@ -271,28 +295,35 @@ impl Grid {
             decode_padded_rows(&flat, width, leading)
                 .unwrap_or_else(|| flat.chunks(width.max(1)).map(<[&Data]>::to_vec).collect())
         };
-        let mut cells = BTreeMap::new();
-        let mut last_row = 0;
+        let mut grid = Grid::empty(name);
         for (r, row) in rows.iter().enumerate() {
             for (c, d) in row.iter().enumerate() {
-                if matches!(d, Data::Empty) {
-                    continue;
-                }
                 let row = u32::try_from(r).ok().and_then(|r| r.checked_add(start.0));
-                let col = u32::try_from(c)
-                    .ok()
-                    .and_then(|c| c.checked_add(start.1))
-                    .and_then(|c| u16::try_from(c).ok());
+                let col = u32::try_from(c).ok().and_then(|c| c.checked_add(start.1));
                 if let (Some(row), Some(col)) = (row, col) {
-                    cells.insert(CellRef::new(row, col), (*d).clone());
-                    last_row = last_row.max(row);
+                    grid.insert(row, col, (*d).clone());
                 }
             }
         }
+        grid
+    }
+
+    fn empty(name: &str) -> Grid {
         Grid {
             name: name.to_string(),
-            cells,
-            last_row,
+            cells: BTreeMap::new(),
+            last_row: 0,
+        }
+    }
+
+    /// Keep a non-empty cell (columns beyond what a sheet can have are dropped).
+    fn insert(&mut self, row: u32, col: u32, d: Data) {
+        if matches!(d, Data::Empty) {
+            return;
+        }
+        if let Ok(col) = u16::try_from(col) {
+            self.cells.insert(CellRef::new(row, col), d);
+            self.last_row = self.last_row.max(row);
         }
     }
 
@@ -872,7 +903,8 @@ impl<'a> SheetReader<'a> {
             let t = self.layout.normalise(text);
             words.iter().any(|w| self.layout.normalise(w) == t)
         };
-        for row in (0..label.row).rev() {
+        let top = label.row.saturating_sub(n.header_search_rows);
+        for row in (top..label.row).rev() {
             let at = CellRef::new(row, label.col);
             if self.grid.is_blank(at) {
                 continue;
