@@ -33,7 +33,7 @@ const HEADERS: [&str; 17] = [
 fn vba_workbook(path: &Path, perturb: impl Fn(usize, usize, f64) -> f64) {
     let mut deck = manual_single_stage();
     deck.options.event_mode = EventMode::VbaCompatible;
-    deck.options.print_interval_s = 0.0;
+    deck.options.print_interval_s = 0.05;
     let f = skyaero::run(&deck).unwrap();
     let mut wb = Workbook::new();
     skyaero::workbook::template::add_input_sheets(&mut wb, &manual_single_stage()).unwrap();
@@ -131,7 +131,7 @@ fn a_planted_difference_is_found_at_its_talo_and_column() {
     assert_eq!(alt.at_row, "Solution!A304");
     let mut deck = manual_single_stage();
     deck.options.event_mode = EventMode::VbaCompatible;
-    deck.options.print_interval_s = 0.0;
+    deck.options.print_interval_s = 0.05;
     let f = skyaero::run(&deck).unwrap();
     assert_eq!(alt.at_talo_s, f.rows[300].talo_s);
     assert!(

@@ -237,8 +237,8 @@ fn the_committed_template_is_what_write_template_produces() {
 
 #[test]
 fn the_template_is_reproducible() {
-    let a = template_workbook().save_to_buffer().unwrap();
-    let b = template_workbook().save_to_buffer().unwrap();
+    let a = template_workbook().unwrap().save_to_buffer().unwrap();
+    let b = template_workbook().unwrap().save_to_buffer().unwrap();
     assert_eq!(a, b);
 }
 

@@ -216,9 +216,10 @@ impl History {
             .map(|(_, v)| v.as_slice())
     }
 
-    /// Column `c` at TALO `t` by linear interpolation between the rows around it; at a TALO
-    /// that several rows share (an event), the last of them. `None` outside the history.
-    pub fn value_at(&self, c: Column, t: f64) -> Option<f64> {
+    /// Column `c` at TALO `t` by linear interpolation between the rows around it. Where several
+    /// rows share a TALO (the two sides of an event), `occurrence` picks among them (0 = the
+    /// first), clamped to the last. `None` outside the history.
+    pub fn value_at(&self, c: Column, t: f64, occurrence: usize) -> Option<f64> {
         let v = self.column(c)?;
         let n = self.talo_s.len();
         let first = *self.talo_s.first()?;
@@ -226,19 +227,20 @@ impl History {
         if !(t >= first - 1e-9 && t <= last + 1e-9) {
             return None;
         }
-        let upper = self.talo_s.partition_point(|&x| x <= t + 1e-12);
-        if upper == 0 {
-            return v.first().copied();
+        let lo = self.talo_s.partition_point(|&x| x < t - 1e-9);
+        let hi = self.talo_s.partition_point(|&x| x <= t + 1e-9);
+        if hi > lo {
+            return v.get((lo + occurrence).min(hi - 1)).copied();
         }
-        let i = upper - 1;
-        if (self.talo_s[i] - t).abs() <= 1e-9 || i + 1 >= n {
-            return v.get(i).copied();
+        // Strictly between rows lo-1 and lo.
+        if lo == 0 || lo >= n {
+            return None;
         }
         Some(crate::physics::table::lerp(
-            self.talo_s[i],
-            v[i],
-            self.talo_s[i + 1],
-            v[i + 1],
+            self.talo_s[lo - 1],
+            v[lo - 1],
+            self.talo_s[lo],
+            v[lo],
             t,
         ))
     }
@@ -287,10 +289,12 @@ mod tests {
             columns: vec![(Column::AltitudeFt, vec![0.0, 10.0, 12.0, 20.0])],
             row_labels: vec![],
         };
-        assert_eq!(h.value_at(Column::AltitudeFt, 0.5), Some(5.0));
-        assert_eq!(h.value_at(Column::AltitudeFt, 1.0), Some(12.0));
-        assert_eq!(h.value_at(Column::AltitudeFt, 1.5), Some(16.0));
-        assert_eq!(h.value_at(Column::AltitudeFt, 2.5), None);
-        assert_eq!(h.value_at(Column::Mach, 1.0), None);
+        assert_eq!(h.value_at(Column::AltitudeFt, 0.5, 0), Some(5.0));
+        assert_eq!(h.value_at(Column::AltitudeFt, 1.0, 0), Some(10.0));
+        assert_eq!(h.value_at(Column::AltitudeFt, 1.0, 1), Some(12.0));
+        assert_eq!(h.value_at(Column::AltitudeFt, 1.0, 5), Some(12.0));
+        assert_eq!(h.value_at(Column::AltitudeFt, 1.5, 0), Some(16.0));
+        assert_eq!(h.value_at(Column::AltitudeFt, 2.5, 0), None);
+        assert_eq!(h.value_at(Column::Mach, 1.0, 0), None);
     }
 }

@@ -129,8 +129,14 @@ fn column_diff(theirs: &History, ours: &History, c: Column, tol: f64) -> Option<
     let mut best: Option<ColumnDiff> = None;
     let mut n = 0;
     let mut max_abs = 0.0_f64;
+    let mut occurrence = 0;
     for (i, (&t, &v)) in theirs.talo_s.iter().zip(tv).enumerate() {
-        let Some(o) = ours.value_at(c, t) else {
+        // The k-th of their rows at one TALO meets the k-th of ours (event rows).
+        occurrence = match i.checked_sub(1).map(|j| theirs.talo_s[j]) {
+            Some(prev) if (prev - t).abs() <= 1e-9 => occurrence + 1,
+            _ => 0,
+        };
+        let Some(o) = ours.value_at(c, t, occurrence) else {
             continue;
         };
         if !v.is_finite() || !o.is_finite() {

@@ -63,49 +63,24 @@ pub fn add_input_sheets(wb: &mut Workbook, deck: &Deck) -> Result<(), XlsxError>
     write_launcher_angles(ws, l, deck)
 }
 
-/// The template: the Input sheets with the manual's example rocket, and fixed document
-/// properties so the file is byte-for-byte reproducible.
-pub fn template_workbook() -> Workbook {
+/// A workbook holding only a deck's Input sheets, with fixed document properties so the file
+/// is byte-for-byte reproducible (the committed template and samples are tested against it).
+pub fn input_workbook(deck: &Deck) -> Result<Workbook, XlsxError> {
     let mut wb = Workbook::new();
     wb.set_properties(&template_properties());
-    // The embedded layout and the manual's deck are fixed: the unit tests write this workbook,
-    // so a failure here is a build defect, not a property of user input.
-    add_input_sheets(&mut wb, &manual_single_stage())
-        .expect("the template's layout and deck are valid (unit-tested)");
-    wb
+    add_input_sheets(&mut wb, deck)?;
+    Ok(wb)
 }
 
-/// Write the template to `path` atomically: a temporary file in the same directory, then a
-/// rename, so a reader never sees half a workbook.
+/// The template: the Input sheets with the manual's example rocket.
+pub fn template_workbook() -> Result<Workbook, XlsxError> {
+    input_workbook(&manual_single_stage())
+}
+
+/// Write the template to `path` atomically (temporary sibling file, then rename).
 pub fn write_template(path: &Path) -> anyhow::Result<()> {
-    let mut wb = template_workbook();
-    let bytes = wb.save_to_buffer()?;
-    write_atomically(path, &bytes)
-}
-
-/// `bytes` to `path` through a temporary sibling file and a rename.
-fn write_atomically(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    use anyhow::Context;
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => std::path::PathBuf::from("."),
-    };
-    let name = path
-        .file_name()
-        .with_context(|| format!("{} names no file", path.display()))?;
-    let tmp = dir.join(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = std::fs::write(&tmp, bytes)
-        .and_then(|()| std::fs::rename(&tmp, path))
-        .with_context(|| format!("cannot write {}", path.display()));
-    if result.is_err() {
-        // Best effort: the temporary file is ours and useless now.
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    let bytes = template_workbook()?.save_to_buffer()?;
+    super::atomic::write_atomically(path, &[], &bytes)
 }
 
 /// Document properties with a fixed creation date, for a reproducible template.
@@ -922,7 +897,7 @@ mod tests {
 
     #[test]
     fn the_template_builds() {
-        let mut wb = template_workbook();
+        let mut wb = template_workbook().unwrap();
         let bytes = wb.save_to_buffer().unwrap();
         assert!(bytes.starts_with(b"PK"));
     }

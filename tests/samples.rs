@@ -1,0 +1,32 @@
+//! The committed sample workbooks are exactly what the code writes for the sample decks
+//! (`SKYAERO_BLESS=1 cargo test --test samples` regenerates them), each reads back to its deck,
+//! and each flies.
+
+use skyaero::deck::example::samples;
+use skyaero::workbook::read::read_deck_file;
+use skyaero::workbook::template::input_workbook;
+use std::path::PathBuf;
+
+#[test]
+fn committed_samples_are_what_the_code_writes_and_they_fly() {
+    let bless = std::env::var_os("SKYAERO_BLESS").is_some();
+    for (stem, deck) in samples() {
+        let path = PathBuf::from(format!("samples/{stem}.xlsx"));
+        let bytes = input_workbook(&deck).unwrap().save_to_buffer().unwrap();
+        if bless {
+            std::fs::write(&path, &bytes).unwrap();
+        }
+        let committed = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert!(
+            committed == bytes,
+            "{} is stale: run SKYAERO_BLESS=1 cargo test --test samples",
+            path.display()
+        );
+        let mut read = read_deck_file(&path).unwrap().deck;
+        read.origins.clear();
+        read.cached.clear();
+        assert_eq!(read, deck, "{stem} does not read back to its deck");
+        let f = skyaero::run(&read).unwrap();
+        assert!(f.impact.time_s.is_finite(), "{stem}");
+    }
+}
