@@ -225,3 +225,90 @@ fn help_shows_examples() {
     let o = skyaero(&["convert", "thrust", "--help"]);
     assert!(text(&o).contains("Example"));
 }
+
+#[test]
+fn tables_inside_old_workbooks_convert_with_from() {
+    let dir = tmp();
+    let old = dir.path().join("old.xlsx");
+    let mut wb = rust_xlsxwriter::Workbook::new();
+    let ws = wb.add_worksheet().set_name("Motor Data").unwrap();
+    ws.write_string(0, 0, "a title the range leaves out")
+        .unwrap();
+    ws.write_string(2, 1, "Time (s)").unwrap();
+    ws.write_string(2, 2, "Thrust (lbf)").unwrap();
+    for (i, (t, f)) in [(0.0, 0.0), (0.1, 100.0), (1.0, 100.0), (1.2, 0.0)]
+        .iter()
+        .enumerate()
+    {
+        ws.write_number(3 + i as u32, 1, *t).unwrap();
+        ws.write_number(3 + i as u32, 2, *f).unwrap();
+    }
+    let ws = wb.add_worksheet().set_name("DRAG").unwrap();
+    ws.write_string(0, 0, "Mach").unwrap();
+    ws.write_string(0, 1, "Cd").unwrap();
+    for (i, (m, cd)) in [(0.1, 0.5), (0.9, 0.55), (1.2, 0.7)].iter().enumerate() {
+        ws.write_number(1 + i as u32, 0, *m).unwrap();
+        ws.write_number(1 + i as u32, 1, *cd).unwrap();
+    }
+    wb.save(&old).unwrap();
+    let o = skyaero(&[
+        "convert",
+        "thrust",
+        path_str(&old),
+        "--from",
+        "'Motor Data'!B3:C20",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let out = String::from_utf8_lossy(&o.stdout).to_string();
+    let rows: Vec<&str> = out.lines().collect();
+    assert_eq!(rows.len(), 5, "{out}");
+    assert!(rows[2].starts_with("0.1,100"), "{out}");
+    // Total impulse 0.5·0.1·100 + 0.9·100 + 0.5·0.2·100 = 105 lbf·s.
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("105.000"),
+        "{}",
+        text(&o)
+    );
+    let o = skyaero(&["convert", "drag", path_str(&old), "--from", "drag"]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("0.9,0.55,0"),
+        "{}",
+        text(&o)
+    );
+    let o = skyaero(&["convert", "drag", path_str(&old), "--from", "Nope!A1:B2"]);
+    assert!(!o.status.success());
+    assert!(text(&o).contains("no sheet 'Nope'"), "{}", text(&o));
+}
+
+#[test]
+fn convert_drag_into_a_stage_round_trips() {
+    let dir = tmp();
+    let out = dir.path().join("new-drag.xlsx");
+    let o = skyaero(&[
+        "convert",
+        "drag",
+        "samples/drag/calisto_powerOnDragCurve.csv",
+        "--into",
+        "samples/manual-single-stage.xlsx",
+        "--stage",
+        "1",
+        "-o",
+        path_str(&out),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let read = skyaero::workbook::read::read_deck_file(&out).unwrap();
+    let curve = skyaero::convert::read_drag_file(
+        Path::new("samples/drag/calisto_powerOnDragCurve.csv"),
+        &skyaero::convert::DragOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(read.deck.stages[0].drag, curve.points);
+    let o = skyaero(&[
+        "run",
+        path_str(&out),
+        "-o",
+        path_str(&dir.path().join("flown.xlsx")),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+}

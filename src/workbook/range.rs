@@ -23,8 +23,11 @@ fn cell_ref(a1: &str) -> Option<(u32, u32)> {
     Some((row.checked_sub(1)?, col.checked_sub(1)?))
 }
 
+/// Top-left and bottom-right (row, column), 0-based.
+type Corners = ((u32, u32), (u32, u32));
+
 /// Split `'Sheet name'!A1:C40` into the sheet and the optional corners.
-fn parse_spec(spec: &str) -> Result<(String, Option<((u32, u32), (u32, u32))>)> {
+fn parse_spec(spec: &str) -> Result<(String, Option<Corners>)> {
     let (sheet, range) = match spec.rsplit_once('!') {
         Some((s, r)) => (s, Some(r)),
         None => (spec, None),
