@@ -13,8 +13,18 @@ use std::path::Path;
 #[error("{0}")]
 pub struct CompareError(pub String);
 
-/// A named sheet (case and spacing ignored) as a cell range.
+/// A named sheet (case and spacing ignored) as a cell range; a panic inside calamine on a
+/// corrupted file becomes an error.
 fn sheet(path: &Path, wanted: &[&str]) -> Result<Option<Range<Data>>, CompareError> {
+    std::panic::catch_unwind(|| sheet_unguarded(path, wanted)).unwrap_or_else(|_| {
+        Err(CompareError(format!(
+            "{}: the workbook reader failed on this file (corrupted?)",
+            path.display()
+        )))
+    })
+}
+
+fn sheet_unguarded(path: &Path, wanted: &[&str]) -> Result<Option<Range<Data>>, CompareError> {
     let mut wb = open_workbook_auto(path)
         .map_err(|e| CompareError(format!("cannot open {} as a workbook: {e}", path.display())))?;
     let names = wb.sheet_names();

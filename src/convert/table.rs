@@ -68,6 +68,14 @@ impl<'a> Table<'a> {
             if text_line.trim().is_empty() {
                 continue;
             }
+            // Only a quoted field needs the CSV reader (building one costs ~20 µs per line).
+            if !text_line.contains('"') {
+                rows.push(Row {
+                    line,
+                    fields: split(text_line),
+                });
+                continue;
+            }
             let mut reader = csv::ReaderBuilder::new()
                 .delimiter(delimiter)
                 .has_headers(false)

@@ -63,6 +63,16 @@ fn cell_text(d: &Data) -> String {
 
 /// The rows of a workbook table as text (trailing empty rows dropped).
 pub fn read_range(file: &Path, spec: &str) -> Result<Vec<Vec<String>>> {
+    // calamine parses untrusted bytes: a panic inside it becomes an error naming the file.
+    std::panic::catch_unwind(|| read_range_unguarded(file, spec)).unwrap_or_else(|_| {
+        bail!(
+            "{}: the workbook reader failed on this file (corrupted?)",
+            file.display()
+        )
+    })
+}
+
+fn read_range_unguarded(file: &Path, spec: &str) -> Result<Vec<Vec<String>>> {
     let (sheet, corners) = parse_spec(spec)?;
     let mut wb = open_workbook_auto(file)
         .with_context(|| format!("cannot open {} as a workbook", file.display()))?;
