@@ -83,26 +83,12 @@ pub fn compare_workbook(
         }
     };
     let mut c = compare(&theirs, &their_events, &our_history, &our_events, tol_rel);
-    let d = crate::sim::derived_constants(&deck);
-    let v = serde_json::to_value(d).unwrap_or_default();
-    if let Some(map) = v.as_object() {
-        for key in [
-            "sea_level_temperature_r",
-            "tropopause_altitude_ft",
-            "tropopause_temperature_r",
-            "tropopause_pressure_psf",
-            "sea_level_density_slug_ft3",
-            "launch_site_g_fps2",
-            "launch_site_earth_radius_ft",
-            "pitch_yaw_wavenumber_rad_per_ft",
-            "simulation_launcher_length_ft",
-        ] {
-            c.derived.push(DerivedDiff {
-                key,
-                theirs: deck.cached.get(key).copied(),
-                ours: map.get(key).and_then(|v| v.as_f64()).unwrap_or(f64::NAN),
-            });
-        }
+    for (key, ours) in crate::sim::derived_constants(&deck).entries() {
+        c.derived.push(DerivedDiff {
+            key,
+            theirs: deck.cached.get(key).copied(),
+            ours,
+        });
     }
     Ok(c)
 }

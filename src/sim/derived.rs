@@ -30,25 +30,9 @@ pub fn derived_constants(deck: &Deck) -> Derived {
 /// One warning per carried computed cell that differs from ours by more than 1e-6 relative (cached cells hold full doubles),
 /// naming the cell, theirs and ours.
 pub fn cached_differences(deck: &Deck, d: &Derived) -> Vec<String> {
-    let ours = [
-        ("sea_level_temperature_r", d.sea_level_temperature_r),
-        ("tropopause_altitude_ft", d.tropopause_altitude_ft),
-        ("tropopause_temperature_r", d.tropopause_temperature_r),
-        ("tropopause_pressure_psf", d.tropopause_pressure_psf),
-        ("sea_level_density_slug_ft3", d.sea_level_density_slug_ft3),
-        ("launch_site_g_fps2", d.launch_site_g_fps2),
-        ("launch_site_earth_radius_ft", d.launch_site_earth_radius_ft),
-        (
-            "pitch_yaw_wavenumber_rad_per_ft",
-            d.pitch_yaw_wavenumber_rad_per_ft,
-        ),
-        (
-            "simulation_launcher_length_ft",
-            d.simulation_launcher_length_ft,
-        ),
-    ];
-    ours.iter()
-        .filter_map(|&(key, value)| {
+    d.entries()
+        .into_iter()
+        .filter_map(|(key, value)| {
             let theirs = *deck.cached.get(key)?;
             let scale = value.abs().max(theirs.abs()).max(1e-12);
             ((theirs - value).abs() / scale > 1e-6).then(|| {

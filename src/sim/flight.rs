@@ -124,6 +124,35 @@ pub struct Derived {
     pub simulation_launcher_length_ft: f64,
 }
 
+impl Derived {
+    /// Every white cell with its stable key (the JSON `derived` names and `Deck::cached` keys).
+    pub fn entries(&self) -> [(&'static str, f64); 9] {
+        [
+            ("sea_level_temperature_r", self.sea_level_temperature_r),
+            ("tropopause_altitude_ft", self.tropopause_altitude_ft),
+            ("tropopause_temperature_r", self.tropopause_temperature_r),
+            ("tropopause_pressure_psf", self.tropopause_pressure_psf),
+            (
+                "sea_level_density_slug_ft3",
+                self.sea_level_density_slug_ft3,
+            ),
+            ("launch_site_g_fps2", self.launch_site_g_fps2),
+            (
+                "launch_site_earth_radius_ft",
+                self.launch_site_earth_radius_ft,
+            ),
+            (
+                "pitch_yaw_wavenumber_rad_per_ft",
+                self.pitch_yaw_wavenumber_rad_per_ft,
+            ),
+            (
+                "simulation_launcher_length_ft",
+                self.simulation_launcher_length_ft,
+            ),
+        ]
+    }
+}
+
 /// Per-stage computed cells: total impulse and vacuum Isp under the thrust table (Figure 10).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct StageDerived {
