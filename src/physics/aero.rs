@@ -52,11 +52,6 @@ impl DragModel {
         };
         interpolate_clamped(&self.mach, ys, mach)
     }
-
-    /// The power-off column, as the workbook shows it.
-    pub fn power_off_column(&self) -> &[f64] {
-        &self.cd_power_off
-    }
 }
 
 /// Fraction of a chute's full area open `elapsed_s` after deployment:

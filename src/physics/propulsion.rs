@@ -66,14 +66,6 @@ impl Motor {
         })
     }
 
-    /// The vacuum thrust table (the workbook's "Vacuum Thrust, lbs" column).
-    pub fn vacuum_table(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
-        self.times_s
-            .iter()
-            .copied()
-            .zip(self.vacuum_thrust_lbf.iter().copied())
-    }
-
     /// Time of the last table point: burnout, s from ignition.
     pub fn burn_time_s(&self) -> f64 {
         self.times_s.last().copied().unwrap_or(0.0)
@@ -141,16 +133,6 @@ impl Motor {
             0.0
         } else {
             self.propellant_weight_lb * self.impulse_at(t) / total
-        }
-    }
-
-    /// Mass flow, slug/s: Tvac/(Isp·g_s) (model §5, for the Solution sheet).
-    pub fn mass_flow_slug_per_s(&self, t: f64) -> f64 {
-        let isp = self.vacuum_isp_s();
-        if isp > 0.0 {
-            self.vacuum_thrust_at(t) / (isp * super::atmosphere::STANDARD_GRAVITY_FPS2)
-        } else {
-            0.0
         }
     }
 }

@@ -73,13 +73,6 @@ pub struct CriticalEvent {
     pub phase: u8,
 }
 
-impl CriticalEvent {
-    /// The event with this name, if it happened.
-    pub fn named<'a>(events: &'a [CriticalEvent], name: &str) -> Option<&'a CriticalEvent> {
-        events.iter().find(|e| e.event == name)
-    }
-}
-
 /// One row of Figure 12 plus when the phase was actually flown.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PhaseSummary {
@@ -209,6 +202,6 @@ pub struct Flight {
 impl Flight {
     /// The event with this name, if it happened.
     pub fn event(&self, name: &str) -> Option<&CriticalEvent> {
-        CriticalEvent::named(&self.events, name)
+        self.events.iter().find(|e| e.event == name)
     }
 }
