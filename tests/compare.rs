@@ -163,3 +163,20 @@ fn unreadable_input_exits_2() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn our_own_vba_compatible_output_compares_within_tolerance() {
+    // Our output workbook (print interval 0.1 s, so a phase change shows only its new phase's
+    // row) against a fresh VBA-compatible run of its own Input sheet: rows meet by TALO and phase.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("ours.xlsx");
+    let mut deck = manual_single_stage();
+    deck.options.event_mode = EventMode::VbaCompatible;
+    let f = skyaero::run(&deck).unwrap();
+    skyaero::workbook::write_output(&out, &[], &deck, &f).unwrap();
+    let c = compare_workbook(&out, None, 1e-6).unwrap();
+    assert!(c.ok, "{}", c.render());
+    assert!(c.events.len() >= 8, "{}", c.render());
+    let c = compare_workbook(&out, Some(&out), 1e-12).unwrap();
+    assert!(c.ok, "{}", c.render());
+}

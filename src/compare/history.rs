@@ -217,9 +217,15 @@ impl History {
     }
 
     /// Column `c` at TALO `t` by linear interpolation between the rows around it. Where several
-    /// rows share a TALO (the two sides of an event), `occurrence` picks among them (0 = the
-    /// first), clamped to the last. `None` outside the history.
-    pub fn value_at(&self, c: Column, t: f64, occurrence: usize) -> Option<f64> {
+    /// rows share a TALO (the two sides of an event), the one in `phase` if given and present,
+    /// else the `occurrence`-th (0 = the first, clamped to the last). `None` outside the history.
+    pub fn value_at(
+        &self,
+        c: Column,
+        t: f64,
+        phase: Option<f64>,
+        occurrence: usize,
+    ) -> Option<f64> {
         let v = self.column(c)?;
         let n = self.talo_s.len();
         let first = *self.talo_s.first()?;
@@ -230,7 +236,11 @@ impl History {
         let lo = self.talo_s.partition_point(|&x| x < t - 1e-9);
         let hi = self.talo_s.partition_point(|&x| x <= t + 1e-9);
         if hi > lo {
-            return v.get((lo + occurrence).min(hi - 1)).copied();
+            let same_phase = phase
+                .zip(self.column(Column::Phase))
+                .and_then(|(p, phases)| (lo..hi).find(|&k| phases.get(k) == Some(&p)));
+            let k = same_phase.unwrap_or((lo + occurrence).min(hi - 1));
+            return v.get(k).copied();
         }
         // Strictly between rows lo-1 and lo.
         if lo == 0 || lo >= n {
@@ -286,15 +296,26 @@ mod tests {
     fn interpolates_on_talo() {
         let h = History {
             talo_s: vec![0.0, 1.0, 1.0, 2.0],
-            columns: vec![(Column::AltitudeFt, vec![0.0, 10.0, 12.0, 20.0])],
+            columns: vec![
+                (Column::AltitudeFt, vec![0.0, 10.0, 12.0, 20.0]),
+                (Column::Phase, vec![3.0, 3.0, 4.0, 4.0]),
+            ],
             row_labels: vec![],
         };
-        assert_eq!(h.value_at(Column::AltitudeFt, 0.5, 0), Some(5.0));
-        assert_eq!(h.value_at(Column::AltitudeFt, 1.0, 0), Some(10.0));
-        assert_eq!(h.value_at(Column::AltitudeFt, 1.0, 1), Some(12.0));
-        assert_eq!(h.value_at(Column::AltitudeFt, 1.0, 5), Some(12.0));
-        assert_eq!(h.value_at(Column::AltitudeFt, 1.5, 0), Some(16.0));
-        assert_eq!(h.value_at(Column::AltitudeFt, 2.5, 0), None);
-        assert_eq!(h.value_at(Column::Mach, 1.0, 0), None);
+        assert_eq!(
+            h.value_at(Column::AltitudeFt, 1.0, Some(4.0), 0),
+            Some(12.0)
+        );
+        assert_eq!(
+            h.value_at(Column::AltitudeFt, 1.0, Some(3.0), 1),
+            Some(10.0)
+        );
+        assert_eq!(h.value_at(Column::AltitudeFt, 0.5, None, 0), Some(5.0));
+        assert_eq!(h.value_at(Column::AltitudeFt, 1.0, None, 0), Some(10.0));
+        assert_eq!(h.value_at(Column::AltitudeFt, 1.0, None, 1), Some(12.0));
+        assert_eq!(h.value_at(Column::AltitudeFt, 1.0, None, 5), Some(12.0));
+        assert_eq!(h.value_at(Column::AltitudeFt, 1.5, None, 0), Some(16.0));
+        assert_eq!(h.value_at(Column::AltitudeFt, 2.5, None, 0), None);
+        assert_eq!(h.value_at(Column::Mach, 1.0, None, 0), None);
     }
 }

@@ -129,6 +129,7 @@ fn column_diff(theirs: &History, ours: &History, c: Column, tol: f64) -> Option<
     let mut best: Option<ColumnDiff> = None;
     let mut n = 0;
     let mut max_abs = 0.0_f64;
+    let their_phase = theirs.column(Column::Phase);
     let mut occurrence = 0;
     for (i, (&t, &v)) in theirs.talo_s.iter().zip(tv).enumerate() {
         // The k-th of their rows at one TALO meets the k-th of ours (event rows).
@@ -136,7 +137,8 @@ fn column_diff(theirs: &History, ours: &History, c: Column, tol: f64) -> Option<
             Some(prev) if (prev - t).abs() <= 1e-9 => occurrence + 1,
             _ => 0,
         };
-        let Some(o) = ours.value_at(c, t, occurrence) else {
+        let phase = their_phase.and_then(|p| p.get(i).copied());
+        let Some(o) = ours.value_at(c, t, phase, occurrence) else {
             continue;
         };
         if !v.is_finite() || !o.is_finite() {
