@@ -704,7 +704,13 @@ fn write_value(
 ) -> Result<(), XlsxError> {
     match v {
         CellValue::Number(n) => ws.write_number_with_format(at.row, at.col, *n, fmt),
-        CellValue::Bool(b) => ws.write_boolean_with_format(at.row, at.col, *b, fmt),
+        // Excel shows booleans as TRUE/FALSE whatever the format; LibreOffice stores them as
+        // numbers and needs the format to show TRUE/FALSE rather than 1/0 (a FALSE deployment
+        // time would otherwise read as "0 s").
+        CellValue::Bool(b) => {
+            let f = fmt.clone().set_num_format("\"TRUE\";\"TRUE\";\"FALSE\"");
+            ws.write_boolean_with_format(at.row, at.col, *b, &f)
+        }
         CellValue::Text(t) => ws.write_string_with_format(at.row, at.col, t, fmt),
         CellValue::NotAvailable => {
             let f = Formula::new("NA()").set_result("#N/A");
