@@ -732,3 +732,29 @@ fn the_ods_fixture_reads_to_the_same_deck() {
         "Input!C30 (Initial Altitude (MSL))"
     );
 }
+
+#[test]
+fn an_edited_physical_constant_is_reported_not_applied() {
+    let dir = tempfile::tempdir().unwrap();
+    let g = value_cell("constant.standard_gravity_fps2");
+    let path = rewrite(&manual_single_stage(), dir.path(), "edited-g", |sheets| {
+        set(input(sheets), g, Data::Float(32.2));
+    });
+    let read = read_ok(&path);
+    assert!(
+        read.warnings
+            .iter()
+            .any(|w| w.contains(&format!("Input!{g}"))
+                && w.contains("32.2")
+                && w.contains("32.174")),
+        "{:?}",
+        read.warnings
+    );
+    // The untouched template carries no such warning.
+    let clean = read_ok(&repo("templates/skyaero-template.xlsx"));
+    assert!(
+        clean.warnings.iter().all(|w| !w.contains("constant")),
+        "{:?}",
+        clean.warnings
+    );
+}

@@ -670,6 +670,8 @@ impl<'a> SheetReader<'a> {
                 self.read_row(r, &mut c);
             } else if let Some(name) = r.key.strip_prefix("cached.") {
                 self.read_cached(r, name, &mut c, &mut cached);
+            } else if r.key.starts_with("constant.") {
+                self.check_constant(r, &mut c);
             }
         }
         self.check_triggers(&mut c);
@@ -870,6 +872,28 @@ impl<'a> SheetReader<'a> {
                 hit.text,
                 shown(&cell)
             )),
+        }
+    }
+
+    /// A physical constant (magenta, manual Figure 2) that a workbook carries with another value
+    /// is not applied — the physics uses the model's constants — so say so.
+    fn check_constant(&self, r: &Row, c: &mut Collected) {
+        let Some(ours) = r.value else {
+            return;
+        };
+        let Some(hit) = self.find_label(r.labels()).first().copied() else {
+            return;
+        };
+        let at = self.value_cell(hit.at, &r.units);
+        if let Ok(Some(theirs)) = number(&classify(self.grid.get(at)), "a number") {
+            if (theirs - ours).abs() > 1e-6 * ours.abs().max(1e-12) {
+                c.warnings.push(format!(
+                    "{} ({}): the workbook's constant is {theirs} but skyaero's physics uses \
+                     {ours}; an edited constant is not applied",
+                    self.cell_name(at),
+                    hit.text
+                ));
+            }
         }
     }
 
