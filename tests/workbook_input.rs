@@ -248,7 +248,7 @@ fn the_template_reads_back_as_the_manual_deck() {
     assert_eq!(bare(r.deck.clone()), manual_single_stage());
     assert!(r.warnings.is_empty(), "{:?}", r.warnings);
     // Every computed cell the engine cross-checks is carried, with its origin.
-    assert_eq!(r.deck.cached.len(), 9, "{:?}", r.deck.cached);
+    assert_eq!(r.deck.cached.len(), 12, "{:?}", r.deck.cached);
     assert_eq!(
         r.deck.origins["initial.altitude_ft"],
         "Input!C30 (Initial Altitude (MSL))"
@@ -395,7 +395,7 @@ fn numbers_and_booleans_typed_as_text() {
         let r = read_ok(&path);
         assert_eq!(bare(r.deck.clone()), deck, "selector {selector:?}");
         // The white cells stored as text are cross-checked as numbers.
-        assert_eq!(r.deck.cached.len(), 9);
+        assert_eq!(r.deck.cached.len(), 12);
     }
 }
 
@@ -704,7 +704,7 @@ fn close(a: &Json, b: &Json, rel: f64, path: &str) -> Result<(), String> {
 /// the engine's values that the template caches.
 fn assert_same_white_cells(r: &ReadResult, rel: f64) {
     let template = read_ok(&repo(TEMPLATE));
-    assert_eq!(r.deck.cached.len(), 9);
+    assert_eq!(r.deck.cached.len(), 12);
     for (k, v) in &template.deck.cached {
         let w = r.deck.cached[k];
         assert!((v - w).abs() <= rel * v.abs(), "{k}: {v} vs {w}");

@@ -27,11 +27,19 @@ pub fn derived_constants(deck: &Deck) -> Derived {
     derive(&model, super::engine::launcher_length(deck, vba))
 }
 
-/// One warning per carried computed cell that differs from ours by more than 1e-6 relative (cached cells hold full doubles),
-/// naming the cell, theirs and ours.
+/// One warning per carried computed cell (the white cells, and the chutes' S = πD²/4, which
+/// SKYAERO would fly if a user typed over it) that differs from ours by more than 1e-6
+/// relative (cached cells hold full doubles), naming the cell, theirs and ours.
 pub fn cached_differences(deck: &Deck, d: &Derived) -> Vec<String> {
+    let c = &deck.chutes;
+    let chutes = [
+        ("main_chute_sref_ft2", c.main.area_ft2()),
+        ("drogue_chute_sref_ft2", c.drogue.area_ft2()),
+        ("pre_ignition_chute_sref_ft2", c.pre_ignition.area_ft2()),
+    ];
     d.entries()
         .into_iter()
+        .chain(chutes)
         .filter_map(|(key, value)| {
             let theirs = *deck.cached.get(key)?;
             let scale = value.abs().max(theirs.abs()).max(1e-12);
@@ -74,12 +82,19 @@ mod tests {
             .insert("simulation_launcher_length_ft".into(), 23.5362);
         deck.cached
             .insert("tropopause_altitude_ft".into(), 39_190.868);
+        // A Sref typed over the formula: SKYAERO would fly it, skyaero flies πD²/4: say so.
+        deck.cached.insert("main_chute_sref_ft2".into(), 70.0);
         deck.origins.insert(
             "cached.launch_site_earth_radius_ft".into(),
             "Input!C20 (Launch Site Earth radius)".into(),
         );
         let w = cached_differences(&deck, &derived_constants(&deck));
-        assert_eq!(w.len(), 2, "{w:?}");
+        assert_eq!(w.len(), 3, "{w:?}");
+        assert!(
+            w.iter()
+                .any(|x| x.contains("main_chute_sref_ft2") && x.contains("70")),
+            "{w:?}"
+        );
         assert!(
             w[0].contains("Input!C20") && w[0].contains("20902678.394"),
             "{w:?}"

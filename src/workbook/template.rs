@@ -530,9 +530,9 @@ impl<'a> Plan<'a> {
                     )
                 })
             }
-            "display.main_chute_sref_ft2" => d.chutes.main.area_ft2(),
-            "display.drogue_chute_sref_ft2" => d.chutes.drogue.area_ft2(),
-            "display.pre_ignition_chute_sref_ft2" => d.chutes.pre_ignition.area_ft2(),
+            "cached.main_chute_sref_ft2" => d.chutes.main.area_ft2(),
+            "cached.drogue_chute_sref_ft2" => d.chutes.drogue.area_ft2(),
+            "cached.pre_ignition_chute_sref_ft2" => d.chutes.pre_ignition.area_ft2(),
             _ => return CellValue::Blank,
         };
         CellValue::Number(v)
