@@ -3,8 +3,9 @@
 
 use calamine::{open_workbook, Data, Range, Reader, Xlsx};
 use rust_xlsxwriter::Workbook;
+use skyaero::sim::SOLUTION_COLUMNS;
 use skyaero::workbook::atomic::save_workbook;
-use skyaero::workbook::write::{add_flight_sheets, CHART_DATA_MAX_ROWS, SOLUTION_COLUMNS};
+use skyaero::workbook::write::{add_flight_sheets, CHART_DATA_MAX_ROWS};
 use skyaero::{deck::example::manual_single_stage, Flight};
 use std::path::{Path, PathBuf};
 

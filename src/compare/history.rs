@@ -1,155 +1,56 @@
 //! A trajectory history in comparable form — TALO plus named columns — from either a flight of
 //! ours or a Solution sheet, and the column vocabulary both share (model §12, manual §3.2).
 
-use crate::sim::{Flight, SolutionRow};
+use crate::sim::{Flight, SOLUTION_COLUMNS};
 
-/// A Solution column that can be compared.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Column {
-    /// Vertical velocity, ft/s.
-    VzFps,
-    /// Inertial horizontal velocity, ft/s.
-    VxFps,
-    /// Relative horizontal velocity, ft/s.
-    VxrFps,
-    /// Range, ft.
-    RangeFt,
-    /// Mass, slug.
-    MassSlug,
-    /// Altitude, ft.
-    AltitudeFt,
-    /// Physical wind, ft/s.
-    WindPhysicalFps,
-    /// Wind correction factor.
-    WindFactor,
-    /// Simulated wind, ft/s.
-    WindSimulatedFps,
-    /// Phase number.
-    Phase,
-    /// Flight path angle, deg.
-    FlightPathDeg,
-    /// Acceleration, ft/s².
-    AccelerationFps2,
-    /// Thrust, lbf.
-    ThrustLbf,
-    /// Drag, lbf.
-    DragLbf,
-    /// Air-relative speed, ft/s.
-    VelocityFps,
-    /// Mach number.
-    Mach,
-    /// Dynamic pressure, lbf/ft².
-    DynamicPressurePsf,
+/// The Solution's column vocabulary is the flight's own.
+pub use crate::sim::Quantity as Column;
+
+/// The Solution columns that are compared: every one but TALO, which aligns the rows.
+pub fn compared_columns() -> impl Iterator<Item = Column> {
+    SOLUTION_COLUMNS.into_iter().filter(|&q| q != Column::Talo)
 }
 
 impl Column {
-    /// Every column, in Solution order.
-    pub const ALL: [Column; 17] = [
-        Column::VzFps,
-        Column::VxFps,
-        Column::VxrFps,
-        Column::RangeFt,
-        Column::MassSlug,
-        Column::AltitudeFt,
-        Column::WindPhysicalFps,
-        Column::WindFactor,
-        Column::WindSimulatedFps,
-        Column::Phase,
-        Column::FlightPathDeg,
-        Column::AccelerationFps2,
-        Column::ThrustLbf,
-        Column::DragLbf,
-        Column::VelocityFps,
-        Column::Mach,
-        Column::DynamicPressurePsf,
-    ];
-
-    /// Stable name, as in the CSV and JSON outputs.
-    pub fn name(self) -> &'static str {
-        match self {
-            Column::VzFps => "vz_fps",
-            Column::VxFps => "vx_fps",
-            Column::VxrFps => "vxr_fps",
-            Column::RangeFt => "range_ft",
-            Column::MassSlug => "mass_slug",
-            Column::AltitudeFt => "altitude_ft",
-            Column::WindPhysicalFps => "wind_physical_fps",
-            Column::WindFactor => "wind_factor",
-            Column::WindSimulatedFps => "wind_simulated_fps",
-            Column::Phase => "phase",
-            Column::FlightPathDeg => "flight_path_deg",
-            Column::AccelerationFps2 => "acceleration_fps2",
-            Column::ThrustLbf => "thrust_lbf",
-            Column::DragLbf => "drag_lbf",
-            Column::VelocityFps => "velocity_fps",
-            Column::Mach => "mach",
-            Column::DynamicPressurePsf => "dynamic_pressure_psf",
-        }
-    }
-
-    /// The value of this column in one of our rows.
-    pub fn of(self, r: &SolutionRow) -> f64 {
-        match self {
-            Column::VzFps => r.vz_fps,
-            Column::VxFps => r.vx_fps,
-            Column::VxrFps => r.vxr_fps,
-            Column::RangeFt => r.range_ft,
-            Column::MassSlug => r.mass_slug,
-            Column::AltitudeFt => r.altitude_ft,
-            Column::WindPhysicalFps => r.wind_physical_fps,
-            Column::WindFactor => r.wind_factor,
-            Column::WindSimulatedFps => r.wind_simulated_fps,
-            Column::Phase => f64::from(r.phase),
-            Column::FlightPathDeg => r.flight_path_deg,
-            Column::AccelerationFps2 => r.acceleration_fps2,
-            Column::ThrustLbf => r.thrust_lbf,
-            Column::DragLbf => r.drag_lbf,
-            Column::VelocityFps => r.velocity_fps,
-            Column::Mach => r.mach,
-            Column::DynamicPressurePsf => r.dynamic_pressure_psf,
-        }
-    }
-
     /// Recognise a Solution header, as SKYAERO's VBA or skyaero writes it. `h` is normalised
     /// (lowercase letters and digits only).
     pub fn from_header(h: &str) -> Option<Column> {
         let has = |w: &str| h.contains(w);
         let horizontal = has("vx") || has("horizontal");
         Some(if has("vz") || has("vertical") {
-            Column::VzFps
+            Column::Vz
         } else if horizontal && (has("rel") || has("vxr")) {
-            Column::VxrFps
+            Column::VxRelative
         } else if horizontal {
-            Column::VxFps
+            Column::VxInertial
         } else if has("range") {
-            Column::RangeFt
+            Column::Range
         } else if has("mass") {
-            Column::MassSlug
+            Column::Mass
         } else if has("altitude") || has("height") {
-            Column::AltitudeFt
+            Column::Altitude
         } else if has("factor") || has("correction") {
             Column::WindFactor
         } else if has("wind") && has("sim") {
-            Column::WindSimulatedFps
+            Column::WindSimulated
         } else if has("wind") {
-            Column::WindPhysicalFps
+            Column::WindPhysical
         } else if has("phase") {
             Column::Phase
         } else if has("flightpath") || has("gamma") {
-            Column::FlightPathDeg
+            Column::FlightPath
         } else if has("accel") {
-            Column::AccelerationFps2
+            Column::Acceleration
         } else if has("thrust") {
-            Column::ThrustLbf
+            Column::Thrust
         } else if has("drag") {
-            Column::DragLbf
+            Column::Drag
         } else if has("mach") {
             Column::Mach
         } else if has("dynamicpressure") || h == "q" || h.starts_with("qlb") || has("qbar") {
-            Column::DynamicPressurePsf
+            Column::DynamicPressure
         } else if has("velocity") || has("speed") {
-            Column::VelocityFps
+            Column::Velocity
         } else {
             return None;
         })
@@ -198,9 +99,8 @@ impl History {
     pub fn from_flight(flight: &Flight) -> History {
         History {
             talo_s: flight.rows.iter().map(|r| r.talo_s).collect(),
-            columns: Column::ALL
-                .iter()
-                .map(|&c| (c, flight.rows.iter().map(|r| c.of(r)).collect()))
+            columns: compared_columns()
+                .map(|c| (c, flight.rows.iter().map(|r| c.value(r)).collect()))
                 .collect(),
             row_labels: (0..flight.rows.len())
                 .map(|i| format!("row {}", i + 1))
@@ -277,17 +177,17 @@ mod tests {
     #[test]
     fn headers_are_recognised() {
         let c = |h: &str| Column::from_header(&normalise(h));
-        assert_eq!(c("Vertical Velocity, ft/s"), Some(Column::VzFps));
-        assert_eq!(c("Vx (relative), ft/s"), Some(Column::VxrFps));
-        assert_eq!(c("Inertial Horizontal Velocity"), Some(Column::VxFps));
-        assert_eq!(c("Wind (simulated), ft/s"), Some(Column::WindSimulatedFps));
+        assert_eq!(c("Vertical Velocity, ft/s"), Some(Column::Vz));
+        assert_eq!(c("Vx (relative), ft/s"), Some(Column::VxRelative));
+        assert_eq!(c("Inertial Horizontal Velocity"), Some(Column::VxInertial));
+        assert_eq!(c("Wind (simulated), ft/s"), Some(Column::WindSimulated));
         assert_eq!(c("Wind Correction Factor"), Some(Column::WindFactor));
         assert_eq!(
             c("Dynamic Pressure, lbf/ft²"),
-            Some(Column::DynamicPressurePsf)
+            Some(Column::DynamicPressure)
         );
-        assert_eq!(c("Velocity, ft/s"), Some(Column::VelocityFps));
-        assert_eq!(c("Altitude (ft)"), Some(Column::AltitudeFt));
+        assert_eq!(c("Velocity, ft/s"), Some(Column::Velocity));
+        assert_eq!(c("Altitude (ft)"), Some(Column::Altitude));
         assert_eq!(c("Notes"), None);
         assert!(is_talo_header(&normalise("TALO, s")));
     }
@@ -297,25 +197,19 @@ mod tests {
         let h = History {
             talo_s: vec![0.0, 1.0, 1.0, 2.0],
             columns: vec![
-                (Column::AltitudeFt, vec![0.0, 10.0, 12.0, 20.0]),
+                (Column::Altitude, vec![0.0, 10.0, 12.0, 20.0]),
                 (Column::Phase, vec![3.0, 3.0, 4.0, 4.0]),
             ],
             row_labels: vec![],
         };
-        assert_eq!(
-            h.value_at(Column::AltitudeFt, 1.0, Some(4.0), 0),
-            Some(12.0)
-        );
-        assert_eq!(
-            h.value_at(Column::AltitudeFt, 1.0, Some(3.0), 1),
-            Some(10.0)
-        );
-        assert_eq!(h.value_at(Column::AltitudeFt, 0.5, None, 0), Some(5.0));
-        assert_eq!(h.value_at(Column::AltitudeFt, 1.0, None, 0), Some(10.0));
-        assert_eq!(h.value_at(Column::AltitudeFt, 1.0, None, 1), Some(12.0));
-        assert_eq!(h.value_at(Column::AltitudeFt, 1.0, None, 5), Some(12.0));
-        assert_eq!(h.value_at(Column::AltitudeFt, 1.5, None, 0), Some(16.0));
-        assert_eq!(h.value_at(Column::AltitudeFt, 2.5, None, 0), None);
+        assert_eq!(h.value_at(Column::Altitude, 1.0, Some(4.0), 0), Some(12.0));
+        assert_eq!(h.value_at(Column::Altitude, 1.0, Some(3.0), 1), Some(10.0));
+        assert_eq!(h.value_at(Column::Altitude, 0.5, None, 0), Some(5.0));
+        assert_eq!(h.value_at(Column::Altitude, 1.0, None, 0), Some(10.0));
+        assert_eq!(h.value_at(Column::Altitude, 1.0, None, 1), Some(12.0));
+        assert_eq!(h.value_at(Column::Altitude, 1.0, None, 5), Some(12.0));
+        assert_eq!(h.value_at(Column::Altitude, 1.5, None, 0), Some(16.0));
+        assert_eq!(h.value_at(Column::Altitude, 2.5, None, 0), None);
         assert_eq!(h.value_at(Column::Mach, 1.0, None, 0), None);
     }
 }

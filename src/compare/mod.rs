@@ -85,9 +85,8 @@ pub fn compare(
     our_events: &[EventValues],
     tol_rel: f64,
 ) -> Comparison {
-    let columns: Vec<ColumnDiff> = Column::ALL
-        .iter()
-        .filter_map(|&c| column_diff(theirs, ours, c, tol_rel))
+    let columns: Vec<ColumnDiff> = history::compared_columns()
+        .filter_map(|c| column_diff(theirs, ours, c, tol_rel))
         .collect();
     let mut events = Vec::new();
     let mut unmatched = Vec::new();
@@ -238,7 +237,7 @@ mod tests {
         let n = alt.len();
         History {
             talo_s: (0..n).map(|i| i as f64 * 0.1).collect(),
-            columns: vec![(Column::AltitudeFt, alt), (Column::RangeFt, vec![5.0; n])],
+            columns: vec![(Column::Altitude, alt), (Column::Range, vec![5.0; n])],
             row_labels: (0..n).map(|i| format!("Solution!A{}", i + 2)).collect(),
         }
     }

@@ -48,6 +48,120 @@ pub struct SolutionRow {
     pub dynamic_pressure_psf: f64,
 }
 
+/// One column of the Solution sheet (manual §3.2): the state vector elements, the wind, and the
+/// quantities the user checks the phases by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Quantity {
+    /// Time after lift-off.
+    Talo,
+    /// Phase number 1..=13.
+    Phase,
+    /// Vertical velocity.
+    Vz,
+    /// Inertial horizontal velocity.
+    VxInertial,
+    /// Air-relative horizontal velocity.
+    VxRelative,
+    /// Range.
+    Range,
+    /// Mass.
+    Mass,
+    /// Altitude MSL.
+    Altitude,
+    /// Physical wind of the flown component.
+    WindPhysical,
+    /// Finite-inertia wind correction factor F (model §8).
+    WindFactor,
+    /// Simulated wind F·W.
+    WindSimulated,
+    /// Flight path angle.
+    FlightPath,
+    /// Acceleration along the path.
+    Acceleration,
+    /// Thrust at altitude.
+    Thrust,
+    /// Drag, body plus chutes.
+    Drag,
+    /// Air-relative speed.
+    Velocity,
+    /// Mach number.
+    Mach,
+    /// Dynamic pressure.
+    DynamicPressure,
+}
+
+/// The Solution sheet's columns, in SKYAERO's order (manual §3.2).
+pub const SOLUTION_COLUMNS: [Quantity; 18] = [
+    Quantity::Talo,
+    Quantity::Phase,
+    Quantity::Vz,
+    Quantity::VxInertial,
+    Quantity::VxRelative,
+    Quantity::Range,
+    Quantity::Mass,
+    Quantity::Altitude,
+    Quantity::WindPhysical,
+    Quantity::WindFactor,
+    Quantity::WindSimulated,
+    Quantity::FlightPath,
+    Quantity::Acceleration,
+    Quantity::Thrust,
+    Quantity::Drag,
+    Quantity::Velocity,
+    Quantity::Mach,
+    Quantity::DynamicPressure,
+];
+
+impl Quantity {
+    /// The stable snake-case name: the `SolutionRow` field, the CSV and JSON column.
+    pub fn name(self) -> &'static str {
+        match self {
+            Quantity::Talo => "talo_s",
+            Quantity::Phase => "phase",
+            Quantity::Vz => "vz_fps",
+            Quantity::VxInertial => "vx_fps",
+            Quantity::VxRelative => "vxr_fps",
+            Quantity::Range => "range_ft",
+            Quantity::Mass => "mass_slug",
+            Quantity::Altitude => "altitude_ft",
+            Quantity::WindPhysical => "wind_physical_fps",
+            Quantity::WindFactor => "wind_factor",
+            Quantity::WindSimulated => "wind_simulated_fps",
+            Quantity::FlightPath => "flight_path_deg",
+            Quantity::Acceleration => "acceleration_fps2",
+            Quantity::Thrust => "thrust_lbf",
+            Quantity::Drag => "drag_lbf",
+            Quantity::Velocity => "velocity_fps",
+            Quantity::Mach => "mach",
+            Quantity::DynamicPressure => "dynamic_pressure_psf",
+        }
+    }
+
+    /// The quantity's value in a Solution row.
+    pub fn value(self, row: &SolutionRow) -> f64 {
+        match self {
+            Quantity::Talo => row.talo_s,
+            Quantity::Phase => f64::from(row.phase),
+            Quantity::Vz => row.vz_fps,
+            Quantity::VxInertial => row.vx_fps,
+            Quantity::VxRelative => row.vxr_fps,
+            Quantity::Range => row.range_ft,
+            Quantity::Mass => row.mass_slug,
+            Quantity::Altitude => row.altitude_ft,
+            Quantity::WindPhysical => row.wind_physical_fps,
+            Quantity::WindFactor => row.wind_factor,
+            Quantity::WindSimulated => row.wind_simulated_fps,
+            Quantity::FlightPath => row.flight_path_deg,
+            Quantity::Acceleration => row.acceleration_fps2,
+            Quantity::Thrust => row.thrust_lbf,
+            Quantity::Drag => row.drag_lbf,
+            Quantity::Velocity => row.velocity_fps,
+            Quantity::Mach => row.mach,
+            Quantity::DynamicPressure => row.dynamic_pressure_psf,
+        }
+    }
+}
+
 /// A critical event: its name and the flight's state at that moment.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CriticalEvent {

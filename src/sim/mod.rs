@@ -12,6 +12,7 @@ pub mod stepper;
 pub use derived::{cached_differences, derived_constants};
 pub use engine::{run, RunError};
 pub use flight::{
-    CriticalEvent, Derived, EventPoint, Flight, PhaseSummary, SolutionRow, StageDerived,
+    CriticalEvent, Derived, EventPoint, Flight, PhaseSummary, Quantity, SolutionRow, StageDerived,
+    SOLUTION_COLUMNS,
 };
 pub use plan::{enabled_phases, stack_weight_lb, weight_summary};

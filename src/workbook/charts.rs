@@ -3,7 +3,8 @@
 //! `Chart Data` sheet, laid out two to a row on a `Charts` sheet that prints two rows of charts
 //! to a landscape page.
 
-use super::write::{Quantity, CHART_DATA_SHEET};
+use super::write::CHART_DATA_SHEET;
+use crate::sim::Quantity;
 use rust_xlsxwriter::{
     Chart, ChartAxisLabelPosition, ChartFormat, ChartLegendPosition, ChartLine, ChartLineDashType,
     ChartType, ColNum, RowNum, Workbook, Worksheet, XlsxError,

@@ -11,7 +11,9 @@
 
 use super::charts::{self, ChartData, CHART_DATA_COLUMNS};
 use crate::deck::{Deck, EventMode};
-use crate::sim::{CriticalEvent, EventPoint, Flight, PhaseSummary, SolutionRow};
+use crate::sim::{
+    CriticalEvent, EventPoint, Flight, PhaseSummary, Quantity, SolutionRow, SOLUTION_COLUMNS,
+};
 use rust_xlsxwriter::{
     ColNum, Color, Format, FormatAlign, FormatBorder, Formula, RowNum, Workbook, Worksheet,
     XlsxError,
@@ -31,70 +33,6 @@ pub const CHART_DATA_SHEET: &str = "Chart Data";
 /// dominates the save, so more rows would only make saving slower (2,000 rows: ~85 ms for the
 /// manual flight; 1,000: ~60 ms).
 pub const CHART_DATA_MAX_ROWS: usize = 1000;
-
-/// One column of the Solution sheet (manual §3.2): the state vector elements, the wind, and the
-/// quantities the user checks the phases by.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Quantity {
-    /// Time after lift-off.
-    Talo,
-    /// Phase number 1..=13.
-    Phase,
-    /// Vertical velocity.
-    Vz,
-    /// Inertial horizontal velocity.
-    VxInertial,
-    /// Air-relative horizontal velocity.
-    VxRelative,
-    /// Range.
-    Range,
-    /// Mass.
-    Mass,
-    /// Altitude MSL.
-    Altitude,
-    /// Physical wind of the flown component.
-    WindPhysical,
-    /// Finite-inertia wind correction factor F (model §8).
-    WindFactor,
-    /// Simulated wind F·W.
-    WindSimulated,
-    /// Flight path angle.
-    FlightPath,
-    /// Acceleration along the path.
-    Acceleration,
-    /// Thrust at altitude.
-    Thrust,
-    /// Drag, body plus chutes.
-    Drag,
-    /// Air-relative speed.
-    Velocity,
-    /// Mach number.
-    Mach,
-    /// Dynamic pressure.
-    DynamicPressure,
-}
-
-/// The Solution sheet's columns, in SKYAERO's order (manual §3.2).
-pub const SOLUTION_COLUMNS: [Quantity; 18] = [
-    Quantity::Talo,
-    Quantity::Phase,
-    Quantity::Vz,
-    Quantity::VxInertial,
-    Quantity::VxRelative,
-    Quantity::Range,
-    Quantity::Mass,
-    Quantity::Altitude,
-    Quantity::WindPhysical,
-    Quantity::WindFactor,
-    Quantity::WindSimulated,
-    Quantity::FlightPath,
-    Quantity::Acceleration,
-    Quantity::Thrust,
-    Quantity::Drag,
-    Quantity::Velocity,
-    Quantity::Mach,
-    Quantity::DynamicPressure,
-];
 
 impl Quantity {
     /// The column header, with its unit, as SKYAERO users read it.
@@ -138,30 +76,6 @@ impl Quantity {
             Quantity::Phase => 7.0,
             Quantity::Talo | Quantity::Mass | Quantity::Mach => 10.0,
             _ => 12.0,
-        }
-    }
-
-    /// The quantity's value in a Solution row.
-    pub fn value(self, row: &SolutionRow) -> f64 {
-        match self {
-            Quantity::Talo => row.talo_s,
-            Quantity::Phase => f64::from(row.phase),
-            Quantity::Vz => row.vz_fps,
-            Quantity::VxInertial => row.vx_fps,
-            Quantity::VxRelative => row.vxr_fps,
-            Quantity::Range => row.range_ft,
-            Quantity::Mass => row.mass_slug,
-            Quantity::Altitude => row.altitude_ft,
-            Quantity::WindPhysical => row.wind_physical_fps,
-            Quantity::WindFactor => row.wind_factor,
-            Quantity::WindSimulated => row.wind_simulated_fps,
-            Quantity::FlightPath => row.flight_path_deg,
-            Quantity::Acceleration => row.acceleration_fps2,
-            Quantity::Thrust => row.thrust_lbf,
-            Quantity::Drag => row.drag_lbf,
-            Quantity::Velocity => row.velocity_fps,
-            Quantity::Mach => row.mach,
-            Quantity::DynamicPressure => row.dynamic_pressure_psf,
         }
     }
 }
