@@ -74,16 +74,21 @@ pub fn m1939_thrust() -> Vec<ThrustPoint> {
         .collect()
 }
 
-/// Calisto drag table with Cp_base = 0.15.
-pub fn calisto_drag() -> Vec<DragPoint> {
-    CALISTO_CD
+/// A drag table from (Mach, power-on Cd) pairs with one base pressure coefficient.
+fn drag_table(points: &[(f64, f64)], cp_base: f64) -> Vec<DragPoint> {
+    points
         .iter()
         .map(|&(mach, cd_power_on)| DragPoint {
             mach,
             cd_power_on,
-            cp_base: 0.15,
+            cp_base,
         })
         .collect()
+}
+
+/// Calisto drag table with Cp_base = 0.15.
+pub fn calisto_drag() -> Vec<DragPoint> {
+    drag_table(&CALISTO_CD, 0.15)
 }
 
 /// A phase table with the given (phase number, duration) pairs enabled and the rest FALSE.
@@ -157,20 +162,16 @@ pub fn two_stage_dart() -> Deck {
         thrust_is_vacuum: false,
         nozzle_exit_area_ft2: 0.0,
         thrust: Vec::new(),
-        drag: [
-            (0.1, 0.30),
-            (0.8, 0.30),
-            (1.0, 0.45),
-            (1.2, 0.42),
-            (2.0, 0.32),
-        ]
-        .iter()
-        .map(|&(mach, cd_power_on)| DragPoint {
-            mach,
-            cd_power_on,
-            cp_base: 0.0,
-        })
-        .collect(),
+        drag: drag_table(
+            &[
+                (0.1, 0.30),
+                (0.8, 0.30),
+                (1.0, 0.45),
+                (1.2, 0.42),
+                (2.0, 0.32),
+            ],
+            0.0,
+        ),
         reference_area_ft2: std::f64::consts::PI * (3.0_f64 / 12.0).powi(2) / 4.0,
     });
     d
@@ -282,14 +283,7 @@ pub fn rx450() -> Deck {
                     thrust_lbf: t * scale,
                 })
                 .collect(),
-            drag: SOUNDING_ROCKET_CD
-                .iter()
-                .map(|&(mach, cd_power_on)| DragPoint {
-                    mach,
-                    cd_power_on,
-                    cp_base: 0.1,
-                })
-                .collect(),
+            drag: drag_table(&SOUNDING_ROCKET_CD, 0.1),
             reference_area_ft2: std::f64::consts::PI * (0.45_f64 / 0.3048).powi(2) / 4.0,
         }],
         wind: Wind::default(),
