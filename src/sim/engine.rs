@@ -4,7 +4,7 @@
 
 use super::events::{Recorder, StopReason};
 use super::flight::Flight;
-use super::model::{Config, Eval, Model, OpenChute, Rail, State, H, VX, VZ, X};
+use super::model::{Burn, Config, Eval, Model, OpenChute, Rail, State, H, VX, VZ, X};
 use super::plan::{enabled_phases, stack_weight_lb, weight_summary};
 use super::stepper::{find_crossing, rk4_step, rk4_step_from};
 use crate::deck::{Deck, DeckError, DeployTrigger, EventMode, PhaseId, PhaseKind, StepKind};
@@ -240,11 +240,11 @@ impl Sim<'_> {
         let was_burning = prev.burn;
         let mut weight = prev.weight_lb - self.model.burned_lb(&prev, t);
         let powered = matches!(p.kind(), PhaseKind::Launcher | PhaseKind::Powered);
-        let continuing_burn = powered && was_burning.map(|b| b.0) == Some(stage_index);
-        if let Some((s, _)) = was_burning {
+        let continuing_burn = powered && was_burning.map(|b| b.stage_index) == Some(stage_index);
+        if let Some(b) = was_burning {
             if !continuing_burn {
                 self.rec.event(
-                    &format!("burnout_{}", s + 1),
+                    &format!("burnout_{}", b.stage_index + 1),
                     &self.model,
                     &prev,
                     t,
@@ -275,7 +275,10 @@ impl Sim<'_> {
             cfg.burn = was_burning;
             cfg.weight_lb = prev.weight_lb;
         } else if powered {
-            cfg.burn = Some((stage_index, t));
+            cfg.burn = Some(Burn {
+                stage_index,
+                ignition_s: t,
+            });
         }
         let virtual_launcher = p.0 == 4 && !continuing_burn && !self.deck.phase(PhaseId(3)).enabled;
         if p.kind() == PhaseKind::Launcher || virtual_launcher {
@@ -331,7 +334,7 @@ impl Sim<'_> {
             .to_radians()
             .sin_cos();
         Rail {
-            origin: (self.y[X], self.y[H]),
+            origin_ft: (self.y[X], self.y[H]),
             cos,
             sin,
             length_ft: self.lsim,
@@ -423,9 +426,12 @@ impl Sim<'_> {
 
     /// TALO of the burning motor's next thrust table point after now, if any.
     fn next_thrust_point(&self) -> Option<f64> {
-        let (s, ign) = self.cfg.burn?;
-        let motor = self.model.motors.get(s)?.as_ref()?;
-        motor.point_after(self.t - ign + 1e-9).map(|k| ign + k)
+        let burn = self.cfg.burn?;
+        let ign = burn.ignition_s;
+        self.model
+            .motor(burn)?
+            .point_after(self.t - ign + 1e-9)
+            .map(|k| ign + k)
     }
 
     /// Integrate with step `dt` from the current time to `t_end` or the first stopping event.
@@ -444,13 +450,9 @@ impl Sim<'_> {
         let f = |t: f64, y: &State| model.evaluate(&cfg, t, y).deriv;
         let ground = self.deck.initial.impact_altitude_ft;
         let max_time = self.deck.options.max_time_s;
-        let burn_end = cfg.burn.and_then(|(s, ign)| {
-            model
-                .motors
-                .get(s)
-                .and_then(Option::as_ref)
-                .map(|m| ign + m.burn_time_s())
-        });
+        let burn_end = cfg
+            .burn
+            .and_then(|b| Some(b.ignition_s + model.motor(b)?.burn_time_s()));
         let mut n: u64 = 0;
         loop {
             // Time from an integer step count, never by repeated addition (model §2).

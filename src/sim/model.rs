@@ -53,7 +53,7 @@ pub struct Model {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rail {
     /// Where the rail starts: (x, h), ft.
-    pub origin: (f64, f64),
+    pub origin_ft: (f64, f64),
     /// cos QE.
     pub cos: f64,
     /// sin QE.
@@ -65,8 +65,17 @@ pub struct Rail {
 impl Rail {
     /// Distance travelled along the rail, ft.
     pub fn travelled_ft(&self, y: &State) -> f64 {
-        (y[X] - self.origin.0) * self.cos + (y[H] - self.origin.1) * self.sin
+        (y[X] - self.origin_ft.0) * self.cos + (y[H] - self.origin_ft.1) * self.sin
     }
+}
+
+/// A motor burning: whose, and since when.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Burn {
+    /// 0-based index of the stage whose motor burns.
+    pub stage_index: usize,
+    /// Ignition TALO, s: the motor's thrust table time is TALO − this.
+    pub ignition_s: f64,
 }
 
 /// An open (or opening) parachute.
@@ -87,8 +96,8 @@ pub struct Config {
     pub stage_index: usize,
     /// Stack weight before this phase's burn, lb.
     pub weight_lb: f64,
-    /// Burning motor: (stage index, ignition TALO), while the phase is powered.
-    pub burn: Option<(usize, f64)>,
+    /// The burning motor, while the phase is powered.
+    pub burn: Option<Burn>,
     /// Constrained to a rail.
     pub rail: Option<Rail>,
     /// Up to two open chutes (the drogue stays on when the main opens, model §6).
@@ -165,16 +174,16 @@ impl Model {
         }
     }
 
+    /// The motor of a burn (a stage without a motor never burns).
+    pub fn motor(&self, burn: Burn) -> Option<&Motor> {
+        self.motors.get(burn.stage_index).and_then(Option::as_ref)
+    }
+
     /// Propellant burned by the configuration's motor at TALO `t`, lb.
     pub fn burned_lb(&self, cfg: &Config, t: f64) -> f64 {
-        match cfg.burn {
-            Some((s, ign)) => self
-                .motors
-                .get(s)
-                .and_then(Option::as_ref)
-                .map_or(0.0, |m| m.burned_weight_lb(t - ign)),
-            None => 0.0,
-        }
+        cfg.burn
+            .and_then(|b| Some(self.motor(b)?.burned_weight_lb(t - b.ignition_s)))
+            .unwrap_or(0.0)
     }
 
     /// The equations of motion at (t, y) (model §2, §5, §6, §8).
@@ -257,15 +266,14 @@ impl Model {
 
     /// Thrust at altitude (lbf) and mass (slug) of the configuration at TALO `t`.
     fn thrust_and_mass(&self, cfg: &Config, t: f64, pressure_psf: f64) -> (f64, f64) {
-        match cfg.burn {
-            Some((s, ign)) => match self.motors.get(s).and_then(Option::as_ref) {
-                Some(m) => {
-                    let tau = t - ign;
-                    let w = cfg.weight_lb - m.burned_weight_lb(tau);
-                    (m.thrust_at(tau, pressure_psf), w / STANDARD_GRAVITY_FPS2)
-                }
-                None => (0.0, cfg.weight_lb / STANDARD_GRAVITY_FPS2),
-            },
+        match cfg
+            .burn
+            .and_then(|b| Some((self.motor(b)?, t - b.ignition_s)))
+        {
+            Some((m, tau)) => {
+                let w = cfg.weight_lb - m.burned_weight_lb(tau);
+                (m.thrust_at(tau, pressure_psf), w / STANDARD_GRAVITY_FPS2)
+            }
             None => (0.0, cfg.weight_lb / STANDARD_GRAVITY_FPS2),
         }
     }
