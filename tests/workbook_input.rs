@@ -758,3 +758,26 @@ fn an_edited_physical_constant_is_reported_not_applied() {
         clean.warnings
     );
 }
+
+#[test]
+fn legacy_rows_with_the_description_right_of_the_value_read() {
+    // Manual Figure 7: "dt | 0.0500 | s | General Integration Time Step".
+    let dir = tempfile::tempdir().unwrap();
+    let mut deck = manual_single_stage();
+    deck.steps.general_s = 0.04;
+    deck.steps.drogue_s = 0.002;
+    deck.steps.main_s = 0.003;
+    let rows = ["steps.general_s", "steps.drogue_s", "steps.main_s"];
+    let path = rewrite(&deck, dir.path(), "legacy-steps", |sheets| {
+        let s = input(sheets);
+        for key in rows {
+            let row = layout().row(key).unwrap();
+            let label = row.at;
+            set(s, label.right(3), Data::String(row.label.clone()));
+            set(s, label.right(2), Data::String("s".into()));
+            set(s, label, Data::String("dt".into()));
+        }
+    });
+    let read = read_ok(&path);
+    assert_eq!(read.deck.steps, deck.steps);
+}

@@ -916,7 +916,29 @@ impl<'a> SheetReader<'a> {
                 .is_some_and(|t| n.is_unit(t) || (!units.is_empty() && squash(t) == squash(units)));
             return if is_units { label.right(1) } else { at };
         }
-        label.right(1)
+        self.value_left_of(label, units).unwrap_or(label.right(1))
+    }
+
+    /// Legacy rows put the description right of the value ("dt | 0.05 | s | General
+    /// Integration Time Step", manual Figure 7): with nothing to the right of the label, the
+    /// nearest number or boolean to its left (over a units text) is the value.
+    fn value_left_of(&self, label: CellRef, units: &str) -> Option<CellRef> {
+        let n = &self.layout.normalise;
+        for k in 1..=n.value_search_columns.min(label.col) {
+            let at = CellRef::new(label.row, label.col - k);
+            match classify(self.grid.get(at)) {
+                Cell::Blank => continue,
+                Cell::Number(_) | Cell::Bool(_) => return Some(at),
+                Cell::Text(t)
+                    if n.is_unit(t) || (!units.is_empty() && squash(t) == squash(units)) =>
+                {
+                    continue
+                }
+                Cell::Text(t) if number_text(t, "").is_ok() => return Some(at),
+                _ => return None,
+            }
+        }
+        None
     }
 
     /// The "Value" column of the block a label is in: up the label column over labels and
