@@ -23,17 +23,9 @@ fn text(cell: Option<&Data>) -> Option<String> {
     }
 }
 
-/// Excel column letters for a 0-based index.
-pub fn column_letters(mut col: usize) -> String {
-    let mut s = String::new();
-    loop {
-        s.insert(0, (b'A' + (col % 26) as u8) as char);
-        if col < 26 {
-            break;
-        }
-        col = col / 26 - 1;
-    }
-    s
+/// Excel column letters for a 0-based index (the layout's own naming).
+pub fn column_letters(col: usize) -> String {
+    crate::workbook::layout::column_name(u16::try_from(col).unwrap_or(u16::MAX))
 }
 
 /// The cell at a position relative to the range's start.

@@ -4,7 +4,7 @@
 
 use super::events::{Recorder, StopReason};
 use super::flight::Flight;
-use super::model::{Burn, Config, Eval, Model, OpenChute, Rail, State, H, VX, VZ, X};
+use super::model::{Burn, Config, Model, OpenChute, Rail, State, H, VX, VZ, X};
 use super::plan::{enabled_phases, stack_weight_lb, weight_summary};
 use super::stepper::{find_crossing, rk4_step, rk4_step_from};
 use crate::deck::{Deck, DeckError, DeployTrigger, EventMode, PhaseId, PhaseKind, StepKind};
@@ -575,10 +575,10 @@ impl Sim<'_> {
             self.t = t_next;
             self.y = y1;
             if let (Some(rail), Some(be)) = (cfg.rail, burn_end) {
-                let e: Eval = model.evaluate(&cfg, t_next, &y1);
+                // Past burnout, at rest and not driven: the rocket will never leave the rail.
                 if t_next > be
-                    && e.acceleration_fps2 <= 0.0
                     && (y1[VX] * rail.cos + y1[VZ] * rail.sin) <= 0.0
+                    && model.evaluate(&cfg, t_next, &y1).acceleration_fps2 <= 0.0
                 {
                     return Err(RunError::NeverLeftLauncher {
                         time_s: t_next,

@@ -5,22 +5,10 @@ use anyhow::{bail, Context, Result};
 use calamine::{open_workbook_auto, Data, Reader};
 use std::path::Path;
 
-/// Parse "A1" into 0-based (row, column).
+/// Parse "A1" (any case, `$` anchors allowed) into 0-based (row, column).
 fn cell_ref(a1: &str) -> Option<(u32, u32)> {
-    let a1 = a1.trim().replace('$', "");
-    let split = a1.find(|c: char| c.is_ascii_digit())?;
-    let (letters, digits) = a1.split_at(split);
-    if letters.is_empty() || !letters.chars().all(|c| c.is_ascii_alphabetic()) {
-        return None;
-    }
-    let col = letters
-        .to_ascii_uppercase()
-        .bytes()
-        .try_fold(0u32, |acc, b| {
-            acc.checked_mul(26)?.checked_add(u32::from(b - b'A' + 1))
-        })?;
-    let row: u32 = digits.parse().ok()?;
-    Some((row.checked_sub(1)?, col.checked_sub(1)?))
+    let c = super::layout::CellRef::parse(&a1.trim().replace('$', "").to_ascii_uppercase())?;
+    Some((c.row, u32::from(c.col)))
 }
 
 /// Top-left and bottom-right (row, column), 0-based.
