@@ -12,4 +12,4 @@ pub mod sim;
 pub mod workbook;
 
 pub use deck::Deck;
-pub use sim::{run, Flight, RunError};
+pub use sim::{run, Flight, Prepared, RunError};

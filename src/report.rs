@@ -1,8 +1,7 @@
 //! Machine-readable outputs of a flight: the JSON summary with stable key names for scripts
 //! (`run --json`) and CSV tables (`run --csv`). Text only; writing files is the caller's job.
 
-use crate::physics::coriolis::CoriolisCorrections;
-use crate::sim::{CriticalEvent, Derived, EventPoint, Flight, PhaseSummary};
+use crate::sim::{CoriolisCorrections, CriticalEvent, Derived, EventPoint, Flight, PhaseSummary};
 use serde::Serialize;
 
 /// The `run --json` document. Key names are a stable interface for scripts (issue 3).

@@ -1,5 +1,6 @@
 //! The step loop allocates nothing: a counting allocator shows that the number of allocations in
-//! a run does not grow with the number of integration steps (only amortised row storage grows).
+//! flying a prepared run does not grow with the number of integration steps (only amortised row
+//! storage grows).
 
 use skyaero::deck::example::manual_single_stage;
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -29,8 +30,10 @@ fn allocations_for(general_step_s: f64) -> (usize, usize) {
     let mut deck = manual_single_stage();
     deck.steps.general_s = general_step_s;
     deck.options.print_interval_s = 1.0; // rows do not scale with the step count
+                                         // Preparing is done once per deck; flying is what a dispersion study repeats.
+    let prepared = deck.prepare().expect("prepares");
     let before = ALLOCATIONS.load(Ordering::Relaxed);
-    let f = skyaero::run(&deck).expect("flies");
+    let f = prepared.fly().expect("flies");
     let after = ALLOCATIONS.load(Ordering::Relaxed);
     (after - before, f.rows.len())
 }

@@ -136,7 +136,7 @@ fn critical_events_list_apogee_and_impact_with_the_flights_values() {
     let altitude = header_col(&s, header, "Altitude, ft");
     let range = header_col(&s, header, "Range, ft");
     for e in &flight.events {
-        let r = row_labelled(&s, &e.event);
+        let r = row_labelled(&s, e.event.name());
         assert!(close(number(&s, r, talo), e.time_s), "{}", e.event);
         assert!(close(number(&s, r, altitude), e.altitude_ft), "{}", e.event);
         assert!(!text(&s, r, 1).is_empty(), "{} has a description", e.event);

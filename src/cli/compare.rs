@@ -48,7 +48,7 @@ pub fn run(a: Args) -> ExitCode {
         if let Some(o) = &a.ours {
             inputs.push(o);
         }
-        if let Err(e) = skyaero::workbook::write_comparison(out, &inputs, &c) {
+        if let Err(e) = skyaero::compare::write_comparison(out, &inputs, &c) {
             eprintln!("error: {e:#}");
             return ExitCode::from(2);
         }

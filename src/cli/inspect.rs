@@ -32,9 +32,10 @@ pub fn run(args: Args) -> Result<()> {
         writeln!(out, "{}", read.deck.to_json())?;
         return Ok(());
     }
-    let derived = skyaero::sim::derived_constants(&read.deck);
+    let prepared = skyaero::Prepared::unvalidated(read.deck);
+    let derived = prepared.derived();
     let mut warnings = read.warnings.clone();
-    warnings.extend(skyaero::sim::cached_differences(&read.deck, &derived));
+    warnings.extend(prepared.warnings().iter().cloned());
     if args.json {
         let inputs: Vec<_> = read
             .found

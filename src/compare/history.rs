@@ -162,7 +162,7 @@ pub fn events_of(flight: &Flight) -> Vec<EventValues> {
         .events
         .iter()
         .map(|e| EventValues {
-            name: normalise(&e.event),
+            name: normalise(e.event.name()),
             time_s: e.time_s,
             altitude_ft: e.altitude_ft,
             range_ft: e.range_ft,

@@ -4,10 +4,12 @@
 //! range, and the derived constants side by side.
 
 pub mod history;
+mod output;
 pub mod sheet;
 pub mod workbook;
 
 use history::{Column, EventValues, History};
+pub use output::{add_comparison_sheet, write_comparison};
 use serde::Serialize;
 
 /// The largest difference in one column.

@@ -5,6 +5,7 @@ use super::history::{events_of, History};
 use super::sheet::{read_events, read_history};
 use super::{compare, Comparison, DerivedDiff};
 use crate::deck::EventMode;
+use crate::sim::Prepared;
 use calamine::{open_workbook_auto, Data, Range, Reader};
 use std::path::Path;
 
@@ -72,21 +73,23 @@ pub fn compare_workbook(
         .map_err(|e| CompareError(format!("cannot read the inputs of {}: {e}", vba.display())))?;
     let mut deck = read.deck;
     deck.options.event_mode = EventMode::VbaCompatible;
+    deck.options.print_interval_s = 0.0;
+    let prepared = Prepared::unvalidated(deck);
     let (theirs, their_events) = solution_of(vba)?;
     let (our_history, our_events) = match ours {
         Some(p) => solution_of(p)?,
         None => {
-            deck.options.print_interval_s = 0.0;
-            let flight = crate::run(&deck)
+            let flight = prepared
+                .fly()
                 .map_err(|e| CompareError(format!("cannot fly {}: {e}", vba.display())))?;
             (History::from_flight(&flight), events_of(&flight))
         }
     };
     let mut c = compare(&theirs, &their_events, &our_history, &our_events, tol_rel);
-    for (key, ours) in crate::sim::derived_constants(&deck).entries() {
+    for (key, ours) in prepared.derived().entries() {
         c.derived.push(DerivedDiff {
             key,
-            theirs: deck.cached.get(key).copied(),
+            theirs: prepared.deck().cached.get(key).copied(),
             ours,
         });
     }

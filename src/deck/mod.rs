@@ -9,7 +9,6 @@ mod validate;
 pub use phase::{PhaseId, PhaseKind, StepKind, PHASE_COUNT, PHASE_NAMES};
 pub use validate::{DeckError, Issue};
 
-use crate::physics::atmosphere::AtmosphereModel;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -307,6 +306,20 @@ pub struct Wind {
     /// The profile, sorted by altitude.
     #[serde(default)]
     pub profile: Vec<WindPoint>,
+}
+
+/// Which atmosphere the engine flies (model §4): a user option, so it lives with the deck.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AtmosphereModel {
+    /// SKYAERO two-layer model to 20 km geopotential, then the 1976 standard's layers and upper
+    /// atmosphere, continuous at every junction: what a 100–500 km apogee needs.
+    #[default]
+    Extended,
+    /// SKYAERO's troposphere and isothermal stratosphere at every altitude, as the VBA computes.
+    TwoLayer,
+    /// The U.S. Standard Atmosphere 1976 to 1000 km, for comparisons with other tools.
+    Us76,
 }
 
 /// How events are timed (model §7).

@@ -41,6 +41,12 @@ pub enum StepKind {
 }
 
 impl PhaseId {
+    /// Phase 3, first-stage powered flight on the launcher.
+    pub const LAUNCHER: PhaseId = PhaseId(3);
+    /// Phase 4, first-stage powered free flight: it keeps the launcher's burn schedule, and an
+    /// air launch that skips phase 3 ignites on a virtual launcher here (model §7).
+    pub const FIRST_STAGE_FREE_POWERED: PhaseId = PhaseId(4);
+
     /// All thirteen phases in table order.
     pub fn all() -> impl Iterator<Item = PhaseId> {
         (1..=PHASE_COUNT as u8).map(PhaseId)

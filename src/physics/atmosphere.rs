@@ -182,19 +182,7 @@ const UPPER_TABLE: [UpperKnot; 25] = [
 ];
 const UPPER_KNOTS: usize = UPPER_TABLE.len();
 
-/// Which atmosphere [`Atmosphere::at`] evaluates (model §4).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum AtmosphereModel {
-    /// SKYAERO two-layer model to 20 km geopotential, then the 1976 standard's layers and upper
-    /// atmosphere, continuous at every junction: what a 100–500 km apogee needs.
-    #[default]
-    Extended,
-    /// SKYAERO's troposphere and isothermal stratosphere at every altitude, as the VBA computes.
-    TwoLayer,
-    /// The U.S. Standard Atmosphere 1976 to 1000 km, for comparisons with other tools.
-    Us76,
-}
+pub use crate::deck::AtmosphereModel;
 
 /// Inputs that define the SKYAERO adaptation (model §4).
 #[derive(Debug, Clone, Copy, PartialEq)]

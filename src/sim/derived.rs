@@ -3,7 +3,8 @@
 
 use super::flight::Derived;
 use super::model::Model;
-use crate::deck::{Deck, EventMode};
+use crate::deck::Deck;
+use crate::physics::inertia::simulation_launcher_length_ft;
 
 /// The white cells of a prepared run.
 pub fn derive(model: &Model, simulation_launcher_length_ft: f64) -> Derived {
@@ -20,26 +21,40 @@ pub fn derive(model: &Model, simulation_launcher_length_ft: f64) -> Derived {
     }
 }
 
-/// The white cells of a deck without flying it (for `inspect` and the template).
-pub fn derived_constants(deck: &Deck) -> Derived {
-    let vba = deck.options.event_mode == EventMode::VbaCompatible;
-    let model = Model::new(deck, deck.options.atmosphere);
-    derive(&model, super::engine::launcher_length(deck, vba))
+/// The simulation launcher length flown (model §8), the one rule: a given value, the
+/// workbook's cached value in VBA-compatible mode, or the exact Φ(λL)/λ.
+pub fn launcher_length(deck: &Deck, vba: bool) -> f64 {
+    let cached = deck.cached.get("simulation_launcher_length_ft").copied();
+    match (deck.initial.simulation_launcher_length_ft, cached) {
+        (Some(given), _) => given,
+        (None, Some(c)) if vba && c.is_finite() && c >= 0.0 => c,
+        _ => simulation_launcher_length_ft(
+            deck.initial.physical_launcher_length_ft,
+            deck.wavenumber_rad_per_ft(),
+        ),
+    }
 }
 
-/// One warning per carried computed cell (the white cells, and the chutes' S = πD²/4, which
-/// SKYAERO would fly if a user typed over it) that differs from ours by more than 1e-6
-/// relative (cached cells hold full doubles), naming the cell, theirs and ours.
-pub fn cached_differences(deck: &Deck, d: &Derived) -> Vec<String> {
+/// Every computed cell a workbook carries, with its `Deck::cached` key: the white cells of
+/// [`Derived::entries`] and the chutes' S = πD²/4 (model §6, §12). The one list of them.
+pub fn computed_cells<'d>(
+    deck: &Deck,
+    d: &'d Derived,
+) -> impl Iterator<Item = (&'static str, f64)> + 'd {
     let c = &deck.chutes;
     let chutes = [
         ("main_chute_sref_ft2", c.main.area_ft2()),
         ("drogue_chute_sref_ft2", c.drogue.area_ft2()),
         ("pre_ignition_chute_sref_ft2", c.pre_ignition.area_ft2()),
     ];
-    d.entries()
-        .into_iter()
-        .chain(chutes)
+    d.entries().into_iter().chain(chutes)
+}
+
+/// One warning per carried computed cell (the white cells, and the chutes' S = πD²/4, which
+/// SKYAERO would fly if a user typed over it) that differs from ours by more than 1e-6
+/// relative (cached cells hold full doubles), naming the cell, theirs and ours.
+pub fn cached_differences(deck: &Deck, d: &Derived) -> Vec<String> {
+    computed_cells(deck, d)
         .filter_map(|(key, value)| {
             let theirs = *deck.cached.get(key)?;
             let scale = value.abs().max(theirs.abs()).max(1e-12);
@@ -57,6 +72,12 @@ pub fn cached_differences(deck: &Deck, d: &Derived) -> Vec<String> {
 mod tests {
     use super::*;
     use crate::deck::example::manual_single_stage;
+    use crate::deck::EventMode;
+    use crate::sim::Prepared;
+
+    fn derived_constants(deck: &Deck) -> Derived {
+        *Prepared::unvalidated(deck.clone()).derived()
+    }
 
     #[test]
     fn the_manual_white_cells() {

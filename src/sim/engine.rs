@@ -2,14 +2,14 @@
 //! switching the vehicle configuration at each event, locating adaptive events precisely or
 //! timing them to the end of the step as SKYAERO's VBA does.
 
+use super::assemble::assemble;
+use super::event::Event;
 use super::events::{Recorder, StopReason};
 use super::flight::Flight;
 use super::model::{Burn, Config, Model, OpenChute, Rail, State, H, VX, VZ, X};
-use super::plan::{enabled_phases, stack_weight_lb, weight_summary};
+use super::prepare::Prepared;
 use super::stepper::{find_crossing, rk4_step, rk4_step_from};
-use crate::deck::{Deck, DeckError, DeployTrigger, EventMode, PhaseId, PhaseKind, StepKind};
-use crate::physics::atmosphere::AtmosphereModel;
-use crate::physics::inertia::simulation_launcher_length_ft;
+use crate::deck::{Deck, DeckError, DeployTrigger, PhaseId, PhaseKind, StepKind};
 
 /// Why a run could not produce a flight.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -58,62 +58,45 @@ pub enum RunError {
     },
 }
 
-/// Fly a deck: a pure, deterministic function of its input.
+/// Fly a deck: a pure, deterministic function of its input (prepare, then fly).
 pub fn run(deck: &Deck) -> Result<Flight, RunError> {
-    deck.validate()?;
-    let vba = deck.options.event_mode == EventMode::VbaCompatible;
-    let atmosphere = if vba {
-        AtmosphereModel::TwoLayer
-    } else {
-        deck.options.atmosphere
-    };
-    let model = Model::new(deck, atmosphere);
-    let lsim = launcher_length(deck, vba);
-    let mut sim = Sim {
-        deck,
-        model,
-        vba,
-        lsim,
-        rec: Recorder::new(deck),
-        cfg: Config {
-            phase: 0,
-            stage_index: 0,
-            weight_lb: stack_weight_lb(deck, 1),
-            burn: None,
-            rail: None,
-            chutes: [None, None],
-            inflation_time_constant_s: deck.chutes.inflation_time_constant_s,
-        },
-        t: 0.0,
-        y: [
-            deck.initial.altitude_ft,
-            deck.initial.vz_fps,
-            deck.initial.range_ft,
-            deck.initial.vx_fps,
-        ],
-    };
-    sim.fly()?;
-    let mut phases = weight_summary(deck);
-    for (row, times) in phases.iter_mut().zip(sim.rec.phase_times.iter()) {
-        if let Some((s, e)) = times {
-            row.start_s = Some(*s);
-            row.end_s = Some(*e);
-        }
-    }
-    Ok(sim.rec.finish(deck, &sim.model, lsim, phases))
+    deck.prepare()?.fly()
 }
 
-/// The simulation launcher length flown (model §8): a given value, the workbook's cached value
-/// in VBA-compatible mode, or the exact Φ(λL)/λ.
-pub(crate) fn launcher_length(deck: &Deck, vba: bool) -> f64 {
-    let cached = deck.cached.get("simulation_launcher_length_ft").copied();
-    match (deck.initial.simulation_launcher_length_ft, cached) {
-        (Some(given), _) => given,
-        (None, Some(c)) if vba && c.is_finite() && c >= 0.0 => c,
-        _ => simulation_launcher_length_ft(
-            deck.initial.physical_launcher_length_ft,
-            deck.wavenumber_rad_per_ft(),
-        ),
+impl Prepared {
+    /// Fly the prepared run: a pure, deterministic function of its deck. Takes `&self`, so one
+    /// prepared run can fly on many threads.
+    pub fn fly(&self) -> Result<Flight, RunError> {
+        if !self.is_validated() {
+            self.deck().validate()?;
+        }
+        let deck = self.deck();
+        let first = self.enabled_phases().first().copied().unwrap_or(PhaseId(1));
+        let mut sim = Sim {
+            p: self,
+            deck,
+            model: self.model(),
+            vba: self.is_vba_compatible(),
+            rec: Recorder::new(deck.options.print_interval_s),
+            cfg: Config {
+                phase: first,
+                stage_index: 0,
+                weight_lb: self.stack_weight_lb(1),
+                burn: None,
+                rail: None,
+                chutes: [None, None],
+                inflation_time_constant_s: deck.chutes.inflation_time_constant_s,
+            },
+            t: 0.0,
+            y: [
+                deck.initial.altitude_ft,
+                deck.initial.vz_fps,
+                deck.initial.range_ft,
+                deck.initial.vx_fps,
+            ],
+        };
+        sim.fly()?;
+        Ok(assemble(self, sim.rec.finish()))
     }
 }
 
@@ -130,11 +113,11 @@ enum PhaseEnd {
 }
 
 /// The mutable state of one run.
-struct Sim<'d> {
-    deck: &'d Deck,
-    model: Model,
+struct Sim<'p> {
+    p: &'p Prepared,
+    deck: &'p Deck,
+    model: &'p Model,
     vba: bool,
-    lsim: f64,
     rec: Recorder,
     cfg: Config,
     t: f64,
@@ -143,17 +126,17 @@ struct Sim<'d> {
 
 impl Sim<'_> {
     fn fly(&mut self) -> Result<(), RunError> {
-        let enabled = enabled_phases(self.deck);
+        let enabled = self.p.enabled_phases();
         let mut i = 0;
         let mut launcher_start: Option<f64> = None;
         while let Some(&p) = enabled.get(i) {
             let start = self.t;
-            self.enter_phase(p);
+            self.enter_phase(p, i == 0);
             if i == 0 && p.kind() != PhaseKind::Launcher {
                 // Released in flight (air or balloon launch): lift-off is the release.
                 self.rec.lifted = true;
                 self.rec
-                    .event("liftoff", &self.model, &self.cfg, self.t, &self.y);
+                    .event(Event::Liftoff, self.model, &self.cfg, self.t, &self.y);
             }
             if p.kind() == PhaseKind::Launcher {
                 launcher_start = Some(start);
@@ -165,8 +148,8 @@ impl Sim<'_> {
                 _ if last => f64::INFINITY,
                 // The powered phase after the launcher keeps the schedule: burnout at ignition +
                 // the launcher and powered durations (model §7).
-                (PhaseKind::Powered, Some(ls)) if p.0 == 4 => {
-                    ls + self.deck.phase(PhaseId(3)).duration_s + duration
+                (PhaseKind::Powered, Some(ls)) if p == PhaseId::FIRST_STAGE_FREE_POWERED => {
+                    ls + self.deck.phase(PhaseId::LAUNCHER).duration_s + duration
                 }
                 _ => start + duration,
             }
@@ -233,7 +216,7 @@ impl Sim<'_> {
 
     /// Switch the vehicle configuration at the start of phase `p`, recording the events that
     /// the switch is (ignition, burnout, separation, deployments).
-    fn enter_phase(&mut self, p: PhaseId) {
+    fn enter_phase(&mut self, p: PhaseId, first: bool) {
         let prev = self.cfg;
         let t = self.t;
         let stage_index = p.stage().map_or(prev.stage_index, |n| n - 1);
@@ -244,26 +227,26 @@ impl Sim<'_> {
         if let Some(b) = was_burning {
             if !continuing_burn {
                 self.rec.event(
-                    &format!("burnout_{}", b.stage_index + 1),
-                    &self.model,
+                    Event::Burnout(stage_number(b.stage_index)),
+                    self.model,
                     &prev,
                     t,
                     &self.y,
                 );
             }
         }
-        if prev.phase != 0 && stage_index != prev.stage_index {
-            weight = stack_weight_lb(self.deck, stage_index + 1);
+        if !first && stage_index != prev.stage_index {
+            weight = self.p.stack_weight_lb(stage_index + 1);
             self.rec.event(
-                &format!("separation_{}", prev.stage_index + 1),
-                &self.model,
+                Event::Separation(stage_number(prev.stage_index)),
+                self.model,
                 &prev,
                 t,
                 &self.y,
             );
         }
         let mut cfg = Config {
-            phase: p.0,
+            phase: p,
             stage_index,
             weight_lb: weight,
             burn: None,
@@ -280,7 +263,9 @@ impl Sim<'_> {
                 ignition_s: t,
             });
         }
-        let virtual_launcher = p.0 == 4 && !continuing_burn && !self.deck.phase(PhaseId(3)).enabled;
+        let virtual_launcher = p == PhaseId::FIRST_STAGE_FREE_POWERED
+            && !continuing_burn
+            && !self.deck.phase(PhaseId::LAUNCHER).enabled;
         if p.kind() == PhaseKind::Launcher || virtual_launcher {
             cfg.rail = Some(self.rail_here());
         }
@@ -294,7 +279,7 @@ impl Sim<'_> {
             PhaseKind::Drogue => cfg.chutes[0] = Some(open(&chutes.drogue)),
             PhaseKind::Main => {
                 cfg.chutes[0] = Some(open(&chutes.main));
-                if prev.phase == 12 {
+                if prev.phase.kind() == PhaseKind::Drogue {
                     cfg.chutes[1] = prev.chutes[0];
                 }
             }
@@ -303,8 +288,8 @@ impl Sim<'_> {
         self.cfg = cfg;
         if cfg.burn.is_some() && !continuing_burn {
             self.rec.event(
-                &format!("ignition_{}", stage_index + 1),
-                &self.model,
+                Event::Ignition(stage_number(stage_index)),
+                self.model,
                 &cfg,
                 t,
                 &self.y,
@@ -314,15 +299,15 @@ impl Sim<'_> {
             self.put_on_rail(&rail);
         }
         let name = match p.kind() {
-            PhaseKind::PreIgnitionChute => Some("pre_ignition_chute"),
-            PhaseKind::Drogue => Some("drogue_deploy"),
-            PhaseKind::Main => Some("main_deploy"),
+            PhaseKind::PreIgnitionChute => Some(Event::PreIgnitionChute),
+            PhaseKind::Drogue => Some(Event::DrogueDeploy),
+            PhaseKind::Main => Some(Event::MainDeploy),
             _ => None,
         };
         if let Some(name) = name {
-            self.rec.event(name, &self.model, &cfg, t, &self.y);
+            self.rec.event(name, self.model, &cfg, t, &self.y);
         }
-        self.rec.row(&self.model, &cfg, t, &self.y, true);
+        self.rec.row(self.model, &cfg, t, &self.y, true);
     }
 
     /// A rail of the simulation launcher length from the current position at QE.
@@ -337,7 +322,7 @@ impl Sim<'_> {
             origin_ft: (self.y[X], self.y[H]),
             cos,
             sin,
-            length_ft: self.lsim,
+            length_ft: self.p.launcher_length_ft(),
         }
     }
 
@@ -386,9 +371,9 @@ impl Sim<'_> {
             if let Some(rail) = self.cfg.rail {
                 if rail.travelled_ft(&self.y) >= rail.length_ft {
                     self.rec
-                        .event("liftoff", &self.model, &self.cfg, self.t, &self.y);
+                        .event(Event::Liftoff, self.model, &self.cfg, self.t, &self.y);
                     self.rec
-                        .event("launcher_exit", &self.model, &self.cfg, self.t, &self.y);
+                        .event(Event::LauncherExit, self.model, &self.cfg, self.t, &self.y);
                     if p.kind() == PhaseKind::Launcher {
                         return Ok(PhaseEnd::LauncherExit);
                     }
@@ -412,7 +397,7 @@ impl Sim<'_> {
                 StopReason::Time | StopReason::Liftoff => {}
                 StopReason::RailExit => {
                     self.rec
-                        .event("launcher_exit", &self.model, &self.cfg, self.t, &self.y);
+                        .event(Event::LauncherExit, self.model, &self.cfg, self.t, &self.y);
                     if p.kind() == PhaseKind::Launcher {
                         return Ok(PhaseEnd::LauncherExit);
                     }
@@ -445,7 +430,7 @@ impl Sim<'_> {
         if t_end <= t0 {
             return Ok(StopReason::Time);
         }
-        let model = &self.model;
+        let model = self.model;
         let cfg = self.cfg;
         let f = |t: f64, y: &State| model.evaluate(&cfg, t, y).deriv;
         let ground = self.deck.initial.impact_altitude_ft;
@@ -472,7 +457,7 @@ impl Sim<'_> {
             if !y1.iter().all(|v| v.is_finite()) {
                 return Err(RunError::Diverged {
                     time_s: t_next,
-                    phase: cfg.phase,
+                    phase: cfg.phase.0,
                     state: y1,
                 });
             }
@@ -492,7 +477,7 @@ impl Sim<'_> {
                 let drive = |tt: f64| model.evaluate(&cfg, tt, &y0).rail_drive_fps2;
                 let d0 = drive(t);
                 if d0 > 0.0 {
-                    self.rec.event("liftoff", model, &cfg, t, &y0);
+                    self.rec.event(Event::Liftoff, model, &cfg, t, &y0);
                 } else {
                     let d1 = drive(t_next);
                     if d1 > 0.0 && self.vba {
@@ -543,7 +528,7 @@ impl Sim<'_> {
             let stop_tau = stop.as_ref().map_or(h, |s| s.0);
             // Recorded events inside the step: apogee in free flight; lift-off in VBA mode.
             if vba_liftoff {
-                self.rec.event("liftoff", model, &cfg, t_next, &y1);
+                self.rec.event(Event::Liftoff, model, &cfg, t_next, &y1);
             }
             if cfg.rail.is_none() && y0[VZ] > 0.0 && y1[VZ] <= 0.0 {
                 if self.vba {
@@ -566,7 +551,7 @@ impl Sim<'_> {
                 if matches!(reason, StopReason::Impact) {
                     self.rec.impact(model, &cfg, te, &ye, &y0, self.vba);
                 } else if matches!(reason, StopReason::Liftoff) {
-                    self.rec.event("liftoff", model, &cfg, te, &ye);
+                    self.rec.event(Event::Liftoff, model, &cfg, te, &ye);
                 } else {
                     self.rec.row(model, &cfg, te, &ye, true);
                 }
@@ -594,4 +579,9 @@ impl Sim<'_> {
             n += 1;
         }
     }
+}
+
+/// The 1-based stage number of a 0-based stage index (at most 3 stages).
+fn stage_number(stage_index: usize) -> u8 {
+    u8::try_from(stage_index + 1).unwrap_or(u8::MAX)
 }

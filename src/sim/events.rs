@@ -2,11 +2,10 @@
 //! critical events, maxima, and SKYAERO's own apogee and impact estimates for VBA-compatible
 //! mode (model §7, S9–S10).
 
-use super::flight::{CriticalEvent, EventPoint, Flight, PhaseSummary, SolutionRow, StageDerived};
+use super::event::Event;
+use super::flight::{CriticalEvent, SolutionRow};
 use super::model::{Config, Eval, Model, State, H, VX, VZ, X};
-use crate::deck::{Deck, PHASE_COUNT};
-use crate::physics::coriolis::corrections;
-use crate::physics::wind::resolved_table;
+use crate::deck::{PhaseId, PHASE_COUNT};
 
 /// Why a segment of integration stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -26,19 +25,35 @@ pub enum StopReason {
 /// A state worth remembering, kept as plain numbers so tracking the maxima never allocates.
 #[derive(Debug, Clone, Copy)]
 struct Moment {
-    phase: u8,
+    phase: PhaseId,
     t: f64,
     y: State,
     e: Eval,
 }
 
 impl Moment {
-    fn event(&self, name: &str) -> CriticalEvent {
+    fn event(&self, name: Event) -> CriticalEvent {
         event_from(name, self.phase, self.t, &self.y, &self.e)
     }
 }
 
-/// Collects the output of a run.
+/// What a run recorded, in time order: the raw material of a [`Flight`](super::Flight).
+pub struct Record {
+    /// The Solution rows (with the rows of max q and max Mach).
+    pub rows: Vec<SolutionRow>,
+    /// Every critical event, sorted by time.
+    pub events: Vec<CriticalEvent>,
+    /// The apogee, if the vertical velocity changed sign in free flight.
+    pub apogee: Option<CriticalEvent>,
+    /// The impact, if reached.
+    pub impact: Option<CriticalEvent>,
+    /// What the user should know about the flight itself.
+    pub warnings: Vec<String>,
+    /// Start and end TALO of every flown phase.
+    pub phase_times: [Option<(f64, f64)>; PHASE_COUNT],
+}
+
+/// Collects the output of a run while it flies; it only records, deciding nothing.
 pub struct Recorder {
     pub(crate) rows: Vec<SolutionRow>,
     events: Vec<CriticalEvent>,
@@ -55,9 +70,9 @@ pub struct Recorder {
 }
 
 impl Recorder {
-    /// An empty recorder for a deck's print interval.
-    pub fn new(deck: &Deck) -> Recorder {
-        let p = deck.options.print_interval_s;
+    /// An empty recorder for a print interval, s.
+    pub fn new(print_interval_s: f64) -> Recorder {
+        let p = print_interval_s;
         // Room for the rows of a typical flight; growth beyond is amortised.
         let capacity = if p > 0.0 { 4096 } else { 16_384 };
         Recorder {
@@ -79,7 +94,7 @@ impl Recorder {
     /// The critical-event view of a state.
     pub fn snapshot(
         &self,
-        name: &str,
+        name: Event,
         model: &Model,
         cfg: &Config,
         t: f64,
@@ -90,9 +105,9 @@ impl Recorder {
     }
 
     /// Record a named event at (t, y) with a Solution row.
-    pub fn event(&mut self, name: &str, model: &Model, cfg: &Config, t: f64, y: &State) {
-        if name == "liftoff" {
-            if self.events.iter().any(|e| e.event == "liftoff") {
+    pub fn event(&mut self, name: Event, model: &Model, cfg: &Config, t: f64, y: &State) {
+        if name == Event::Liftoff {
+            if self.events.iter().any(|e| e.event == Event::Liftoff) {
                 return;
             }
             self.lifted = true;
@@ -104,7 +119,7 @@ impl Recorder {
 
     /// Record the apogee located inside a step (precise mode); the highest apogee wins.
     pub fn apogee(&mut self, model: &Model, cfg: &Config, t: f64, y: &State) {
-        let ev = self.snapshot("apogee", model, cfg, t, y);
+        let ev = self.snapshot(Event::Apogee, model, cfg, t, y);
         if self
             .apogee
             .as_ref()
@@ -131,7 +146,7 @@ impl Recorder {
         let air = model.atmosphere.at(altitude);
         let v = e.vxr_fps.abs();
         let ev = CriticalEvent {
-            event: "apogee".into(),
+            event: Event::Apogee,
             time_s: t + dt,
             altitude_ft: altitude,
             range_ft: y[X] + y[VX] * dt,
@@ -139,7 +154,7 @@ impl Recorder {
             mach: v / air.speed_of_sound_fps,
             flight_path_deg: (e.flight_path_rad() + gamma_rate * dt).to_degrees(),
             dynamic_pressure_psf: 0.5 * air.density_slug_ft3 * v * v,
-            phase: cfg.phase,
+            phase: cfg.phase.0,
         };
         if self
             .apogee
@@ -161,7 +176,7 @@ impl Recorder {
         before: &State,
         vba: bool,
     ) {
-        let mut ev = self.snapshot("impact", model, cfg, t, y);
+        let mut ev = self.snapshot(Event::Impact, model, cfg, t, y);
         if vba {
             ev.range_ft = 0.5 * (before[X] + y[X]);
             ev.altitude_ft = model.ground_altitude_ft;
@@ -192,7 +207,7 @@ impl Recorder {
             }
         }
         if let Some(last) = self.rows.last() {
-            if last.talo_s == t && last.phase == cfg.phase {
+            if last.talo_s == t && last.phase == cfg.phase.0 {
                 return;
             }
         }
@@ -217,91 +232,37 @@ impl Recorder {
         }
     }
 
-    /// Assemble the flight.
-    pub fn finish(
-        mut self,
-        deck: &Deck,
-        model: &Model,
-        lsim: f64,
-        phases: Vec<PhaseSummary>,
-    ) -> Flight {
-        // Max q and max Mach are found at step ends between print times: give them their rows.
+    /// The record: the rows of max q and max Mach (found at step ends between print times)
+    /// put in place, and every event in time order.
+    pub fn finish(mut self) -> Record {
         for m in [self.max_q, self.max_mach].into_iter().flatten() {
             let at = self.rows.partition_point(|r| r.talo_s <= m.t);
             if !self.rows.iter().any(|r| r.talo_s == m.t) {
                 self.rows.insert(at, solution_row(m.phase, m.t, &m.y, &m.e));
             }
         }
-        let derived = super::derived::derive(model, lsim);
-        self.warnings
-            .extend(super::derived::cached_differences(deck, &derived));
         let mut events = std::mem::take(&mut self.events);
         events.extend(self.apogee.clone());
-        events.extend(self.max_q.map(|m| m.event("max_q")));
-        events.extend(self.max_mach.map(|m| m.event("max_mach")));
+        events.extend(self.max_q.map(|m| m.event(Event::MaxQ)));
+        events.extend(self.max_mach.map(|m| m.event(Event::MaxMach)));
         events.extend(self.impact.clone());
         events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
-        let point = |e: &Option<CriticalEvent>| {
-            e.as_ref().map_or(
-                EventPoint {
-                    time_s: f64::NAN,
-                    altitude_ft: f64::NAN,
-                    range_ft: f64::NAN,
-                    velocity_fps: f64::NAN,
-                },
-                |e| EventPoint {
-                    time_s: e.time_s,
-                    altitude_ft: e.altitude_ft,
-                    range_ft: e.range_ft,
-                    velocity_fps: e.velocity_fps,
-                },
-            )
-        };
-        let apogee = point(&self.apogee);
-        let impact = point(&self.impact);
-        if self.apogee.is_none() {
-            self.warnings
-                .push("no apogee: the vertical velocity never changed sign in free flight".into());
-        }
-        let coriolis = corrections(
-            apogee.altitude_ft - deck.initial.altitude_ft,
-            impact.range_ft - deck.initial.range_ft,
-            deck.initial.azimuth_deg,
-            deck.site.latitude_deg,
-            model.gravity.sea_level_fps2,
-        );
-        let stages = model
-            .motors
-            .iter()
-            .enumerate()
-            .map(|(i, m)| StageDerived {
-                stage: i + 1,
-                total_impulse_lbf_s: m.as_ref().map_or(0.0, |m| m.total_impulse_lbf_s()),
-                vacuum_isp_s: m.as_ref().map_or(0.0, |m| m.vacuum_isp_s()),
-                burn_time_s: m.as_ref().map_or(0.0, |m| m.burn_time_s()),
-            })
-            .collect();
-        Flight {
-            event_mode: deck.options.event_mode,
+        Record {
             rows: self.rows,
             events,
-            phases,
-            derived,
-            stages,
-            wind_table: resolved_table(&deck.wind, deck.initial.azimuth_deg),
-            apogee,
-            impact,
-            coriolis,
+            apogee: self.apogee,
+            impact: self.impact,
             warnings: self.warnings,
+            phase_times: self.phase_times,
         }
     }
 }
 
 /// A Solution row from an evaluated state.
-fn solution_row(phase: u8, t: f64, y: &State, e: &Eval) -> SolutionRow {
+fn solution_row(phase: PhaseId, t: f64, y: &State, e: &Eval) -> SolutionRow {
     SolutionRow {
         talo_s: t,
-        phase,
+        phase: phase.0,
         vz_fps: y[VZ],
         vx_fps: y[VX],
         vxr_fps: e.vxr_fps,
@@ -322,9 +283,9 @@ fn solution_row(phase: u8, t: f64, y: &State, e: &Eval) -> SolutionRow {
 }
 
 /// A critical event from an evaluated state.
-fn event_from(name: &str, phase: u8, t: f64, y: &State, e: &Eval) -> CriticalEvent {
+fn event_from(name: Event, phase: PhaseId, t: f64, y: &State, e: &Eval) -> CriticalEvent {
     CriticalEvent {
-        event: name.to_string(),
+        event: name,
         time_s: t,
         altitude_ft: y[H],
         range_ft: y[X],
@@ -332,6 +293,6 @@ fn event_from(name: &str, phase: u8, t: f64, y: &State, e: &Eval) -> CriticalEve
         mach: e.mach,
         flight_path_deg: e.flight_path_rad().to_degrees(),
         dynamic_pressure_psf: e.dynamic_pressure_psf,
-        phase,
+        phase: phase.0,
     }
 }

@@ -2,6 +2,7 @@
 //! (manual Figure 12), the derived constants (the workbook's white cells), the off-line Coriolis
 //! corrections and warnings (model §12, architecture.md "Flight").
 
+use super::event::Event;
 use crate::deck::EventMode;
 use crate::physics::coriolis::CoriolisCorrections;
 use crate::physics::wind::ResolvedWind;
@@ -165,10 +166,10 @@ impl Quantity {
 /// A critical event: its name and the flight's state at that moment.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CriticalEvent {
-    /// Stable event name: `liftoff`, `launcher_exit`, `ignition_N`, `burnout_N`,
-    /// `separation_N`, `pre_ignition_chute`, `apogee`, `drogue_deploy`, `main_deploy`, `max_q`,
-    /// `max_mach`, `impact`.
-    pub event: String,
+    /// Which event; serialised as its stable name: `liftoff`, `launcher_exit`, `ignition_N`,
+    /// `burnout_N`, `separation_N`, `pre_ignition_chute`, `apogee`, `drogue_deploy`,
+    /// `main_deploy`, `max_q`, `max_mach`, `impact`.
+    pub event: Event,
     /// TALO, s.
     pub time_s: f64,
     /// Altitude, ft MSL.
@@ -314,8 +315,13 @@ pub struct Flight {
 }
 
 impl Flight {
-    /// The event with this name, if it happened.
+    /// The first event with this stable name (`"burnout_1"`), if it happened.
     pub fn event(&self, name: &str) -> Option<&CriticalEvent> {
-        self.events.iter().find(|e| e.event == name)
+        self.events.iter().find(|e| e.event.name() == name)
+    }
+
+    /// The first event of this kind, if it happened.
+    pub fn find(&self, which: Event) -> Option<&CriticalEvent> {
+        self.events.iter().find(|e| e.event == which)
     }
 }

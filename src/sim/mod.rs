@@ -1,18 +1,24 @@
-//! The simulation: the phase/event machine, the RK4 stepper and the flight record
-//! (architecture.md). Pure functions of a deck; no I/O.
+//! The simulation: the prepared run, the phase/event machine, the RK4 stepper and the flight
+//! record (architecture.md). Pure functions of a deck; no I/O.
 
+mod assemble;
 mod derived;
 mod engine;
+mod event;
 mod events;
 pub mod flight;
 pub mod model;
 mod plan;
+mod prepare;
 pub mod stepper;
 
-pub use derived::{cached_differences, derived_constants};
+pub use crate::physics::coriolis::CoriolisCorrections;
+pub use crate::physics::launcher_angles::{LauncherAngles, LauncherAnglesInput};
+pub use crate::physics::wind::ResolvedWind;
 pub use engine::{run, RunError};
+pub use event::Event;
 pub use flight::{
     CriticalEvent, Derived, EventPoint, Flight, PhaseSummary, Quantity, SolutionRow, StageDerived,
     SOLUTION_COLUMNS,
 };
-pub use plan::{enabled_phases, stack_weight_lb, weight_summary};
+pub use prepare::Prepared;

@@ -2,11 +2,9 @@
 //! vehicle in the current phase, the environment, and the forces. Everything here is prepared
 //! once per run; `evaluate` is the hot loop and allocates nothing.
 
-use crate::deck::{Deck, Stage};
+use crate::deck::{AtmosphereModel, Deck, PhaseId, Stage};
 use crate::physics::aero::{inflation_fraction, DragModel};
-use crate::physics::atmosphere::{
-    Atmosphere, AtmosphereModel, AtmosphereSite, STANDARD_GRAVITY_FPS2,
-};
+use crate::physics::atmosphere::{Atmosphere, AtmosphereSite, STANDARD_GRAVITY_FPS2};
 use crate::physics::gravity::Gravity;
 use crate::physics::inertia::wind_factor;
 use crate::physics::propulsion::Motor;
@@ -90,8 +88,8 @@ pub struct OpenChute {
 /// The vehicle's configuration during one segment of one phase.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Config {
-    /// Phase number.
-    pub phase: u8,
+    /// The phase being flown.
+    pub phase: PhaseId,
     /// Lowest attached stage, 0-based index.
     pub stage_index: usize,
     /// Stack weight before this phase's burn, lb.

@@ -3,7 +3,7 @@
 //! launcher phase keeps its initial weight; a powered phase ends lighter by W_p).
 
 use super::flight::PhaseSummary;
-use crate::deck::{Deck, PhaseId, PhaseKind};
+use crate::deck::{Deck, PhaseId, PhaseKind, PHASE_COUNT};
 use crate::physics::atmosphere::STANDARD_GRAVITY_FPS2;
 
 /// The enabled phases in table order.
@@ -65,6 +65,25 @@ pub fn weight_summary(deck: &Deck) -> Vec<PhaseSummary> {
     out
 }
 
+/// Start and end TALO of every phase as the phase table's formulas compute them: each phase
+/// starts where the previous one ended, an enabled phase lasts its duration, and the launcher
+/// phase counts 0 (model §7).
+pub fn table_times(deck: &Deck) -> [(f64, f64); PHASE_COUNT] {
+    let mut t = 0.0;
+    let mut out = [(0.0, 0.0); PHASE_COUNT];
+    for (slot, id) in out.iter_mut().zip(PhaseId::all()) {
+        let p = deck.phase(id);
+        let start = t;
+        let end = match (id.kind(), p.enabled) {
+            (PhaseKind::Launcher, _) | (_, false) => start,
+            _ => start + p.duration_s,
+        };
+        t = end;
+        *slot = (start, end);
+    }
+    out
+}
+
 /// Stage of the closest enabled phase before `id` (recovery phases inherit it).
 fn previous_stage(deck: &Deck, id: PhaseId) -> Option<usize> {
     let mut stage = None;
@@ -102,5 +121,16 @@ mod tests {
         assert_eq!(r(12).initial_weight_lb, Some(51.0));
         assert_eq!(r(1).initial_weight_lb, None);
         assert_eq!(r(7).final_weight_lb, None);
+    }
+
+    #[test]
+    fn the_table_times_follow_the_phase_table() {
+        let s = table_times(&manual_single_stage());
+        // Phase 3 counts 0, phase 4 burns 6.95 s, phase 5 coasts 23.4 s (manual Figure 6).
+        assert_eq!(s[2], (0.0, 0.0));
+        assert_eq!(s[3], (0.0, 6.95));
+        assert_eq!(s[4], (6.95, 6.95 + 23.4));
+        assert_eq!(s[5].0, s[4].1);
+        assert_eq!(s[11].1, s[4].1 + 135.0);
     }
 }

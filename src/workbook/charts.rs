@@ -3,12 +3,14 @@
 //! `Chart Data` sheet, laid out two to a row on a `Charts` sheet that prints two rows of charts
 //! to a landscape page.
 
-use super::write::CHART_DATA_SHEET;
 use crate::sim::Quantity;
 use rust_xlsxwriter::{
     Chart, ChartAxisLabelPosition, ChartFormat, ChartLegendPosition, ChartLine, ChartLineDashType,
     ChartType, ColNum, RowNum, Workbook, Worksheet, XlsxError,
 };
+
+/// Name of the sheet the charts read from.
+pub const CHART_DATA_SHEET: &str = "Chart Data";
 
 /// Name of the sheet holding the charts.
 pub const CHARTS_SHEET: &str = "Charts";

@@ -909,4 +909,19 @@ mod tests {
             "deck fields without a place in the layout: {missing:?}"
         );
     }
+
+    #[test]
+    fn the_layout_places_every_computed_cell_and_only_those() {
+        let prepared = crate::sim::Prepared::unvalidated(manual_single_stage());
+        let ours: BTreeSet<String> = prepared
+            .computed_cells()
+            .map(|(k, _)| format!("cached.{k}"))
+            .collect();
+        let placed: BTreeSet<String> = layout()
+            .all_rows()
+            .filter(|r| r.key.starts_with("cached."))
+            .map(|r| r.key.clone())
+            .collect();
+        assert_eq!(placed, ours);
+    }
 }

@@ -4,14 +4,12 @@
 
 pub mod atomic;
 pub mod charts;
-pub mod comparison;
 pub mod layout;
 pub mod range;
 pub mod read;
 pub mod template;
 pub mod write;
 
-use crate::compare::Comparison;
 use crate::sim::Flight;
 use crate::Deck;
 use anyhow::Result;
@@ -32,12 +30,5 @@ pub fn write_output(output: &Path, inputs: &[&Path], deck: &Deck, flight: &Fligh
 pub fn write_input_workbook(output: &Path, inputs: &[&Path], deck: &Deck) -> Result<()> {
     let mut wb = Workbook::new();
     template::add_input_sheets(&mut wb, deck)?;
-    atomic::save_workbook(&mut wb, output, inputs)
-}
-
-/// The `compare -o` workbook.
-pub fn write_comparison(output: &Path, inputs: &[&Path], c: &Comparison) -> Result<()> {
-    let mut wb = Workbook::new();
-    comparison::add_comparison_sheet(&mut wb, c)?;
     atomic::save_workbook(&mut wb, output, inputs)
 }

@@ -8,15 +8,8 @@
 
 use super::layout::{layout, CellRef, Class, Column, Kind, Layout, Row, Table};
 use crate::deck::example::manual_single_stage;
-use crate::deck::{Deck, PhaseId, Stage};
-use crate::physics::aero::power_off_cd;
-use crate::physics::atmosphere::{Atmosphere, AtmosphereModel, AtmosphereSite};
-use crate::physics::gravity::{earth_radius_ft, sea_level_gravity_fps2};
-use crate::physics::inertia::simulation_launcher_length_ft;
-use crate::physics::launcher_angles::{launcher_angles, LauncherAnglesInput};
-use crate::physics::propulsion::{vacuum_thrust_lbf, Motor};
-use crate::physics::wind::{resolved_table, ResolvedWind};
-use crate::sim::{weight_summary, PhaseSummary};
+use crate::deck::{Deck, PhaseId};
+use crate::sim::{LauncherAnglesInput, Prepared, ResolvedWind};
 use rust_xlsxwriter::{
     Color, DocProperties, ExcelDateTime, Format, FormatBorder, Formula, Workbook, Worksheet,
     XlsxError,
@@ -54,13 +47,14 @@ impl CellValue {
 /// Add the "Input" and "launcher angles" sheets for a deck to a workbook.
 pub fn add_input_sheets(wb: &mut Workbook, deck: &Deck) -> Result<(), XlsxError> {
     let l = layout();
-    let plan = Plan::new(l, deck)?;
+    let prepared = Prepared::unvalidated(deck.clone());
+    let plan = Plan::new(l, &prepared)?;
     let ws = wb.add_worksheet();
     ws.set_name(&l.sheet)?;
     plan.write_input(ws)?;
     let ws = wb.add_worksheet();
     ws.set_name(&l.launcher_angles.sheet)?;
-    write_launcher_angles(ws, l, deck)
+    write_launcher_angles(ws, l, &prepared)
 }
 
 /// A workbook holding only a deck's Input sheets, with fixed document properties so the file
@@ -119,14 +113,11 @@ fn value_format(l: &Layout, class: Class, num_format: Option<&str>) -> Format {
 /// A deck's values at layout positions: everything the Input sheet needs, resolved once.
 struct Plan<'a> {
     layout: &'a Layout,
+    prepared: &'a Prepared,
     deck: &'a Deck,
     json: Json,
     /// Value cell of every scalar: global keys, and `stages[i].<key>` for stage rows.
     cells: HashMap<String, CellRef>,
-    /// Phase table: start and end TALO of every phase, as its formulas compute them.
-    schedule: Vec<(f64, f64)>,
-    weights: Vec<PhaseSummary>,
-    wind: Vec<ResolvedWind>,
 }
 
 /// Where a formula is evaluated: the stage block and the table row, if any.
@@ -147,7 +138,8 @@ struct TableScope<'t> {
 }
 
 impl<'a> Plan<'a> {
-    fn new(layout: &'a Layout, deck: &'a Deck) -> Result<Plan<'a>, XlsxError> {
+    fn new(layout: &'a Layout, prepared: &'a Prepared) -> Result<Plan<'a>, XlsxError> {
+        let deck = prepared.deck();
         let json = serde_json::to_value(deck)
             .map_err(|e| XlsxError::ParameterError(format!("the deck does not serialise: {e}")))?;
         let mut cells: HashMap<String, CellRef> = layout
@@ -165,12 +157,10 @@ impl<'a> Plan<'a> {
         }
         Ok(Plan {
             layout,
+            prepared,
             deck,
             json,
             cells,
-            schedule: phase_schedule(deck),
-            weights: weight_summary(deck),
-            wind: resolved_table(&deck.wind, deck.initial.azimuth_deg),
         })
     }
 
@@ -501,45 +491,26 @@ impl<'a> Plan<'a> {
         }
     }
 
+    /// A global computed cell: a constant, or one of the prepared run's computed cells.
     fn global_value(&self, key: &str) -> CellValue {
-        let d = self.deck;
-        let atm = Atmosphere::new(
-            AtmosphereModel::TwoLayer,
-            AtmosphereSite {
-                launch_temperature_f: d.site.launch_temperature_f,
-                site_altitude_ft: d.initial.altitude_ft,
-                latitude_deg: d.site.latitude_deg,
-            },
-        );
         let v = match key {
             "constant.pi" => std::f64::consts::PI,
             "constant.deg_to_rad" => std::f64::consts::PI / 180.0,
-            "cached.sea_level_temperature_r" => atm.sea_level_temperature_r(),
-            "cached.sea_level_density_slug_ft3" => atm.sea_level_density_slug_ft3(),
-            "cached.tropopause_altitude_ft" => atm.tropopause_altitude_ft(),
-            "cached.tropopause_temperature_r" => atm.tropopause_temperature_r(),
-            "cached.tropopause_pressure_psf" => atm.tropopause_pressure_psf(),
-            "cached.pitch_yaw_wavenumber_rad_per_ft" => d.wavenumber_rad_per_ft(),
-            "cached.launch_site_g_fps2" => sea_level_gravity_fps2(d.site.latitude_deg),
-            "cached.launch_site_earth_radius_ft" => earth_radius_ft(d.site.latitude_deg),
-            "cached.simulation_launcher_length_ft" => {
-                d.initial.simulation_launcher_length_ft.unwrap_or_else(|| {
-                    simulation_launcher_length_ft(
-                        d.initial.physical_launcher_length_ft,
-                        d.wavenumber_rad_per_ft(),
-                    )
-                })
+            _ => {
+                let Some(key) = key.strip_prefix("cached.") else {
+                    return CellValue::Blank;
+                };
+                match self.prepared.computed_cells().find(|c| c.0 == key) {
+                    Some((_, v)) => v,
+                    None => return CellValue::Blank,
+                }
             }
-            "cached.main_chute_sref_ft2" => d.chutes.main.area_ft2(),
-            "cached.drogue_chute_sref_ft2" => d.chutes.drogue.area_ft2(),
-            "cached.pre_ignition_chute_sref_ft2" => d.chutes.pre_ignition.area_ft2(),
-            _ => return CellValue::Blank,
         };
         CellValue::Number(v)
     }
 
     /// Figure 9's white cells and the thrust table's sums (manual §2.6, model §5).
-    fn stage_value(&self, key: &str, i: usize, s: &Stage) -> CellValue {
+    fn stage_value(&self, key: &str, i: usize, s: &crate::deck::Stage) -> CellValue {
         let flown = |n: u8| self.deck.phase(PhaseId(n)).enabled;
         let duration = |n: u8| {
             let p = self.deck.phase(PhaseId(n));
@@ -549,8 +520,13 @@ impl<'a> Plan<'a> {
                 0.0
             }
         };
-        let end = |n: u8| self.schedule.get(usize::from(n) - 1).map_or(0.0, |e| e.1);
-        let impulse = Motor::from_stage(s).map_or(0.0, |m| m.total_impulse_lbf_s());
+        let times = self.prepared.phase_table_times();
+        let end = |n: u8| times.get(usize::from(n) - 1).map_or(0.0, |e| e.1);
+        let impulse = self
+            .prepared
+            .stages()
+            .get(i)
+            .map_or(0.0, |f| f.total_impulse_lbf_s);
         let v = match (key, i) {
             ("display.burn_time_s", _) => {
                 let roles = &self.layout.stages.phase_roles;
@@ -583,11 +559,16 @@ impl<'a> Plan<'a> {
         let number = |v: Option<f64>| v.map_or(CellValue::Blank, CellValue::Number);
         match (table, stage) {
             ("phases", _) => {
-                let e = self.schedule.get(row);
+                let e = self.prepared.phase_table_times().get(row);
                 number(e.map(|e| if column == "start" { e.0 } else { e.1 }))
             }
             ("display.weights", _) => self.weight_cell(column, row),
-            ("wind.profile", _) => number(self.wind.get(row).and_then(|w| wind_cell(w, column))),
+            ("wind.profile", _) => number(
+                self.prepared
+                    .wind_table()
+                    .get(row)
+                    .and_then(|w| wind_cell(w, column)),
+            ),
             (key, Some(i)) => match self.deck.stages.get(i) {
                 Some(s) => number(self.stage_table_cell(key, column, i, s, row)),
                 None => CellValue::Blank,
@@ -602,37 +583,28 @@ impl<'a> Plan<'a> {
         key: &str,
         column: &str,
         i: usize,
-        s: &Stage,
+        s: &crate::deck::Stage,
         row: usize,
     ) -> Option<f64> {
         match (key, column) {
             ("thrust", "time_plus_ignition") => {
                 let powered = self.layout.stages.phase_roles.phase("powered", i)?;
-                let start = self.schedule.get(usize::from(powered) - 1)?.0;
+                let start = self
+                    .prepared
+                    .phase_table_times()
+                    .get(usize::from(powered) - 1)?
+                    .0;
                 Some(s.thrust.get(row)?.time_s + start)
             }
-            ("thrust", "vacuum") => {
-                let p = s.thrust.get(row)?;
-                let tvac =
-                    vacuum_thrust_lbf(p.thrust_lbf, s.thrust_is_vacuum, s.nozzle_exit_area_ft2);
-                Some(tvac)
-            }
-            ("drag", "cd_power_off") => {
-                let p = s.drag.get(row)?;
-                Some(power_off_cd(
-                    p.cd_power_on,
-                    p.cp_base,
-                    s.nozzle_exit_area_ft2,
-                    s.reference_area_ft2,
-                ))
-            }
+            ("thrust", "vacuum") => self.prepared.vacuum_thrust_lbf(i, row),
+            ("drag", "cd_power_off") => self.prepared.power_off_cd(i, row),
             _ => None,
         }
     }
 
     /// A Figure 12 cell: #N/A for a phase that is not flown.
     fn weight_cell(&self, column: &str, row: usize) -> CellValue {
-        let Some(w) = self.weights.get(row) else {
+        let Some(w) = self.prepared.weights().get(row) else {
             return CellValue::Blank;
         };
         let v = match column {
@@ -654,25 +626,6 @@ fn wind_cell(w: &ResolvedWind, column: &str) -> Option<f64> {
         "gradient" => Some(w.gradient_per_s),
         _ => None,
     }
-}
-
-/// Start and end TALO of every phase as the phase table's formulas compute them: each phase
-/// starts where the previous one ended, an enabled phase lasts its duration, and the launcher
-/// phase counts 0 (model §7).
-fn phase_schedule(deck: &Deck) -> Vec<(f64, f64)> {
-    let mut t = 0.0;
-    PhaseId::all()
-        .map(|id| {
-            let p = deck.phase(id);
-            let start = t;
-            let end = match (id.0, p.enabled) {
-                (3, _) | (_, false) => start,
-                _ => start + p.duration_s,
-            };
-            t = end;
-            (start, end)
-        })
-        .collect()
 }
 
 /// "3 - First Stage Powered Flight on launcher": the label of phase row `index` (Figure 12).
@@ -724,7 +677,11 @@ fn write_value(
 /// The "launcher angles" sheet (manual Figure 15, model §11): the manual's example inputs in
 /// light blue, the settings as formulas with `launcher_angles`' values cached. The azimuth adds
 /// the Input sheet's trajectory azimuth.
-fn write_launcher_angles(ws: &mut Worksheet, l: &Layout, deck: &Deck) -> Result<(), XlsxError> {
+fn write_launcher_angles(
+    ws: &mut Worksheet,
+    l: &Layout,
+    prepared: &Prepared,
+) -> Result<(), XlsxError> {
     let la = &l.launcher_angles;
     for (c, w) in (0u16..).zip(&la.widths) {
         ws.set_column_width(c, *w)?;
@@ -748,13 +705,13 @@ fn write_launcher_angles(ws: &mut Worksheet, l: &Layout, deck: &Deck) -> Result<
     write_pairs(ws, c0.right(1), &la.zero_wind, &input)?;
     let i0 = la.in_plane_at.down(1);
     write_pairs(ws, i0, &la.in_plane_wind, &input)?;
-    let a = launcher_angles(&LauncherAnglesInput {
+    let a = prepared.launcher_angles(LauncherAnglesInput {
         cross_displacement_ft: la.cross_displacement_ft,
         zero_wind: la.zero_wind.clone(),
         in_plane_wind: la.in_plane_wind.clone(),
         desired_in_plane_ft: la.desired_in_plane_ft,
         desired_cross_plane_ft: la.desired_cross_plane_ft,
-        azimuth_deg: deck.initial.azimuth_deg,
+        azimuth_deg: 0.0,
     });
     let zero_range = column_range(c0.right(1), la.zero_wind.len());
     let zero_tilt = column_range(c0.right(2), la.zero_wind.len());
@@ -858,20 +815,9 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_schedule_follows_the_phase_table() {
-        let s = phase_schedule(&manual_single_stage());
-        // Phase 3 counts 0, phase 4 burns 6.95 s, phase 5 coasts 23.4 s.
-        assert_eq!(s[2], (0.0, 0.0));
-        assert_eq!(s[3], (0.0, 6.95));
-        assert_eq!(s[4], (6.95, 6.95 + 23.4));
-        assert_eq!(s[5].0, s[4].1);
-        assert_eq!(s[11].1, s[4].1 + 135.0);
-    }
-
-    #[test]
     fn placeholders_resolve_to_cells() {
-        let deck = manual_single_stage();
-        let plan = Plan::new(layout(), &deck).unwrap();
+        let prepared = Prepared::unvalidated(manual_single_stage());
+        let plan = Plan::new(layout(), &prepared).unwrap();
         let global = Scope {
             stage: None,
             table: None,

@@ -9,10 +9,10 @@
 //! most of the save). Excel has no NaN or infinity, so a non-finite value (an event that did not
 //! happen) is written as an empty cell.
 
-use super::charts::{self, ChartData, CHART_DATA_COLUMNS};
+use super::charts::{self, ChartData, CHART_DATA_COLUMNS, CHART_DATA_SHEET};
 use crate::deck::{Deck, EventMode};
 use crate::sim::{
-    CriticalEvent, EventPoint, Flight, PhaseSummary, Quantity, SolutionRow, SOLUTION_COLUMNS,
+    CriticalEvent, Event, EventPoint, Flight, PhaseSummary, Quantity, SolutionRow, SOLUTION_COLUMNS,
 };
 use rust_xlsxwriter::{
     ColNum, Color, Format, FormatAlign, FormatBorder, Formula, RowNum, Workbook, Worksheet,
@@ -25,8 +25,6 @@ pub const SOLUTION_SHEET: &str = "Solution";
 pub const EVENTS_SHEET: &str = "Critical Events";
 /// Name of the sheet with the phase weight/mass summary (manual Figure 12).
 pub const PHASES_SHEET: &str = "Phases";
-/// Name of the sheet the charts read from.
-pub const CHART_DATA_SHEET: &str = "Chart Data";
 /// Evenly spaced rows kept in `Chart Data`, besides the event rows: about two points per pixel
 /// of a chart's plot area, so the curves look as smooth as the full Solution's. Every kept row
 /// is stored again in the cache of each chart that plots it, and compressing the package
@@ -264,7 +262,7 @@ fn write_event_values(
     }
     for (r, event) in events.iter().enumerate() {
         let row = 1 + r as RowNum;
-        ws.write_string(row, col, &event.event)?;
+        ws.write_string(row, col, event.event.name())?;
         for (k, (_, value)) in EVENT_VALUES.iter().enumerate() {
             put(ws, row, col + 1 + k as ColNum, value(event))?;
         }
@@ -273,30 +271,27 @@ fn write_event_values(
 }
 
 /// What an event name means, for readers who do not know the engine's names.
-pub fn describe_event(name: &str) -> String {
-    let stage = |prefix: &str| name.strip_prefix(prefix).map(str::to_string);
-    if let Some(n) = stage("ignition_") {
-        return format!("Stage {n} ignition");
+pub fn describe_event(event: Event) -> String {
+    match event {
+        Event::Ignition(n) => format!("Stage {n} ignition"),
+        Event::Burnout(n) => format!("Stage {n} burnout: end of its thrust table"),
+        Event::Separation(n) => {
+            format!("Stage {n} separation: its structure and payload are dropped")
+        }
+        Event::Liftoff => {
+            "Lift-off: thrust overcomes weight and the rocket moves on the rail".into()
+        }
+        Event::LauncherExit => {
+            "Launcher exit: the simulation launcher length is travelled (model §8)".into()
+        }
+        Event::PreIgnitionChute => "Pre-ignition (stabilisation) parachute deploys".into(),
+        Event::Apogee => "Apogee: the vertical velocity changes sign".into(),
+        Event::DrogueDeploy => "Drogue parachute deploys".into(),
+        Event::MainDeploy => "Main parachute deploys (the drogue stays attached)".into(),
+        Event::MaxQ => "Maximum dynamic pressure".into(),
+        Event::MaxMach => "Maximum Mach number".into(),
+        Event::Impact => "Impact: the altitude returns to the desired impact altitude".into(),
     }
-    if let Some(n) = stage("burnout_") {
-        return format!("Stage {n} burnout: end of its thrust table");
-    }
-    if let Some(n) = stage("separation_") {
-        return format!("Stage {n} separation: its structure and payload are dropped");
-    }
-    match name {
-        "liftoff" => "Lift-off: thrust overcomes weight and the rocket moves on the rail",
-        "launcher_exit" => "Launcher exit: the simulation launcher length is travelled (model §8)",
-        "pre_ignition_chute" => "Pre-ignition (stabilisation) parachute deploys",
-        "apogee" => "Apogee: the vertical velocity changes sign",
-        "drogue_deploy" => "Drogue parachute deploys",
-        "main_deploy" => "Main parachute deploys (the drogue stays attached)",
-        "max_q" => "Maximum dynamic pressure",
-        "max_mach" => "Maximum Mach number",
-        "impact" => "Impact: the altitude returns to the desired impact altitude",
-        other => other,
-    }
-    .to_string()
 }
 
 /// Column widths of the Critical Events sheet: event, description, phase, then the values.
@@ -379,8 +374,8 @@ fn write_events_table(
     let phase_format = num(Quantity::Phase.num_format());
     let mut r = row + 2;
     for event in events {
-        ws.write_string(r, 0, &event.event)?;
-        ws.write_string(r, 1, describe_event(&event.event))?;
+        ws.write_string(r, 0, event.event.name())?;
+        ws.write_string(r, 1, describe_event(event.event))?;
         ws.write_number_with_format(r, 2, f64::from(event.phase), &phase_format)?;
         for (k, ((_, value), format)) in EVENT_VALUES.iter().zip(&formats).enumerate() {
             put_fmt(ws, r, EVENTS_VALUE_COL + k as ColNum, value(event), format)?;
@@ -503,63 +498,15 @@ fn write_derived(
         "Derived constants (the Input sheet's white cells)",
         styles,
     )?;
-    let d = &flight.derived;
-    let values = [
-        (
-            "Sea Level Temperature, deg R",
-            d.sea_level_temperature_r,
-            "0.0000",
-            "sea_level_temperature_r",
-        ),
-        (
-            "Tropopause Altitude, ft",
-            d.tropopause_altitude_ft,
-            "0.000",
-            "tropopause_altitude_ft",
-        ),
-        (
-            "Tropopause Temperature, deg R",
-            d.tropopause_temperature_r,
-            "0.0000",
-            "tropopause_temperature_r",
-        ),
-        (
-            "Tropopause Pressure, lbf/ft²",
-            d.tropopause_pressure_psf,
-            "0.0000",
-            "tropopause_pressure_psf",
-        ),
-        (
-            "Sea Level Density, sl/ft³",
-            d.sea_level_density_slug_ft3,
-            "0.0000000",
-            "sea_level_density_slug_ft3",
-        ),
-        (
-            "Launch Site g, ft/s²",
-            d.launch_site_g_fps2,
-            "0.0000",
-            "launch_site_g_fps2",
-        ),
-        (
-            "Launch Site Earth Radius, ft",
-            d.launch_site_earth_radius_ft,
-            "#,##0.000",
-            "launch_site_earth_radius_ft",
-        ),
-        (
-            "Pitch/Yaw Wavenumber, rad/ft",
-            d.pitch_yaw_wavenumber_rad_per_ft,
-            "0.000000",
-            "pitch_yaw_wavenumber_rad_per_ft",
-        ),
-        (
-            "Simulation Launcher Length, ft",
-            d.simulation_launcher_length_ft,
-            "0.0000",
-            "simulation_launcher_length_ft",
-        ),
-    ];
+    let values: Vec<(&str, f64, &str, &str)> = flight
+        .derived
+        .entries()
+        .into_iter()
+        .map(|(key, value)| {
+            let (label, format) = derived_label(key);
+            (label, value, format, key)
+        })
+        .collect();
     let labelled: Vec<(&str, f64, &str)> = values.iter().map(|v| (v.0, v.1, v.2)).collect();
     let next = write_labelled(ws, row + 1, &labelled, styles)?;
     write_headers(
@@ -582,6 +529,23 @@ fn write_derived(
         }
     }
     Ok(next)
+}
+
+/// The Critical Events sheet's label and number format of a white cell (keys of
+/// [`Derived::entries`](crate::sim::Derived::entries)).
+fn derived_label(key: &str) -> (&'static str, &'static str) {
+    match key {
+        "sea_level_temperature_r" => ("Sea Level Temperature, deg R", "0.0000"),
+        "tropopause_altitude_ft" => ("Tropopause Altitude, ft", "0.000"),
+        "tropopause_temperature_r" => ("Tropopause Temperature, deg R", "0.0000"),
+        "tropopause_pressure_psf" => ("Tropopause Pressure, lbf/ft²", "0.0000"),
+        "sea_level_density_slug_ft3" => ("Sea Level Density, sl/ft³", "0.0000000"),
+        "launch_site_g_fps2" => ("Launch Site g, ft/s²", "0.0000"),
+        "launch_site_earth_radius_ft" => ("Launch Site Earth Radius, ft", "#,##0.000"),
+        "pitch_yaw_wavenumber_rad_per_ft" => ("Pitch/Yaw Wavenumber, rad/ft", "0.000000"),
+        "simulation_launcher_length_ft" => ("Simulation Launcher Length, ft", "0.0000"),
+        _ => ("", "0.0000"),
+    }
 }
 
 /// Per-stage computed cells under the thrust table (Figure 10).
@@ -808,7 +772,7 @@ mod tests {
 
     fn event(t: f64) -> CriticalEvent {
         CriticalEvent {
-            event: "max_q".into(),
+            event: Event::MaxQ,
             time_s: t,
             altitude_ft: 0.0,
             range_ft: 0.0,
@@ -842,9 +806,8 @@ mod tests {
 
     #[test]
     fn events_are_described_for_every_stage() {
-        assert_eq!(describe_event("ignition_2"), "Stage 2 ignition");
-        assert!(describe_event("apogee").starts_with("Apogee"));
-        assert_eq!(describe_event("something_new"), "something_new");
+        assert_eq!(describe_event(Event::Ignition(2)), "Stage 2 ignition");
+        assert!(describe_event(Event::Apogee).starts_with("Apogee"));
     }
 
     #[test]
@@ -856,5 +819,13 @@ mod tests {
         put_fmt(ws, 0, 2, f64::NEG_INFINITY, &num("0.00")).unwrap();
         put_or_na(ws, 0, 3, Some(f64::NAN), &num("0.00")).unwrap();
         assert!(wb.save_to_buffer().is_ok());
+    }
+
+    #[test]
+    fn every_white_cell_has_a_label() {
+        let f = crate::run(&crate::deck::example::manual_single_stage()).unwrap();
+        for (key, _) in f.derived.entries() {
+            assert!(!derived_label(key).0.is_empty(), "{key} has no label");
+        }
     }
 }

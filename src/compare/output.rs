@@ -1,8 +1,18 @@
 //! The `compare -o` workbook: one "Comparison" sheet with the per-column, per-event and derived
-//! tables that `compare` prints.
+//! tables that `compare` prints. It lives with the comparison, so the workbook layer below never
+//! imports `compare`.
 
-use crate::compare::Comparison;
+use super::Comparison;
+use crate::workbook::atomic::save_workbook;
 use rust_xlsxwriter::{Format, Workbook, Worksheet, XlsxError};
+use std::path::Path;
+
+/// The `compare -o` workbook, written atomically and never over one of `inputs`.
+pub fn write_comparison(output: &Path, inputs: &[&Path], c: &Comparison) -> anyhow::Result<()> {
+    let mut wb = Workbook::new();
+    add_comparison_sheet(&mut wb, c)?;
+    save_workbook(&mut wb, output, inputs)
+}
 
 fn num(ws: &mut Worksheet, r: u32, c: u16, v: f64, f: &Format) -> Result<(), XlsxError> {
     if v.is_finite() {

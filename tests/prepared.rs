@@ -1,0 +1,65 @@
+//! The prepared run: what a run decides before flight is decided once, flying it is repeatable
+//! and shareable, and every consumer (flight, Input sheet) shows the same prepared values.
+
+use skyaero::deck::example::{manual_single_stage, samples};
+use skyaero::deck::EventMode;
+use skyaero::workbook::read::read_deck_file;
+use skyaero::workbook::template::input_workbook;
+use skyaero::Prepared;
+
+#[test]
+fn flying_a_prepared_run_is_the_run_and_repeatable() {
+    for (stem, deck) in samples() {
+        let prepared = deck.prepare().unwrap();
+        let a = prepared.fly().unwrap();
+        let b = prepared.fly().unwrap();
+        assert_eq!(a, b, "{stem}: a second flight differs");
+        assert_eq!(a, skyaero::run(&deck).unwrap(), "{stem}");
+        // The flight carries the prepared values unchanged.
+        assert_eq!(&a.derived, prepared.derived(), "{stem}");
+        assert_eq!(a.stages, prepared.stages(), "{stem}");
+        assert_eq!(a.wind_table, prepared.wind_table(), "{stem}");
+        for (flown, planned) in a.phases.iter().zip(prepared.weights()) {
+            assert_eq!(flown.initial_weight_lb, planned.initial_weight_lb, "{stem}");
+            assert_eq!(flown.final_weight_lb, planned.final_weight_lb, "{stem}");
+        }
+    }
+}
+
+#[test]
+fn one_prepared_run_flies_on_many_threads() {
+    let prepared = manual_single_stage().prepare().unwrap();
+    let alone = prepared.fly().unwrap();
+    let flights: Vec<_> = std::thread::scope(|s| {
+        let handles: Vec<_> = (0..4).map(|_| s.spawn(|| prepared.fly())).collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    for f in flights {
+        assert_eq!(f.unwrap(), alone);
+    }
+}
+
+#[test]
+fn the_input_sheet_shows_the_launcher_length_that_flies() {
+    // One rule (model §8): in VBA-compatible mode the workbook's cached simulation launcher
+    // length is flown, and the Input sheet written for that deck must show that length too.
+    let mut deck = manual_single_stage();
+    deck.options.event_mode = EventMode::VbaCompatible;
+    deck.cached
+        .insert("simulation_launcher_length_ft".into(), 23.5362);
+    let flown = skyaero::run(&deck)
+        .unwrap()
+        .derived
+        .simulation_launcher_length_ft;
+    assert_eq!(flown, 23.5362);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("vba.xlsx");
+    let bytes = input_workbook(&deck).unwrap().save_to_buffer().unwrap();
+    std::fs::write(&path, bytes).unwrap();
+    let read = read_deck_file(&path).unwrap().deck;
+    assert_eq!(read.cached["simulation_launcher_length_ft"], flown);
+    // In precise mode the exact Φ(λL)/λ flies and is shown, whatever the workbook carried.
+    deck.options.event_mode = EventMode::Precise;
+    let exact = Prepared::new(deck).unwrap().launcher_length_ft();
+    assert!((exact - 23.5362).abs() > 0.05, "{exact}");
+}
