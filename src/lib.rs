@@ -6,6 +6,7 @@
 pub mod compare;
 pub mod convert;
 pub mod deck;
+mod label;
 pub mod physics;
 pub mod report;
 pub mod sim;

@@ -57,13 +57,7 @@ impl Column {
     }
 }
 
-/// Lowercase letters and digits only: "Vx (relative), ft/s" → "vxrelativefts".
-pub fn normalise(text: &str) -> String {
-    text.chars()
-        .filter(|c| c.is_alphanumeric())
-        .flat_map(char::to_lowercase)
-        .collect()
-}
+use crate::label::squash;
 
 /// True when a normalised header names TALO.
 pub fn is_talo_header(h: &str) -> bool {
@@ -162,7 +156,7 @@ pub fn events_of(flight: &Flight) -> Vec<EventValues> {
         .events
         .iter()
         .map(|e| EventValues {
-            name: normalise(e.event.name()),
+            name: squash(e.event.name()),
             time_s: e.time_s,
             altitude_ft: e.altitude_ft,
             range_ft: e.range_ft,
@@ -176,7 +170,7 @@ mod tests {
 
     #[test]
     fn headers_are_recognised() {
-        let c = |h: &str| Column::from_header(&normalise(h));
+        let c = |h: &str| Column::from_header(&squash(h));
         assert_eq!(c("Vertical Velocity, ft/s"), Some(Column::Vz));
         assert_eq!(c("Vx (relative), ft/s"), Some(Column::VxRelative));
         assert_eq!(c("Inertial Horizontal Velocity"), Some(Column::VxInertial));
@@ -189,7 +183,7 @@ mod tests {
         assert_eq!(c("Velocity, ft/s"), Some(Column::Velocity));
         assert_eq!(c("Altitude (ft)"), Some(Column::Altitude));
         assert_eq!(c("Notes"), None);
-        assert!(is_talo_header(&normalise("TALO, s")));
+        assert!(is_talo_header(&squash("TALO, s")));
     }
 
     #[test]

@@ -4,13 +4,17 @@
 
 use super::Comparison;
 use crate::workbook::atomic::save_workbook;
+use crate::workbook::WriteError;
 use rust_xlsxwriter::{Format, Workbook, Worksheet, XlsxError};
 use std::path::Path;
 
 /// The `compare -o` workbook, written atomically and never over one of `inputs`.
-pub fn write_comparison(output: &Path, inputs: &[&Path], c: &Comparison) -> anyhow::Result<()> {
+pub fn write_comparison(output: &Path, inputs: &[&Path], c: &Comparison) -> Result<(), WriteError> {
     let mut wb = Workbook::new();
-    add_comparison_sheet(&mut wb, c)?;
+    add_comparison_sheet(&mut wb, c).map_err(|source| WriteError::Workbook {
+        path: output.to_path_buf(),
+        source,
+    })?;
     save_workbook(&mut wb, output, inputs)
 }
 

@@ -3,7 +3,8 @@
 //! row without a TALO. The values at critical events are found by their names anywhere on the
 //! sheet (SKYAERO puts them at the far right).
 
-use super::history::{is_talo_header, normalise, Column, EventValues, History};
+use super::history::{is_talo_header, Column, EventValues, History};
+use crate::label::squash;
 use calamine::{Data, Range};
 
 /// A cell as a number: numbers, and numbers stored as text.
@@ -52,7 +53,7 @@ fn header(range: &Range<Data>) -> Option<Header> {
             let Some(h) = text(at(range, r, c)) else {
                 continue;
             };
-            let h = normalise(&h);
+            let h = squash(&h);
             if talo.is_none() && is_talo_header(&h) {
                 talo = Some(c);
             } else if let Some(col) = Column::from_header(&h) {
@@ -112,7 +113,7 @@ pub fn read_history(range: &Range<Data>, sheet: &str) -> Result<History, String>
 
 /// Normalised event name of a label, if it names a critical event.
 fn event_name(label: &str) -> Option<String> {
-    let n = normalise(label);
+    let n = squash(label);
     let known = [
         ("liftoff", "liftoff"),
         ("launcherexit", "launcherexit"),
@@ -193,7 +194,7 @@ fn event_columns(range: &Range<Data>, r: usize, c: usize) -> Option<(usize, usiz
             let Some(h) = text(at(range, hr, col)) else {
                 continue;
             };
-            let h = normalise(&h);
+            let h = squash(&h);
             if t.is_none() && (is_talo_header(&h) || h.starts_with("talo")) {
                 t = Some(col);
             } else if a.is_none() && (h.starts_with("altitude") || h.starts_with("height")) {

@@ -29,12 +29,7 @@ fn sheet_unguarded(path: &Path, wanted: &[&str]) -> Result<Option<Range<Data>>, 
     let mut wb = open_workbook_auto(path)
         .map_err(|e| CompareError(format!("cannot open {} as a workbook: {e}", path.display())))?;
     let names = wb.sheet_names();
-    let norm = |s: &str| {
-        s.chars()
-            .filter(|c| c.is_alphanumeric())
-            .collect::<String>()
-            .to_lowercase()
-    };
+    let norm = crate::label::squash;
     for w in wanted {
         if let Some(n) = names.iter().find(|n| norm(n) == norm(w)).cloned() {
             return wb.worksheet_range(&n).map(Some).map_err(|e| {

@@ -5,7 +5,8 @@ use std::collections::BTreeMap;
 
 use super::drag::{to_points, CdKind, DragCurve, DragOptions, SourceCd, SourceRow};
 use super::error::ConvertError;
-use super::table::{normalized_name, Row, Table};
+use super::table::{Row, Table};
+use crate::label::squash_name;
 
 /// Width of the Mach bins an OpenRocket time series is averaged into.
 const MACH_BIN: f64 = 0.01;
@@ -148,7 +149,7 @@ impl Layout {
             .leading_comments
             .iter()
             .rev()
-            .find(|c| c.fields.iter().any(|f| is_mach(&normalized_name(f))));
+            .find(|c| c.fields.iter().any(|f| is_mach(&squash_name(f))));
         if let Some(header) = comment_header {
             let layout = Self::from_header(header, true, source)?;
             return Ok((layout, table.rows.as_slice()));
@@ -188,7 +189,7 @@ impl Layout {
         let mut time = false;
         let mut other = false;
         for (index, cell) in header.fields.iter().enumerate() {
-            let slot = match normalized_name(cell).as_str() {
+            let slot = match squash_name(cell).as_str() {
                 name if is_mach(name) => &mut mach,
                 "cd" | "dragcoefficient" => &mut cd,
                 "cdpoweron" | "cdon" => &mut on,

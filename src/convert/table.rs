@@ -173,25 +173,6 @@ impl<'a> Table<'a> {
     }
 }
 
-/// A header cell reduced to lower-case ASCII letters and digits, with any bracketed unit
-/// removed: `"Mach number (\u{200b})"` → `"machnumber"`, `"CD Power-Off"` → `"cdpoweroff"`.
-///
-/// OpenRocket writes a zero-width space as the unit of dimensionless columns; dropping the
-/// brackets and every non-alphanumeric character makes such cells compare equal to plain ones.
-pub(super) fn normalized_name(cell: &str) -> String {
-    let mut depth = 0_u32;
-    let mut name = String::new();
-    for c in cell.chars() {
-        match c {
-            '(' | '[' => depth += 1,
-            ')' | ']' => depth = depth.saturating_sub(1),
-            c if depth == 0 && c.is_ascii_alphanumeric() => name.push(c.to_ascii_lowercase()),
-            _ => {}
-        }
-    }
-    name
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -223,12 +204,5 @@ mod tests {
         assert!(table.optional_number(row, 4, "Cd").is_err());
         assert!(table.number(row, 1, "Cd").is_err());
         assert_eq!(table.number(row, 9, "Cd").unwrap_err().line(), Some(1));
-    }
-
-    #[test]
-    fn normalizes_header_cells() {
-        assert_eq!(normalized_name("Mach number (\u{200b})"), "machnumber");
-        assert_eq!(normalized_name("CD Power-Off"), "cdpoweroff");
-        assert_eq!(normalized_name("Altitude (m)"), "altitude");
     }
 }

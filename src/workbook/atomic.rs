@@ -2,37 +2,88 @@
 //! the target, so an interrupted run never leaves half a workbook (or half a JSON/CSV file) where
 //! the user expects a result, and a run can never overwrite the workbook it read its inputs from.
 
-use anyhow::{bail, Context, Result};
 use rust_xlsxwriter::Workbook;
 use std::fs::{self, File};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+/// Why an output could not be written. Every variant names the file; I/O and xlsx failures keep
+/// their source.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum WriteError {
+    /// The output names the same file as one of the run's inputs.
+    #[error(
+        "refusing to write the output over the input {}: choose a different output file",
+        input.display()
+    )]
+    WouldOverwriteInput {
+        /// The output asked for.
+        output: PathBuf,
+        /// The input it would replace.
+        input: PathBuf,
+    },
+    /// The path ends in no file name.
+    #[error("{} does not name a file", path.display())]
+    NotAFile {
+        /// The path.
+        path: PathBuf,
+    },
+    /// The output's directory does not exist.
+    #[error("the directory {} does not exist", directory.display())]
+    NoDirectory {
+        /// The directory.
+        directory: PathBuf,
+        /// Why it could not be resolved.
+        #[source]
+        source: std::io::Error,
+    },
+    /// rust_xlsxwriter rejected a sheet or the package.
+    #[error("could not assemble the workbook for {}", path.display())]
+    Workbook {
+        /// The output.
+        path: PathBuf,
+        /// What rust_xlsxwriter said.
+        #[source]
+        source: rust_xlsxwriter::XlsxError,
+    },
+    /// Creating, writing or renaming a file failed.
+    #[error("could not {action} {}", path.display())]
+    Io {
+        /// What was being done: "create", "write", "move the temporary file into place as".
+        action: &'static str,
+        /// The file.
+        path: PathBuf,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
 /// Save a workbook to `output` atomically, refusing to overwrite any of `inputs`.
 ///
 /// The workbook is assembled in memory first, so nothing touches the disk if rust_xlsxwriter
 /// rejects it; then [`write_atomically`] puts the bytes in place.
-pub fn save_workbook(wb: &mut Workbook, output: &Path, inputs: &[&Path]) -> Result<()> {
+pub fn save_workbook(wb: &mut Workbook, output: &Path, inputs: &[&Path]) -> Result<(), WriteError> {
     refuse_inputs(output, inputs)?;
-    let bytes = wb
-        .save_to_buffer()
-        .with_context(|| format!("could not assemble the workbook for {}", output.display()))?;
+    let bytes = wb.save_to_buffer().map_err(|source| WriteError::Workbook {
+        path: output.to_path_buf(),
+        source,
+    })?;
     write_atomically(output, inputs, &bytes)
 }
 
 /// Write `bytes` to `output` atomically (temporary file in the same directory, then rename), for
 /// the text outputs (JSON, CSV). Refuses to overwrite any of `inputs`; on error the temporary
 /// file is removed and an existing `output` is left as it was.
-pub fn write_atomically(output: &Path, inputs: &[&Path], bytes: &[u8]) -> Result<()> {
+pub fn write_atomically(output: &Path, inputs: &[&Path], bytes: &[u8]) -> Result<(), WriteError> {
     refuse_inputs(output, inputs)?;
     let temp = temp_path(output)?;
     let result = write_and_sync(&temp, bytes).and_then(|()| {
-        fs::rename(&temp, output).with_context(|| {
-            format!(
-                "could not move {} into place as {}",
-                temp.display(),
-                output.display()
-            )
+        fs::rename(&temp, output).map_err(|source| WriteError::Io {
+            action: "move the temporary file into place as",
+            path: output.to_path_buf(),
+            source,
         })
     });
     if result.is_err() {
@@ -43,14 +94,14 @@ pub fn write_atomically(output: &Path, inputs: &[&Path], bytes: &[u8]) -> Result
 }
 
 /// Error if `output` names the same file as one of `inputs`.
-fn refuse_inputs(output: &Path, inputs: &[&Path]) -> Result<()> {
+fn refuse_inputs(output: &Path, inputs: &[&Path]) -> Result<(), WriteError> {
     let target = canonical(output)?;
     for input in inputs {
         if canonical(input)? == target {
-            bail!(
-                "refusing to write the output over the input {}: choose a different output file",
-                input.display()
-            );
+            return Err(WriteError::WouldOverwriteInput {
+                output: output.to_path_buf(),
+                input: input.to_path_buf(),
+            });
         }
     }
     Ok(())
@@ -58,17 +109,20 @@ fn refuse_inputs(output: &Path, inputs: &[&Path]) -> Result<()> {
 
 /// The canonical path of a file that may not exist yet: its directory canonicalised, joined with
 /// its name (a missing directory is an error, since the output could not be written there).
-fn canonical(path: &Path) -> Result<PathBuf> {
+fn canonical(path: &Path) -> Result<PathBuf, WriteError> {
     if let Ok(p) = path.canonicalize() {
         return Ok(p);
     }
-    let name = path
-        .file_name()
-        .with_context(|| format!("{} does not name a file", path.display()))?;
+    let name = path.file_name().ok_or_else(|| WriteError::NotAFile {
+        path: path.to_path_buf(),
+    })?;
     let dir = directory_of(path);
     let dir = dir
         .canonicalize()
-        .with_context(|| format!("the directory {} does not exist", dir.display()))?;
+        .map_err(|source| WriteError::NoDirectory {
+            directory: dir.to_path_buf(),
+            source,
+        })?;
     Ok(dir.join(name))
 }
 
@@ -82,21 +136,27 @@ fn directory_of(path: &Path) -> &Path {
 
 /// `.name.tmp-<pid>` beside the output: the same directory, so the rename cannot cross file
 /// systems, and a hidden name with the process id, so parallel runs do not collide.
-fn temp_path(output: &Path) -> Result<PathBuf> {
-    let name = output
-        .file_name()
-        .with_context(|| format!("{} does not name a file", output.display()))?;
+fn temp_path(output: &Path) -> Result<PathBuf, WriteError> {
+    let name = output.file_name().ok_or_else(|| WriteError::NotAFile {
+        path: output.to_path_buf(),
+    })?;
     let temp_name = format!(".{}.tmp-{}", name.to_string_lossy(), std::process::id());
     Ok(directory_of(output).join(temp_name))
 }
 
 /// Create `path`, write `bytes` and flush them to the disk before the rename makes them visible.
-fn write_and_sync(path: &Path, bytes: &[u8]) -> Result<()> {
-    let mut file =
-        File::create(path).with_context(|| format!("could not create {}", path.display()))?;
+fn write_and_sync(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
+    let io = |action: &'static str| {
+        move |source| WriteError::Io {
+            action,
+            path: path.to_path_buf(),
+            source,
+        }
+    };
+    let mut file = File::create(path).map_err(io("create"))?;
     file.write_all(bytes)
         .and_then(|()| file.sync_all())
-        .with_context(|| format!("could not write {}", path.display()))
+        .map_err(io("write"))
 }
 
 #[cfg(test)]

@@ -5,6 +5,7 @@
 //! time and parsed once; the template writer lays the sheet out from it and the reader finds the
 //! inputs by its labels, so the two cannot drift apart (architecture.md "Workbook I/O").
 
+use crate::label::squash;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::fmt;
@@ -575,7 +576,7 @@ impl Normalise {
         while let Some(stripped) = self.strip_unit_suffix(&s) {
             s = stripped;
         }
-        s.chars().filter(|c| c.is_alphanumeric()).collect()
+        squash(&s)
     }
 
     /// `s` without one trailing unit suffix, if it ends in one.
@@ -607,11 +608,6 @@ impl Normalise {
         );
         !t.is_empty() && self.units.iter().any(|u| squash(u) == t)
     }
-}
-
-/// Letters and digits only.
-fn squash(s: &str) -> String {
-    s.chars().filter(|c| c.is_alphanumeric()).collect()
 }
 
 /// One character, Greek letters spelled out and special digits made plain (after lowercasing).

@@ -12,23 +12,40 @@ pub mod write;
 
 use crate::sim::Flight;
 use crate::Deck;
-use anyhow::Result;
+pub use atomic::WriteError;
 use rust_xlsxwriter::Workbook;
 use std::path::Path;
 
 /// The output workbook of a run: Input (the deck in the template layout, so it runs again to
 /// the same flight), launcher angles, Solution, Critical Events, Phases, Chart Data and Charts;
 /// written atomically and never over one of `inputs`.
-pub fn write_output(output: &Path, inputs: &[&Path], deck: &Deck, flight: &Flight) -> Result<()> {
+pub fn write_output(
+    output: &Path,
+    inputs: &[&Path],
+    deck: &Deck,
+    flight: &Flight,
+) -> Result<(), WriteError> {
     let mut wb = Workbook::new();
-    template::add_input_sheets(&mut wb, deck)?;
-    write::add_flight_sheets(&mut wb, deck, flight)?;
+    let assembled = template::add_input_sheets(&mut wb, deck)
+        .and_then(|()| write::add_flight_sheets(&mut wb, deck, flight));
+    assembled.map_err(|source| sheet_error(output, source))?;
     atomic::save_workbook(&mut wb, output, inputs)
 }
 
 /// A workbook holding only the deck's Input sheets (what `convert --into` writes).
-pub fn write_input_workbook(output: &Path, inputs: &[&Path], deck: &Deck) -> Result<()> {
+pub fn write_input_workbook(
+    output: &Path,
+    inputs: &[&Path],
+    deck: &Deck,
+) -> Result<(), WriteError> {
     let mut wb = Workbook::new();
-    template::add_input_sheets(&mut wb, deck)?;
+    template::add_input_sheets(&mut wb, deck).map_err(|source| sheet_error(output, source))?;
     atomic::save_workbook(&mut wb, output, inputs)
+}
+
+fn sheet_error(output: &Path, source: rust_xlsxwriter::XlsxError) -> WriteError {
+    WriteError::Workbook {
+        path: output.to_path_buf(),
+        source,
+    }
 }

@@ -22,6 +22,7 @@
 
 use super::layout::{layout, CellRef, Class, Column, Kind, Layout, Row, Table};
 use crate::deck::{Deck, DeckError, PhaseId, PHASE_COUNT};
+use crate::label::squash;
 use calamine::{open_workbook_auto, Data, Range, Reader, Sheets, Xlsx, XlsxError};
 use serde_json::{Map, Value as Json};
 use std::collections::{BTreeMap, HashMap, HashSet};
@@ -254,14 +255,6 @@ fn xlsx_grid<RS: Read + Seek>(x: &mut Xlsx<RS>, name: &str) -> Result<Grid, Xlsx
         grid.insert(row, col, Data::from(cell.get_value().clone()));
     }
     Ok(grid)
-}
-
-/// Lower-case letters and digits only: how sheet names compare.
-fn squash(s: &str) -> String {
-    s.chars()
-        .filter(|c| c.is_alphanumeric())
-        .flat_map(char::to_lowercase)
-        .collect()
 }
 
 /// Every label variant of every row, normalised.

@@ -72,8 +72,13 @@ pub fn template_workbook() -> Result<Workbook, XlsxError> {
 }
 
 /// Write the template to `path` atomically (temporary sibling file, then rename).
-pub fn write_template(path: &Path) -> anyhow::Result<()> {
-    let bytes = template_workbook()?.save_to_buffer()?;
+pub fn write_template(path: &Path) -> Result<(), super::WriteError> {
+    let bytes = template_workbook()
+        .and_then(|mut wb| wb.save_to_buffer())
+        .map_err(|source| super::WriteError::Workbook {
+            path: path.to_path_buf(),
+            source,
+        })?;
     super::atomic::write_atomically(path, &[], &bytes)
 }
 
