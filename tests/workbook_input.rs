@@ -588,10 +588,7 @@ fn files_that_are_not_workbooks_give_errors() {
         .map(|i| (i.wrapping_mul(2_654_435_761) >> 13) as u8)
         .collect();
     std::fs::write(&junk, bytes).unwrap();
-    assert!(matches!(
-        read_deck_file(&junk),
-        Err(ReadError::Unreadable { .. })
-    ));
+    assert!(matches!(read_deck_file(&junk), Err(ReadError::Workbook(_))));
     let zip_junk = dir.path().join("zip.xlsx");
     std::fs::write(&zip_junk, b"PK\x03\x04 not really a zip").unwrap();
     assert!(read_deck_file(&zip_junk).is_err());
@@ -601,7 +598,7 @@ fn files_that_are_not_workbooks_give_errors() {
     let missing = dir.path().join("absent.ods");
     assert!(matches!(
         read_deck_file(&missing),
-        Err(ReadError::Unreadable { .. })
+        Err(ReadError::Workbook(_))
     ));
 }
 
@@ -665,7 +662,7 @@ fn json_and_toml_decks_read_too() {
     std::fs::write(&bad, "{").unwrap();
     assert!(matches!(
         read_deck_file(&bad),
-        Err(ReadError::Unreadable { .. })
+        Err(ReadError::DeckFile { .. })
     ));
 }
 

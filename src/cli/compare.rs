@@ -32,7 +32,7 @@ pub fn run(a: Args) -> ExitCode {
     let c = match compare_workbook(&a.vba_workbook, a.ours.as_deref(), a.tol_rel) {
         Ok(c) => c,
         Err(e) => {
-            eprintln!("error: {e}");
+            eprintln!("error: {}", super::render(&anyhow::Error::from(e)));
             return ExitCode::from(2);
         }
     };

@@ -5,16 +5,12 @@
 
 use super::history::{is_talo_header, Column, EventValues, History};
 use crate::label::squash;
+use crate::workbook::cell::number_of;
 use calamine::{Data, Range};
 
-/// A cell as a number: numbers, and numbers stored as text.
+/// A cell as a number: numbers, and numbers stored as text (the reader's parser).
 fn number(cell: Option<&Data>) -> Option<f64> {
-    match cell? {
-        Data::Float(f) => Some(*f),
-        Data::Int(i) => Some(*i as f64),
-        Data::String(s) => s.trim().parse().ok(),
-        _ => None,
-    }
+    number_of(cell?)
 }
 
 fn text(cell: Option<&Data>) -> Option<String> {

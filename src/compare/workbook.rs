@@ -6,47 +6,81 @@ use super::sheet::{read_events, read_history};
 use super::{compare, Comparison, DerivedDiff};
 use crate::deck::EventMode;
 use crate::sim::Prepared;
-use calamine::{open_workbook_auto, Data, Range, Reader};
-use std::path::Path;
+use crate::sim::RunError;
+use crate::workbook::open::{find_sheet, guarded, open_workbook, OpenError};
+use crate::workbook::read::ReadError;
+use calamine::{Data, Range, Reader};
+use std::path::{Path, PathBuf};
 
-/// Why a comparison could not be made (exit status 2).
-#[derive(Debug, thiserror::Error)]
-#[error("{0}")]
-pub struct CompareError(pub String);
+/// Why a comparison could not be made (exit status 2). Every variant names the file.
+#[derive(Debug, Clone, thiserror::Error)]
+#[non_exhaustive]
+pub enum CompareError {
+    /// The inputs of the VBA-run workbook could not be read.
+    #[error("cannot read the inputs of {}", path.display())]
+    Inputs {
+        /// The workbook.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: ReadError,
+    },
+    /// A workbook could not be opened or a sheet loaded.
+    #[error(transparent)]
+    Workbook(#[from] OpenError),
+    /// The workbook has no Solution sheet.
+    #[error("{}: no sheet named Solution", path.display())]
+    NoSolution {
+        /// The workbook.
+        path: PathBuf,
+    },
+    /// The Solution sheet's headers could not be read.
+    #[error("{}: {message}", path.display())]
+    Solution {
+        /// The workbook.
+        path: PathBuf,
+        /// What was wrong, naming the sheet.
+        message: String,
+    },
+    /// Our VBA-compatible flight of the inputs failed.
+    #[error("cannot fly {}", path.display())]
+    Fly {
+        /// The workbook.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: RunError,
+    },
+}
 
 /// A named sheet (case and spacing ignored) as a cell range; a panic inside calamine on a
 /// corrupted file becomes an error.
 fn sheet(path: &Path, wanted: &[&str]) -> Result<Option<Range<Data>>, CompareError> {
-    std::panic::catch_unwind(|| sheet_unguarded(path, wanted)).unwrap_or_else(|_| {
-        Err(CompareError(format!(
-            "{}: the workbook reader failed on this file (corrupted?)",
-            path.display()
-        )))
-    })
-}
-
-fn sheet_unguarded(path: &Path, wanted: &[&str]) -> Result<Option<Range<Data>>, CompareError> {
-    let mut wb = open_workbook_auto(path)
-        .map_err(|e| CompareError(format!("cannot open {} as a workbook: {e}", path.display())))?;
-    let names = wb.sheet_names();
-    let norm = crate::label::squash;
-    for w in wanted {
-        if let Some(n) = names.iter().find(|n| norm(n) == norm(w)).cloned() {
-            return wb.worksheet_range(&n).map(Some).map_err(|e| {
-                CompareError(format!("{}: cannot read sheet '{n}': {e}", path.display()))
-            });
+    guarded(path, || {
+        let mut wb = open_workbook(path)?;
+        let names = wb.sheet_names();
+        for w in wanted {
+            if let Some(n) = find_sheet(&names, w) {
+                return wb
+                    .worksheet_range(n)
+                    .map(Some)
+                    .map_err(|e| OpenError::sheet(path, n, e).into());
+            }
         }
-    }
-    Ok(None)
+        Ok(None)
+    })
 }
 
 /// History and events of a workbook's Solution sheet (events also from a "Critical Events"
 /// sheet, where skyaero writes them).
 fn solution_of(path: &Path) -> Result<(History, Vec<super::history::EventValues>), CompareError> {
-    let range = sheet(path, &["Solution"])?
-        .ok_or_else(|| CompareError(format!("{}: no sheet named Solution", path.display())))?;
-    let history = read_history(&range, "Solution")
-        .map_err(|e| CompareError(format!("{}: {e}", path.display())))?;
+    let range = sheet(path, &["Solution"])?.ok_or_else(|| CompareError::NoSolution {
+        path: path.to_path_buf(),
+    })?;
+    let history = read_history(&range, "Solution").map_err(|message| CompareError::Solution {
+        path: path.to_path_buf(),
+        message,
+    })?;
     let mut events = read_events(&range);
     if let Some(ce) = sheet(path, &["Critical Events"])? {
         for e in read_events(&ce) {
@@ -64,8 +98,11 @@ pub fn compare_workbook(
     ours: Option<&Path>,
     tol_rel: f64,
 ) -> Result<Comparison, CompareError> {
-    let read = crate::workbook::read::read_deck_file(vba)
-        .map_err(|e| CompareError(format!("cannot read the inputs of {}: {e}", vba.display())))?;
+    let read =
+        crate::workbook::read::read_deck_file(vba).map_err(|source| CompareError::Inputs {
+            path: vba.to_path_buf(),
+            source,
+        })?;
     let mut deck = read.deck;
     deck.options.event_mode = EventMode::VbaCompatible;
     deck.options.print_interval_s = 0.0;
@@ -74,9 +111,10 @@ pub fn compare_workbook(
     let (our_history, our_events) = match ours {
         Some(p) => solution_of(p)?,
         None => {
-            let flight = prepared
-                .fly()
-                .map_err(|e| CompareError(format!("cannot fly {}: {e}", vba.display())))?;
+            let flight = prepared.fly().map_err(|source| CompareError::Fly {
+                path: vba.to_path_buf(),
+                source,
+            })?;
             (History::from_flight(&flight), events_of(&flight))
         }
     };

@@ -3,8 +3,10 @@
 //! (`templates/layout.toml`) drives both the reader and the template writer.
 
 pub mod atomic;
+pub mod cell;
 pub mod charts;
 pub mod layout;
+pub mod open;
 pub mod range;
 pub mod read;
 pub mod template;

@@ -1,9 +1,50 @@
 //! A table taken from any workbook calamine opens — `Sheet!A1:C40` or a whole sheet — as rows of
 //! text, so the converters can read thrust and drag sheets inside old workbooks (issue 4).
 
-use anyhow::{bail, Context, Result};
-use calamine::{open_workbook_auto, Data, Reader};
-use std::path::Path;
+use super::open::{find_sheet, guarded, open_workbook, OpenError};
+use calamine::{Data, Reader};
+use std::path::{Path, PathBuf};
+
+/// Why a workbook table could not be taken.
+#[derive(Debug, Clone, thiserror::Error)]
+#[non_exhaustive]
+pub enum RangeError {
+    /// The spec is not `SHEET!A1:C40` or a sheet name.
+    #[error("'{spec}': expected SHEET!A1:C40 or a sheet name")]
+    BadSpec {
+        /// The spec given.
+        spec: String,
+    },
+    /// The range part is not a cell range.
+    #[error("'{spec}': '{range}' is not a cell range like A1:C40")]
+    BadRange {
+        /// The spec given.
+        spec: String,
+        /// Its range part.
+        range: String,
+    },
+    /// The workbook could not be opened or the sheet loaded.
+    #[error(transparent)]
+    Workbook(#[from] OpenError),
+    /// The workbook has no such sheet.
+    #[error("{}: no sheet '{sheet}' (sheets: {})", path.display(), sheets.join(", "))]
+    NoSheet {
+        /// The file.
+        path: PathBuf,
+        /// The sheet asked for.
+        sheet: String,
+        /// The sheets it has.
+        sheets: Vec<String>,
+    },
+    /// The range holds no cells.
+    #[error("{}: {spec} is empty", path.display())]
+    Empty {
+        /// The file.
+        path: PathBuf,
+        /// The spec given.
+        spec: String,
+    },
+}
 
 /// Parse "A1" (any case, `$` anchors allowed) into 0-based (row, column).
 fn cell_ref(a1: &str) -> Option<(u32, u32)> {
@@ -15,14 +56,16 @@ fn cell_ref(a1: &str) -> Option<(u32, u32)> {
 type Corners = ((u32, u32), (u32, u32));
 
 /// Split `'Sheet name'!A1:C40` into the sheet and the optional corners.
-fn parse_spec(spec: &str) -> Result<(String, Option<Corners>)> {
+fn parse_spec(spec: &str) -> Result<(String, Option<Corners>), RangeError> {
     let (sheet, range) = match spec.rsplit_once('!') {
         Some((s, r)) => (s, Some(r)),
         None => (spec, None),
     };
     let sheet = sheet.trim().trim_matches('\'').to_string();
     if sheet.is_empty() {
-        bail!("'{spec}': expected SHEET!A1:C40 or a sheet name");
+        return Err(RangeError::BadSpec {
+            spec: spec.to_string(),
+        });
     }
     let corners = match range {
         None => None,
@@ -32,7 +75,12 @@ fn parse_spec(spec: &str) -> Result<(String, Option<Corners>)> {
                 (Some(a), Some(b)) => {
                     Some(((a.0.min(b.0), a.1.min(b.1)), (a.0.max(b.0), a.1.max(b.1))))
                 }
-                _ => bail!("'{spec}': '{r}' is not a cell range like A1:C40"),
+                _ => {
+                    return Err(RangeError::BadRange {
+                        spec: spec.to_string(),
+                        range: r.to_string(),
+                    })
+                }
             }
         }
     };
@@ -50,35 +98,25 @@ fn cell_text(d: &Data) -> String {
 }
 
 /// The rows of a workbook table as text (trailing empty rows dropped).
-pub fn read_range(file: &Path, spec: &str) -> Result<Vec<Vec<String>>> {
+pub fn read_range(file: &Path, spec: &str) -> Result<Vec<Vec<String>>, RangeError> {
     // calamine parses untrusted bytes: a panic inside it becomes an error naming the file.
-    std::panic::catch_unwind(|| read_range_unguarded(file, spec)).unwrap_or_else(|_| {
-        bail!(
-            "{}: the workbook reader failed on this file (corrupted?)",
-            file.display()
-        )
-    })
+    guarded(file, || read_range_unguarded(file, spec))
 }
 
-fn read_range_unguarded(file: &Path, spec: &str) -> Result<Vec<Vec<String>>> {
+fn read_range_unguarded(file: &Path, spec: &str) -> Result<Vec<Vec<String>>, RangeError> {
     let (sheet, corners) = parse_spec(spec)?;
-    let mut wb = open_workbook_auto(file)
-        .with_context(|| format!("cannot open {} as a workbook", file.display()))?;
+    let mut wb = open_workbook(file)?;
     let names = wb.sheet_names();
-    let Some(name) = names
-        .iter()
-        .find(|n| n.trim().eq_ignore_ascii_case(&sheet))
-        .cloned()
-    else {
-        bail!(
-            "{}: no sheet '{sheet}' (sheets: {})",
-            file.display(),
-            names.join(", ")
-        );
+    let Some(name) = find_sheet(&names, &sheet).cloned() else {
+        return Err(RangeError::NoSheet {
+            path: file.to_path_buf(),
+            sheet,
+            sheets: names,
+        });
     };
     let range = wb
         .worksheet_range(&name)
-        .with_context(|| format!("{}: cannot read sheet '{name}'", file.display()))?;
+        .map_err(|e| OpenError::sheet(file, &name, e))?;
     let range = match corners {
         Some((a, b)) => range.range(a, b),
         None => range,
@@ -91,7 +129,10 @@ fn read_range_unguarded(file: &Path, spec: &str) -> Result<Vec<Vec<String>>> {
         rows.pop();
     }
     if rows.is_empty() {
-        bail!("{}: {spec} is empty", file.display());
+        return Err(RangeError::Empty {
+            path: file.to_path_buf(),
+            spec: spec.to_string(),
+        });
     }
     Ok(rows)
 }

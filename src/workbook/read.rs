@@ -20,15 +20,18 @@
 //! mistyped input is reported (all of them, with sheet, cell, label, what was found and what was
 //! expected), and then the deck is validated. No file makes the reader panic.
 
+use super::cell::{boolean, classify, number, number_text, shown, Cell};
 use super::layout::{layout, CellRef, Class, Column, Kind, Layout, Row, Table};
+use super::open::{find_sheet, guarded, open_workbook, OpenError};
 use crate::deck::{Deck, DeckError, PhaseId, PHASE_COUNT};
 use crate::label::squash;
-use calamine::{open_workbook_auto, Data, Range, Reader, Sheets, Xlsx, XlsxError};
+use calamine::{Data, Range, Reader, Sheets, Xlsx, XlsxError};
 use serde_json::{Map, Value as Json};
 use std::collections::{BTreeMap, HashMap, HashSet};
 use std::fmt;
 use std::io::{Read, Seek};
 use std::path::Path;
+use std::sync::Arc;
 
 /// One input found in a workbook, for the user to check what was read.
 #[derive(Debug, Clone, PartialEq)]
@@ -82,8 +85,9 @@ impl fmt::Display for InputProblem {
     }
 }
 
-/// Why no deck could be read.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+/// Why no deck could be read. Every variant names the file; the sources are kept.
+#[derive(Debug, Clone, thiserror::Error)]
+#[non_exhaustive]
 pub enum ReadError {
     /// The extension names no format the reader knows.
     #[error(
@@ -94,13 +98,17 @@ pub enum ReadError {
         /// The file.
         path: String,
     },
-    /// The file could not be opened or parsed at all.
-    #[error("{path}: cannot read it: {message}")]
-    Unreadable {
+    /// The workbook could not be opened or its sheets loaded.
+    #[error(transparent)]
+    Workbook(#[from] OpenError),
+    /// A JSON or TOML deck file could not be read or parsed.
+    #[error("{path}: cannot read it as a deck")]
+    DeckFile {
         /// The file.
         path: String,
-        /// The underlying error.
-        message: String,
+        /// The I/O or syntax error.
+        #[source]
+        source: Arc<dyn std::error::Error + Send + Sync>,
     },
     /// No sheet looks like SKYAERO's input sheet.
     #[error(
@@ -152,15 +160,15 @@ pub fn read_deck_file(path: &Path) -> Result<ReadResult, ReadError> {
 
 /// A JSON or TOML deck, validated.
 fn read_deck_text(path: &Path, shown: &str, ext: &str) -> Result<ReadResult, ReadError> {
-    let unreadable = |message: String| ReadError::Unreadable {
+    let unreadable = |source: Arc<dyn std::error::Error + Send + Sync>| ReadError::DeckFile {
         path: shown.to_string(),
-        message,
+        source,
     };
-    let text = std::fs::read_to_string(path).map_err(|e| unreadable(e.to_string()))?;
+    let text = std::fs::read_to_string(path).map_err(|e| unreadable(Arc::new(e)))?;
     let deck = if ext == "json" {
-        Deck::from_json(&text).map_err(|e| unreadable(e.to_string()))?
+        Deck::from_json(&text).map_err(|e| unreadable(Arc::new(e)))?
     } else {
-        Deck::from_toml(&text).map_err(|e| unreadable(e.to_string()))?
+        Deck::from_toml(&text).map_err(|e| unreadable(Arc::new(e)))?
     };
     validated(shown, deck, Vec::new(), Vec::new())
 }
@@ -186,12 +194,7 @@ fn validated(
 fn read_workbook_file(path: &Path, shown: &str) -> Result<ReadResult, ReadError> {
     // calamine parses untrusted bytes; should it ever panic on a corrupted file, the user still
     // gets an error naming the file rather than a crash.
-    let grid = std::panic::catch_unwind(|| input_sheet(path, shown)).unwrap_or_else(|_| {
-        Err(ReadError::Unreadable {
-            path: shown.to_string(),
-            message: "the workbook reader failed on this file (corrupted?)".into(),
-        })
-    })?;
+    let grid = guarded(path, || input_sheet(path, shown))?;
     let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -207,16 +210,11 @@ fn read_workbook_file(path: &Path, shown: &str) -> Result<ReadResult, ReadError>
 /// The sheet named "Input" (any case or spacing), else the one with the most known labels
 /// (sheets that cannot be loaded, such as chart sheets, count none).
 fn input_sheet(path: &Path, shown: &str) -> Result<Grid, ReadError> {
-    let unreadable = |e: calamine::Error| ReadError::Unreadable {
-        path: shown.to_string(),
-        message: e.to_string(),
-    };
-    let mut wb = open_workbook_auto(path).map_err(unreadable)?;
+    let mut wb = open_workbook(path)?;
     let l = layout();
     let names = wb.sheet_names();
-    let wanted = squash(&l.sheet);
-    if let Some(name) = names.iter().find(|n| squash(n) == wanted) {
-        return load_grid(&mut wb, name).map_err(unreadable);
+    if let Some(name) = find_sheet(&names, &l.sheet) {
+        return load_grid(&mut wb, name).map_err(|e| OpenError::sheet(path, name, e).into());
     }
     let labels = known_labels(l);
     let mut best: Option<(usize, Grid)> = None;
@@ -375,87 +373,6 @@ fn decode_padded_rows<'d>(
         }
     }
     (i == flat.len()).then_some(rows)
-}
-
-/// A cell's content as the reader sees it.
-#[derive(Debug, Clone, PartialEq)]
-enum Cell<'a> {
-    Blank,
-    Number(f64),
-    Bool(bool),
-    Text(&'a str),
-    /// An Excel error value (#DIV/0!, #N/A).
-    Error(String),
-}
-
-fn classify(d: &Data) -> Cell<'_> {
-    match d {
-        Data::Empty => Cell::Blank,
-        Data::Int(i) => Cell::Number(*i as f64),
-        Data::Float(f) => Cell::Number(*f),
-        Data::Bool(b) => Cell::Bool(*b),
-        Data::DateTime(dt) => Cell::Number(dt.as_f64()),
-        Data::String(s) | Data::DateTimeIso(s) | Data::DurationIso(s) => {
-            if s.trim().is_empty() {
-                Cell::Blank
-            } else {
-                Cell::Text(s)
-            }
-        }
-        Data::Error(e) => Cell::Error(e.to_string()),
-    }
-}
-
-/// What a cell shows, for messages.
-fn shown(cell: &Cell) -> String {
-    match cell {
-        Cell::Blank => "a blank cell".into(),
-        Cell::Number(v) => format!("the number {v}"),
-        Cell::Bool(true) => "TRUE".into(),
-        Cell::Bool(false) => "FALSE".into(),
-        Cell::Text(t) => format!("the text {:?}", t.trim()),
-        Cell::Error(e) => format!("the Excel error {e}"),
-    }
-}
-
-/// A number from a number cell or a number stored as text; `None` for a blank.
-fn number(cell: &Cell, expected: &str) -> Result<Option<f64>, String> {
-    match cell {
-        Cell::Blank => Ok(None),
-        Cell::Number(v) if v.is_finite() => Ok(Some(*v)),
-        Cell::Text(t) => number_text(t, expected).map(Some),
-        other => Err(format!("found {}, expected {expected}", shown(other))),
-    }
-}
-
-/// "12.5", " 12 ", "-1e3": a decimal number typed as text. A comma is refused: "1,898" is a
-/// thousands separator in one locale and a decimal comma in another.
-fn number_text(t: &str, expected: &str) -> Result<f64, String> {
-    let s = t.trim();
-    if s.contains(',') {
-        return Err(format!(
-            "found the text {s:?}, expected {expected}: a comma is ambiguous (thousands \
-             separator or decimal comma); type the number without it, with a decimal point"
-        ));
-    }
-    match s.parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(v),
-        _ => Err(format!("found the text {s:?}, expected {expected}")),
-    }
-}
-
-/// TRUE/FALSE from an Excel boolean or the text in any case; `None` for a blank.
-fn boolean(cell: &Cell) -> Result<Option<bool>, String> {
-    match cell {
-        Cell::Blank => Ok(None),
-        Cell::Bool(b) => Ok(Some(*b)),
-        Cell::Text(t) => match squash(t).as_str() {
-            "true" => Ok(Some(true)),
-            "false" => Ok(Some(false)),
-            _ => Err(format!("found {}, expected TRUE or FALSE", shown(cell))),
-        },
-        other => Err(format!("found {}, expected TRUE or FALSE", shown(other))),
-    }
 }
 
 /// What a row's value should be, for messages.
@@ -1377,30 +1294,6 @@ fn stage_heading(text: &str) -> Option<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn numbers_stored_as_text() {
-        assert_eq!(number(&Cell::Text(" 12.5 "), "x"), Ok(Some(12.5)));
-        assert_eq!(number(&Cell::Text("-1e3"), "x"), Ok(Some(-1000.0)));
-        assert!(number(&Cell::Text("1,898"), "x")
-            .unwrap_err()
-            .contains("comma"));
-        assert!(number(&Cell::Text("abc"), "x")
-            .unwrap_err()
-            .contains("\"abc\""));
-        assert!(number(&Cell::Text("NaN"), "x").is_err());
-        assert!(number(&Cell::Bool(true), "x").is_err());
-        assert_eq!(number(&Cell::Blank, "x"), Ok(None));
-    }
-
-    #[test]
-    fn booleans_in_any_case() {
-        assert_eq!(boolean(&Cell::Text("true")), Ok(Some(true)));
-        assert_eq!(boolean(&Cell::Text(" FALSE ")), Ok(Some(false)));
-        assert_eq!(boolean(&Cell::Bool(true)), Ok(Some(true)));
-        assert!(boolean(&Cell::Text("yes")).unwrap_err().contains("\"yes\""));
-        assert!(boolean(&Cell::Number(1.0)).is_err());
-    }
 
     #[test]
     fn stage_headings() {
