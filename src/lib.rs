@@ -1,16 +1,44 @@
 //! skyaero: runs SKYAERO sounding-rocket trajectory workbooks natively.
 //!
 //! A workbook goes in, a workbook comes out, and the physics never sees a cell
-//! (`docs` of the repository, architecture): [`deck::Deck`] → [`sim::run`] → [`sim::Flight`].
+//! (docs/architecture.md): [`read_deck`] → [`Deck::prepare`] → [`Prepared::fly`] → [`Flight`] →
+//! [`write_output`] (or [`summary_json`], [`solution_csv`], [`events_csv`]).
+//!
+//! ```
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! use std::path::Path;
+//! let input = Path::new("samples/manual-single-stage.xlsx");
+//! let read = skyaero::read_deck(input)?;
+//! let flight = skyaero::run(&read.deck)?;
+//! assert!(flight.apogee.altitude_ft > 10_000.0);
+//! let dir = tempfile::tempdir()?;
+//! let output = dir.path().join("manual.skyaero.xlsx");
+//! skyaero::write_output(&output, &[input], &read.deck, &flight)?;
+//! assert!(output.exists());
+//! # Ok(())
+//! # }
+//! ```
+//!
+//! For many variants of one deck (dispersion, launcher-angle sweeps), prepare once per variant
+//! and fly: a [`Prepared`] is `Send + Sync` and [`Prepared::fly`] takes `&self`.
+#![warn(missing_docs)]
 
 pub mod compare;
 pub mod convert;
 pub mod deck;
 mod label;
 pub mod physics;
-pub mod report;
-pub mod sim;
+mod report;
+mod sim;
 pub mod workbook;
 
-pub use deck::Deck;
-pub use sim::{run, Flight, Prepared, RunError};
+pub use deck::{Deck, DeckError};
+pub use report::{events_csv, solution_csv, summary, summary_json, Summary};
+pub use sim::{
+    run, CoriolisCorrections, CriticalEvent, Derived, Event, EventPoint, Flight, LauncherAngles,
+    LauncherAnglesInput, PhaseSummary, Prepared, Quantity, ResolvedWind, RunError, SolutionRow,
+    StageDerived, SOLUTION_COLUMNS,
+};
+pub use workbook::read::{read_deck_file as read_deck, ReadError, ReadResult};
+pub use workbook::template::write_template;
+pub use workbook::{write_input_workbook, write_output, WriteError};

@@ -3,9 +3,9 @@
 
 use calamine::{open_workbook, Data, Range, Reader, Xlsx};
 use rust_xlsxwriter::Workbook;
-use skyaero::sim::SOLUTION_COLUMNS;
 use skyaero::workbook::atomic::save_workbook;
 use skyaero::workbook::write::{add_flight_sheets, CHART_DATA_MAX_ROWS};
+use skyaero::SOLUTION_COLUMNS;
 use skyaero::{deck::example::manual_single_stage, Flight};
 use std::path::{Path, PathBuf};
 
@@ -262,7 +262,7 @@ fn non_finite_values_are_written_as_empty_cells() {
     let deck = manual_single_stage();
     let mut flight = skyaero::run(&deck).unwrap();
     let nan = f64::NAN;
-    flight.apogee = skyaero::sim::EventPoint {
+    flight.apogee = skyaero::EventPoint {
         time_s: nan,
         altitude_ft: nan,
         range_ft: nan,

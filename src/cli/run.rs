@@ -69,7 +69,7 @@ pub fn run(args: Args) -> Result<()> {
     skyaero::workbook::write_output(&output, &[&args.input], &deck, &flight)?;
     let to_stdout = args.json.as_deref() == Some(Path::new("-"));
     if let Some(json) = &args.json {
-        let text = skyaero::report::summary_json(&flight);
+        let text = skyaero::summary_json(&flight);
         if to_stdout {
             writeln!(std::io::stdout().lock(), "{text}")?;
         } else {
@@ -78,8 +78,8 @@ pub fn run(args: Args) -> Result<()> {
     }
     if let Some(dir) = &args.csv {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-        let solution = skyaero::report::solution_csv(&flight)?;
-        let events = skyaero::report::events_csv(&flight)?;
+        let solution = skyaero::solution_csv(&flight)?;
+        let events = skyaero::events_csv(&flight)?;
         write_atomically(
             &dir.join("solution.csv"),
             &[&args.input],

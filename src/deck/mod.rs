@@ -13,6 +13,17 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// One complete run. Field groups follow the workbook's input tables (model §12).
+///
+/// A deck is plain data: vary a copy and prepare it again.
+///
+/// ```
+/// let mut deck = skyaero::deck::example::manual_single_stage();
+/// deck.initial.quadrant_elevation_deg = 80.0;
+/// let prepared = deck.prepare().expect("a valid deck");
+/// assert_eq!(prepared.deck().initial.quadrant_elevation_deg, 80.0);
+/// let json = deck.to_json();
+/// assert_eq!(skyaero::Deck::from_json(&json).unwrap(), deck);
+/// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Deck {

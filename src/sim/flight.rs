@@ -288,6 +288,16 @@ pub struct EventPoint {
 }
 
 /// Everything one run produces.
+///
+/// ```
+/// use skyaero::Event;
+/// let deck = skyaero::deck::example::manual_single_stage();
+/// let flight = deck.prepare().unwrap().fly().unwrap();
+/// let burnout = flight.find(Event::Burnout(1)).expect("the motor burns out");
+/// assert_eq!(burnout.event.name(), "burnout_1");
+/// assert!(flight.apogee.time_s > burnout.time_s);
+/// assert_eq!(flight.event("impact").unwrap().time_s, flight.impact.time_s);
+/// ```
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Flight {
     /// How events were timed.

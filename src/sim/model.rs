@@ -2,7 +2,7 @@
 //! vehicle in the current phase, the environment, and the forces. Everything here is prepared
 //! once per run; `evaluate` is the hot loop and allocates nothing.
 
-use crate::deck::{AtmosphereModel, Deck, PhaseId, Stage};
+use crate::deck::{AtmosphereModel, Deck, PhaseId};
 use crate::physics::aero::{inflation_fraction, DragModel};
 use crate::physics::atmosphere::{Atmosphere, AtmosphereSite, STANDARD_GRAVITY_FPS2};
 use crate::physics::gravity::Gravity;
@@ -33,8 +33,6 @@ pub struct Model {
     pub motors: Vec<Option<Motor>>,
     /// Drag of each stage.
     pub drags: Vec<DragModel>,
-    /// Gross weight of each stage, lb.
-    pub gross_weight_lb: Vec<f64>,
     /// The flown wind component.
     pub wind: WindProfile,
     /// Pitch/yaw wave number λ, rad/ft.
@@ -163,7 +161,6 @@ impl Model {
             gravity: Gravity::new(deck.site.latitude_deg),
             motors: deck.stages.iter().map(Motor::from_stage).collect(),
             drags: deck.stages.iter().map(DragModel::from_stage).collect(),
-            gross_weight_lb: deck.stages.iter().map(Stage::gross_weight_lb).collect(),
             wind: WindProfile::new(&deck.wind, deck.initial.azimuth_deg),
             wavenumber_rad_per_ft: deck.wavenumber_rad_per_ft(),
             sin_qe: deck.initial.quadrant_elevation_deg.to_radians().sin(),

@@ -106,7 +106,7 @@ impl Prepared {
     }
 
     /// The environment and vehicle tables the equations of motion use.
-    pub fn model(&self) -> &Model {
+    pub(crate) fn model(&self) -> &Model {
         &self.model
     }
 

@@ -210,7 +210,7 @@ const CELL_HEIGHT: u32 = 20;
 const PER_ROW: usize = 2;
 const ROWS_PER_PAGE: usize = 2;
 
-/// Add the `Charts` sheet with one chart per [`PLOTS`] entry, each reading `Chart Data`.
+/// Add the `Charts` sheet with one chart per `PLOTS` entry, each reading `Chart Data`.
 pub fn add_charts_sheet(wb: &mut Workbook, data: &ChartData) -> Result<(), XlsxError> {
     let ws = wb.add_worksheet();
     ws.set_name(CHARTS_SHEET)?;
