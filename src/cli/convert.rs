@@ -1,4 +1,4 @@
-//! `skyaero convert thrust|drag`: motor and drag files (or a table inside an old workbook) into
+//! `skyaero convert thrust|drag` (and `wind`, in `convert_wind`): motor and drag files (or a table inside an old workbook) into
 //! SKYAERO tables, printed as CSV or put into a stage of a workbook.
 
 use anyhow::{bail, Context, Result};
@@ -27,6 +27,8 @@ skyaero convert drag cd.csv --into my-rocket.xlsx --stage 1 -o my-rocket-new-dra
 skyaero convert drag 'DRAG COEFFICIENT3.2.xls' --from 'Output!A5:C60'"
     )]
     Drag(DragArgs),
+    /// A wind table (CSV of altitude/speed/direction, a sounding, or a 1/7 power law) into N-S, E-W components.
+    Wind(super::convert_wind::WindArgs),
 }
 
 /// Where a converted table goes, shared by both converters.
@@ -90,6 +92,7 @@ pub fn run(cmd: Command) -> Result<()> {
     match cmd {
         Command::Thrust(a) => thrust(a),
         Command::Drag(a) => drag(a),
+        Command::Wind(a) => super::convert_wind::run(a),
     }
 }
 

@@ -3,6 +3,7 @@
 
 mod compare;
 mod convert;
+mod convert_wind;
 mod inspect;
 mod run;
 mod template;

@@ -2,7 +2,8 @@
 //!
 //! Thrust curves come from RASP `.eng` files (ThrustCurve.org, OpenRocket, RocketPy), RockSim
 //! `.rse` files and CSV tables; drag curves from plain Mach–Cd CSV tables and the CSV exports of
-//! RASAero II and OpenRocket. Everything is converted to SKYAERO's English units (s, lbf, lb,
+//! RASAero II and OpenRocket; wind profiles from CSV tables and radiosonde soundings.
+//! Everything is converted to SKYAERO's English units (s, lbf, lb,
 //! in) and validated, and every error names the file and, where one line is to blame, the line.
 //! The parsers take text and a source name, so they serve files, tests and pasted input alike;
 //! [`read_thrust_file`] and [`read_drag_file`] read from disk.
@@ -17,6 +18,7 @@ mod table;
 mod thrust;
 mod thrust_csv;
 mod units;
+mod wind;
 
 pub use drag::{
     drag_table_csv, power_on_from_power_off, BaseGeometry, CdKind, DragCurve, DragOptions,
@@ -32,3 +34,7 @@ pub use thrust::{
 };
 pub use thrust_csv::parse_thrust_csv;
 pub use units::{KILOGRAMS_PER_LB, MILLIMETRES_PER_INCH, NEWTONS_PER_LBF};
+pub use wind::{
+    components_from, is_sounding, parse_sounding, parse_wind_csv, wind_table_csv, AltitudeDatum,
+    AltitudeUnit, SpeedUnit, WindCsvOptions, WindTable,
+};

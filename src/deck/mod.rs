@@ -295,6 +295,10 @@ pub enum WindComponent {
     /// none: no wind.
     #[default]
     None,
+    /// both: the in-plane and the cross-plane runs, combined into one impact point (model §9;
+    /// `sim::wind_runs`). A single engine run of such a deck flies the in-plane component, the
+    /// first of the pair.
+    Both,
 }
 
 /// The wind input (model §9).

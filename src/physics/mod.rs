@@ -2,6 +2,7 @@
 
 pub mod aero;
 pub mod atmosphere;
+pub mod boundary_layer;
 pub mod coriolis;
 pub mod gravity;
 pub mod inertia;

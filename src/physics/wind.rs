@@ -43,10 +43,10 @@ impl WindProfile {
             .iter()
             .map(|p| {
                 let (i, c) = resolve(p.north_fps, p.east_fps, azimuth_deg);
-                let w = if wind.component == WindComponent::InPlane {
-                    i
-                } else {
+                let w = if wind.component == WindComponent::CrossPlane {
                     c
+                } else {
+                    i
                 };
                 (p.altitude_agl_ft, w)
             })

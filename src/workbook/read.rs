@@ -477,7 +477,7 @@ fn expected(r: &Row) -> String {
         Kind::Bool => "TRUE or FALSE".into(),
         Kind::NumberOrFalse => format!("a number{units} or FALSE"),
         Kind::Text => "text".into(),
-        Kind::WindSelector => "TRUE (in-plane), FALSE (cross-wind) or none".into(),
+        Kind::WindSelector => "TRUE (in-plane), FALSE (cross-wind), none or both".into(),
         Kind::Choice => format!("one of {}", r.choices.join(", ")),
     }
 }
@@ -523,7 +523,7 @@ fn wind_selector(cell: &Cell, warnings: &mut Vec<String>) -> Result<&'static str
         }
         other => {
             return Err(format!(
-                "found {}, expected TRUE (in-plane), FALSE (cross-wind) or none",
+                "found {}, expected TRUE (in-plane), FALSE (cross-wind), none or both",
                 shown(other)
             ))
         }
@@ -532,8 +532,9 @@ fn wind_selector(cell: &Cell, warnings: &mut Vec<String>) -> Result<&'static str
         "true" | "inplane" => Ok("in_plane"),
         "false" | "crosswind" | "crossplane" => Ok("cross_plane"),
         "none" | "nowind" => Ok("none"),
+        "both" | "inplaneandcross" => Ok("both"),
         _ => Err(format!(
-            "found {}, expected TRUE (in-plane), FALSE (cross-wind) or none",
+            "found {}, expected TRUE (in-plane), FALSE (cross-wind), none or both",
             shown(cell)
         )),
     }

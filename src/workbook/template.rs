@@ -317,6 +317,7 @@ impl<'a> Plan<'a> {
             (Kind::WindSelector, Some(Json::String(s))) => match s.as_str() {
                 "in_plane" => CellValue::Bool(true),
                 "cross_plane" => CellValue::Bool(false),
+                "both" => CellValue::Text("both".into()),
                 _ => CellValue::Text("none".into()),
             },
             (_, Some(v)) => json_cell(v),
