@@ -4,6 +4,7 @@ pub mod aero;
 pub mod atmosphere;
 pub mod boundary_layer;
 pub mod coriolis;
+pub mod coriolis_online;
 pub mod gravity;
 pub mod inertia;
 pub mod launcher_angles;

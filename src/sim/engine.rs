@@ -9,6 +9,7 @@ use super::plan::{enabled_phases, stack_weight_lb, weight_summary};
 use super::stepper::{find_crossing, rk4_step, rk4_step_from};
 use crate::deck::{Deck, DeckError, DeployTrigger, EventMode, PhaseId, PhaseKind, StepKind};
 use crate::physics::atmosphere::AtmosphereModel;
+use crate::physics::coriolis_online::{CoriolisPerturbation, NominalSample};
 use crate::physics::inertia::simulation_launcher_length_ft;
 
 /// Why a run could not produce a flight.
@@ -84,6 +85,7 @@ pub fn run(deck: &Deck) -> Result<Flight, RunError> {
             chutes: [None, None],
             inflation_time_constant_s: deck.chutes.inflation_time_constant_s,
         },
+        coriolis: CoriolisPerturbation::new(deck.site.latitude_deg, deck.initial.azimuth_deg),
         t: 0.0,
         y: [
             deck.initial.altitude_ft,
@@ -100,7 +102,25 @@ pub fn run(deck: &Deck) -> Result<Flight, RunError> {
             row.end_s = Some(*e);
         }
     }
-    Ok(sim.rec.finish(deck, &sim.model, lsim, phases))
+    let mut flight = sim.rec.finish(deck, &sim.model, lsim, phases);
+    flight.coriolis_online = sim.coriolis.impact_correction();
+    Ok(flight)
+}
+
+/// The nominal flight at (t, y) as the on-line Coriolis perturbation needs it.
+fn nominal(t: f64, y: &State, e: &super::model::Eval, on_rail: bool) -> NominalSample {
+    NominalSample {
+        time_s: t,
+        vx_fps: y[VX],
+        vz_fps: y[VZ],
+        thrust_lbf: e.thrust_lbf,
+        drag_lbf: e.drag_lbf,
+        mass_slug: e.mass_slug,
+        velocity_fps: e.velocity_fps,
+        cos_gamma: e.cos_gamma,
+        sin_gamma: e.sin_gamma,
+        on_rail,
+    }
 }
 
 /// The simulation launcher length flown (model §8): a given value, the workbook's cached value
@@ -137,6 +157,8 @@ struct Sim<'d> {
     lsim: f64,
     rec: Recorder,
     cfg: Config,
+    /// The on-line Coriolis perturbation carried with the flight.
+    coriolis: CoriolisPerturbation,
     t: f64,
     y: State,
 }
@@ -465,6 +487,8 @@ impl Sim<'_> {
             let h = t_next - t;
             let y0 = self.y;
             let e0 = model.evaluate(&cfg, t, &y0);
+            self.coriolis
+                .sample(nominal(t, &y0, &e0, cfg.rail.is_some()));
             if n > 0 {
                 self.rec.row_eval(&cfg, t, &y0, &e0, false);
             }
@@ -564,6 +588,8 @@ impl Sim<'_> {
                 self.t = te;
                 self.y = ye;
                 if matches!(reason, StopReason::Impact) {
+                    let e = model.evaluate(&cfg, te, &ye);
+                    self.coriolis.sample(nominal(te, &ye, &e, false));
                     self.rec.impact(model, &cfg, te, &ye, &y0, self.vba);
                 } else if matches!(reason, StopReason::Liftoff) {
                     self.rec.event("liftoff", model, &cfg, te, &ye);

@@ -292,6 +292,7 @@ impl Recorder {
             apogee,
             impact,
             coriolis,
+            coriolis_online: Default::default(),
             warnings: self.warnings,
         }
     }

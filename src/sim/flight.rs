@@ -4,6 +4,7 @@
 
 use crate::deck::EventMode;
 use crate::physics::coriolis::CoriolisCorrections;
+use crate::physics::coriolis_online::OnlineCoriolis;
 use crate::physics::wind::ResolvedWind;
 use serde::Serialize;
 
@@ -309,6 +310,9 @@ pub struct Flight {
     pub impact: EventPoint,
     /// Off-line Coriolis corrections for this apogee and impact (model §10).
     pub coriolis: CoriolisCorrections,
+    /// The on-line Coriolis correction of the impact point, integrated along this flight with
+    /// drag acting on the perturbation (`physics::coriolis_online`).
+    pub coriolis_online: OnlineCoriolis,
     /// Everything the user should know about the run.
     pub warnings: Vec<String>,
 }
