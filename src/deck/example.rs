@@ -293,6 +293,67 @@ pub fn rx450() -> Deck {
     }
 }
 
+/// A wind level as a range crew reports it: altitude AGL (ft), speed (mph) and the direction
+/// it comes from (deg), as the N–S/E–W components (ft/s) of where the air moves to (model §9).
+fn reported_wind(altitude_agl_ft: f64, speed_mph: f64, from_deg: f64) -> WindPoint {
+    let speed_fps = speed_mph * 5280.0 / 3600.0;
+    let (s, c) = from_deg.to_radians().sin_cos();
+    WindPoint {
+        altitude_agl_ft,
+        north_fps: -speed_fps * c,
+        east_fps: -speed_fps * s,
+    }
+}
+
+/// A measured-style profile: 10–12 mph at the surface from the west-south-west (tethered
+/// balloon), veering and strengthening aloft (synoptic winds) to 45 mph at 15,000 ft.
+const MEASURED_STYLE_WIND: [(f64, f64, f64); 10] = [
+    (0.0, 10.0, 250.0),
+    (33.0, 12.0, 255.0),
+    (100.0, 13.0, 258.0),
+    (300.0, 15.0, 262.0),
+    (1000.0, 18.0, 268.0),
+    (2000.0, 22.0, 275.0),
+    (4000.0, 27.0, 285.0),
+    (7000.0, 33.0, 292.0),
+    (10000.0, 38.0, 298.0),
+    (15000.0, 45.0, 300.0),
+];
+
+/// The manual rocket under a measured-style wind, both components flown.
+pub fn manual_with_wind() -> Deck {
+    let mut d = manual_single_stage();
+    d.title = "Manual rocket under a measured-style wind (10-12 mph surface, shear aloft)".into();
+    d.wind = Wind {
+        component: WindComponent::Both,
+        profile: MEASURED_STYLE_WIND
+            .iter()
+            .map(|&(h, v, from)| reported_wind(h, v, from))
+            .collect(),
+    };
+    d
+}
+
+/// The two-stage dart launched off north (azimuth 65°) in a 1/7 power-law boundary layer,
+/// 12 mph at 10 m from 200°, 1000 m thick (model §8), both components flown.
+pub fn dart_off_north_with_wind() -> Deck {
+    let mut d = two_stage_dart();
+    d.title = "Two-stage dart launched at azimuth 65° in a 1/7 power-law wind".into();
+    d.initial.azimuth_deg = 65.0;
+    d.initial.quadrant_elevation_deg = 86.0;
+    let layer = crate::physics::boundary_layer::PowerLawProfile {
+        reference_speed_fps: 12.0 * 5280.0 / 3600.0,
+        reference_height_ft: 10.0 / 0.3048,
+        from_deg: 200.0,
+        top_ft: 1000.0 / 0.3048,
+    };
+    d.wind = Wind {
+        component: WindComponent::Both,
+        profile: layer.table(12),
+    };
+    d
+}
+
 /// Every bundled sample: (file stem, deck).
 pub fn samples() -> Vec<(&'static str, Deck)> {
     vec![
@@ -301,5 +362,7 @@ pub fn samples() -> Vec<(&'static str, Deck)> {
         ("air-launch", air_launch()),
         ("rockoon", rockoon()),
         ("rx450", rx450()),
+        ("manual-wind", manual_with_wind()),
+        ("dart-wind-off-north", dart_off_north_with_wind()),
     ]
 }

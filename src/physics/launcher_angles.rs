@@ -45,11 +45,12 @@ fn tilt_for_range(table: &[(f64, f64)], range_ft: f64) -> f64 {
 }
 
 /// The Figure 15 procedure. Tables are (range ft, tilt deg) pairs with range increasing.
+/// The cross tilt leans into the wind: against the side the cross wind would carry the rocket
+/// to, D_c − desired cross (the manual's sheet has D_c > desired and writes T_C = −tilt; the
+/// sign makes the same rule work for a wind from the other side).
 pub fn launcher_angles(input: &LauncherAnglesInput) -> LauncherAngles {
-    let cross = -tilt_for_range(
-        &input.zero_wind,
-        (input.cross_displacement_ft - input.desired_cross_plane_ft).abs(),
-    );
+    let excess = input.cross_displacement_ft - input.desired_cross_plane_ft;
+    let cross = -excess.signum() * tilt_for_range(&input.zero_wind, excess.abs());
     let in_plane = tilt_for_range(&input.in_plane_wind, input.desired_in_plane_ft);
     let total = cross.hypot(in_plane);
     LauncherAngles {
@@ -88,5 +89,12 @@ mod tests {
         assert!((a.total_tilt_deg - 5.071549863).abs() < 1e-8);
         assert!((a.quadrant_elevation_deg - 84.9284501).abs() < 1e-7);
         assert!((a.launcher_azimuth_deg + 65.05282548).abs() < 1e-7);
+        // The wind from the other side mirrors the setting.
+        let mirrored = launcher_angles(&LauncherAnglesInput {
+            cross_displacement_ft: -1396.0,
+            ..input
+        });
+        assert!((mirrored.cross_tilt_deg - 4.598359283).abs() < 1e-8);
+        assert!((mirrored.launcher_azimuth_deg - 65.05282548).abs() < 1e-7);
     }
 }

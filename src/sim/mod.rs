@@ -1,6 +1,7 @@
 //! The simulation: the phase/event machine, the RK4 stepper and the flight record
 //! (architecture.md). Pure functions of a deck; no I/O.
 
+mod angles;
 mod derived;
 mod engine;
 mod events;
@@ -8,11 +9,18 @@ pub mod flight;
 pub mod model;
 mod plan;
 pub mod stepper;
+mod wind_runs;
 
+pub use angles::{
+    launcher_settings, AnglesError, AnglesIteration, AnglesRequest, AnglesSolution,
+};
 pub use derived::{cached_differences, derived_constants};
 pub use engine::{run, RunError};
 pub use flight::{
     CriticalEvent, Derived, EventPoint, Flight, PhaseSummary, Quantity, SolutionRow, StageDerived,
     SOLUTION_COLUMNS,
+};
+pub use wind_runs::{
+    fly_winds, range_at, with_component, CoriolisApplied, GroundPoint, ImpactPoint, WindFlights,
 };
 pub use plan::{enabled_phases, stack_weight_lb, weight_summary};

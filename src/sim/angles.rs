@@ -1,0 +1,306 @@
+//! Launcher angles for a desired impact point, automated and closed-loop (model §11, manual
+//! §3.3, Figure 15, issue 8). First the manual's procedure with runs of its own: QE = 90° with
+//! the cross wind for D_c, the zero-wind and the in-plane-wind tilt sweeps, then T_C, T_I, T_T,
+//! QE and the launcher azimuth by the sheet's interpolation. Then past the manual: fly the full
+//! two-component flight at that setting (on-line Coriolis applied), measure the achieved impact
+//! and correct the launcher by Newton steps on the tilt vector (T_I, T_C) — a finite-difference
+//! Jacobian, then Broyden's updates — until the miss is within the tolerance.
+
+use super::engine::RunError;
+use super::wind_runs::{fly_winds, WindFlights};
+use crate::deck::{Deck, WindComponent};
+use crate::physics::launcher_angles::{launcher_angles, LauncherAngles, LauncherAnglesInput};
+use serde::Serialize;
+
+/// What to aim at and how.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AnglesRequest {
+    /// Desired impact downrange along the deck's trajectory azimuth, ft.
+    pub downrange_ft: f64,
+    /// Desired impact crossrange, ft (positive to the right of the trajectory plane).
+    pub crossrange_ft: f64,
+    /// Tilts (90° − QE) of the sweeps, deg, ascending.
+    pub tilts_deg: Vec<f64>,
+    /// The closed loop stops when the achieved impact is this close to the target, ft.
+    pub tolerance_ft: f64,
+    /// At most this many closed-loop flights after the manual's setting.
+    pub max_iterations: usize,
+}
+
+impl Default for AnglesRequest {
+    fn default() -> Self {
+        AnglesRequest {
+            downrange_ft: 0.0,
+            crossrange_ft: 0.0,
+            tilts_deg: vec![0.0, 2.0, 4.0, 6.0, 8.0],
+            tolerance_ft: 10.0,
+            max_iterations: 20,
+        }
+    }
+}
+
+/// One flight of the closed loop.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct AnglesIteration {
+    /// 0 is the manual's setting, then one per correction.
+    pub iteration: usize,
+    /// Quadrant elevation flown, deg.
+    pub qe_deg: f64,
+    /// Launcher azimuth flown, deg from north.
+    pub launcher_azimuth_deg: f64,
+    /// Achieved impact along the desired trajectory azimuth, ft (Coriolis applied).
+    pub achieved_downrange_ft: f64,
+    /// Achieved impact across it, ft.
+    pub achieved_crossrange_ft: f64,
+    /// Distance from the target, ft.
+    pub miss_ft: f64,
+}
+
+/// The outcome: the manual's sheet as flown, its setting, and the refined setting.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AnglesSolution {
+    /// The sheet's inputs as this procedure flew them (Figure 15).
+    pub sheet: LauncherAnglesInput,
+    /// The sheet's setting (model §11).
+    pub manual: LauncherAngles,
+    /// Every closed-loop flight, the manual's setting first.
+    pub iterations: Vec<AnglesIteration>,
+    /// The refined setting's flights.
+    pub flights: WindFlights,
+    /// The deck at the refined setting (QE and azimuth set; the wind both components).
+    pub deck: Deck,
+}
+
+impl AnglesSolution {
+    /// The last (refined) iteration.
+    pub fn last(&self) -> &AnglesIteration {
+        self.iterations.last().unwrap_or_else(|| unreachable!())
+    }
+}
+
+/// Why the procedure found no setting.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AnglesError {
+    /// A run failed.
+    #[error(transparent)]
+    Run(#[from] RunError),
+    /// Bad request.
+    #[error("{0}")]
+    Request(String),
+    /// No launcher setting lands there.
+    #[error("{0}")]
+    Unreachable(String),
+    /// The closed loop did not get within the tolerance.
+    #[error(
+        "no setting within {tolerance_ft} ft after {iterations} corrections: the best, QE \
+         {qe_deg:.4}° and azimuth {launcher_azimuth_deg:.4}°, misses by {miss_ft:.1} ft"
+    )]
+    NotConverged {
+        /// The tolerance, ft.
+        tolerance_ft: f64,
+        /// Corrections tried.
+        iterations: usize,
+        /// Best QE, deg.
+        qe_deg: f64,
+        /// Best launcher azimuth, deg.
+        launcher_azimuth_deg: f64,
+        /// Its miss, ft.
+        miss_ft: f64,
+    },
+}
+
+/// The deck at QE and launcher azimuth, flying `component`.
+fn setting(deck: &Deck, qe_deg: f64, azimuth_deg: f64, component: WindComponent) -> Deck {
+    let mut d = deck.clone();
+    d.initial.quadrant_elevation_deg = qe_deg;
+    d.initial.azimuth_deg = azimuth_deg;
+    d.wind.component = component;
+    d
+}
+
+/// The largest tilt the closed loop may use: QE no lower than 30°.
+const MAX_TILT_DEG: f64 = 60.0;
+
+/// Run the procedure.
+pub fn launcher_settings(deck: &Deck, req: &AnglesRequest) -> Result<AnglesSolution, AnglesError> {
+    let tilts = &req.tilts_deg;
+    if tilts.len() < 2
+        || tilts.windows(2).any(|w| w[1] <= w[0])
+        || tilts.iter().any(|t| !(0.0..=MAX_TILT_DEG).contains(t))
+    {
+        return Err(AnglesError::Request(format!(
+            "the tilts must be at least two ascending angles from 0° to {MAX_TILT_DEG}°, got {tilts:?}"
+        )));
+    }
+    if !(req.tolerance_ft > 0.0) || !req.downrange_ft.is_finite() || !req.crossrange_ft.is_finite()
+    {
+        return Err(AnglesError::Request(
+            "the target must be finite and the tolerance positive".into(),
+        ));
+    }
+    let az = deck.initial.azimuth_deg;
+    if req.downrange_ft < 0.0 {
+        return Err(AnglesError::Unreachable(format!(
+            "the target is {:.1} ft behind the launcher along the trajectory azimuth {az}°: the \
+             procedure tilts the launcher towards the target; set the trajectory azimuth to \
+             {:.1}° and ask for {:.1} ft downrange",
+            -req.downrange_ft,
+            (az + 180.0).rem_euclid(360.0),
+            -req.downrange_ft
+        )));
+    }
+    let has_wind = !deck.wind.profile.is_empty();
+    let wind = |c: WindComponent| if has_wind { c } else { WindComponent::None };
+    let downrange = |f: &WindFlights| f.impact.before_coriolis.downrange_ft;
+    // D_c at QE = 90°, the cross wind only.
+    let d_c = fly_winds(&setting(deck, 90.0, az, wind(WindComponent::CrossPlane)))?
+        .impact
+        .before_coriolis
+        .crossrange_ft;
+    let sweep = |c: WindComponent, t: f64| -> Result<(f64, f64), AnglesError> {
+        Ok((downrange(&fly_winds(&setting(deck, 90.0 - t, az, c))?), t))
+    };
+    let mut zero_wind = Vec::with_capacity(tilts.len());
+    let mut in_plane_wind = Vec::with_capacity(tilts.len());
+    for &t in tilts {
+        zero_wind.push(sweep(WindComponent::None, t)?);
+        in_plane_wind.push(sweep(wind(WindComponent::InPlane), t)?);
+    }
+    // A target beyond the sweep: extend it, or say how far the rocket can reach.
+    let target_distance = req.downrange_ft.hypot(req.crossrange_ft);
+    let mut t = *tilts.last().unwrap_or(&0.0);
+    while in_plane_wind.iter().all(|p| p.0 < target_distance) {
+        let step = if t < 10.0 { 2.0 } else { 5.0 };
+        let next = (t + step).min(MAX_TILT_DEG);
+        if next <= t {
+            break;
+        }
+        t = next;
+        let p = sweep(wind(WindComponent::InPlane), t)?;
+        let before = in_plane_wind.last().map_or(f64::NEG_INFINITY, |q: &(f64, f64)| q.0);
+        zero_wind.push(sweep(WindComponent::None, t)?);
+        in_plane_wind.push(p);
+        if p.0 < before {
+            break; // past the maximum range
+        }
+    }
+    let (best_range, best_tilt) = in_plane_wind
+        .iter()
+        .copied()
+        .fold((f64::NEG_INFINITY, 0.0), |a, p| if p.0 > a.0 { p } else { a });
+    if best_range < target_distance - req.tolerance_ft {
+        return Err(AnglesError::Unreachable(format!(
+            "the target is {target_distance:.1} ft from the launcher, but the farthest impact \
+             of the tilts flown is {best_range:.1} ft (tilt {best_tilt}°, QE {:.1}°): the \
+             rocket cannot reach it",
+            90.0 - best_tilt
+        )));
+    }
+    let sorted = |mut v: Vec<(f64, f64)>| {
+        v.sort_by(|a, b| a.0.total_cmp(&b.0));
+        v
+    };
+    let sheet = LauncherAnglesInput {
+        cross_displacement_ft: d_c,
+        zero_wind: sorted(zero_wind),
+        in_plane_wind: sorted(in_plane_wind),
+        desired_in_plane_ft: req.downrange_ft,
+        desired_cross_plane_ft: req.crossrange_ft,
+        azimuth_deg: az,
+    };
+    let manual = launcher_angles(&sheet);
+
+    // The closed loop on the tilt vector u = (T_I, T_C).
+    let both = wind(WindComponent::Both);
+    let (sa, ca) = az.to_radians().sin_cos();
+    let fly = |u: [f64; 2]| -> Result<(WindFlights, AnglesIteration, [f64; 2]), AnglesError> {
+        let total = u[0].hypot(u[1]).min(MAX_TILT_DEG);
+        let qe = 90.0 - total;
+        let launcher_az = az + u[1].atan2(u[0]).to_degrees();
+        let f = fly_winds(&setting(deck, qe, launcher_az, both))?;
+        let p = f.impact.point;
+        let d = p.north_ft * ca + p.east_ft * sa;
+        let c = -p.north_ft * sa + p.east_ft * ca;
+        let r = [d - req.downrange_ft, c - req.crossrange_ft];
+        let it = AnglesIteration {
+            iteration: 0,
+            qe_deg: qe,
+            launcher_azimuth_deg: launcher_az,
+            achieved_downrange_ft: d,
+            achieved_crossrange_ft: c,
+            miss_ft: r[0].hypot(r[1]),
+        };
+        Ok((f, it, r))
+    };
+    let mut u = [manual.in_plane_tilt_deg, manual.cross_tilt_deg];
+    let (mut flights, first, mut r) = fly(u)?;
+    let mut iterations = vec![first];
+    // Jacobian dr/du by finite differences at the manual's setting (ft per degree).
+    let h = 0.1;
+    let mut jac = [[0.0; 2]; 2];
+    if first.miss_ft > req.tolerance_ft {
+        for k in 0..2 {
+            let mut v = u;
+            v[k] += h;
+            let (_, _, rk) = fly(v)?;
+            jac[0][k] = (rk[0] - r[0]) / h;
+            jac[1][k] = (rk[1] - r[1]) / h;
+        }
+    }
+    let mut best = first;
+    while iterations.last().is_some_and(|i| i.miss_ft > req.tolerance_ft)
+        && iterations.len() <= req.max_iterations
+    {
+        let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
+        if det.abs() < 1e-9 {
+            break;
+        }
+        let mut du = [
+            -(jac[1][1] * r[0] - jac[0][1] * r[1]) / det,
+            -(jac[0][0] * r[1] - jac[1][0] * r[0]) / det,
+        ];
+        // No more than 5° a step, so a poor first Jacobian cannot throw the launcher over.
+        let len = du[0].hypot(du[1]);
+        if len > 5.0 {
+            du = [du[0] * 5.0 / len, du[1] * 5.0 / len];
+        }
+        let next = [u[0] + du[0], u[1] + du[1]];
+        let (f, mut it, rn) = fly(next)?;
+        it.iteration = iterations.len();
+        // Broyden's update of the Jacobian with the step taken.
+        let dr = [rn[0] - r[0], rn[1] - r[1]];
+        let dd = du[0] * du[0] + du[1] * du[1];
+        if dd > 0.0 {
+            for i in 0..2 {
+                let pred = jac[i][0] * du[0] + jac[i][1] * du[1];
+                for k in 0..2 {
+                    jac[i][k] += (dr[i] - pred) * du[k] / dd;
+                }
+            }
+        }
+        u = next;
+        r = rn;
+        flights = f;
+        if it.miss_ft < best.miss_ft {
+            best = it;
+        }
+        iterations.push(it);
+    }
+    let last = *iterations.last().unwrap_or(&first);
+    if last.miss_ft > req.tolerance_ft {
+        return Err(AnglesError::NotConverged {
+            tolerance_ft: req.tolerance_ft,
+            iterations: iterations.len() - 1,
+            qe_deg: best.qe_deg,
+            launcher_azimuth_deg: best.launcher_azimuth_deg,
+            miss_ft: best.miss_ft,
+        });
+    }
+    Ok(AnglesSolution {
+        sheet,
+        manual,
+        iterations,
+        flights,
+        deck: setting(deck, last.qe_deg, last.launcher_azimuth_deg, both),
+    })
+}
