@@ -2,7 +2,10 @@
 //! (`run --json`) and CSV tables (`run --csv`). Text only; writing files is the caller's job.
 
 use crate::physics::coriolis::CoriolisCorrections;
-use crate::sim::{CriticalEvent, Derived, EventPoint, Flight, PhaseSummary};
+use crate::sim::{
+    AnglesIteration, AnglesSolution, CriticalEvent, Derived, EventPoint, Flight, ImpactPoint,
+    PhaseSummary, WindFlights,
+};
 use serde::Serialize;
 
 /// The `run --json` document. Key names are a stable interface for scripts (issue 3).
@@ -16,12 +19,28 @@ pub struct Summary {
     pub events: Vec<CriticalEvent>,
     /// Apogee.
     pub apogee: EventPoint,
-    /// Impact.
-    pub impact: EventPoint,
+    /// Impact: the run's impact event and, when the run went through the wind runs, the
+    /// predicted impact point (`downrange_ft`, `crossrange_ft`, `north_ft`, `east_ft`,
+    /// `before_coriolis`, `coriolis_applied`).
+    pub impact: ImpactSummary,
+    /// The cross-plane run's impact, when both components were flown.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cross_plane_impact: Option<EventPoint>,
     /// Off-line Coriolis corrections (model §10).
     pub coriolis: CoriolisCorrections,
     /// Warnings.
     pub warnings: Vec<String>,
+}
+
+/// The impact block of the summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ImpactSummary {
+    /// The impact event of the (primary) run.
+    #[serde(flatten)]
+    pub event: EventPoint,
+    /// The predicted impact point of the wind runs, Coriolis applied.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub predicted: Option<ImpactPoint>,
 }
 
 /// The summary of a flight.
@@ -31,15 +50,95 @@ pub fn summary(flight: &Flight) -> Summary {
         phases: flight.phases.clone(),
         events: flight.events.clone(),
         apogee: flight.apogee,
-        impact: flight.impact,
+        impact: ImpactSummary {
+            event: flight.impact,
+            predicted: None,
+        },
+        cross_plane_impact: None,
         coriolis: flight.coriolis,
         warnings: flight.warnings.clone(),
     }
 }
 
+/// The summary of the wind runs: the primary run's, with the predicted impact point.
+pub fn winds_summary(winds: &WindFlights) -> Summary {
+    let mut s = summary(&winds.primary);
+    s.impact.predicted = Some(winds.impact);
+    s.cross_plane_impact = winds.cross.as_ref().map(|c| c.impact);
+    s
+}
+
 /// The summary as pretty JSON (non-finite numbers become null).
 pub fn summary_json(flight: &Flight) -> String {
-    serde_json::to_string_pretty(&summary(flight))
+    to_json(&summary(flight))
+}
+
+/// The wind runs' summary as pretty JSON.
+pub fn winds_summary_json(winds: &WindFlights) -> String {
+    to_json(&winds_summary(winds))
+}
+
+fn to_json(s: &Summary) -> String {
+    serde_json::to_string_pretty(s).unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
+}
+
+/// The `angles --json` document: the manual's procedure (§11) as flown and the refined setting.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AnglesSummary {
+    /// Cross-plane wind-induced impact displacement at QE = 90°, D_c, ft.
+    pub d_c_ft: f64,
+    /// Zero-wind sweep: (impact range ft, tilt deg).
+    pub zero_wind_sweep: Vec<(f64, f64)>,
+    /// In-plane-wind sweep: (impact range ft, tilt deg).
+    pub in_plane_wind_sweep: Vec<(f64, f64)>,
+    /// Cross-plane compensatory tilt T_C, deg.
+    pub t_c_deg: f64,
+    /// In-plane compensatory tilt T_I, deg.
+    pub t_i_deg: f64,
+    /// Total tilt T_T, deg.
+    pub t_t_deg: f64,
+    /// The sheet's QE, deg (before the refinement).
+    pub manual_qe_deg: f64,
+    /// The sheet's launcher azimuth, deg.
+    pub manual_launcher_azimuth_deg: f64,
+    /// Refined quadrant elevation, deg.
+    pub qe_deg: f64,
+    /// Refined launcher azimuth, deg from north.
+    pub launcher_azimuth_deg: f64,
+    /// Achieved impact along the trajectory azimuth, ft (both winds, Coriolis applied).
+    pub achieved_downrange_ft: f64,
+    /// Achieved impact across it, ft.
+    pub achieved_crossrange_ft: f64,
+    /// Distance from the target, ft.
+    pub achieved_miss_ft: f64,
+    /// Every flight of the closed loop, the sheet's setting first.
+    pub iterations: Vec<AnglesIteration>,
+}
+
+/// The summary of a launcher-angles solution.
+pub fn angles_summary(s: &AnglesSolution) -> AnglesSummary {
+    let last = s.last();
+    AnglesSummary {
+        d_c_ft: s.sheet.cross_displacement_ft,
+        zero_wind_sweep: s.sheet.zero_wind.clone(),
+        in_plane_wind_sweep: s.sheet.in_plane_wind.clone(),
+        t_c_deg: s.manual.cross_tilt_deg,
+        t_i_deg: s.manual.in_plane_tilt_deg,
+        t_t_deg: s.manual.total_tilt_deg,
+        manual_qe_deg: s.manual.quadrant_elevation_deg,
+        manual_launcher_azimuth_deg: s.manual.launcher_azimuth_deg,
+        qe_deg: last.qe_deg,
+        launcher_azimuth_deg: last.launcher_azimuth_deg,
+        achieved_downrange_ft: last.achieved_downrange_ft,
+        achieved_crossrange_ft: last.achieved_crossrange_ft,
+        achieved_miss_ft: last.miss_ft,
+        iterations: s.iterations.clone(),
+    }
+}
+
+/// The launcher-angles summary as pretty JSON.
+pub fn angles_json(s: &AnglesSolution) -> String {
+    serde_json::to_string_pretty(&angles_summary(s))
         .unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
 }
 
@@ -126,6 +225,38 @@ mod tests {
             );
         }
         assert!(v["coriolis"].is_object() && v["warnings"].is_array());
+    }
+
+    #[test]
+    fn the_wind_runs_add_the_impact_point() {
+        let w = crate::sim::fly_winds(&crate::deck::example::manual_with_wind()).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&winds_summary_json(&w)).unwrap();
+        let i = &v["impact"];
+        for key in [
+            "time_s",
+            "range_ft",
+            "downrange_ft",
+            "crossrange_ft",
+            "north_ft",
+            "east_ft",
+        ] {
+            assert!(i[key].is_number(), "impact.{key}");
+        }
+        let c = &i["coriolis_applied"];
+        for key in [
+            "north_change_ft",
+            "east_change_ft",
+            "downrange_change_ft",
+            "time_change_s",
+        ] {
+            assert!(c[key].is_number(), "impact.coriolis_applied.{key}");
+        }
+        // After = before + applied.
+        let after = i["east_ft"].as_f64().unwrap();
+        let before = i["before_coriolis"]["east_ft"].as_f64().unwrap();
+        assert_eq!(after, before + c["east_change_ft"].as_f64().unwrap());
+        assert_eq!(i["wind"], "both");
+        assert!(v["cross_plane_impact"]["range_ft"].is_number());
     }
 
     #[test]

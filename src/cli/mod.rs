@@ -1,6 +1,7 @@
 //! The `skyaero` command line (clap): thin subcommands that parse arguments, call the library and
 //! report. Every error reaches the user as one clear message and a non-zero exit status.
 
+mod angles;
 mod compare;
 mod convert;
 mod convert_wind;
@@ -35,6 +36,8 @@ enum Command {
     Convert(convert::Command),
     /// Cross-check against a workbook SKYAERO's VBA has already run.
     Compare(compare::Args),
+    /// Launcher QE and azimuth for a desired impact point (the manual's procedure, then refined).
+    Angles(angles::Args),
 }
 
 /// Parse the command line and run it.
@@ -46,6 +49,7 @@ pub fn main() -> ExitCode {
         Command::Template(a) => template::run(a),
         Command::Convert(c) => convert::run(c),
         Command::Compare(a) => return compare::run(a),
+        Command::Angles(a) => angles::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

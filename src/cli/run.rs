@@ -1,7 +1,7 @@
 //! `skyaero run`: read a deck, fly it, write the output workbook (and JSON / CSV on request).
 
 use anyhow::{bail, Context, Result};
-use skyaero::deck::EventMode;
+use skyaero::deck::{EventMode, WindComponent};
 use skyaero::workbook::atomic::write_atomically;
 use skyaero::workbook::read::read_deck_file;
 use std::io::Write;
@@ -29,6 +29,44 @@ pub struct Args {
     /// Time events as SKYAERO's VBA does (end of step, the slides' estimates, two-layer air).
     #[arg(long)]
     vba_compatible: bool,
+    /// Which wind runs to fly [default: the workbook's wind selector]: both (in-plane and
+    /// cross-plane runs combined into one impact point), in-plane, cross or none.
+    #[arg(long, value_name = "WIND")]
+    wind: Option<WindArg>,
+}
+
+/// The `--wind` choices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum WindArg {
+    /// The in-plane and the cross-plane runs, combined.
+    Both,
+    /// The in-plane component (the selector's TRUE).
+    InPlane,
+    /// The cross-plane component (FALSE).
+    Cross,
+    /// No wind.
+    None,
+}
+
+impl From<WindArg> for WindComponent {
+    fn from(w: WindArg) -> Self {
+        match w {
+            WindArg::Both => WindComponent::Both,
+            WindArg::InPlane => WindComponent::InPlane,
+            WindArg::Cross => WindComponent::CrossPlane,
+            WindArg::None => WindComponent::None,
+        }
+    }
+}
+
+/// The selector as the workbook writes it.
+pub fn wind_name(w: WindComponent) -> &'static str {
+    match w {
+        WindComponent::Both => "both components",
+        WindComponent::InPlane => "in-plane",
+        WindComponent::CrossPlane => "cross-plane",
+        WindComponent::None => "no",
+    }
 }
 
 /// `<stem>.skyaero.xlsx` beside the input.
@@ -48,8 +86,12 @@ pub fn run(args: Args) -> Result<()> {
     if args.vba_compatible {
         deck.options.event_mode = EventMode::VbaCompatible;
     }
-    let flight =
-        skyaero::run(&deck).with_context(|| format!("cannot fly {}", args.input.display()))?;
+    if let Some(w) = args.wind {
+        deck.wind.component = w.into();
+    }
+    let winds = skyaero::sim::fly_winds(&deck)
+        .with_context(|| format!("cannot fly {}", args.input.display()))?;
+    let flight = &winds.primary;
     let output = args
         .output
         .clone()
@@ -66,10 +108,10 @@ pub fn run(args: Args) -> Result<()> {
             output.display()
         );
     }
-    skyaero::workbook::write_output(&output, &[&args.input], &deck, &flight)?;
+    skyaero::workbook::write_wind_output(&output, &[&args.input], &deck, &winds)?;
     let to_stdout = args.json.as_deref() == Some(Path::new("-"));
     if let Some(json) = &args.json {
-        let text = skyaero::report::summary_json(&flight);
+        let text = skyaero::report::winds_summary_json(&winds);
         if to_stdout {
             writeln!(std::io::stdout().lock(), "{text}")?;
         } else {
@@ -78,8 +120,8 @@ pub fn run(args: Args) -> Result<()> {
     }
     if let Some(dir) = &args.csv {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-        let solution = skyaero::report::solution_csv(&flight)?;
-        let events = skyaero::report::events_csv(&flight)?;
+        let solution = skyaero::report::solution_csv(flight)?;
+        let events = skyaero::report::events_csv(flight)?;
         write_atomically(
             &dir.join("solution.csv"),
             &[&args.input],
@@ -105,6 +147,25 @@ pub fn run(args: Args) -> Result<()> {
         "  impact at {:.3} s, range {:.1} ft, {:.1} ft/s",
         i.time_s, i.range_ft, i.velocity_fps
     )?;
+    let p = &winds.impact;
+    if p.wind != WindComponent::None {
+        writeln!(
+            out,
+            "  predicted impact ({} wind, Coriolis applied): {:.1} ft downrange, {:.1} ft \
+             crossrange; {:.1} ft north, {:.1} ft east of the launcher",
+            wind_name(p.wind),
+            p.point.downrange_ft,
+            p.point.crossrange_ft,
+            p.point.north_ft,
+            p.point.east_ft
+        )?;
+    } else {
+        writeln!(
+            out,
+            "  predicted impact (Coriolis applied): {:.1} ft north, {:.1} ft east of the launcher",
+            p.point.north_ft, p.point.east_ft
+        )?;
+    }
     for w in read.warnings.iter().chain(&flight.warnings) {
         writeln!(out, "  warning: {w}")?;
     }

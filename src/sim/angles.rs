@@ -177,17 +177,19 @@ pub fn launcher_settings(deck: &Deck, req: &AnglesRequest) -> Result<AnglesSolut
         }
         t = next;
         let p = sweep(wind(WindComponent::InPlane), t)?;
-        let before = in_plane_wind.last().map_or(f64::NEG_INFINITY, |q: &(f64, f64)| q.0);
+        let before = in_plane_wind
+            .last()
+            .map_or(f64::NEG_INFINITY, |q: &(f64, f64)| q.0);
         zero_wind.push(sweep(WindComponent::None, t)?);
         in_plane_wind.push(p);
         if p.0 < before {
             break; // past the maximum range
         }
     }
-    let (best_range, best_tilt) = in_plane_wind
-        .iter()
-        .copied()
-        .fold((f64::NEG_INFINITY, 0.0), |a, p| if p.0 > a.0 { p } else { a });
+    let (best_range, best_tilt) = in_plane_wind.iter().copied().fold(
+        (f64::NEG_INFINITY, 0.0),
+        |a, p| if p.0 > a.0 { p } else { a },
+    );
     if best_range < target_distance - req.tolerance_ft {
         return Err(AnglesError::Unreachable(format!(
             "the target is {target_distance:.1} ft from the launcher, but the farthest impact \
@@ -248,7 +250,9 @@ pub fn launcher_settings(deck: &Deck, req: &AnglesRequest) -> Result<AnglesSolut
         }
     }
     let mut best = first;
-    while iterations.last().is_some_and(|i| i.miss_ft > req.tolerance_ft)
+    while iterations
+        .last()
+        .is_some_and(|i| i.miss_ft > req.tolerance_ft)
         && iterations.len() <= req.max_iterations
     {
         let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];

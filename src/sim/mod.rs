@@ -11,16 +11,14 @@ mod plan;
 pub mod stepper;
 mod wind_runs;
 
-pub use angles::{
-    launcher_settings, AnglesError, AnglesIteration, AnglesRequest, AnglesSolution,
-};
+pub use angles::{launcher_settings, AnglesError, AnglesIteration, AnglesRequest, AnglesSolution};
 pub use derived::{cached_differences, derived_constants};
 pub use engine::{run, RunError};
 pub use flight::{
     CriticalEvent, Derived, EventPoint, Flight, PhaseSummary, Quantity, SolutionRow, StageDerived,
     SOLUTION_COLUMNS,
 };
+pub use plan::{enabled_phases, stack_weight_lb, weight_summary};
 pub use wind_runs::{
     fly_winds, range_at, with_component, CoriolisApplied, GroundPoint, ImpactPoint, WindFlights,
 };
-pub use plan::{enabled_phases, stack_weight_lb, weight_summary};

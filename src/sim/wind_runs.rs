@@ -95,7 +95,7 @@ pub struct ImpactPoint {
     /// The trajectory azimuth, deg from north.
     pub azimuth_deg: f64,
     /// Impact TALO with the Coriolis time change, s.
-    pub time_s: f64,
+    pub predicted_time_s: f64,
     /// The impact point with Coriolis applied.
     #[serde(flatten)]
     pub point: GroundPoint,
@@ -146,7 +146,7 @@ pub fn fly_winds(deck: &Deck) -> Result<WindFlights, RunError> {
     let impact = ImpactPoint {
         wind: mode,
         azimuth_deg: az,
-        time_s: downrange_run.impact.time_s + c.impact_time_change_s,
+        predicted_time_s: downrange_run.impact.time_s + c.impact_time_change_s,
         point: GroundPoint::from_trajectory(
             downrange + c.impact_downrange_change_ft,
             crossrange + c.impact_crossrange_change_ft,

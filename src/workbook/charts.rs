@@ -210,6 +210,16 @@ const ROWS_PER_PAGE: usize = 2;
 
 /// Add the `Charts` sheet with one chart per [`PLOTS`] entry, each reading `Chart Data`.
 pub fn add_charts_sheet(wb: &mut Workbook, data: &ChartData) -> Result<(), XlsxError> {
+    add_charts_sheet_with(wb, data, Vec::new())
+}
+
+/// [`add_charts_sheet`] with further charts after the standard ones, in the same grid and at
+/// the same size (the wind runs' ground track and wind components, issue 8).
+pub fn add_charts_sheet_with(
+    wb: &mut Workbook,
+    data: &ChartData,
+    extra: Vec<Chart>,
+) -> Result<(), XlsxError> {
     let ws = wb.add_worksheet();
     ws.set_name(CHARTS_SHEET)?;
     let title = if data.rows == 0 {
@@ -226,7 +236,13 @@ pub fn add_charts_sheet(wb: &mut Workbook, data: &ChartData) -> Result<(), XlsxE
         let (row, col, dx, dy) = cell_at(position(k));
         ws.insert_chart_with_offset(row, col, &chart, dx, dy)?;
     }
-    set_print_layout(ws)
+    let count = PLOTS.len() + extra.len();
+    for (k, mut chart) in extra.into_iter().enumerate() {
+        chart.set_width(CHART_WIDTH).set_height(CHART_HEIGHT);
+        let (row, col, dx, dy) = cell_at(position(PLOTS.len() + k));
+        ws.insert_chart_with_offset(row, col, &chart, dx, dy)?;
+    }
+    set_print_layout(ws, count)
 }
 
 /// Top-left pixel of chart `k` in the grid.
@@ -250,8 +266,8 @@ fn cell_at((x, y): (u32, u32)) -> (RowNum, ColNum, u32, u32) {
 
 /// Landscape, one page wide, a page break after every [`ROWS_PER_PAGE`] rows of charts, and the
 /// print area around the grid, so each chart prints at about 80 % of its screen size.
-fn set_print_layout(ws: &mut Worksheet) -> Result<(), XlsxError> {
-    let grid_rows = PLOTS.len().div_ceil(PER_ROW);
+fn set_print_layout(ws: &mut Worksheet, count: usize) -> Result<(), XlsxError> {
+    let grid_rows = count.div_ceil(PER_ROW);
     let breaks: Vec<RowNum> = (ROWS_PER_PAGE..grid_rows)
         .step_by(ROWS_PER_PAGE)
         .map(|r| position(r * PER_ROW).1 / CELL_HEIGHT)

@@ -12,7 +12,7 @@ pub mod template;
 pub mod write;
 
 use crate::compare::Comparison;
-use crate::sim::Flight;
+use crate::sim::{AnglesSolution, Flight, WindFlights};
 use crate::Deck;
 use anyhow::Result;
 use rust_xlsxwriter::Workbook;
@@ -25,6 +25,35 @@ pub fn write_output(output: &Path, inputs: &[&Path], deck: &Deck, flight: &Fligh
     let mut wb = Workbook::new();
     template::add_input_sheets(&mut wb, deck)?;
     write::add_flight_sheets(&mut wb, deck, flight)?;
+    atomic::save_workbook(&mut wb, output, inputs)
+}
+
+/// The output workbook of the wind runs (issue 8): as [`write_output`] for the primary run,
+/// with the cross-plane run's Solution beside it when both components were flown, the
+/// predicted impact point on Critical Events, and the ground track and both wind components
+/// on the charts.
+pub fn write_wind_output(
+    output: &Path,
+    inputs: &[&Path],
+    deck: &Deck,
+    winds: &WindFlights,
+) -> Result<()> {
+    let mut wb = Workbook::new();
+    template::add_input_sheets(&mut wb, deck)?;
+    write::add_wind_flight_sheets(&mut wb, deck, winds)?;
+    atomic::save_workbook(&mut wb, output, inputs)
+}
+
+/// The `skyaero angles` workbook: the deck's Input sheet and the launcher angles sheet as the
+/// procedure flew it (manual Figure 15) with the closed-loop refinement.
+pub fn write_angles_output(
+    output: &Path,
+    inputs: &[&Path],
+    deck: &Deck,
+    solution: &AnglesSolution,
+) -> Result<()> {
+    let mut wb = Workbook::new();
+    template::add_angles_sheets(&mut wb, deck, solution)?;
     atomic::save_workbook(&mut wb, output, inputs)
 }
 

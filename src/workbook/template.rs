@@ -16,6 +16,7 @@ use crate::physics::inertia::simulation_launcher_length_ft;
 use crate::physics::launcher_angles::{launcher_angles, LauncherAnglesInput};
 use crate::physics::propulsion::{vacuum_thrust_lbf, Motor};
 use crate::physics::wind::{resolved_table, ResolvedWind};
+use crate::sim::AnglesSolution;
 use crate::sim::{weight_summary, PhaseSummary};
 use rust_xlsxwriter::{
     Color, DocProperties, ExcelDateTime, Format, FormatBorder, Formula, Workbook, Worksheet,
@@ -51,8 +52,38 @@ impl CellValue {
     }
 }
 
-/// Add the "Input" and "launcher angles" sheets for a deck to a workbook.
+/// Add the "Input" and "launcher angles" sheets for a deck to a workbook; the launcher angles
+/// sheet shows the manual's example (Figure 15).
 pub fn add_input_sheets(wb: &mut Workbook, deck: &Deck) -> Result<(), XlsxError> {
+    let l = layout();
+    let la = &l.launcher_angles;
+    let example = LauncherAnglesInput {
+        cross_displacement_ft: la.cross_displacement_ft,
+        zero_wind: la.zero_wind.clone(),
+        in_plane_wind: la.in_plane_wind.clone(),
+        desired_in_plane_ft: la.desired_in_plane_ft,
+        desired_cross_plane_ft: la.desired_cross_plane_ft,
+        azimuth_deg: deck.initial.azimuth_deg,
+    };
+    add_sheets(wb, deck, &example, None)
+}
+
+/// Add the "Input" sheet and the "launcher angles" sheet that `skyaero angles` flew, with its
+/// closed-loop refinement.
+pub fn add_angles_sheets(
+    wb: &mut Workbook,
+    deck: &Deck,
+    solution: &AnglesSolution,
+) -> Result<(), XlsxError> {
+    add_sheets(wb, deck, &solution.sheet, Some(solution))
+}
+
+fn add_sheets(
+    wb: &mut Workbook,
+    deck: &Deck,
+    sheet: &LauncherAnglesInput,
+    refinement: Option<&AnglesSolution>,
+) -> Result<(), XlsxError> {
     let l = layout();
     let plan = Plan::new(l, deck)?;
     let ws = wb.add_worksheet();
@@ -60,7 +91,7 @@ pub fn add_input_sheets(wb: &mut Workbook, deck: &Deck) -> Result<(), XlsxError>
     plan.write_input(ws)?;
     let ws = wb.add_worksheet();
     ws.set_name(&l.launcher_angles.sheet)?;
-    write_launcher_angles(ws, l, deck)
+    write_launcher_angles(ws, l, sheet, refinement)
 }
 
 /// A workbook holding only a deck's Input sheets, with fixed document properties so the file
@@ -722,46 +753,59 @@ fn write_value(
     .map(|_| ())
 }
 
-/// The "launcher angles" sheet (manual Figure 15, model §11): the manual's example inputs in
-/// light blue, the settings as formulas with `launcher_angles`' values cached. The azimuth adds
-/// the Input sheet's trajectory azimuth.
-fn write_launcher_angles(ws: &mut Worksheet, l: &Layout, deck: &Deck) -> Result<(), XlsxError> {
+/// The "launcher angles" sheet (manual Figure 15, model §11): the inputs in light blue, the
+/// settings as formulas with `launcher_angles`' values cached. The azimuth adds the Input
+/// sheet's trajectory azimuth. The template shows the manual's example; `skyaero angles` the
+/// tables it flew and its closed-loop refinement below them.
+fn write_launcher_angles(
+    ws: &mut Worksheet,
+    l: &Layout,
+    sheet: &LauncherAnglesInput,
+    refinement: Option<&AnglesSolution>,
+) -> Result<(), XlsxError> {
     let la = &l.launcher_angles;
     for (c, w) in (0u16..).zip(&la.widths) {
         ws.set_column_width(c, *w)?;
     }
     ws.write_string_with_format(0, 0, &la.title, &class_format(l, Class::Title))?;
-    ws.write_string_with_format(1, 0, &la.guidance, &class_format(l, Class::Guidance))?;
+    let guidance = match refinement {
+        None => la.guidance.clone(),
+        Some(_) => "Flown by skyaero angles (manual §3.3): D_c at QE = 90° with the cross wind, \
+                    the zero-wind and in-plane-wind sweeps, then the closed-loop refinement \
+                    below (both wind components and Coriolis applied)."
+            .to_string(),
+    };
+    ws.write_string_with_format(1, 0, &guidance, &class_format(l, Class::Guidance))?;
     write_headers(ws, l, la.cross_at, &la.cross_groups, &la.cross_headers)?;
+    // The in-plane table goes below the zero-wind table, however long the sweep.
+    let below = la.cross_at.row + 1 + sheet.zero_wind.len() as u32 + 2;
+    let in_plane_at = CellRef {
+        row: la.in_plane_at.row.max(below),
+        col: la.in_plane_at.col,
+    };
     write_headers(
         ws,
         l,
-        la.in_plane_at,
+        in_plane_at,
         &la.in_plane_groups,
         &la.in_plane_headers,
     )?;
     let input = value_format(l, Class::Input, None);
     let computed = value_format(l, Class::Computed, Some("0.000000000"));
     let c0 = la.cross_at.down(1);
-    ws.write_number_with_format(c0.row, c0.col, la.cross_displacement_ft, &input)?;
-    ws.write_number_with_format(c0.row, c0.col + 3, la.desired_in_plane_ft, &input)?;
-    ws.write_number_with_format(c0.row, c0.col + 4, la.desired_cross_plane_ft, &input)?;
-    write_pairs(ws, c0.right(1), &la.zero_wind, &input)?;
-    let i0 = la.in_plane_at.down(1);
-    write_pairs(ws, i0, &la.in_plane_wind, &input)?;
-    let a = launcher_angles(&LauncherAnglesInput {
-        cross_displacement_ft: la.cross_displacement_ft,
-        zero_wind: la.zero_wind.clone(),
-        in_plane_wind: la.in_plane_wind.clone(),
-        desired_in_plane_ft: la.desired_in_plane_ft,
-        desired_cross_plane_ft: la.desired_cross_plane_ft,
-        azimuth_deg: deck.initial.azimuth_deg,
-    });
-    let zero_range = column_range(c0.right(1), la.zero_wind.len());
-    let zero_tilt = column_range(c0.right(2), la.zero_wind.len());
-    let wind_range = column_range(i0, la.in_plane_wind.len());
-    let wind_tilt = column_range(i0.right(1), la.in_plane_wind.len());
-    let x = format!("ABS({}-{})", c0, c0.right(4));
+    ws.write_number_with_format(c0.row, c0.col, sheet.cross_displacement_ft, &input)?;
+    ws.write_number_with_format(c0.row, c0.col + 3, sheet.desired_in_plane_ft, &input)?;
+    ws.write_number_with_format(c0.row, c0.col + 4, sheet.desired_cross_plane_ft, &input)?;
+    write_pairs(ws, c0.right(1), &sheet.zero_wind, &input)?;
+    let i0 = in_plane_at.down(1);
+    write_pairs(ws, i0, &sheet.in_plane_wind, &input)?;
+    let a = launcher_angles(sheet);
+    let zero_range = column_range(c0.right(1), sheet.zero_wind.len());
+    let zero_tilt = column_range(c0.right(2), sheet.zero_wind.len());
+    let wind_range = column_range(i0, sheet.in_plane_wind.len());
+    let wind_tilt = column_range(i0.right(1), sheet.in_plane_wind.len());
+    let excess = format!("({}-{})", c0, c0.right(4));
+    let x = format!("ABS{excess}");
     let tc = c0.right(5);
     let ti = i0.right(2);
     let az = l.row("initial.azimuth_deg").map_or_else(
@@ -771,7 +815,10 @@ fn write_launcher_angles(ws: &mut Worksheet, l: &Layout, deck: &Deck) -> Result<
     let cells = [
         (
             tc,
-            format!("-{}", interpolation(&x, &zero_range, &zero_tilt)),
+            format!(
+                "-SIGN{excess}*{}",
+                interpolation(&x, &zero_range, &zero_tilt)
+            ),
             a.cross_tilt_deg,
         ),
         (
@@ -799,6 +846,62 @@ fn write_launcher_angles(ws: &mut Worksheet, l: &Layout, deck: &Deck) -> Result<
         let f = Formula::new(formula).set_result(CellValue::Number(value).as_result());
         ws.write_formula_with_format(at.row, at.col, f, &computed)?;
     }
+    if let Some(r) = refinement {
+        let at = i0.down(sheet.in_plane_wind.len() as u32 + 2);
+        write_refinement(ws, l, at, r)?;
+    }
+    Ok(())
+}
+
+/// The closed-loop refinement: one row per flight at a setting, the sheet's own first.
+fn write_refinement(
+    ws: &mut Worksheet,
+    l: &Layout,
+    at: CellRef,
+    r: &AnglesSolution,
+) -> Result<(), XlsxError> {
+    let groups = [
+        "Closed loop (skyaero)".to_string(),
+        String::new(),
+        String::new(),
+        "achieved, both winds + Coriolis".to_string(),
+        String::new(),
+        String::new(),
+    ];
+    let headers = [
+        "Flight".to_string(),
+        "QE, deg".to_string(),
+        "Launcher Azimuth, deg".to_string(),
+        "Achieved In-Plane Impact Point Component, ft".to_string(),
+        "Achieved Cross-Plane Impact Point Component, ft".to_string(),
+        "Miss Distance, ft".to_string(),
+    ];
+    write_headers(ws, l, at, &groups, &headers)?;
+    let computed = value_format(l, Class::Computed, Some("0.000000"));
+    let whole = value_format(l, Class::Computed, Some("0"));
+    let ft = value_format(l, Class::Computed, Some("0.00"));
+    for (k, it) in (1u32..).zip(&r.iterations) {
+        let row = at.row + k;
+        ws.write_number_with_format(row, at.col, it.iteration as f64, &whole)?;
+        ws.write_number_with_format(row, at.col + 1, it.qe_deg, &computed)?;
+        ws.write_number_with_format(row, at.col + 2, it.launcher_azimuth_deg, &computed)?;
+        ws.write_number_with_format(row, at.col + 3, it.achieved_downrange_ft, &ft)?;
+        ws.write_number_with_format(row, at.col + 4, it.achieved_crossrange_ft, &ft)?;
+        ws.write_number_with_format(row, at.col + 5, it.miss_ft, &ft)?;
+    }
+    let last = r.last();
+    let note_row = at.row + r.iterations.len() as u32 + 2;
+    ws.write_string_with_format(
+        note_row,
+        at.col,
+        format!(
+            "Flight 0 is the sheet's setting above; each later flight corrects QE and azimuth by \
+             a Newton step on the tilt. Set the launcher to QE {:.4}° and azimuth {:.4}°: the \
+             impact is {:.1} ft from the target.",
+            last.qe_deg, last.launcher_azimuth_deg, last.miss_ft
+        ),
+        &class_format(l, Class::Guidance),
+    )?;
     Ok(())
 }
 

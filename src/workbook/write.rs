@@ -9,10 +9,13 @@
 //! most of the save). Excel has no NaN or infinity, so a non-finite value (an event that did not
 //! happen) is written as an empty cell.
 
+mod wind;
+
 use super::charts::{self, ChartData, CHART_DATA_COLUMNS};
 use crate::deck::{Deck, EventMode};
 use crate::sim::{
-    CriticalEvent, EventPoint, Flight, PhaseSummary, Quantity, SolutionRow, SOLUTION_COLUMNS,
+    CriticalEvent, EventPoint, Flight, PhaseSummary, Quantity, SolutionRow, WindFlights,
+    SOLUTION_COLUMNS,
 };
 use rust_xlsxwriter::{
     ColNum, Color, Format, FormatAlign, FormatBorder, Formula, RowNum, Workbook, Worksheet,
@@ -98,13 +101,47 @@ const EVENT_VALUES: [(Quantity, EventValue); 7] = [
 /// Add the output sheets for `flight` after whatever sheets `wb` already has (normally the
 /// Input sheet): Solution, Critical Events, Phases, Chart Data and Charts, in that order.
 pub fn add_flight_sheets(wb: &mut Workbook, deck: &Deck, flight: &Flight) -> Result<(), XlsxError> {
+    add_sheets(wb, deck, flight, None)
+}
+
+/// The output sheets of the wind runs (issue 8): those of [`add_flight_sheets`] for the
+/// primary run, with the cross-plane run's Solution after its own when both components were
+/// flown, the predicted impact point on Critical Events, the ground track (and the cross-plane
+/// run's wind) on Chart Data, and their charts.
+pub fn add_wind_flight_sheets(
+    wb: &mut Workbook,
+    deck: &Deck,
+    winds: &WindFlights,
+) -> Result<(), XlsxError> {
+    add_sheets(wb, deck, &winds.primary, Some(winds))
+}
+
+fn add_sheets(
+    wb: &mut Workbook,
+    deck: &Deck,
+    flight: &Flight,
+    winds: Option<&WindFlights>,
+) -> Result<(), XlsxError> {
     let styles = Styles::new();
-    write_solution(wb.add_worksheet(), flight, &styles)?;
-    write_events_sheet(wb.add_worksheet(), deck, flight, &styles)?;
+    write_solution(wb.add_worksheet(), SOLUTION_SHEET, flight, &styles)?;
+    if let Some(cross) = winds.and_then(|w| w.cross.as_ref()) {
+        write_solution(
+            wb.add_worksheet(),
+            wind::CROSS_SOLUTION_SHEET,
+            cross,
+            &styles,
+        )?;
+    }
+    write_events_sheet(wb.add_worksheet(), deck, flight, winds, &styles)?;
     write_phases(wb.add_worksheet(), &flight.phases, &styles)?;
     let kept = chart_rows(&flight.rows, &flight.events, CHART_DATA_MAX_ROWS);
-    write_chart_data(wb.add_worksheet(), flight, &kept, &styles)?;
-    charts::add_charts_sheet(wb, &chart_data(flight, &kept))
+    let ws = wb.add_worksheet();
+    write_chart_data(ws, flight, &kept, &styles)?;
+    let extra = match winds {
+        Some(w) => wind::write_chart_columns(ws, deck, w, &kept, &styles)?,
+        None => Vec::new(),
+    };
+    charts::add_charts_sheet_with(wb, &chart_data(flight, &kept), extra)
 }
 
 /// The few cell styles of the output sheets, built once: SKYAERO's green headers and orange
@@ -227,8 +264,13 @@ fn write_table<'a>(
 
 /// The Solution sheet (manual §3.2): every row, headers frozen along with the TALO column, and
 /// the values at critical events in a small table at the far right, as SKYAERO has them.
-fn write_solution(ws: &mut Worksheet, flight: &Flight, styles: &Styles) -> Result<(), XlsxError> {
-    ws.set_name(SOLUTION_SHEET)?;
+fn write_solution(
+    ws: &mut Worksheet,
+    name: &str,
+    flight: &Flight,
+    styles: &Styles,
+) -> Result<(), XlsxError> {
+    ws.set_name(name)?;
     write_table(ws, &SOLUTION_COLUMNS, flight.rows.iter(), styles)?;
     write_event_values(
         ws,
@@ -312,6 +354,7 @@ fn write_events_sheet(
     ws: &mut Worksheet,
     deck: &Deck,
     flight: &Flight,
+    winds: Option<&WindFlights>,
     styles: &Styles,
 ) -> Result<(), XlsxError> {
     ws.set_name(EVENTS_SHEET)?;
@@ -327,6 +370,9 @@ fn write_events_sheet(
     ws.write_string_with_format(1, 0, event_mode_note(flight.event_mode), &styles.note)?;
     let mut row = write_events_table(ws, 3, &flight.events, styles)?;
     row = write_apogee_impact(ws, row + 1, &flight.apogee, &flight.impact, styles)?;
+    if let Some(w) = winds {
+        row = wind::write_impact_point(ws, row + 1, w, styles)?;
+    }
     row = write_coriolis(ws, row + 1, flight, styles)?;
     row = write_derived(ws, row + 1, deck, flight, styles)?;
     row = write_stages(ws, row + 1, deck, flight, styles)?;
@@ -481,8 +527,8 @@ fn write_coriolis(
         next,
         0,
         "Off-line corrections (model §10, slide S38): a regular perturbation of a drag-free \
-         parabola through this apogee and impact. They are not applied to the Solution; add them \
-         to the nominal apogee and impact.",
+         parabola through this apogee and impact, kept for comparison with SKYAERO. They are not \
+         applied: the predicted impact point applies the correction integrated along the flight.",
         &styles.note,
     )?;
     Ok(next + 1)

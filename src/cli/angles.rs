@@ -1,0 +1,133 @@
+//! `skyaero angles`: launcher QE and azimuth for a desired impact point (model §11, manual
+//! §3.3), by the manual's procedure with runs of its own, then refined in a closed loop until
+//! the full two-component flight lands within the tolerance of the target.
+
+use anyhow::{bail, Context, Result};
+use skyaero::sim::{launcher_settings, AnglesRequest};
+use skyaero::workbook::atomic::write_atomically;
+use skyaero::workbook::read::read_deck_file;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `skyaero angles`.
+#[derive(Debug, clap::Args)]
+#[command(
+    after_help = "Examples:\n  skyaero angles samples/manual-wind.xlsx --downrange 1500\n  \
+skyaero angles my-rocket.xlsx --downrange 2000 --crossrange -300 --tilts 0,2,4,6,8,10 -o angles.xlsx --json -"
+)]
+pub struct Args {
+    /// Input: a workbook (or JSON/TOML deck) with its wind table.
+    input: PathBuf,
+    /// Desired impact downrange along the trajectory azimuth, ft.
+    #[arg(long, value_name = "FT", allow_negative_numbers = true)]
+    downrange: f64,
+    /// Desired impact crossrange, ft (positive to the right of the trajectory plane).
+    #[arg(
+        long,
+        value_name = "FT",
+        default_value_t = 0.0,
+        allow_negative_numbers = true
+    )]
+    crossrange: f64,
+    /// Tilts (90° − QE) of the sweeps, deg.
+    #[arg(long, value_delimiter = ',', default_value = "0,2,4,6,8")]
+    tilts: Vec<f64>,
+    /// Stop when the achieved impact is this close to the target, ft.
+    #[arg(long, value_name = "FT", default_value_t = 10.0)]
+    tolerance: f64,
+    /// Write the launcher angles workbook (Input and the Figure 15 sheet as flown).
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Also write the JSON summary to FILE, or to standard output with "-".
+    #[arg(long, value_name = "FILE|-")]
+    json: Option<PathBuf>,
+}
+
+/// Run the subcommand.
+pub fn run(args: Args) -> Result<()> {
+    let started = std::time::Instant::now();
+    let deck = read_deck_file(&args.input)
+        .with_context(|| format!("cannot read {}", args.input.display()))?
+        .deck;
+    if deck.wind.profile.is_empty() {
+        eprintln!("note: the deck has no wind table; the procedure flies without wind");
+    }
+    let request = AnglesRequest {
+        downrange_ft: args.downrange,
+        crossrange_ft: args.crossrange,
+        tilts_deg: args.tilts.clone(),
+        tolerance_ft: args.tolerance,
+        ..AnglesRequest::default()
+    };
+    let s = launcher_settings(&deck, &request)
+        .with_context(|| format!("no launcher setting for {}", args.input.display()))?;
+    if let Some(out) = &args.output {
+        if out
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .as_deref()
+            != Some("xlsx")
+        {
+            bail!(
+                "the output workbook must be an .xlsx file, got {}",
+                out.display()
+            );
+        }
+        skyaero::workbook::write_angles_output(out, &[&args.input], &deck, &s)?;
+    }
+    let to_stdout = args.json.as_deref() == Some(Path::new("-"));
+    if let Some(json) = &args.json {
+        let text = skyaero::report::angles_json(&s);
+        if to_stdout {
+            writeln!(std::io::stdout().lock(), "{text}")?;
+        } else {
+            write_atomically(json, &[&args.input], text.as_bytes())?;
+        }
+    }
+    let mut out: Box<dyn Write> = if to_stdout {
+        Box::new(std::io::stderr())
+    } else {
+        Box::new(std::io::stdout())
+    };
+    let m = &s.manual;
+    writeln!(out, "{}: {}", args.input.display(), deck.title)?;
+    writeln!(
+        out,
+        "  target {:.1} ft downrange, {:.1} ft crossrange (trajectory azimuth {}°)",
+        args.downrange, args.crossrange, deck.initial.azimuth_deg
+    )?;
+    writeln!(
+        out,
+        "  manual procedure (Figure 15): D_c {:.1} ft, T_C {:.4}°, T_I {:.4}°, T_T {:.4}° -> QE {:.4}°, azimuth {:.4}°",
+        s.sheet.cross_displacement_ft,
+        m.cross_tilt_deg,
+        m.in_plane_tilt_deg,
+        m.total_tilt_deg,
+        m.quadrant_elevation_deg,
+        m.launcher_azimuth_deg
+    )?;
+    for it in &s.iterations {
+        writeln!(
+            out,
+            "  flight {}: QE {:.4}°, azimuth {:.4}° -> {:.1} ft downrange, {:.1} ft crossrange, miss {:.1} ft",
+            it.iteration,
+            it.qe_deg,
+            it.launcher_azimuth_deg,
+            it.achieved_downrange_ft,
+            it.achieved_crossrange_ft,
+            it.miss_ft
+        )?;
+    }
+    let last = s.last();
+    writeln!(
+        out,
+        "  set the launcher to QE {:.4}° and azimuth {:.4}° (within {:.1} ft of the target)",
+        last.qe_deg, last.launcher_azimuth_deg, last.miss_ft
+    )?;
+    if let Some(o) = &args.output {
+        writeln!(out, "  wrote {}", o.display())?;
+    }
+    writeln!(out, "  {:.0} ms", started.elapsed().as_secs_f64() * 1e3)?;
+    Ok(())
+}
