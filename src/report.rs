@@ -1,10 +1,9 @@
 //! Machine-readable outputs of a flight: the JSON summary with stable key names for scripts
 //! (`run --json`) and CSV tables (`run --csv`). Text only; writing files is the caller's job.
 
-use crate::physics::coriolis::CoriolisCorrections;
 use crate::sim::{
-    AnglesIteration, AnglesSolution, CriticalEvent, Derived, EventPoint, Flight, ImpactPoint,
-    PhaseSummary, WindFlights,
+    AnglesIteration, AnglesSolution, CoriolisCorrections, CriticalEvent, Derived, EventPoint,
+    Flight, ImpactPoint, PhaseSummary, WindFlights,
 };
 use serde::Serialize;
 
