@@ -298,10 +298,21 @@ pub fn rx450() -> Deck {
 fn reported_wind(altitude_agl_ft: f64, speed_mph: f64, from_deg: f64) -> WindPoint {
     let speed_fps = speed_mph * 5280.0 / 3600.0;
     let (s, c) = from_deg.to_radians().sin_cos();
-    WindPoint {
+    micro(WindPoint {
         altitude_agl_ft,
         north_fps: -speed_fps * c,
         east_fps: -speed_fps * s,
+    })
+}
+
+/// A wind row with its numbers rounded to 1e-6, as a workbook or a JSON deck would carry them
+/// (so the sample decks round-trip through text exactly).
+fn micro(p: WindPoint) -> WindPoint {
+    let r = |v: f64| (v * 1e6).round() / 1e6;
+    WindPoint {
+        altitude_agl_ft: r(p.altitude_agl_ft),
+        north_fps: r(p.north_fps),
+        east_fps: r(p.east_fps),
     }
 }
 
@@ -349,7 +360,7 @@ pub fn dart_off_north_with_wind() -> Deck {
     };
     d.wind = Wind {
         component: WindComponent::Both,
-        profile: layer.table(12),
+        profile: layer.table(12).into_iter().map(micro).collect(),
     };
     d
 }

@@ -31,7 +31,7 @@ impl PowerLawProfile {
     /// The profile as a wind table of `levels` + 1 rows from the ground to the top. The levels
     /// are spaced so that the speed rises by equal steps (h_k = top·(k/levels)^7), which keeps
     /// the table's linear interpolation within 1/levels of the top speed everywhere, even in
-    /// the steep lowest metres. Heights are rounded to 0.01 ft and the speed is computed at the
+    /// the steep lowest metres. Heights are rounded down to 0.01 ft (so none passes the top) and the speed is computed at the
     /// rounded height, so every row lies exactly on the law.
     pub fn table(&self, levels: usize) -> Vec<WindPoint> {
         let n = levels.max(1);
@@ -39,7 +39,7 @@ impl PowerLawProfile {
         let mut points: Vec<WindPoint> = Vec::with_capacity(n + 1);
         for k in 0..=n {
             let frac = k as f64 / n as f64;
-            let h = (self.top_ft * frac.powi(7) * 100.0).round() / 100.0;
+            let h = (self.top_ft * frac.powi(7) * 100.0).floor() / 100.0;
             if points.last().is_some_and(|p| p.altitude_agl_ft >= h) {
                 continue;
             }
@@ -74,7 +74,7 @@ mod tests {
         assert_eq!(p.speed_fps(5000.0), p.speed_fps(1000.0 / 0.3048));
         let t = p.table(12);
         assert_eq!(t.first().unwrap().altitude_agl_ft, 0.0);
-        assert!((t.last().unwrap().altitude_agl_ft - 3280.84).abs() < 0.01);
+        assert_eq!(t.last().unwrap().altitude_agl_ft, 3280.83);
         assert!(t
             .windows(2)
             .all(|w| w[0].altitude_agl_ft < w[1].altitude_agl_ft));
@@ -83,7 +83,13 @@ mod tests {
             assert!(r.north_fps.abs() < 1e-12);
             let law =
                 p.reference_speed_fps * (r.altitude_agl_ft / p.reference_height_ft).powf(1.0 / 7.0);
-            assert!((r.east_fps - law).abs() < 1e-12);
+            assert!(
+                (r.east_fps - law).abs() < 1e-12,
+                "{} {} {}",
+                r.altitude_agl_ft,
+                r.east_fps,
+                law
+            );
         }
     }
 }

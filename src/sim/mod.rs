@@ -14,11 +14,11 @@ mod prepare;
 pub mod stepper;
 mod wind_runs;
 
-pub use angles::{launcher_settings, AnglesError, AnglesIteration, AnglesRequest, AnglesSolution};
 pub use crate::physics::coriolis::CoriolisCorrections;
 pub use crate::physics::coriolis_online::OnlineCoriolis;
 pub use crate::physics::launcher_angles::{LauncherAngles, LauncherAnglesInput};
 pub use crate::physics::wind::ResolvedWind;
+pub use angles::{launcher_settings, AnglesError, AnglesIteration, AnglesRequest, AnglesSolution};
 pub use engine::{run, RunError};
 pub use event::Event;
 pub use flight::{
