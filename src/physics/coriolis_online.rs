@@ -258,7 +258,7 @@ mod tests {
             let c = super::super::coriolis::corrections(h, r, az, lat, g);
             let o = p.impact_correction();
             let late = r / t_f * c.impact_time_change_s;
-            let (sa, ca) = (az as f64).to_radians().sin_cos();
+            let (sa, ca) = az.to_radians().sin_cos();
             assert!(
                 (o.impact_north_change_ft - c.impact_north_change_ft - late * ca).abs() < 0.01,
                 "{az} {lat}: {o:?} {c:?}"

@@ -132,7 +132,10 @@ pub fn launcher_settings(deck: &Deck, req: &AnglesRequest) -> Result<AnglesSolut
             "the tilts must be at least two ascending angles from 0° to {MAX_TILT_DEG}°, got {tilts:?}"
         )));
     }
-    if !(req.tolerance_ft > 0.0) || !req.downrange_ft.is_finite() || !req.crossrange_ft.is_finite()
+    if req.tolerance_ft.is_nan()
+        || req.tolerance_ft <= 0.0
+        || !req.downrange_ft.is_finite()
+        || !req.crossrange_ft.is_finite()
     {
         return Err(AnglesError::Request(
             "the target must be finite and the tolerance positive".into(),
