@@ -86,10 +86,10 @@ fn to_json(s: &Summary) -> String {
 pub struct AnglesSummary {
     /// Cross-plane wind-induced impact displacement at QE = 90°, D_c, ft.
     pub d_c_ft: f64,
-    /// Zero-wind sweep: (impact range ft, tilt deg).
-    pub zero_wind_sweep: Vec<(f64, f64)>,
-    /// In-plane-wind sweep: (impact range ft, tilt deg).
-    pub in_plane_wind_sweep: Vec<(f64, f64)>,
+    /// Zero-wind sweep, by tilt.
+    pub zero_wind_sweep: Vec<SweepPoint>,
+    /// In-plane-wind sweep, by tilt.
+    pub in_plane_wind_sweep: Vec<SweepPoint>,
     /// Cross-plane compensatory tilt T_C, deg.
     pub t_c_deg: f64,
     /// In-plane compensatory tilt T_I, deg.
@@ -114,13 +114,34 @@ pub struct AnglesSummary {
     pub iterations: Vec<AnglesIteration>,
 }
 
+/// One flight of a tilt sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SweepPoint {
+    /// Tilt 90° − QE, deg.
+    pub tilt_deg: f64,
+    /// Impact range, ft.
+    pub impact_range_ft: f64,
+}
+
+fn sweep(table: &[(f64, f64)]) -> Vec<SweepPoint> {
+    let mut v: Vec<SweepPoint> = table
+        .iter()
+        .map(|&(impact_range_ft, tilt_deg)| SweepPoint {
+            tilt_deg,
+            impact_range_ft,
+        })
+        .collect();
+    v.sort_by(|a, b| a.tilt_deg.total_cmp(&b.tilt_deg));
+    v
+}
+
 /// The summary of a launcher-angles solution.
 pub fn angles_summary(s: &AnglesSolution) -> AnglesSummary {
     let last = s.last();
     AnglesSummary {
         d_c_ft: s.sheet.cross_displacement_ft,
-        zero_wind_sweep: s.sheet.zero_wind.clone(),
-        in_plane_wind_sweep: s.sheet.in_plane_wind.clone(),
+        zero_wind_sweep: sweep(&s.sheet.zero_wind),
+        in_plane_wind_sweep: sweep(&s.sheet.in_plane_wind),
         t_c_deg: s.manual.cross_tilt_deg,
         t_i_deg: s.manual.in_plane_tilt_deg,
         t_t_deg: s.manual.total_tilt_deg,

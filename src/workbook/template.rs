@@ -743,15 +743,18 @@ fn write_launcher_angles(
         &la.in_plane_groups,
         &la.in_plane_headers,
     )?;
-    let input = value_format(l, Class::Input, None);
+    // Ranges to a tenth of a foot and tilts to the thousandth of a degree, as the manual
+    // prints them (Figure 15); the cells keep the full values.
+    let input = value_format(l, Class::Input, Some("0.0"));
+    let tilt = value_format(l, Class::Input, Some("0.0##"));
     let computed = value_format(l, Class::Computed, Some("0.000000000"));
     let c0 = la.cross_at.down(1);
     ws.write_number_with_format(c0.row, c0.col, sheet.cross_displacement_ft, &input)?;
     ws.write_number_with_format(c0.row, c0.col + 3, sheet.desired_in_plane_ft, &input)?;
     ws.write_number_with_format(c0.row, c0.col + 4, sheet.desired_cross_plane_ft, &input)?;
-    write_pairs(ws, c0.right(1), &sheet.zero_wind, &input)?;
+    write_pairs(ws, c0.right(1), &sheet.zero_wind, (&input, &tilt))?;
     let i0 = in_plane_at.down(1);
-    write_pairs(ws, i0, &sheet.in_plane_wind, &input)?;
+    write_pairs(ws, i0, &sheet.in_plane_wind, (&input, &tilt))?;
     let a = prepared.launcher_angles(sheet.clone());
     let zero_range = column_range(c0.right(1), sheet.zero_wind.len());
     let zero_tilt = column_range(c0.right(2), sheet.zero_wind.len());
@@ -885,11 +888,11 @@ fn write_pairs(
     ws: &mut Worksheet,
     at: CellRef,
     pairs: &[(f64, f64)],
-    fmt: &Format,
+    (range_fmt, tilt_fmt): (&Format, &Format),
 ) -> Result<(), XlsxError> {
     for (k, (range, tilt)) in (0u32..).zip(pairs) {
-        ws.write_number_with_format(at.row + k, at.col, *range, fmt)?;
-        ws.write_number_with_format(at.row + k, at.col + 1, *tilt, fmt)?;
+        ws.write_number_with_format(at.row + k, at.col, *range, range_fmt)?;
+        ws.write_number_with_format(at.row + k, at.col + 1, *tilt, tilt_fmt)?;
     }
     Ok(())
 }
