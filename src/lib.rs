@@ -33,12 +33,19 @@ mod sim;
 pub mod workbook;
 
 pub use deck::{Deck, DeckError};
-pub use report::{events_csv, solution_csv, summary, summary_json, Summary};
+pub use report::{
+    angles_json, angles_summary, events_csv, solution_csv, summary, summary_json, winds_summary,
+    winds_summary_json, AnglesSummary, ImpactSummary, Summary, SweepPoint,
+};
 pub use sim::{
-    run, CoriolisCorrections, CriticalEvent, Derived, Event, EventPoint, Flight, LauncherAngles,
-    LauncherAnglesInput, PhaseSummary, Prepared, Quantity, ResolvedWind, RunError, SolutionRow,
-    StageDerived, SOLUTION_COLUMNS,
+    fly_winds, launcher_settings, range_at, run, with_component, AnglesError, AnglesIteration,
+    AnglesRequest, AnglesSolution, CoriolisApplied, CoriolisCorrections, CriticalEvent, Derived,
+    Event, EventPoint, Flight, GroundPoint, ImpactPoint, LauncherAngles, LauncherAnglesInput,
+    OnlineCoriolis, PhaseSummary, Prepared, Quantity, ResolvedWind, RunError, SolutionRow,
+    StageDerived, WindFlights, SOLUTION_COLUMNS,
 };
 pub use workbook::read::{read_deck_file as read_deck, ReadError, ReadResult};
 pub use workbook::template::write_template;
-pub use workbook::{write_input_workbook, write_output, WriteError};
+pub use workbook::{
+    write_angles_output, write_input_workbook, write_output, write_wind_output, WriteError,
+};

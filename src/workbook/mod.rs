@@ -12,7 +12,7 @@ pub mod read;
 pub mod template;
 pub mod write;
 
-use crate::sim::Flight;
+use crate::sim::{AnglesSolution, Flight, WindFlights};
 use crate::Deck;
 pub use atomic::WriteError;
 use rust_xlsxwriter::Workbook;
@@ -31,6 +31,37 @@ pub fn write_output(
     let assembled = template::add_input_sheets(&mut wb, deck)
         .and_then(|()| write::add_flight_sheets(&mut wb, deck, flight));
     assembled.map_err(|source| sheet_error(output, source))?;
+    atomic::save_workbook(&mut wb, output, inputs)
+}
+
+/// The output workbook of the wind runs (issue 8): as [`write_output`] for the primary run,
+/// with the cross-plane run's Solution beside it when both components were flown, the
+/// predicted impact point on Critical Events, and the ground track and both wind components
+/// on the charts.
+pub fn write_wind_output(
+    output: &Path,
+    inputs: &[&Path],
+    deck: &Deck,
+    winds: &WindFlights,
+) -> Result<(), WriteError> {
+    let mut wb = Workbook::new();
+    let assembled = template::add_input_sheets(&mut wb, deck)
+        .and_then(|()| write::add_wind_flight_sheets(&mut wb, deck, winds));
+    assembled.map_err(|source| sheet_error(output, source))?;
+    atomic::save_workbook(&mut wb, output, inputs)
+}
+
+/// The `skyaero angles` workbook: the deck's Input sheet and the launcher angles sheet as the
+/// procedure flew it (manual Figure 15) with the closed-loop refinement.
+pub fn write_angles_output(
+    output: &Path,
+    inputs: &[&Path],
+    deck: &Deck,
+    solution: &AnglesSolution,
+) -> Result<(), WriteError> {
+    let mut wb = Workbook::new();
+    template::add_angles_sheets(&mut wb, deck, solution)
+        .map_err(|source| sheet_error(output, source))?;
     atomic::save_workbook(&mut wb, output, inputs)
 }
 
