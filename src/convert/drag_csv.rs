@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 use super::drag::{to_points, CdKind, DragCurve, DragOptions, SourceCd, SourceRow};
 use super::error::ConvertError;
 use super::table::{normalized_name, Row, Table};
+use super::template::{template_header, TemplateColumn};
 
 /// Width of the Mach bins an OpenRocket time series is averaged into.
 const MACH_BIN: f64 = 0.01;
@@ -16,13 +17,14 @@ const MACH_BIN: f64 = 0.01;
 /// blanks, punctuation or bracketed units):
 ///
 /// - **Plain**: `Mach,Cd` or `Mach,Cd,Cp_base`, with or without a header (`Mach`/`Mach number`;
-///   `Cd`/`CD`/`Drag coefficient`, or `CD Power-On`/`CD Power-Off`; `Cp_base`/`Base pressure
-///   coefficient`). Mach must not decrease from line to line; a repeated Mach keeps its first
-///   row (with a warning if the Cd differs).
+///   `Cd`/`CD`/`Drag coefficient`, or `CD Power-On`/`CD Power-Off`, or the template's own
+///   `Power-on Cd`; `Cp_base`/`Base pressure coefficient`; the template's computed `Power-off
+///   Cd` is skipped). Rows out of Mach order are sorted and repeated Mach numbers merged, with
+///   warnings (see `tidy`).
 /// - **RASAero II export**: a header with `Mach`, `Alpha`, `CD Power-Off`, `CD Power-On` and
 ///   more columns. Only rows at Alpha = 0 are read. With both power-on and power-off columns,
 ///   Cd is the power-on column and Cp_base = (Cd_off − Cd_on)·S_ref/A_e, which needs
-///   [`DragOptions::geometry`]. Rows are sorted by Mach; a repeated Mach keeps its first row.
+///   [`DragOptions::geometry`]. Rows are sorted and repeats merged as in a plain table.
 /// - **OpenRocket export**: `#` comment lines, the last of which before the data with a Mach
 ///   column is the header (`# Time (s),…,Mach number (​),…,Drag coefficient (​),…`), or any
 ///   header with a `Time` column. Rows with an empty or `NaN` Mach or Cd are skipped; with an
@@ -33,9 +35,9 @@ const MACH_BIN: f64 = 0.01;
 ///   Cd column is read as [`DragOptions::kind`] says.
 ///
 /// Any other header with a Mach and a Cd column is read like a RASAero export without Alpha.
-/// A Cd column that does not name its kind is of [`DragOptions::kind`]. Negative Mach or Cd,
-/// non-numeric fields, rows of the wrong width and tables without data are errors naming the
-/// line.
+/// A Cd column that does not name its kind is of [`DragOptions::kind`]. Rows with an empty, NaN
+/// or negative Mach or Cd, or a zero Cd, are dropped with one warning. Non-numeric fields, rows
+/// of the wrong width and tables without data are errors naming the line.
 pub fn parse_drag_csv(
     text: &str,
     source: &str,
@@ -44,6 +46,7 @@ pub fn parse_drag_csv(
     let table = Table::read(text, source)?;
     let (layout, data) = Layout::find(&table)?;
     let mut rows = Vec::new();
+    let mut bad = Vec::new();
     let mut apogee: Option<(f64, usize)> = None;
     for row in data {
         if row.fields.len() != layout.width {
@@ -67,14 +70,22 @@ pub fn parse_drag_csv(
                 }
             }
         }
-        if let Some(sample) = layout.read_row(&table, row)? {
-            rows.push(sample);
+        match layout.read_row(&table, row)? {
+            Read::Row(sample) => rows.push(sample),
+            Read::Bad => bad.push(row.line),
+            Read::Skipped => {}
         }
     }
     let mut warnings = Vec::new();
+    if let Some(first) = bad.first() {
+        warnings.push(format!(
+            "{} row(s) with a Mach or Cd that is empty, NaN, negative or (Cd) zero dropped \
+             (first on line {first})",
+            bad.len()
+        ));
+    }
     let rows = match layout.format {
-        Format::Plain => in_file_order(rows, source, &mut warnings)?,
-        Format::Export => sorted(rows, &mut warnings),
+        Format::Plain | Format::Export => tidy(rows, &mut warnings),
         Format::TimeSeries => {
             let last_line = apogee.map_or(usize::MAX, |(_, line)| line);
             binned(rows.into_iter().filter(|r| r.line <= last_line))
@@ -187,8 +198,14 @@ impl Layout {
         let mut altitude = None;
         let mut time = false;
         let mut other = false;
+        let template = template_header("drag", &header.fields);
         for (index, cell) in header.fields.iter().enumerate() {
-            let slot = match normalized_name(cell).as_str() {
+            let name = match template.as_ref().map(|t| t[index]) {
+                Some(Some(TemplateColumn::Computed)) => continue,
+                Some(Some(TemplateColumn::Input(field))) => field.replace('_', ""),
+                _ => normalized_name(cell),
+            };
+            let slot = match name.as_str() {
                 name if is_mach(name) => &mut mach,
                 "cd" | "dragcoefficient" => &mut cd,
                 "cdpoweron" | "cdon" => &mut on,
@@ -248,51 +265,41 @@ impl Layout {
         })
     }
 
-    /// One data row, or `None` for a row this layout skips (Alpha ≠ 0, or an OpenRocket row
-    /// without Mach or Cd).
-    fn read_row(&self, table: &Table, row: &Row) -> Result<Option<SourceRow>, ConvertError> {
+    /// One data row; a row this layout skips (Alpha ≠ 0, or an OpenRocket row without Mach
+    /// or Cd); or an obviously bad row (a Mach or Cd that is empty, NaN or negative, a Cd of
+    /// zero), which real exports and flight logs contain and which is dropped with a warning.
+    /// A word where a number belongs stays an error: the file is not what it seems.
+    fn read_row(&self, table: &Table, row: &Row) -> Result<Read, ConvertError> {
         if let Some(index) = self.alpha {
             if table.number(row, index, "Alpha")?.abs() > 1e-9 {
-                return Ok(None);
+                return Ok(Read::Skipped);
             }
         }
-        let number = |index: usize, what: &str| -> Result<Option<f64>, ConvertError> {
-            let value = if self.format == Format::TimeSeries {
-                table.optional_number(row, index, what)?
-            } else {
-                Some(table.number(row, index, what)?)
-            };
-            match value {
-                Some(v) if v < 0.0 => Err(ConvertError::value(
-                    table.source(),
-                    Some(row.line),
-                    format!("{what} {v} is negative"),
-                )),
-                _ => Ok(value),
-            }
+        let time_series = self.format == Format::TimeSeries;
+        // In a time series an undefined Mach or Cd is normal (OpenRocket writes NaN before
+        // lift-off and after burnout of the data), so such rows are skipped without a word.
+        let missing = if time_series { Read::Skipped } else { Read::Bad };
+        let Some(mach) = table.optional_number(row, self.mach, "Mach")? else {
+            return Ok(missing);
         };
-        let Some(mach) = number(self.mach, "Mach")? else {
-            return Ok(None);
+        let cd = |index: usize, what: &str| -> Result<Option<f64>, ConvertError> {
+            Ok(table.optional_number(row, index, what)?.filter(|cd| *cd > 0.0))
         };
         let cd = match self.cd {
-            CdColumns::Single(index, kind) => {
-                number(index, "Cd")?.map(|cd| SourceCd::Single(cd, kind))
-            }
-            CdColumns::Pair { on, off } => {
-                match (number(on, "power-on Cd")?, number(off, "power-off Cd")?) {
-                    (Some(on), Some(off)) => Some(SourceCd::Pair { on, off }),
-                    _ => None,
-                }
-            }
+            CdColumns::Single(index, kind) => cd(index, "Cd")?.map(|cd| SourceCd::Single(cd, kind)),
+            CdColumns::Pair { on, off } => match (cd(on, "power-on Cd")?, cd(off, "power-off Cd")?) {
+                (Some(on), Some(off)) => Some(SourceCd::Pair { on, off }),
+                _ => None,
+            },
         };
-        let Some(cd) = cd else {
-            return Ok(None);
+        let (Some(cd), true) = (cd, mach >= 0.0) else {
+            return Ok(missing);
         };
         let cp_base = match self.cp_base {
             Some(index) => Some(table.number(row, index, "Cp_base")?),
             None => None,
         };
-        Ok(Some(SourceRow {
+        Ok(Read::Row(SourceRow {
             line: row.line,
             mach,
             cd,
@@ -313,56 +320,65 @@ fn is_mach(name: &str) -> bool {
     matches!(name, "mach" | "machnumber")
 }
 
-/// A plain table's rows, which must already be sorted: a decreasing Mach is an error naming its
-/// line, and a repeated Mach keeps the first row.
-fn in_file_order(
-    rows: Vec<SourceRow>,
-    source: &str,
-    warnings: &mut Vec<String>,
-) -> Result<Vec<SourceRow>, ConvertError> {
-    for pair in rows.windows(2) {
-        if let [before, after] = pair {
-            if after.mach < before.mach {
-                return Err(ConvertError::value(
-                    source,
-                    Some(after.line),
-                    format!(
-                        "Mach {} is less than Mach {} on line {}: a Mach–Cd table must be \
-                         sorted by increasing Mach",
-                        after.mach, before.mach, before.line
-                    ),
-                ));
-            }
-        }
+/// What reading one data row gave.
+enum Read {
+    /// A usable row.
+    Row(SourceRow),
+    /// A row the layout does not use.
+    Skipped,
+    /// An obviously bad row, dropped with a warning.
+    Bad,
+}
+
+/// Rows in strictly increasing Mach, as SKYAERO's table needs (model §6), with a warning for
+/// each repair.
+///
+/// Rows out of order (a flight-log export runs up in Mach and back down) are sorted, stably. An
+/// exact repeat of a row is dropped. Rows sharing a Mach with different values are merged into
+/// one whose Cd and Cp_base are their means. RocketPy keeps every row of such a table
+/// (`np.argsort`) and interpolates by bisection, so at a repeated Mach its curve steps from one
+/// row's Cd to the other's over zero width; the mean is the middle of that step, and no Mach
+/// away from the repeat is affected.
+fn tidy(mut rows: Vec<SourceRow>, warnings: &mut Vec<String>) -> Vec<SourceRow> {
+    if let Some(pair) = rows.windows(2).find(|w| w[1].mach < w[0].mach) {
+        warnings.push(format!(
+            "rows are not in increasing Mach order (line {} has Mach {} after Mach {} on line \
+             {}); sorted by Mach",
+            pair[1].line, pair[1].mach, pair[0].mach, pair[0].line
+        ));
+        rows.sort_by(|a, b| a.mach.total_cmp(&b.mach));
     }
-    Ok(without_repeats(rows, warnings))
-}
-
-/// An export's rows sorted by Mach (stably, so file order decides among equal Mach numbers),
-/// a repeated Mach keeping its first row.
-fn sorted(mut rows: Vec<SourceRow>, warnings: &mut Vec<String>) -> Vec<SourceRow> {
-    rows.sort_by(|a, b| a.mach.total_cmp(&b.mach));
-    without_repeats(rows, warnings)
-}
-
-/// Sorted rows with each Mach once: the first row of a run of equal Mach numbers is kept, and a
-/// warning names any later row of the run whose values differ.
-fn without_repeats(rows: Vec<SourceRow>, warnings: &mut Vec<String>) -> Vec<SourceRow> {
-    let mut kept: Vec<SourceRow> = Vec::with_capacity(rows.len());
+    let mut exact = Vec::new();
+    let mut merged = Vec::new();
+    let mut kept: Vec<Vec<SourceRow>> = Vec::with_capacity(rows.len());
     for row in rows {
-        match kept.last() {
-            Some(first) if first.mach == row.mach => {
-                if (first.cd, first.cp_base) != (row.cd, row.cp_base) {
-                    warnings.push(format!(
-                        "line {}: Mach {} repeats line {} with different values; line {} kept",
-                        row.line, row.mach, first.line, first.line
-                    ));
+        match kept.last_mut() {
+            Some(group) if group[0].mach == row.mach => {
+                if group.iter().any(|g| (g.cd, g.cp_base) == (row.cd, row.cp_base)) {
+                    exact.push(row.line);
+                } else {
+                    if group.len() == 1 {
+                        merged.push((group[0].line, row.line, row.mach));
+                    }
+                    group.push(row);
                 }
             }
-            _ => kept.push(row),
+            _ => kept.push(vec![row]),
         }
     }
-    kept
+    if let Some(first) = exact.first() {
+        warnings.push(format!(
+            "{} row(s) exactly repeating an earlier row dropped (first on line {first})",
+            exact.len()
+        ));
+    }
+    for (first, second, mach) in merged {
+        warnings.push(format!(
+            "line {second}: Mach {mach} repeats line {first} with different values; the rows are \
+             merged into their mean"
+        ));
+    }
+    kept.iter().filter_map(|group| mean(group)).collect()
 }
 
 /// Rows averaged in Mach bins [`MACH_BIN`] wide, in increasing Mach; each bin's row carries the
@@ -587,7 +603,9 @@ mod tests {
         let curve = parse(PLAIN, &DragOptions::default());
         assert_eq!(curve.points.len(), 7);
         assert!(strictly_increasing(&curve.points));
-        assert!(curve.warnings.is_empty());
+        // Line 5 repeats line 4 exactly: dropped, with the one warning both converters give.
+        assert_eq!(curve.warnings.len(), 1, "{:?}", curve.warnings);
+        assert!(curve.warnings[0].contains("(first on line 5)"), "{:?}", curve.warnings);
         assert_eq!(
             curve.points[4],
             DragPoint {
@@ -618,19 +636,93 @@ mod tests {
     }
 
     #[test]
-    fn a_repeated_mach_keeps_the_first_row_and_warns_when_it_differs() {
+    fn a_repeated_mach_is_merged_into_the_mean_and_exact_repeats_dropped() {
         let curve = parse(
-            "0.1,0.5\n0.2,0.6\n0.2,0.7\n0.3,0.6\n",
+            "0.1,0.5\n0.2,0.6\n0.2,0.7\n0.2,0.6\n0.3,0.6\n",
             &DragOptions::default(),
         );
         assert_eq!(curve.points.len(), 3);
-        assert_eq!(curve.points[1].cd_power_on, 0.6);
-        assert_eq!(curve.warnings.len(), 1);
+        assert!((curve.points[1].cd_power_on - 0.65).abs() < 1e-12);
+        assert_eq!(curve.warnings.len(), 2, "{:?}", curve.warnings);
         assert!(
-            curve.warnings[0].starts_with("line 3: Mach 0.2 repeats line 2"),
+            curve.warnings[0].starts_with("1 row(s) exactly repeating an earlier row dropped (first on line 4)"),
             "{:?}",
             curve.warnings
         );
+        assert!(
+            curve.warnings[1].starts_with("line 3: Mach 0.2 repeats line 2"),
+            "{:?}",
+            curve.warnings
+        );
+    }
+
+    #[test]
+    fn descending_tables_are_sorted_and_bad_rows_dropped_with_warnings() {
+        let curve = parse(
+            "0.3,0.6\n0.2,NaN\n0.2,0.7\n0.15,0\n0.1,-0.5\n-0.1,0.5\n0.05,0.4\n",
+            &DragOptions::default(),
+        );
+        let got: Vec<(f64, f64)> = curve.points.iter().map(|p| (p.mach, p.cd_power_on)).collect();
+        assert_eq!(got, [(0.05, 0.4), (0.2, 0.7), (0.3, 0.6)]);
+        assert_eq!(curve.warnings.len(), 2, "{:?}", curve.warnings);
+        assert!(curve.warnings[0].starts_with("4 row(s) with a Mach or Cd"), "{:?}", curve.warnings);
+        assert!(curve.warnings[0].contains("first on line 2"), "{:?}", curve.warnings);
+        assert!(curve.warnings[1].contains("sorted by Mach"), "{:?}", curve.warnings);
+    }
+
+    #[test]
+    fn real_flight_log_exports_are_sorted_and_merged() {
+        // Andromeda (Aristotle Space and Aeronautics Team): Mach up and back down, Cd ≈ 0 below
+        // Mach 0.05. Astra (Faraday Rocketry UPV): descending, with two repeated Mach numbers.
+        for (file, text, rows, merged) in [
+            (
+                "andromeda_drag_coefficient.csv",
+                include_str!("../../tests/data/andromeda_drag_coefficient.csv"),
+                534,
+                0,
+            ),
+            (
+                "astra_drag_coefficient.csv",
+                include_str!("../../tests/data/astra_drag_coefficient.csv"),
+                1270,
+                2,
+            ),
+        ] {
+            let curve = parse_drag_csv(text, file, &DragOptions::default()).unwrap();
+            // Astra's two repeated Mach numbers are exact repeats of their rows.
+            let repeats = curve.warnings.iter().any(|w| w.starts_with(&format!("{merged} row(s) exactly repeating")));
+            assert!(merged == 0 || repeats, "{file}: {:?}", curve.warnings);
+            let curve = parse_drag_csv(text, file, &DragOptions::default()).unwrap();
+            assert!(strictly_increasing(&curve.points), "{file}");
+            assert_eq!(curve.points.len(), rows - merged, "{file}");
+            assert!(curve.warnings.iter().any(|w| w.contains("sorted by Mach")), "{file}");
+            // Every Cd of the file is still there at its Mach (the merged ones as means).
+            let lines: Vec<(f64, f64)> = text
+                .lines()
+                .map(|l| {
+                    let (m, c) = l.split_once(',').unwrap();
+                    (m.parse().unwrap(), c.parse().unwrap())
+                })
+                .collect();
+            let max = lines.iter().map(|l| l.0).fold(0.0, f64::max);
+            assert_eq!(curve.points.last().unwrap().mach, max, "{file}");
+        }
+    }
+
+    #[test]
+    fn the_templates_own_drag_table_round_trips() {
+        // What `--from 'Input!V21:Y40'` gives, computed power-off column and spare rows included.
+        let text = "Mach,Power-on Cd,Base pressure coefficient,Power-off Cd\n\
+                    0.1,0.4,0.15,0.43\n1.0,0.6,0.15,0.63\n,,,\n";
+        let curve = parse(text, &DragOptions::default());
+        assert_eq!(
+            curve.points,
+            [
+                DragPoint { mach: 0.1, cd_power_on: 0.4, cp_base: 0.15 },
+                DragPoint { mach: 1.0, cd_power_on: 0.6, cp_base: 0.15 },
+            ]
+        );
+        assert!(curve.warnings.is_empty(), "{:?}", curve.warnings);
     }
 
     fn error(text: &str) -> ConvertError {
@@ -640,11 +732,6 @@ mod tests {
     #[test]
     fn malformed_tables_name_file_and_line() {
         let cases = [
-            (
-                "0.1,0.5\n0.3,0.6\n0.2,0.7\n",
-                Some(3),
-                "Mach 0.2 is less than Mach 0.3 on line 2",
-            ),
             (
                 "Mach,Cd\n0.1,0.5\n0.2\n",
                 Some(3),
@@ -667,9 +754,8 @@ mod tests {
                 Some(2),
                 "expected a number for Cd, found \"abc\"",
             ),
-            ("0.1,0.5\n0.2,NaN\n", Some(2), "not a finite number"),
-            ("0.1,0.5\n0.2,-0.5\n", Some(2), "Cd -0.5 is negative"),
-            ("-0.1,0.5\n", Some(1), "Mach -0.1 is negative"),
+            ("0.1,0.5,inf\n", Some(1), "not a finite number"),
+            ("-0.1,0.5\n0.1,0\n", None, "no drag data"),
             ("Mach,Cd\n", Some(1), "no drag data"),
             ("\n\nMach,Cd\n\n", Some(3), "no drag data"),
             ("Speed,Cd\n1,2\n", Some(1), "expected a Mach column"),

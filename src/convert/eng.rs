@@ -24,6 +24,10 @@ const HEADER_SHAPE: &str =
 /// summary, so only the header's weights, dimensions, delays and manufacturer are
 /// [`ThrustCurve::stated`]. The delays field is split at `-` (`6-10-14`); `0` and `P` (plugged)
 /// are kept as written. Text after a `;` on any line is a comment.
+///
+/// A file of bare `time thrust` pairs without a header line (as RocketPy and OpenRocket accept)
+/// is one motor named after the file's stem, with nothing stated about it; a warning says so,
+/// because its propellant weight must then come from elsewhere.
 pub fn parse_eng(text: &str, source: &str) -> Result<Vec<ThrustCurve>, ConvertError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut motors = Vec::new();
@@ -41,6 +45,9 @@ pub fn parse_eng(text: &str, source: &str) -> Result<Vec<ThrustCurve>, ConvertEr
             }
             current = Some(Motor::from_header(&tokens, source, line)?);
             continue;
+        }
+        if current.is_none() && motors.is_empty() {
+            current = Some(Motor::headerless(source, line));
         }
         let Some(motor) = current.as_mut() else {
             return Err(ConvertError::syntax(
@@ -122,18 +129,44 @@ impl<'a> Motor<'a> {
                 motor_name: (*name).to_owned(),
                 points: Vec::new(),
                 stated,
+                warnings: Vec::new(),
             },
             points: PointsBuilder::new(source, 1.0, 1.0 / NEWTONS_PER_LBF),
             line,
         })
     }
 
+    /// A motor without a header line, its data starting on `line`.
+    fn headerless(source: &'a str, line: usize) -> Self {
+        let name = std::path::Path::new(source)
+            .file_stem()
+            .and_then(|stem| stem.to_str())
+            .unwrap_or(source)
+            .to_owned();
+        Self {
+            curve: ThrustCurve {
+                warnings: vec![format!(
+                    "no motor header line: the motor is named {name:?} after the file, and no \
+                     propellant weight, size or maker is stated"
+                )],
+                motor_name: name,
+                points: Vec::new(),
+                stated: MotorFacts::default(),
+            },
+            points: PointsBuilder::new(source, 1.0, 1.0 / NEWTONS_PER_LBF),
+            line,
+        }
+    }
+
     fn finish(self) -> Result<ThrustCurve, ConvertError> {
-        let points = self
+        let (points, repairs) = self
             .points
             .finish(&self.curve.motor_name, Some(self.line))?;
+        let mut warnings = self.curve.warnings;
+        warnings.extend(repairs);
         Ok(ThrustCurve {
             points,
+            warnings,
             ..self.curve
         })
     }
@@ -309,7 +342,7 @@ mod tests {
     #[test]
     fn malformed_files_name_file_and_line() {
         let header = "; c\nX100 29 100 P 0.1 0.2 Z\n";
-        let cases: [(String, Option<usize>, &str); 9] = [
+        let cases: [(String, Option<usize>, &str); 8] = [
             (
                 format!("{header}0 5\n0.5\n1 0\n"),
                 Some(4),
@@ -317,19 +350,14 @@ mod tests {
             ),
             (format!("{header}0 5\n-0.5 3\n"), Some(4), "negative"),
             (
-                format!("{header}0 5\n0.5 3\n0.5 2\n"),
-                Some(5),
-                "does not increase",
-            ),
-            (
                 format!("{header}0 5\n0.6 3\n0.5 2\n"),
                 Some(5),
                 "does not increase",
             ),
             (
-                format!("{header}0 5\n0.5 -3\n"),
-                Some(4),
-                "thrust -3 is negative",
+                format!("{header}0 5\n0.5 3\n; x\n0.5\n"),
+                Some(6),
+                "pair",
             ),
             (format!("{header}0 5\n0.5 NaN\n"), Some(4), "finite"),
             (format!("{header}0 5\n0.5 3 4\n"), Some(4), "pair"),
@@ -360,7 +388,6 @@ mod tests {
             "{empty}"
         );
         assert_eq!(error("; only a comment\n\n").line(), None);
-        assert_eq!(error("0 5\n1 0\n").line(), Some(1));
         let short = error("X100 29 100 P\n0 5\n");
         assert_eq!(short.line(), Some(1));
         assert!(
@@ -370,5 +397,36 @@ mod tests {
         assert_eq!(error("X100 29 100 P -1 0.2 Z\n0 1\n").line(), Some(1));
         let two_headers = error("X100 29 100 P 0.1 0.2 Z\nY100 29 100 P 0.1 0.2 Z\n0 1\n");
         assert_eq!(two_headers.line(), Some(1));
+    }
+
+    #[test]
+    fn a_headerless_file_is_one_motor_named_after_the_file() {
+        // The Halcyon hot-fire curve with its header line removed, as teams publish such files.
+        let text = include_str!("../../tests/data/halcyon_hotfire_no_header.eng");
+        let curves = parse_eng(text, "data/halcyon_hotfire_no_header.eng").unwrap();
+        assert_eq!(curves.len(), 1);
+        let c = &curves[0];
+        assert_eq!(c.motor_name, "halcyon_hotfire_no_header");
+        assert_eq!(c.stated, MotorFacts::default());
+        assert!(c.warnings[0].starts_with("no motor header line"), "{:?}", c.warnings);
+        // flights.json: the raw curve integrates to 10 344.3 N·s over 0–9.81 s.
+        let s = c.integrated();
+        assert!((s.total_impulse_lbf_s * NEWTONS_PER_LBF - 10_344.3).abs() < 1.0, "{s:?}");
+        assert_eq!(s.burn_time_s, 9.8105);
+        // A header after headerless data starts a second motor, as in any RASP file.
+        let two = parse_eng("0 5\n1 0\nX100 29 100 P 0.1 0.2 Z\n0 1\n1 0\n", "t.eng").unwrap();
+        assert_eq!(two.len(), 2);
+        assert_eq!(two[1].motor_name, "X100");
+    }
+
+    #[test]
+    fn repeated_rows_warn_and_a_late_start_says_what_the_ramp_adds() {
+        let text = "X100 29 100 P 0.1 0.2 Z\n0.1 10\n0.5 3\n0.5 3\n1 0\n";
+        let c = &parse_eng(text, "r.eng").unwrap()[0];
+        assert_eq!(c.points.len(), 4);
+        assert_eq!(c.warnings.len(), 2, "{:?}", c.warnings);
+        assert!(c.warnings[0].contains("dropped (first on line 4)"), "{:?}", c.warnings);
+        let added = 0.5 * 0.1 * 10.0 / NEWTONS_PER_LBF;
+        assert!(c.warnings[1].contains(&format!("adds {added:.3} lbf·s")), "{:?}", c.warnings);
     }
 }

@@ -9,19 +9,36 @@ use super::error::ConvertError;
 use super::rse::parse_rse;
 use super::thrust::ThrustCurve;
 use super::thrust_csv::parse_thrust_csv;
+use super::units::{ForceUnit, ThrustUnits, TimeUnit};
 
 /// Reads every motor of a thrust file: `.eng` (RASP), `.rse` (RockSim), or `.csv`/`.txt`
 /// (a delimited table, see [`parse_thrust_csv`]); the extension's case does not matter.
-pub fn read_thrust_file(path: &Path) -> Result<Vec<ThrustCurve>, ConvertError> {
+///
+/// `units` are the units of a table's columns whose header states none. RASP and RockSim fix
+/// their units (N and s), so a unit given for them that is not N or s is refused rather than
+/// silently ignored.
+pub fn read_thrust_file(path: &Path, units: &ThrustUnits) -> Result<Vec<ThrustCurve>, ConvertError> {
     let (text, source) = read_text(path)?;
     let extension = path
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
+    let fixed = |format: &str| {
+        let time_ok = units.time.is_none_or(|t| t == TimeUnit::Second);
+        let thrust_ok = units.thrust.is_none_or(|f| f == ForceUnit::Newton);
+        if time_ok && thrust_ok {
+            Ok(())
+        } else {
+            Err(ConvertError::unsupported(
+                &source,
+                format!("{format} files are in N and s by definition; a different --unit or --time-unit does not apply"),
+            ))
+        }
+    };
     match extension.as_deref() {
-        Some("eng") => parse_eng(&text, &source),
-        Some("rse") => parse_rse(&text, &source),
-        Some("csv" | "txt") => parse_thrust_csv(&text, &source).map(|curve| vec![curve]),
+        Some("eng") => fixed("RASP .eng").and_then(|()| parse_eng(&text, &source)),
+        Some("rse") => fixed("RockSim .rse").and_then(|()| parse_rse(&text, &source)),
+        Some("csv" | "txt") => parse_thrust_csv(&text, &source, units).map(|curve| vec![curve]),
         _ => Err(ConvertError::unsupported(
             &source,
             "unknown thrust file type: expected a .eng, .rse, .csv or .txt file",
@@ -79,21 +96,28 @@ mod tests {
             "m.eng",
             include_str!("../../tests/data/AeroTech_L1940X.eng"),
         );
-        assert_eq!(read_thrust_file(&eng.0).unwrap()[0].motor_name, "L1940X");
+        let none = ThrustUnits::default();
+        assert_eq!(read_thrust_file(&eng.0, &none).unwrap()[0].motor_name, "L1940X");
+        let pounds = ThrustUnits {
+            time: None,
+            thrust: Some(ForceUnit::PoundForce),
+        };
+        let e = read_thrust_file(&eng.0, &pounds).unwrap_err();
+        assert!(e.to_string().contains("in N and s by definition"), "{e}");
         let rse = TempFile::new(
             "m.RSE",
             include_str!("../../tests/data/rse_motor_example_file.rse"),
         );
-        assert_eq!(read_thrust_file(&rse.0).unwrap()[0].motor_name, "E18");
+        assert_eq!(read_thrust_file(&rse.0, &none).unwrap()[0].motor_name, "E18");
         let csv = TempFile::new(
             "keron.txt",
             include_str!("../../tests/data/keron_thrust_curve.csv"),
         );
-        let curves = read_thrust_file(&csv.0).unwrap();
+        let curves = read_thrust_file(&csv.0, &ThrustUnits::SECONDS_NEWTONS).unwrap();
         assert_eq!(curves.len(), 1);
         assert!(curves[0].motor_name.ends_with("keron"));
         let other = TempFile::new("m.xml", "<x/>");
-        let e = read_thrust_file(&other.0).unwrap_err();
+        let e = read_thrust_file(&other.0, &none).unwrap_err();
         assert!(matches!(e, ConvertError::Unsupported { .. }), "{e}");
         assert!(
             e.to_string()
@@ -105,7 +129,7 @@ mod tests {
     #[test]
     fn errors_name_the_path() {
         let bad = TempFile::new("bad.eng", "X100 29 100 P 0.1 0.2 Z\n0 5\n0.5\n");
-        let e = read_thrust_file(&bad.0).unwrap_err();
+        let e = read_thrust_file(&bad.0, &ThrustUnits::default()).unwrap_err();
         assert_eq!(
             e.to_string(),
             format!(
@@ -114,7 +138,7 @@ mod tests {
             )
         );
         let missing = std::env::temp_dir().join("skyaero-convert-does-not-exist.eng");
-        let e = read_thrust_file(&missing).unwrap_err();
+        let e = read_thrust_file(&missing, &ThrustUnits::default()).unwrap_err();
         assert!(matches!(e, ConvertError::Io { .. }), "{e}");
         assert_eq!(e.file(), Some(missing.display().to_string().as_str()));
     }

@@ -14,6 +14,7 @@ mod error;
 mod files;
 mod rse;
 mod table;
+mod template;
 mod thrust;
 mod thrust_csv;
 mod units;
@@ -31,4 +32,7 @@ pub use thrust::{
     select_motor, thrust_table_csv, CurveSummary, MotorFacts, ThrustCurve, ThrustPoint,
 };
 pub use thrust_csv::parse_thrust_csv;
-pub use units::{KILOGRAMS_PER_LB, MILLIMETRES_PER_INCH, NEWTONS_PER_LBF};
+pub use units::{
+    ForceUnit, ThrustUnits, TimeUnit, KILOGRAMS_PER_LB, MILLIMETRES_PER_INCH, NEWTONS_PER_KGF,
+    NEWTONS_PER_LBF,
+};

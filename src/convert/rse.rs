@@ -100,9 +100,11 @@ fn read_engine(
         };
         points.push(at.required("t")?, at.required("f")?, line)?;
     }
+    let (points, warnings) = points.finish(code, Some(line))?;
     Ok(ThrustCurve {
         motor_name: code.to_owned(),
-        points: points.finish(code, Some(line))?,
+        points,
+        warnings,
         stated,
     })
 }
@@ -221,7 +223,6 @@ mod tests {
                 "expected a f=\"...\" attribute on <eng-data>",
             ),
             (point("t=\"-1\" f=\"2\""), Some(5), "negative"),
-            (point("t=\"0\" f=\"2\""), Some(5), "does not increase"),
             (point("t=\"1\" f=\"x\""), Some(5), "expected a number for f"),
             (
                 point("t=\"1\" f=\"NaN\""),

@@ -69,11 +69,12 @@ impl<'a> Table<'a> {
                 continue;
             }
             // Only a quoted field needs the CSV reader (building one costs ~20 µs per line).
+            // A row of empty fields (`,,`, a workbook range's blank spare rows) is blank.
             if !text_line.contains('"') {
-                rows.push(Row {
-                    line,
-                    fields: split(text_line),
-                });
+                let fields = split(text_line);
+                if fields.iter().any(|f| !f.is_empty()) {
+                    rows.push(Row { line, fields });
+                }
                 continue;
             }
             let mut reader = csv::ReaderBuilder::new()
@@ -89,7 +90,9 @@ impl<'a> Table<'a> {
                 .flat_map(|record| record.iter())
                 .map(str::to_owned)
                 .collect();
-            rows.push(Row { line, fields });
+            if fields.iter().any(|f| !f.is_empty()) {
+                rows.push(Row { line, fields });
+            }
         }
         Ok(Self {
             source,
@@ -198,7 +201,7 @@ mod tests {
 
     #[test]
     fn sniffs_semicolons_and_decimal_commas() {
-        let table = Table::read("t [ms]; F [N]\n0;1,5\n\n10;2,25\n", "x.csv").unwrap();
+        let table = Table::read("t [ms]; F [N]\n0;1,5\n\n10;2,25\n;\n", "x.csv").unwrap();
         assert_eq!(table.rows.len(), 3);
         assert_eq!(table.rows[2].line, 4);
         assert_eq!(table.number(&table.rows[2], 1, "thrust").unwrap(), 2.25);

@@ -49,6 +49,9 @@ pub struct ThrustCurve {
     pub points: Vec<ThrustPoint>,
     /// What the file states about the motor.
     pub stated: MotorFacts,
+    /// Repairs made while reading (rows dropped, a ramp from t = 0 added) that a user should
+    /// see; empty for a clean file.
+    pub warnings: Vec<String>,
 }
 
 /// What the points themselves imply, to set beside [`MotorFacts`].
@@ -175,12 +178,22 @@ impl ThrustCurve {
 
 /// Collects a file's points in its own units, validating each as it comes so that the error can
 /// name its line, and converts them to seconds and lbf.
+///
+/// Real test-stand and logger files are repaired where the intent is plain, each repair reported
+/// once in the curve's warnings: an exact repeat of the previous row is dropped; a repeated time
+/// with a different thrust keeps its first row, because SKYAERO's table needs strictly
+/// increasing times (model §5: linear interpolation in time); a negative thrust (a load-cell
+/// offset in the tail-off) becomes zero. A time that goes backwards is an error: the file is
+/// out of order and no repair is obvious.
 pub(super) struct PointsBuilder<'a> {
     source: &'a str,
     seconds_per_time_unit: f64,
     lbf_per_thrust_unit: f64,
     points: Vec<ThrustPoint>,
-    previous: Option<(f64, usize)>,
+    previous: Option<(f64, f64, usize)>,
+    exact_repeats: Vec<usize>,
+    warnings: Vec<String>,
+    negative: Vec<(usize, f64)>,
 }
 
 impl<'a> PointsBuilder<'a> {
@@ -192,6 +205,9 @@ impl<'a> PointsBuilder<'a> {
             lbf_per_thrust_unit,
             points: Vec::new(),
             previous: None,
+            exact_repeats: Vec::new(),
+            warnings: Vec::new(),
+            negative: Vec::new(),
         }
     }
 
@@ -206,37 +222,66 @@ impl<'a> PointsBuilder<'a> {
         if time < 0.0 {
             return fail(format!("time {time} is negative"));
         }
-        if thrust < 0.0 {
-            return fail(format!("thrust {thrust} is negative"));
-        }
-        if let Some((previous, previous_line)) = self.previous {
-            if time <= previous {
+        if let Some((previous, previous_thrust, previous_line)) = self.previous {
+            if time == previous && thrust == previous_thrust {
+                self.exact_repeats.push(line);
+                return Ok(());
+            }
+            if time == previous {
+                self.warnings.push(format!(
+                    "line {line}: time {time} repeats line {previous_line} with thrust {thrust} \
+                     instead of {previous_thrust}; line {previous_line} kept (SKYAERO's thrust \
+                     table needs increasing times)"
+                ));
+                return Ok(());
+            }
+            if time < previous {
                 return fail(format!(
                     "time {time} does not increase past {previous} (line {previous_line}); \
-                     times must increase strictly"
+                     times must increase"
                 ));
             }
         }
-        self.previous = Some((time, line));
+        self.previous = Some((time, thrust, line));
+        if thrust < 0.0 {
+            self.negative.push((line, thrust));
+        }
         self.points.push(ThrustPoint {
             time_s: time * self.seconds_per_time_unit,
-            thrust_lbf: thrust * self.lbf_per_thrust_unit,
+            thrust_lbf: thrust.max(0.0) * self.lbf_per_thrust_unit,
         });
         Ok(())
     }
 
-    /// The finished table of `motor`, whose header (or first line) is `line`.
+    /// The finished table of `motor`, whose header (or first line) is `line`, and the repairs
+    /// made to it.
     ///
     /// A table whose first point comes after t = 0 gets a point (0, 0) in front: thrust rises
-    /// from zero at ignition, as RASP files are read by OpenRocket and RocketPy.
+    /// from zero at ignition, as RASP files are read by OpenRocket and RocketPy. That ramp adds
+    /// impulse the file does not hold, so the warnings say how much.
     pub fn finish(
         self,
         motor: &str,
         line: Option<usize>,
-    ) -> Result<Vec<ThrustPoint>, ConvertError> {
+    ) -> Result<(Vec<ThrustPoint>, Vec<String>), ConvertError> {
         let fail = |message: String| Err(ConvertError::value(self.source, line, message));
         let mut points = self.points;
-        let Some(first) = points.first() else {
+        let mut warnings = self.warnings;
+        if let Some(first) = self.exact_repeats.first() {
+            warnings.push(format!(
+                "{} row(s) exactly repeating the row before them dropped (first on line {first})",
+                self.exact_repeats.len()
+            ));
+        }
+        if let Some(&(first, _)) = self.negative.first() {
+            let lowest = self.negative.iter().map(|n| n.1).fold(0.0, f64::min);
+            warnings.push(format!(
+                "{} negative thrust value(s) set to 0 (first on line {first}, lowest {lowest} in \
+                 the file's unit)",
+                self.negative.len()
+            ));
+        }
+        let Some(&first) = points.first() else {
             return fail(format!("motor {motor} has no thrust points"));
         };
         if first.time_s > 0.0 {
@@ -247,6 +292,14 @@ impl<'a> PointsBuilder<'a> {
                     thrust_lbf: 0.0,
                 },
             );
+            if first.thrust_lbf > 0.0 {
+                warnings.push(format!(
+                    "the curve starts at {} s; a point (0 s, 0 lbf) was put in front, which adds \
+                     {:.3} lbf·s of impulse the file does not hold",
+                    first.time_s,
+                    0.5 * first.time_s * first.thrust_lbf
+                ));
+            }
         }
         if points.len() < 2 {
             return fail(format!(
@@ -256,7 +309,7 @@ impl<'a> PointsBuilder<'a> {
         if points.iter().all(|p| p.thrust_lbf == 0.0) {
             return fail(format!("motor {motor} has zero thrust at every point"));
         }
-        Ok(points)
+        Ok((points, warnings))
     }
 }
 
@@ -323,6 +376,7 @@ mod tests {
                 .map(|&(time_s, thrust_lbf)| ThrustPoint { time_s, thrust_lbf })
                 .collect(),
             stated: MotorFacts::default(),
+            warnings: Vec::new(),
         }
     }
 
@@ -365,17 +419,43 @@ mod tests {
     fn builder_rejects_bad_points_with_their_line() {
         let mut b = PointsBuilder::new("f.csv", 1.0, 1.0);
         b.push(0.5, 1.0, 3).unwrap();
-        let e = b.push(0.5, 1.0, 4).unwrap_err();
+        let e = b.push(0.4, 1.0, 4).unwrap_err();
         assert_eq!(e.line(), Some(4));
         assert!(
             e.to_string()
-                .starts_with("f.csv:4: time 0.5 does not increase"),
+                .starts_with("f.csv:4: time 0.4 does not increase past 0.5 (line 3)"),
             "{e}"
         );
         assert!(b.push(-1.0, 1.0, 5).is_err());
-        assert!(b.push(1.0, -1.0, 6).is_err());
         assert!(b.push(f64::NAN, 1.0, 7).is_err());
-        assert_eq!(b.finish("M", Some(1)).unwrap()[0].time_s, 0.0);
+        let (points, warnings) = b.finish("M", Some(1)).unwrap();
+        assert_eq!(points[0].time_s, 0.0);
+        // The ramp (0, 0) → (0.5 s, 1 lbf) adds ½·0.5·1 lbf·s.
+        assert_eq!(warnings.len(), 1, "{warnings:?}");
+        assert!(warnings[0].contains("adds 0.250 lbf·s"), "{warnings:?}");
+    }
+
+    #[test]
+    fn builder_repairs_repeats_and_negative_tails_and_says_so() {
+        let mut b = PointsBuilder::new("f.csv", 1.0, 2.0);
+        b.push(0.0, 1.0, 1).unwrap();
+        b.push(1.0, 3.0, 2).unwrap();
+        b.push(1.0, 3.0, 3).unwrap();
+        b.push(1.0, 3.0, 4).unwrap();
+        b.push(2.0, 5.0, 5).unwrap();
+        b.push(2.0, 4.0, 6).unwrap();
+        b.push(3.0, -0.5, 7).unwrap();
+        let (points, warnings) = b.finish("M", None).unwrap();
+        let got: Vec<(f64, f64)> = points.iter().map(|p| (p.time_s, p.thrust_lbf)).collect();
+        assert_eq!(got, [(0.0, 2.0), (1.0, 6.0), (2.0, 10.0), (3.0, 0.0)]);
+        assert_eq!(warnings.len(), 3, "{warnings:?}");
+        assert!(warnings[0].starts_with("line 6: time 2 repeats line 5"), "{warnings:?}");
+        assert!(warnings[0].contains("line 5 kept"), "{warnings:?}");
+        assert!(
+            warnings[1].starts_with("2 row(s) exactly repeating the row before them dropped (first on line 3)"),
+            "{warnings:?}"
+        );
+        assert!(warnings[2].contains("1 negative thrust value(s) set to 0"), "{warnings:?}");
     }
 
     #[test]
