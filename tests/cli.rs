@@ -192,8 +192,11 @@ fn convert_thrust_prints_the_table_and_fills_a_stage() {
     ]);
     assert!(o.status.success(), "{}", text(&o));
     let read = skyaero::workbook::read::read_deck_file(&wb).unwrap();
-    let k = skyaero::convert::read_thrust_file(Path::new("samples/motors/AeroTech_K1000T.eng"))
-        .unwrap();
+    let k = skyaero::convert::read_thrust_file(
+        Path::new("samples/motors/AeroTech_K1000T.eng"),
+        &skyaero::convert::ThrustUnits::default(),
+    )
+    .unwrap();
     assert_eq!(read.deck.stages[0].thrust, k[0].points);
     // Everything else is preserved.
     let mut expected = skyaero::deck::example::manual_single_stage();

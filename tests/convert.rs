@@ -1,13 +1,17 @@
 //! Converter integration: the real motor and drag files of `samples/` convert, and the manual
 //! example's embedded M1939 table is exactly what the RASP file converts to.
 
-use skyaero::convert::{read_drag_file, read_thrust_file, DragOptions};
+use skyaero::convert::{read_drag_file, read_thrust_file, DragOptions, ThrustUnits};
 use skyaero::deck::example::m1939_thrust;
 use std::path::Path;
 
 #[test]
 fn the_manual_example_flies_the_rasp_m1939_curve() {
-    let curves = read_thrust_file(Path::new("samples/motors/AeroTech_M1939W.eng")).unwrap();
+    let curves = read_thrust_file(
+        Path::new("samples/motors/AeroTech_M1939W.eng"),
+        &ThrustUnits::default(),
+    )
+    .unwrap();
     assert_eq!(curves.len(), 1);
     let ours = m1939_thrust();
     assert_eq!(curves[0].points.len(), ours.len());
@@ -21,7 +25,8 @@ fn the_manual_example_flies_the_rasp_m1939_curve() {
 fn every_sample_motor_and_drag_file_converts() {
     for entry in std::fs::read_dir("samples/motors").unwrap() {
         let path = entry.unwrap().path();
-        let curves = read_thrust_file(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let curves = read_thrust_file(&path, &ThrustUnits::SECONDS_NEWTONS)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         for c in curves {
             let s = c.integrated();
             assert!(

@@ -3,8 +3,9 @@
 
 use anyhow::{bail, Context, Result};
 use skyaero::convert::{
-    drag_table_csv, parse_drag_csv, parse_thrust_csv, read_drag_file, read_thrust_file,
-    select_motor, thrust_table_csv, BaseGeometry, CdKind, DragCurve, DragOptions, ThrustCurve,
+    combine_power_on_off, drag_table_csv, parse_drag_csv, parse_thrust_csv, read_drag_file,
+    read_thrust_file, select_motor, thrust_table_csv, BaseGeometry, CdKind, DragCurve, DragOptions,
+    ForceUnit, ThrustCurve, ThrustUnits, TimeUnit,
 };
 use skyaero::workbook::read::read_deck_file;
 use std::io::Write;
@@ -17,6 +18,7 @@ pub enum Command {
     #[command(
         after_help = "Examples:\n  skyaero convert thrust AeroTech_M1939W.eng\n  \
 skyaero convert thrust motors.eng --motor K1000T --into my-rocket.xlsx --stage 1 -o my-rocket-k1000.xlsx\n  \
+skyaero convert thrust bench.csv --unit N --time-unit s\n  \
 skyaero convert thrust old.xls --from 'Motor!A1:B40'"
     )]
     Thrust(ThrustArgs),
@@ -24,6 +26,7 @@ skyaero convert thrust old.xls --from 'Motor!A1:B40'"
     #[command(
         after_help = "Examples:\n  skyaero convert drag rasaero-export.csv\n  \
 skyaero convert drag cd.csv --into my-rocket.xlsx --stage 1 -o my-rocket-new-drag.xlsx\n  \
+skyaero convert drag --power-on on.csv --power-off off.csv --exit-area-ft2 0.0147 --sref-ft2 0.0553\n  \
 skyaero convert drag 'DRAG COEFFICIENT3.2.xls' --from 'Output!A5:C60'"
     )]
     Drag(DragArgs),
@@ -54,6 +57,12 @@ pub struct ThrustArgs {
     /// Which motor of a multi-motor file.
     #[arg(long)]
     motor: Option<String>,
+    /// Thrust unit of a table whose header states none: N, kN, lbf or kgf (never guessed).
+    #[arg(long, value_name = "N|kN|lbf|kgf")]
+    unit: Option<ForceUnit>,
+    /// Time unit of a table whose header states none: s or ms (never guessed).
+    #[arg(long, value_name = "s|ms")]
+    time_unit: Option<TimeUnit>,
     /// The curve is sea-level thrust (manufacturers' data; the default).
     #[arg(long, conflicts_with = "vacuum")]
     sea_level: bool,
@@ -67,11 +76,16 @@ pub struct ThrustArgs {
 /// Arguments of `convert drag`.
 #[derive(Debug, clap::Args)]
 pub struct DragArgs {
-    /// The drag file.
-    file: PathBuf,
-    /// The single Cd column is power-off Cd (converted with --cp-base and the stage's A_e, S_ref).
-    #[arg(long)]
-    power_off: bool,
+    /// The drag file (or give --power-on and/or --power-off files).
+    #[arg(required_unless_present_any = ["power_on", "power_off"])]
+    file: Option<PathBuf>,
+    /// A power-on Cd file, combined with --power-off OFF.csv into Cd and Cp_base (model §6).
+    #[arg(long, value_name = "ON.csv", conflicts_with = "file")]
+    power_on: Option<PathBuf>,
+    /// A power-off Cd file; alone (or as a bare flag after FILE) its Cd is converted with
+    /// --cp-base and A_e, S_ref; with --power-on the two are combined.
+    #[arg(long, value_name = "OFF.csv", num_args = 0..=1)]
+    power_off: Option<Option<PathBuf>>,
     /// Base pressure coefficient for every row when the file has none.
     #[arg(long)]
     cp_base: Option<f64>,
@@ -94,12 +108,17 @@ pub fn run(cmd: Command) -> Result<()> {
 }
 
 fn thrust(a: ThrustArgs) -> Result<()> {
+    let units = ThrustUnits {
+        time: a.time_unit,
+        thrust: a.unit,
+    };
     let curves = match &a.target.from {
         Some(spec) => vec![parse_thrust_csv(
             &range_csv(&a.file, spec)?,
             &source(&a.file, spec),
+            &units,
         )?],
-        None => read_thrust_file(&a.file)?,
+        None => read_thrust_file(&a.file, &units)?,
     };
     let curve = select_motor(curves, a.motor.as_deref())?;
     report_motor(&curve);
@@ -130,8 +149,24 @@ fn thrust(a: ThrustArgs) -> Result<()> {
 }
 
 fn drag(a: DragArgs) -> Result<()> {
+    // Which file holds what: FILE (its Cd power-off with a bare --power-off), --power-off
+    // OFF.csv alone, or --power-on ON.csv with or without --power-off OFF.csv.
+    let (file, off_file, power_off) = match (&a.file, &a.power_on, &a.power_off) {
+        (Some(f), None, None) => (f.clone(), None, false),
+        (Some(f), None, Some(None)) => (f.clone(), None, true),
+        (None, Some(on), None) => (on.clone(), None, false),
+        (None, Some(on), Some(Some(off))) => (on.clone(), Some(off.clone()), false),
+        (None, None, Some(Some(off))) => (off.clone(), None, true),
+        _ => bail!(
+            "give one drag FILE (with a bare --power-off if its Cd is power-off), \
+             --power-off OFF.csv alone, or --power-on ON.csv --power-off OFF.csv"
+        ),
+    };
+    if off_file.is_some() && a.target.from.is_some() {
+        bail!("--from reads one table; it cannot be combined with --power-on/--power-off files");
+    }
     let mut options = DragOptions {
-        kind: if a.power_off {
+        kind: if power_off {
             CdKind::PowerOff
         } else {
             CdKind::PowerOn
@@ -161,16 +196,32 @@ fn drag(a: DragArgs) -> Result<()> {
             });
         }
     }
-    let curve: DragCurve = match &a.target.from {
-        Some(spec) => parse_drag_csv(&range_csv(&a.file, spec)?, &source(&a.file, spec), &options)?,
-        None => read_drag_file(&a.file, &options)?,
+    let curve: DragCurve = match (&a.target.from, &off_file) {
+        (Some(spec), _) => {
+            parse_drag_csv(&range_csv(&file, spec)?, &source(&file, spec), &options)?
+        }
+        (None, None) => read_drag_file(&file, &options)?,
+        (None, Some(off)) => {
+            // Each file is a plain Mach–Cd curve here; the pair gives Cp_base.
+            let plain = DragOptions::default();
+            let on_curve = read_drag_file(&file, &plain)?;
+            let off_curve = read_drag_file(off, &plain)?;
+            combine_power_on_off(
+                (&on_curve, &file.display().to_string()),
+                (&off_curve, &off.display().to_string()),
+                options.geometry,
+            )?
+        }
     };
     for w in &curve.warnings {
         eprintln!("warning: {w}");
     }
+    let shown = match &off_file {
+        Some(off) => format!("{} + {}", file.display(), off.display()),
+        None => file.display().to_string(),
+    };
     eprintln!(
-        "{}: {} rows, Mach {:.3} to {:.3}",
-        a.file.display(),
+        "{shown}: {} rows, Mach {:.3} to {:.3}",
         curve.points.len(),
         curve.points.first().map_or(f64::NAN, |p| p.mach),
         curve.points.last().map_or(f64::NAN, |p| p.mach)
@@ -183,7 +234,11 @@ fn drag(a: DragArgs) -> Result<()> {
     };
     let (stage, output) = stage_and_output(&a.target)?;
     stage_mut(&mut deck, stage)?.drag = curve.points.clone();
-    write_deck(&output, &[&a.file, into], &deck, stage, "drag")
+    let mut inputs: Vec<&Path> = vec![&file, into];
+    if let Some(off) = &off_file {
+        inputs.push(off);
+    }
+    write_deck(&output, &inputs, &deck, stage, "drag")
 }
 
 /// The motor's facts as the file states them and as the table integrates them.
@@ -223,6 +278,9 @@ fn report_motor(c: &ThrustCurve) {
         show(s.propellant_weight_lb),
         "—"
     );
+    for w in &c.warnings {
+        eprintln!("warning: {}: {w}", c.motor_name);
+    }
     for d in c.discrepancies() {
         eprintln!("warning: {d}");
     }

@@ -130,7 +130,8 @@ pub(super) fn to_points(
                                 return Err(ConvertError::unsupported(
                                     source,
                                     "converting power-off Cd to power-on needs a base pressure \
-                                     coefficient: a Cp_base column or a given Cp_base",
+                                     coefficient: a Cp_base column, --cp-base CP, or the \
+                                     power-on curve too (--power-on ON.csv --power-off OFF.csv)",
                                 ));
                             };
                             let on =
@@ -165,10 +166,25 @@ fn geometry(
     source: &str,
     purpose: &str,
 ) -> Result<BaseGeometry, ConvertError> {
-    let Some(g) = options.geometry else {
+    geometry_for(options.geometry, source, purpose)
+}
+
+/// `geometry`, present and valid, or an error naming how to give it: the command line's
+/// `--exit-area-ft2` and `--sref-ft2`, or a workbook stage (`--into`, `--stage`) holding A_e and
+/// S_ref.
+fn geometry_for(
+    geometry: Option<BaseGeometry>,
+    source: &str,
+    purpose: &str,
+) -> Result<BaseGeometry, ConvertError> {
+    let Some(g) = geometry else {
         return Err(ConvertError::unsupported(
             source,
-            format!("to {purpose}, the nozzle exit area and reference area must be given"),
+            format!(
+                "to {purpose}, the nozzle exit area A_e and reference area S_ref must be given: \
+                 --exit-area-ft2 A_E --sref-ft2 S_REF, or --into WORKBOOK --stage N to take them \
+                 from that stage"
+            ),
         ));
     };
     let valid = g.exit_area_ft2.is_finite()
@@ -186,6 +202,85 @@ fn geometry(
         ));
     }
     Ok(g)
+}
+
+/// One SKYAERO table from a power-on and a power-off curve stored apart (how RocketPy and many
+/// teams keep them): on the union of both Mach grids, Cd is the power-on curve and
+/// Cp_base = (Cd_off − Cd_on)·S_ref/A_e, so that model §6 gives back the power-off curve.
+///
+/// Each curve is read at every Mach of the union by linear interpolation, held constant beyond
+/// its ends as SKYAERO and RocketPy do; a warning says when one curve covers a shorter Mach range
+/// than the other. `on` and `off` are taken as plain Mach–Cd curves (their `cd_power_on` column
+/// holds the file's Cd, their Cp_base is ignored). The warnings of both are kept, prefixed by
+/// their file names.
+pub fn combine_power_on_off(
+    on: (&DragCurve, &str),
+    off: (&DragCurve, &str),
+    geometry: Option<BaseGeometry>,
+) -> Result<DragCurve, ConvertError> {
+    let (on, on_name) = on;
+    let (off, off_name) = off;
+    let source = format!("{on_name} + {off_name}");
+    let g = geometry_for(geometry, &source, "combine power-on and power-off Cd")?;
+    if g.exit_area_ft2 <= 0.0 {
+        return Err(ConvertError::unsupported(
+            &source,
+            format!(
+                "combining power-on and power-off Cd needs a positive nozzle exit area, got {} ft²",
+                g.exit_area_ft2
+            ),
+        ));
+    }
+    for (curve, name) in [(on, on_name), (off, off_name)] {
+        if curve.points.is_empty() {
+            return Err(ConvertError::value(name, None, "no drag data"));
+        }
+    }
+    let mut warnings: Vec<String> = on
+        .warnings
+        .iter()
+        .map(|w| format!("{on_name}: {w}"))
+        .chain(off.warnings.iter().map(|w| format!("{off_name}: {w}")))
+        .collect();
+    let range = |c: &DragCurve| {
+        (
+            c.points.first().map_or(0.0, |p| p.mach),
+            c.points.last().map_or(0.0, |p| p.mach),
+        )
+    };
+    let (on_range, off_range) = (range(on), range(off));
+    if on_range != off_range {
+        warnings.push(format!(
+            "the power-on curve covers Mach {} to {} and the power-off curve Mach {} to {}; each \
+             is held at its end value beyond its range",
+            on_range.0, on_range.1, off_range.0, off_range.1
+        ));
+    }
+    let mut grid: Vec<f64> = on
+        .points
+        .iter()
+        .chain(&off.points)
+        .map(|p| p.mach)
+        .collect();
+    grid.sort_by(f64::total_cmp);
+    grid.dedup();
+    let cd = |c: &DragCurve, mach: f64| {
+        let xs: Vec<f64> = c.points.iter().map(|p| p.mach).collect();
+        let ys: Vec<f64> = c.points.iter().map(|p| p.cd_power_on).collect();
+        crate::physics::table::interpolate_clamped(&xs, &ys, mach)
+    };
+    let points = grid
+        .into_iter()
+        .map(|mach| {
+            let (cd_on, cd_off) = (cd(on, mach), cd(off, mach));
+            DragPoint {
+                mach,
+                cd_power_on: cd_on,
+                cp_base: (cd_off - cd_on) * g.sref_ft2 / g.exit_area_ft2,
+            }
+        })
+        .collect();
+    Ok(DragCurve { points, warnings })
 }
 
 /// The table as CSV with header `mach,cd_power_on,cp_base`, the columns of a workbook's drag
@@ -270,7 +365,7 @@ mod tests {
         let e = to_points(&off, &no_geometry, "f.csv").unwrap_err();
         assert!(
             e.to_string()
-                .contains("nozzle exit area and reference area"),
+                .contains("must be given: --exit-area-ft2 A_E --sref-ft2 S_REF, or --into"),
             "{e}"
         );
         assert!(to_points(&pair, &no_geometry, "f.csv").is_err());
@@ -295,6 +390,66 @@ mod tests {
         };
         let e = to_points(&off, &big_cp, "f.csv").unwrap_err();
         assert_eq!(e.line(), Some(7));
+    }
+
+    fn curve(points: &[(f64, f64)]) -> DragCurve {
+        DragCurve {
+            points: points
+                .iter()
+                .map(|&(mach, cd_power_on)| DragPoint {
+                    mach,
+                    cd_power_on,
+                    cp_base: 0.0,
+                })
+                .collect(),
+            warnings: vec!["w".into()],
+        }
+    }
+
+    #[test]
+    fn power_on_and_off_curves_combine_on_the_union_grid() {
+        let on = curve(&[(0.0, 0.40), (1.0, 0.60)]);
+        let off = curve(&[(0.5, 0.60), (1.0, 0.80), (2.0, 0.70)]);
+        let c = combine_power_on_off((&on, "on.csv"), (&off, "off.csv"), Some(GEOMETRY)).unwrap();
+        let machs: Vec<f64> = c.points.iter().map(|p| p.mach).collect();
+        assert_eq!(machs, [0.0, 0.5, 1.0, 2.0]);
+        // At Mach 0.5: on 0.5 (interpolated), off 0.6 → Cp_base = 0.1 · 0.2/0.05 = 0.4.
+        assert!((c.points[1].cd_power_on - 0.5).abs() < 1e-12);
+        assert!((c.points[1].cp_base - 0.4).abs() < 1e-12);
+        // Beyond each curve's range its end value holds: Mach 0 has off 0.6, Mach 2 has on 0.6.
+        assert!((c.points[0].cp_base - 0.8).abs() < 1e-12);
+        assert!((c.points[3].cd_power_on - 0.6).abs() < 1e-12);
+        // Model §6 gives back the power-off curve at every grid Mach.
+        for (p, off_cd) in c.points.iter().zip([0.6, 0.6, 0.8, 0.7]) {
+            let back = p.cd_power_on + p.cp_base * GEOMETRY.exit_area_ft2 / GEOMETRY.sref_ft2;
+            assert!((back - off_cd).abs() < 1e-12, "{p:?}");
+        }
+        assert_eq!(c.warnings[0], "on.csv: w");
+        assert_eq!(c.warnings[1], "off.csv: w");
+        assert!(
+            c.warnings[2].contains("held at its end value"),
+            "{:?}",
+            c.warnings
+        );
+    }
+
+    #[test]
+    fn combining_needs_the_areas_and_names_the_options() {
+        let on = curve(&[(0.0, 0.4)]);
+        let e = combine_power_on_off((&on, "a.csv"), (&on, "b.csv"), None).unwrap_err();
+        assert!(
+            e.to_string().starts_with("a.csv + b.csv: to combine"),
+            "{e}"
+        );
+        assert!(e.to_string().contains("--exit-area-ft2"), "{e}");
+        assert!(e.to_string().contains("--into WORKBOOK --stage N"), "{e}");
+        let zero = BaseGeometry {
+            exit_area_ft2: 0.0,
+            sref_ft2: 1.0,
+        };
+        assert!(combine_power_on_off((&on, "a"), (&on, "b"), Some(zero)).is_err());
+        let empty = DragCurve::default();
+        assert!(combine_power_on_off((&on, "a"), (&empty, "b"), Some(GEOMETRY)).is_err());
     }
 
     #[test]

@@ -278,16 +278,23 @@ impl Layout {
         let time_series = self.format == Format::TimeSeries;
         // In a time series an undefined Mach or Cd is normal (OpenRocket writes NaN before
         // lift-off and after burnout of the data), so such rows are skipped without a word.
-        let missing = if time_series { Read::Skipped } else { Read::Bad };
+        let missing = if time_series {
+            Read::Skipped
+        } else {
+            Read::Bad
+        };
         let Some(mach) = table.optional_number(row, self.mach, "Mach")? else {
             return Ok(missing);
         };
         let cd = |index: usize, what: &str| -> Result<Option<f64>, ConvertError> {
-            Ok(table.optional_number(row, index, what)?.filter(|cd| *cd > 0.0))
+            Ok(table
+                .optional_number(row, index, what)?
+                .filter(|cd| *cd > 0.0))
         };
         let cd = match self.cd {
             CdColumns::Single(index, kind) => cd(index, "Cd")?.map(|cd| SourceCd::Single(cd, kind)),
-            CdColumns::Pair { on, off } => match (cd(on, "power-on Cd")?, cd(off, "power-off Cd")?) {
+            CdColumns::Pair { on, off } => match (cd(on, "power-on Cd")?, cd(off, "power-off Cd")?)
+            {
                 (Some(on), Some(off)) => Some(SourceCd::Pair { on, off }),
                 _ => None,
             },
@@ -354,7 +361,10 @@ fn tidy(mut rows: Vec<SourceRow>, warnings: &mut Vec<String>) -> Vec<SourceRow> 
     for row in rows {
         match kept.last_mut() {
             Some(group) if group[0].mach == row.mach => {
-                if group.iter().any(|g| (g.cd, g.cp_base) == (row.cd, row.cp_base)) {
+                if group
+                    .iter()
+                    .any(|g| (g.cd, g.cp_base) == (row.cd, row.cp_base))
+                {
                     exact.push(row.line);
                 } else {
                     if group.len() == 1 {
@@ -605,7 +615,11 @@ mod tests {
         assert!(strictly_increasing(&curve.points));
         // Line 5 repeats line 4 exactly: dropped, with the one warning both converters give.
         assert_eq!(curve.warnings.len(), 1, "{:?}", curve.warnings);
-        assert!(curve.warnings[0].contains("(first on line 5)"), "{:?}", curve.warnings);
+        assert!(
+            curve.warnings[0].contains("(first on line 5)"),
+            "{:?}",
+            curve.warnings
+        );
         assert_eq!(
             curve.points[4],
             DragPoint {
@@ -645,7 +659,8 @@ mod tests {
         assert!((curve.points[1].cd_power_on - 0.65).abs() < 1e-12);
         assert_eq!(curve.warnings.len(), 2, "{:?}", curve.warnings);
         assert!(
-            curve.warnings[0].starts_with("1 row(s) exactly repeating an earlier row dropped (first on line 4)"),
+            curve.warnings[0]
+                .starts_with("1 row(s) exactly repeating an earlier row dropped (first on line 4)"),
             "{:?}",
             curve.warnings
         );
@@ -662,12 +677,28 @@ mod tests {
             "0.3,0.6\n0.2,NaN\n0.2,0.7\n0.15,0\n0.1,-0.5\n-0.1,0.5\n0.05,0.4\n",
             &DragOptions::default(),
         );
-        let got: Vec<(f64, f64)> = curve.points.iter().map(|p| (p.mach, p.cd_power_on)).collect();
+        let got: Vec<(f64, f64)> = curve
+            .points
+            .iter()
+            .map(|p| (p.mach, p.cd_power_on))
+            .collect();
         assert_eq!(got, [(0.05, 0.4), (0.2, 0.7), (0.3, 0.6)]);
         assert_eq!(curve.warnings.len(), 2, "{:?}", curve.warnings);
-        assert!(curve.warnings[0].starts_with("4 row(s) with a Mach or Cd"), "{:?}", curve.warnings);
-        assert!(curve.warnings[0].contains("first on line 2"), "{:?}", curve.warnings);
-        assert!(curve.warnings[1].contains("sorted by Mach"), "{:?}", curve.warnings);
+        assert!(
+            curve.warnings[0].starts_with("4 row(s) with a Mach or Cd"),
+            "{:?}",
+            curve.warnings
+        );
+        assert!(
+            curve.warnings[0].contains("first on line 2"),
+            "{:?}",
+            curve.warnings
+        );
+        assert!(
+            curve.warnings[1].contains("sorted by Mach"),
+            "{:?}",
+            curve.warnings
+        );
     }
 
     #[test]
@@ -690,12 +721,18 @@ mod tests {
         ] {
             let curve = parse_drag_csv(text, file, &DragOptions::default()).unwrap();
             // Astra's two repeated Mach numbers are exact repeats of their rows.
-            let repeats = curve.warnings.iter().any(|w| w.starts_with(&format!("{merged} row(s) exactly repeating")));
+            let repeats = curve
+                .warnings
+                .iter()
+                .any(|w| w.starts_with(&format!("{merged} row(s) exactly repeating")));
             assert!(merged == 0 || repeats, "{file}: {:?}", curve.warnings);
             let curve = parse_drag_csv(text, file, &DragOptions::default()).unwrap();
             assert!(strictly_increasing(&curve.points), "{file}");
             assert_eq!(curve.points.len(), rows - merged, "{file}");
-            assert!(curve.warnings.iter().any(|w| w.contains("sorted by Mach")), "{file}");
+            assert!(
+                curve.warnings.iter().any(|w| w.contains("sorted by Mach")),
+                "{file}"
+            );
             // Every Cd of the file is still there at its Mach (the merged ones as means).
             let lines: Vec<(f64, f64)> = text
                 .lines()
@@ -718,8 +755,16 @@ mod tests {
         assert_eq!(
             curve.points,
             [
-                DragPoint { mach: 0.1, cd_power_on: 0.4, cp_base: 0.15 },
-                DragPoint { mach: 1.0, cd_power_on: 0.6, cp_base: 0.15 },
+                DragPoint {
+                    mach: 0.1,
+                    cd_power_on: 0.4,
+                    cp_base: 0.15
+                },
+                DragPoint {
+                    mach: 1.0,
+                    cd_power_on: 0.6,
+                    cp_base: 0.15
+                },
             ]
         );
         assert!(curve.warnings.is_empty(), "{:?}", curve.warnings);

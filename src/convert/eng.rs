@@ -354,11 +354,7 @@ mod tests {
                 Some(5),
                 "does not increase",
             ),
-            (
-                format!("{header}0 5\n0.5 3\n; x\n0.5\n"),
-                Some(6),
-                "pair",
-            ),
+            (format!("{header}0 5\n0.5 3\n; x\n0.5\n"), Some(6), "pair"),
             (format!("{header}0 5\n0.5 NaN\n"), Some(4), "finite"),
             (format!("{header}0 5\n0.5 3 4\n"), Some(4), "pair"),
             (
@@ -408,10 +404,17 @@ mod tests {
         let c = &curves[0];
         assert_eq!(c.motor_name, "halcyon_hotfire_no_header");
         assert_eq!(c.stated, MotorFacts::default());
-        assert!(c.warnings[0].starts_with("no motor header line"), "{:?}", c.warnings);
+        assert!(
+            c.warnings[0].starts_with("no motor header line"),
+            "{:?}",
+            c.warnings
+        );
         // flights.json: the raw curve integrates to 10 344.3 N·s over 0–9.81 s.
         let s = c.integrated();
-        assert!((s.total_impulse_lbf_s * NEWTONS_PER_LBF - 10_344.3).abs() < 1.0, "{s:?}");
+        assert!(
+            (s.total_impulse_lbf_s * NEWTONS_PER_LBF - 10_344.3).abs() < 1.0,
+            "{s:?}"
+        );
         assert_eq!(s.burn_time_s, 9.8105);
         // A header after headerless data starts a second motor, as in any RASP file.
         let two = parse_eng("0 5\n1 0\nX100 29 100 P 0.1 0.2 Z\n0 1\n1 0\n", "t.eng").unwrap();
@@ -425,8 +428,16 @@ mod tests {
         let c = &parse_eng(text, "r.eng").unwrap()[0];
         assert_eq!(c.points.len(), 4);
         assert_eq!(c.warnings.len(), 2, "{:?}", c.warnings);
-        assert!(c.warnings[0].contains("dropped (first on line 4)"), "{:?}", c.warnings);
+        assert!(
+            c.warnings[0].contains("dropped (first on line 4)"),
+            "{:?}",
+            c.warnings
+        );
         let added = 0.5 * 0.1 * 10.0 / NEWTONS_PER_LBF;
-        assert!(c.warnings[1].contains(&format!("adds {added:.3} lbf·s")), "{:?}", c.warnings);
+        assert!(
+            c.warnings[1].contains(&format!("adds {added:.3} lbf·s")),
+            "{:?}",
+            c.warnings
+        );
     }
 }

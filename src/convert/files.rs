@@ -17,7 +17,10 @@ use super::units::{ForceUnit, ThrustUnits, TimeUnit};
 /// `units` are the units of a table's columns whose header states none. RASP and RockSim fix
 /// their units (N and s), so a unit given for them that is not N or s is refused rather than
 /// silently ignored.
-pub fn read_thrust_file(path: &Path, units: &ThrustUnits) -> Result<Vec<ThrustCurve>, ConvertError> {
+pub fn read_thrust_file(
+    path: &Path,
+    units: &ThrustUnits,
+) -> Result<Vec<ThrustCurve>, ConvertError> {
     let (text, source) = read_text(path)?;
     let extension = path
         .extension()
@@ -97,7 +100,10 @@ mod tests {
             include_str!("../../tests/data/AeroTech_L1940X.eng"),
         );
         let none = ThrustUnits::default();
-        assert_eq!(read_thrust_file(&eng.0, &none).unwrap()[0].motor_name, "L1940X");
+        assert_eq!(
+            read_thrust_file(&eng.0, &none).unwrap()[0].motor_name,
+            "L1940X"
+        );
         let pounds = ThrustUnits {
             time: None,
             thrust: Some(ForceUnit::PoundForce),
@@ -108,7 +114,10 @@ mod tests {
             "m.RSE",
             include_str!("../../tests/data/rse_motor_example_file.rse"),
         );
-        assert_eq!(read_thrust_file(&rse.0, &none).unwrap()[0].motor_name, "E18");
+        assert_eq!(
+            read_thrust_file(&rse.0, &none).unwrap()[0].motor_name,
+            "E18"
+        );
         let csv = TempFile::new(
             "keron.txt",
             include_str!("../../tests/data/keron_thrust_curve.csv"),

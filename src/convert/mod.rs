@@ -20,8 +20,8 @@ mod thrust_csv;
 mod units;
 
 pub use drag::{
-    drag_table_csv, power_on_from_power_off, BaseGeometry, CdKind, DragCurve, DragOptions,
-    DragPoint,
+    combine_power_on_off, drag_table_csv, power_on_from_power_off, BaseGeometry, CdKind, DragCurve,
+    DragOptions, DragPoint,
 };
 pub use drag_csv::parse_drag_csv;
 pub use eng::parse_eng;

@@ -24,7 +24,10 @@ pub(super) enum TemplateColumn {
 /// Headers are compared exactly (without case and surrounding blanks), not with their
 /// alternatives: an alternative such as a bare `Thrust` states no unit, and units are never
 /// guessed.
-pub(super) fn template_header(table: &str, header: &[String]) -> Option<Vec<Option<TemplateColumn>>> {
+pub(super) fn template_header(
+    table: &str,
+    header: &[String],
+) -> Option<Vec<Option<TemplateColumn>>> {
     let table = layout().stages.tables.iter().find(|t| t.key == table)?;
     let same = |a: &str, b: &str| a.trim().eq_ignore_ascii_case(b.trim());
     let (_, anchor) = table.anchor_column()?;

@@ -449,13 +449,21 @@ mod tests {
         let got: Vec<(f64, f64)> = points.iter().map(|p| (p.time_s, p.thrust_lbf)).collect();
         assert_eq!(got, [(0.0, 2.0), (1.0, 6.0), (2.0, 10.0), (3.0, 0.0)]);
         assert_eq!(warnings.len(), 3, "{warnings:?}");
-        assert!(warnings[0].starts_with("line 6: time 2 repeats line 5"), "{warnings:?}");
-        assert!(warnings[0].contains("line 5 kept"), "{warnings:?}");
         assert!(
-            warnings[1].starts_with("2 row(s) exactly repeating the row before them dropped (first on line 3)"),
+            warnings[0].starts_with("line 6: time 2 repeats line 5"),
             "{warnings:?}"
         );
-        assert!(warnings[2].contains("1 negative thrust value(s) set to 0"), "{warnings:?}");
+        assert!(warnings[0].contains("line 5 kept"), "{warnings:?}");
+        assert!(
+            warnings[1].starts_with(
+                "2 row(s) exactly repeating the row before them dropped (first on line 3)"
+            ),
+            "{warnings:?}"
+        );
+        assert!(
+            warnings[2].contains("1 negative thrust value(s) set to 0"),
+            "{warnings:?}"
+        );
     }
 
     #[test]

@@ -303,9 +303,12 @@ mod tests {
         assert_eq!(e.line(), Some(1));
         assert!(e.to_string().contains("--unit N|kN|lbf|kgf"), "{e}");
         assert!(e.to_string().contains("--time-unit s|ms"), "{e}");
-        let curve =
-            parse_thrust_csv(text, "tests/data/keron_thrust_curve.csv", &ThrustUnits::SECONDS_NEWTONS)
-                .unwrap();
+        let curve = parse_thrust_csv(
+            text,
+            "tests/data/keron_thrust_curve.csv",
+            &ThrustUnits::SECONDS_NEWTONS,
+        )
+        .unwrap();
         assert_eq!(curve.motor_name, "keron_thrust_curve");
         assert_eq!(curve.points.len(), 239);
         assert_eq!(curve.points[0].time_s, 0.0);
@@ -335,10 +338,13 @@ mod tests {
 
     #[test]
     fn a_kilogram_force_unit_is_exact() {
-        let c = parse("0,0\n1,10\n2,0\n", &ThrustUnits {
-            time: Some(TimeUnit::Second),
-            thrust: Some(ForceUnit::KilogramForce),
-        });
+        let c = parse(
+            "0,0\n1,10\n2,0\n",
+            &ThrustUnits {
+                time: Some(TimeUnit::Second),
+                thrust: Some(ForceUnit::KilogramForce),
+            },
+        );
         // 10 kgf = 98.0665 N.
         assert!((c.points[1].thrust_lbf - 98.0665 / NEWTONS_PER_LBF).abs() < 1e-12);
     }
@@ -390,14 +396,22 @@ mod tests {
         let text = "date,thrust\n0,0\n1,100\n2,0\n";
         let e = parse_thrust_csv(text, "d.csv", &NONE).unwrap_err();
         assert!(
-            e.to_string().starts_with("d.csv:1: the header \"date,thrust\" states no unit"),
+            e.to_string()
+                .starts_with("d.csv:1: the header \"date,thrust\" states no unit"),
             "{e}"
         );
-        assert!(e.to_string().contains("--unit N|kN|lbf|kgf and the time unit with --time-unit s|ms"), "{e}");
-        let c = parse(text, &ThrustUnits {
-            time: Some(TimeUnit::Second),
-            thrust: Some(ForceUnit::PoundForce),
-        });
+        assert!(
+            e.to_string()
+                .contains("--unit N|kN|lbf|kgf and the time unit with --time-unit s|ms"),
+            "{e}"
+        );
+        let c = parse(
+            text,
+            &ThrustUnits {
+                time: Some(TimeUnit::Second),
+                thrust: Some(ForceUnit::PoundForce),
+            },
+        );
         assert_eq!(c.points[1].thrust_lbf, 100.0);
         // `time,thrust` without units: refused too (issue 10: it was read as newtons).
         let e = parse_thrust_csv("time,thrust\n0,100\n1,0\n", "u.csv", &NONE).unwrap_err();
@@ -419,7 +433,11 @@ mod tests {
             },
         )
         .unwrap_err();
-        assert!(e.to_string().contains("states the thrust unit Newton but --unit gives PoundForce"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("states the thrust unit Newton but --unit gives PoundForce"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -439,7 +457,11 @@ mod tests {
         let c = parse("Time (s),Thrust (N)\n0,0\n1.015,20\n1.015,20\n2,0\n", &NONE);
         assert_eq!(c.points.len(), 3);
         assert_eq!(c.warnings.len(), 1);
-        assert!(c.warnings[0].contains("first on line 4"), "{:?}", c.warnings);
+        assert!(
+            c.warnings[0].contains("first on line 4"),
+            "{:?}",
+            c.warnings
+        );
     }
 
     fn error(text: &str) -> ConvertError {

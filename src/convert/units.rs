@@ -55,7 +55,8 @@ impl ForceUnit {
 impl std::str::FromStr for ForceUnit {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        Self::from_word(s).ok_or_else(|| format!("unknown thrust unit {s:?}: expected N, kN, lbf or kgf"))
+        Self::from_word(s)
+            .ok_or_else(|| format!("unknown thrust unit {s:?}: expected N, kN, lbf or kgf"))
     }
 }
 
