@@ -9,6 +9,7 @@ pub mod deck;
 pub mod physics;
 pub mod report;
 pub mod sim;
+pub mod validation;
 pub mod workbook;
 
 pub use deck::Deck;

@@ -6,6 +6,7 @@ mod convert;
 mod inspect;
 mod run;
 mod template;
+mod validate;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -34,6 +35,8 @@ enum Command {
     Convert(convert::Command),
     /// Cross-check against a workbook SKYAERO's VBA has already run.
     Compare(compare::Args),
+    /// Fly the validation set of real flights and published cases and report the errors.
+    Validate(validate::Args),
 }
 
 /// Parse the command line and run it.
@@ -45,6 +48,7 @@ pub fn main() -> ExitCode {
         Command::Template(a) => template::run(a),
         Command::Convert(c) => convert::run(c),
         Command::Compare(a) => return compare::run(a),
+        Command::Validate(a) => validate::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,221 @@
+//! One validation case and its `Validation` sheet.
+
+use anyhow::{bail, Context, Result};
+use calamine::{open_workbook_auto, Data, Reader};
+use rust_xlsxwriter::{Format, Workbook, XlsxError};
+use std::path::Path;
+
+/// The sheet of a validation workbook that holds the case's reference data.
+pub const CASE_SHEET: &str = "Validation";
+
+/// What a case is checked against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CaseKind {
+    /// A real flight with a measured apogee: counts towards the acceptance bounds.
+    Flight,
+    /// A published simulation or design case (seeds 002, 003): reported, not bounded.
+    Published,
+}
+
+impl CaseKind {
+    fn word(self) -> &'static str {
+        match self {
+            Self::Flight => "flight",
+            Self::Published => "published",
+        }
+    }
+}
+
+/// One sample of a flight log: time from lift-off and altitude above the pad.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LogPoint {
+    /// Time after lift-off, s.
+    pub time_s: f64,
+    /// Altitude above the launch pad, m (flight logs are metric).
+    pub altitude_agl_m: f64,
+}
+
+/// A validation case: the reference data beside a workbook's inputs. Altitudes are metres above
+/// the pad, as the flights were reported.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    /// Short name (`Valetudo`).
+    pub name: String,
+    /// Flight or published case.
+    pub kind: CaseKind,
+    /// Where the data come from.
+    pub source: String,
+    /// Measured apogee above the pad, m.
+    pub measured_apogee_agl_m: Option<f64>,
+    /// RocketPy's simulated apogee on the same flight, m (from its documentation).
+    pub rocketpy_apogee_agl_m: Option<f64>,
+    /// Another published apogee to compare with (the thesis' 6-DOF result), m.
+    pub reference_apogee_agl_m: Option<f64>,
+    /// What the reference apogee is.
+    pub reference: String,
+    /// The judgement the inputs needed, one statement each.
+    pub notes: Vec<String>,
+    /// The flight log, when one exists.
+    pub log: Vec<LogPoint>,
+}
+
+impl Case {
+    /// RocketPy's published error on this flight, % of the measured apogee.
+    pub fn rocketpy_error_pct(&self) -> Option<f64> {
+        Some(100.0 * (self.rocketpy_apogee_agl_m? / self.measured_apogee_agl_m? - 1.0))
+    }
+}
+
+/// The labels of the sheet's rows, column A (values in column B).
+const NAME: &str = "Case";
+const KIND: &str = "Kind";
+const SOURCE: &str = "Source";
+const MEASURED: &str = "Measured apogee AGL, m";
+const ROCKETPY: &str = "RocketPy simulated apogee AGL, m";
+const REFERENCE_APOGEE: &str = "Reference apogee AGL, m";
+const REFERENCE: &str = "Reference";
+const NOTES: &str = "Notes";
+const LOG_TIME: &str = "Log time, s";
+const LOG_ALTITUDE: &str = "Log altitude AGL, m";
+
+/// Adds the `Validation` sheet for `case` to a workbook (after the input sheets).
+pub fn add_case_sheet(wb: &mut Workbook, case: &Case) -> Result<(), XlsxError> {
+    let ws = wb.add_worksheet();
+    ws.set_name(CASE_SHEET)?;
+    let bold = Format::new().set_bold();
+    let wrap = Format::new().set_text_wrap();
+    ws.set_column_width(0, 32)?;
+    ws.set_column_width(1, 90)?;
+    ws.set_column_width(3, 12)?;
+    ws.set_column_width(4, 20)?;
+    let mut row = 0;
+    let mut text = |ws: &mut rust_xlsxwriter::Worksheet, label: &str, value: &str| {
+        let r = row;
+        row += 1;
+        ws.write_string_with_format(r, 0, label, &bold)?;
+        ws.write_string_with_format(r, 1, value, &wrap).map(|_| ())
+    };
+    text(ws, NAME, &case.name)?;
+    text(ws, KIND, case.kind.word())?;
+    text(ws, SOURCE, &case.source)?;
+    text(ws, REFERENCE, &case.reference)?;
+    for (label, value) in [
+        (MEASURED, case.measured_apogee_agl_m),
+        (ROCKETPY, case.rocketpy_apogee_agl_m),
+        (REFERENCE_APOGEE, case.reference_apogee_agl_m),
+    ] {
+        ws.write_string_with_format(row, 0, label, &bold)?;
+        if let Some(v) = value {
+            ws.write_number(row, 1, v)?;
+        }
+        row += 1;
+    }
+    for (i, note) in case.notes.iter().enumerate() {
+        let label = if i == 0 { NOTES } else { "" };
+        ws.write_string_with_format(row, 0, label, &bold)?;
+        ws.write_string_with_format(row, 1, note, &wrap)?;
+        row += 1;
+    }
+    if !case.log.is_empty() {
+        ws.write_string_with_format(0, 3, LOG_TIME, &bold)?;
+        ws.write_string_with_format(0, 4, LOG_ALTITUDE, &bold)?;
+        for (i, p) in case.log.iter().enumerate() {
+            let r = u32::try_from(i + 1).unwrap_or(u32::MAX);
+            ws.write_number(r, 3, p.time_s)?;
+            ws.write_number(r, 4, p.altitude_agl_m)?;
+        }
+    }
+    Ok(())
+}
+
+/// Reads the `Validation` sheet of a workbook; an error names the file and what is missing.
+pub fn read_case(path: &Path) -> Result<Case> {
+    let mut wb =
+        open_workbook_auto(path).with_context(|| format!("cannot open {}", path.display()))?;
+    let range = wb.worksheet_range(CASE_SHEET).with_context(|| {
+        format!(
+            "{}: no {CASE_SHEET:?} sheet: not a validation workbook",
+            path.display()
+        )
+    })?;
+    let cell = |r: usize, c: usize| range.get((r, c));
+    let text = |d: Option<&Data>| match d {
+        Some(Data::String(s)) => s.clone(),
+        Some(Data::Empty) | None => String::new(),
+        Some(other) => other.to_string(),
+    };
+    let number = |d: Option<&Data>, label: &str, r: usize| -> Result<Option<f64>> {
+        match d {
+            Some(Data::Float(v)) => Ok(Some(*v)),
+            Some(Data::Int(v)) => Ok(Some(*v as f64)),
+            Some(Data::Empty) | None => Ok(None),
+            Some(other) => bail!(
+                "{}: {CASE_SHEET}!B{}: {label} should be a number, found {other:?}",
+                path.display(),
+                r + 1
+            ),
+        }
+    };
+    let mut case = Case {
+        name: String::new(),
+        kind: CaseKind::Flight,
+        source: String::new(),
+        measured_apogee_agl_m: None,
+        rocketpy_apogee_agl_m: None,
+        reference_apogee_agl_m: None,
+        reference: String::new(),
+        notes: Vec::new(),
+        log: Vec::new(),
+    };
+    let mut in_notes = false;
+    for r in 0..range.height() {
+        let label = text(cell(r, 0));
+        let value = cell(r, 1);
+        in_notes = label == NOTES || (in_notes && label.is_empty());
+        match label.as_str() {
+            NAME => case.name = text(value),
+            KIND => {
+                case.kind = match text(value).as_str() {
+                    "flight" => CaseKind::Flight,
+                    "published" => CaseKind::Published,
+                    other => bail!(
+                        "{}: {CASE_SHEET}!B{}: kind should be \"flight\" or \"published\", found {other:?}",
+                        path.display(),
+                        r + 1
+                    ),
+                }
+            }
+            SOURCE => case.source = text(value),
+            REFERENCE => case.reference = text(value),
+            MEASURED => case.measured_apogee_agl_m = number(value, label.as_str(), r)?,
+            ROCKETPY => case.rocketpy_apogee_agl_m = number(value, label.as_str(), r)?,
+            REFERENCE_APOGEE => case.reference_apogee_agl_m = number(value, label.as_str(), r)?,
+            _ if in_notes && !text(value).is_empty() => case.notes.push(text(value)),
+            _ => {}
+        }
+        if r > 0 {
+            if let (Some(t), Some(h)) = (
+                number(cell(r, 3), LOG_TIME, r)?,
+                number(cell(r, 4), LOG_ALTITUDE, r)?,
+            ) {
+                case.log.push(LogPoint {
+                    time_s: t,
+                    altitude_agl_m: h,
+                });
+            }
+        }
+    }
+    if case.name.is_empty() {
+        bail!(
+            "{}: {CASE_SHEET}!A1: expected the row \"{NAME}\" naming the case",
+            path.display()
+        );
+    }
+    if case.kind == CaseKind::Flight && case.measured_apogee_agl_m.is_none() {
+        bail!(
+            "{}: {CASE_SHEET}: a flight case needs \"{MEASURED}\"",
+            path.display()
+        );
+    }
+    Ok(case)
+}

@@ -1,0 +1,20 @@
+//! The validation set: SKYAERO input workbooks of real flights and published cases, each carrying
+//! what it is checked against (measured apogee, RocketPy's published simulation, a flight log),
+//! and the report that runs them all (`skyaero validate`, docs/validation.md).
+//!
+//! The manual asks that a trajectory tool be validated "with a simple test case … from published
+//! data or a conducted flight test" (M4); these workbooks are that validation, shipped with the
+//! tool so that anyone can re-run it. Each workbook is an ordinary input workbook (the template's
+//! sheets) plus a `Validation` sheet written and read here, so the case's reference data and the
+//! judgement its inputs needed travel with its inputs.
+
+mod case;
+mod plot;
+mod report;
+
+pub use case::{add_case_sheet, read_case, Case, CaseKind, LogPoint, CASE_SHEET};
+pub use plot::write_altitude_png;
+pub use report::{
+    markdown, mean_absolute_errors, validate, write_report_workbook, CaseResult, HOT_DAY_DELTA_F,
+    METRES_PER_FOOT,
+};

@@ -1,0 +1,101 @@
+//! The altitude histories as a PNG for the documentation (docs/validation.png), drawn with
+//! plotters: one panel per logged flight, the flight log against skyaero's standard-day run.
+
+use anyhow::{anyhow, Result};
+use plotters::prelude::*;
+use std::path::Path;
+
+use super::report::CaseResult;
+
+/// DejaVu Sans Mono (free licence, assets/fonts/DejaVu-LICENSE.txt), embedded so that the plot
+/// renders the same on every machine without system fonts.
+const FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSansMono.ttf");
+
+/// Panels per row.
+const COLUMNS: usize = 3;
+
+/// Draws every result that has a flight log into a PNG of `width` × `height` pixels. The file
+/// is written to a temporary name and moved into place, like every output.
+pub fn write_altitude_png(
+    output: &Path,
+    results: &[CaseResult],
+    width: u32,
+    height: u32,
+) -> Result<()> {
+    // Registering the same family twice is harmless; an unreadable font is a build defect.
+    plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
+        .map_err(|_| anyhow!("the embedded plot font cannot be read"))?;
+    let logged: Vec<&CaseResult> = results.iter().filter(|r| !r.case.log.is_empty()).collect();
+    if logged.is_empty() {
+        anyhow::bail!("no validation case has a flight log to plot");
+    }
+    let temp = output.with_extension("tmp.png");
+    draw(&temp, &logged, width, height)?;
+    std::fs::rename(&temp, output).map_err(|e| {
+        let _ = std::fs::remove_file(&temp);
+        anyhow!("could not move {} into place: {e}", output.display())
+    })
+}
+
+fn draw(path: &Path, logged: &[&CaseResult], width: u32, height: u32) -> Result<()> {
+    let root = BitMapBackend::new(path, (width, height)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
+    let (title, body) = root.split_vertically(40);
+    title
+        .titled(
+            "Altitude above the pad: flight log (red) and skyaero, standard day, no wind (blue)",
+            ("sans-serif", 18),
+        )
+        .map_err(|e| anyhow!("{e}"))?;
+    let rows = logged.len().div_ceil(COLUMNS);
+    let panels = body.split_evenly((rows, COLUMNS));
+    for (panel, r) in panels.iter().zip(logged) {
+        let t_max = r
+            .case
+            .log
+            .iter()
+            .map(|p| p.time_s)
+            .chain(r.history.iter().map(|p| p.time_s))
+            .fold(1.0, f64::max);
+        let h_max = r
+            .case
+            .log
+            .iter()
+            .map(|p| p.altitude_agl_m)
+            .chain(r.history.iter().map(|p| p.altitude_agl_m))
+            .fold(1.0, f64::max)
+            * 1.1;
+        let caption = match r.error_pct {
+            Some(e) => format!("{} ({e:+.1} % apogee)", r.case.name),
+            None => r.case.name.clone(),
+        };
+        let mut chart = ChartBuilder::on(panel)
+            .caption(caption, ("sans-serif", 16))
+            .margin(8)
+            .x_label_area_size(32)
+            .y_label_area_size(52)
+            .build_cartesian_2d(0.0..t_max, 0.0..h_max)
+            .map_err(|e| anyhow!("{e}"))?;
+        chart
+            .configure_mesh()
+            .x_desc("time after lift-off, s")
+            .y_desc("altitude AGL, m")
+            .label_style(("sans-serif", 12))
+            .draw()
+            .map_err(|e| anyhow!("{e}"))?;
+        chart
+            .draw_series(LineSeries::new(
+                r.case.log.iter().map(|p| (p.time_s, p.altitude_agl_m)),
+                RED.stroke_width(2),
+            ))
+            .map_err(|e| anyhow!("{e}"))?;
+        chart
+            .draw_series(LineSeries::new(
+                r.history.iter().map(|p| (p.time_s, p.altitude_agl_m)),
+                BLUE.stroke_width(2),
+            ))
+            .map_err(|e| anyhow!("{e}"))?;
+    }
+    root.present().map_err(|e| anyhow!("{e}"))?;
+    Ok(())
+}
