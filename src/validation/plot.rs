@@ -73,7 +73,7 @@ fn draw(path: &Path, logged: &[&CaseResult], width: u32, height: u32) -> Result<
             .caption(caption, ("sans-serif", 16))
             .margin(8)
             .x_label_area_size(32)
-            .y_label_area_size(52)
+            .y_label_area_size(70)
             .build_cartesian_2d(0.0..t_max, 0.0..h_max)
             .map_err(|e| anyhow!("{e}"))?;
         chart
