@@ -13,4 +13,4 @@ pub mod validation;
 pub mod workbook;
 
 pub use deck::Deck;
-pub use sim::{run, Flight, RunError};
+pub use sim::{run, Flight, Prepared, RunError};
