@@ -3,7 +3,7 @@
 //! the measured one, a report workbook with one chart per logged flight, and a Markdown table.
 
 use anyhow::{Context, Result};
-use rust_xlsxwriter::{Chart, ChartType, Format, Workbook, XlsxError};
+use rust_xlsxwriter::{Chart, ChartFont, ChartLegendPosition, ChartType, Format, Workbook, XlsxError};
 use std::path::{Path, PathBuf};
 
 use super::case::{read_case, Case, CaseKind, LogPoint};
@@ -217,6 +217,7 @@ fn report_workbook(results: &[CaseResult]) -> Result<Workbook, XlsxError> {
     let none = Format::new().set_num_format("0");
     let summary = wb.add_worksheet();
     summary.set_name("Summary")?;
+    summary.set_landscape().set_print_fit_to_pages(1, 0);
     summary.set_row_height(0, 45)?;
     summary.set_column_width(0, 16)?;
     summary.set_column_width(8, 40)?;
@@ -260,7 +261,12 @@ fn report_workbook(results: &[CaseResult]) -> Result<Workbook, XlsxError> {
     }
     let (ours, theirs) = mean_absolute_errors(results);
     let n = u32::try_from(results.len()).unwrap_or(0) + 2;
-    summary.write_string_with_format(n, 0, "Mean absolute error over the flights, %", &bold)?;
+    summary.write_string_with_format(
+        n,
+        0,
+        "Mean absolute error over the flights, %",
+        &Format::new().set_bold(),
+    )?;
     summary.write_number_with_format(n, 4, ours, &one)?;
     summary.write_number_with_format(n, 6, theirs, &one)?;
 
@@ -268,6 +274,7 @@ fn report_workbook(results: &[CaseResult]) -> Result<Workbook, XlsxError> {
     let logged: Vec<&CaseResult> = results.iter().filter(|r| !r.case.log.is_empty()).collect();
     let history = wb.add_worksheet();
     history.set_name("History")?;
+    history.set_landscape().set_print_fit_to_pages(1, 0);
     let mut series = Vec::new();
     for (i, x) in logged.iter().enumerate() {
         let col = u16::try_from(i * 5).unwrap_or(0);
@@ -300,11 +307,14 @@ fn report_workbook(results: &[CaseResult]) -> Result<Workbook, XlsxError> {
     }
     let charts = wb.add_worksheet();
     charts.set_name("Charts")?;
+    charts.set_landscape().set_print_fit_to_pages(1, 0);
     for (i, (name, col, log_last, sim_last)) in series.iter().enumerate() {
         let mut chart = Chart::new(ChartType::ScatterStraight);
         chart
             .title()
-            .set_name(&format!("{name}: altitude above the pad"));
+            .set_name(&format!("{name}: altitude above the pad"))
+            .set_font(ChartFont::new().set_size(12));
+        chart.legend().set_position(ChartLegendPosition::Bottom);
         chart.x_axis().set_name("Time after lift-off, s");
         chart.y_axis().set_name("Altitude AGL, m");
         chart
