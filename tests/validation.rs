@@ -605,3 +605,59 @@ fn the_validation_set_meets_the_acceptance_bounds() {
         );
     }
 }
+
+#[test]
+fn skyaero_validate_writes_the_report_the_table_and_the_plot() {
+    use calamine::{open_workbook_auto, Data, Reader};
+    let dir = tempfile::tempdir().unwrap();
+    let (xlsx, md, png) = (
+        dir.path().join("report.xlsx"),
+        dir.path().join("table.md"),
+        dir.path().join("altitude.png"),
+    );
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_skyaero"))
+        .args(["validate", OUT, "-o"])
+        .arg(&xlsx)
+        .arg("--markdown")
+        .arg(&md)
+        .arg("--plot")
+        .arg(&png)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let table = std::fs::read_to_string(&md).unwrap();
+    assert_eq!(
+        table
+            .lines()
+            .filter(|l| l.starts_with("| ") && !l.starts_with("| Case") && !l.starts_with("| ---"))
+            .count(),
+        9
+    );
+    assert!(
+        table.contains("Mean absolute apogee error over the flights"),
+        "{table}"
+    );
+    let mut wb = open_workbook_auto(&xlsx).unwrap();
+    assert_eq!(wb.sheet_names(), ["Summary", "History", "Charts"]);
+    let summary = wb.worksheet_range("Summary").unwrap();
+    let names: Vec<String> = (1..10)
+        .map(|r| match summary.get((r, 0)) {
+            Some(Data::String(s)) => s.clone(),
+            other => panic!("row {r}: {other:?}"),
+        })
+        .collect();
+    assert!(names.contains(&"Valetudo".to_owned()) && names.contains(&"RX-450".to_owned()));
+    // A PNG of the size asked for: signature, then the IHDR width and height.
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    let width = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
+    let height = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
+    assert_eq!((width, height), (1200, 720));
+    // Not a validation folder: a clear error, non-zero exit.
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_skyaero"))
+        .args(["validate", "samples/motors"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no validation workbooks"));
+}

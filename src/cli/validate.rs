@@ -49,7 +49,7 @@ pub fn run(a: Args) -> Result<()> {
         eprintln!("wrote {}", md.display());
     }
     if let Some(png) = &a.plot {
-        write_altitude_png(png, &results, 1500, 900)?;
+        write_altitude_png(png, &results, 1200, 720)?;
         eprintln!("wrote {}", png.display());
     }
     Ok(())

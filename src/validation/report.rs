@@ -3,7 +3,9 @@
 //! the measured one, a report workbook with one chart per logged flight, and a Markdown table.
 
 use anyhow::{Context, Result};
-use rust_xlsxwriter::{Chart, ChartFont, ChartLegendPosition, ChartType, Format, Workbook, XlsxError};
+use rust_xlsxwriter::{
+    Chart, ChartFont, ChartLegendPosition, ChartType, Format, Workbook, XlsxError,
+};
 use std::path::{Path, PathBuf};
 
 use super::case::{read_case, Case, CaseKind, LogPoint};
@@ -36,6 +38,9 @@ pub struct CaseResult {
     pub error_pct: Option<f64>,
     /// Apogee change when the day is [`HOT_DAY_DELTA_F`] warmer than standard, %.
     pub hot_day_change_pct: f64,
+    /// Apogee change when the thrust table is flown as given at every altitude, without model
+    /// §5's ambient-pressure term (p0 − p)·A_e — how RocketPy flies a curve — %.
+    pub no_pressure_term_change_pct: f64,
     /// Largest Mach number of the flight.
     pub max_mach: f64,
     /// Range at impact, m.
@@ -82,6 +87,10 @@ fn run_case(file: &Path) -> Result<CaseResult> {
         crate::run(&hot).with_context(|| format!("{} (warm day) does not fly", file.display()))?;
     let hot_day_change_pct =
         100.0 * (agl_m(hot_flight.apogee.altitude_ft) / simulated_apogee_agl_m - 1.0);
+    let bare = crate::run(&without_pressure_term(&deck))
+        .with_context(|| format!("{} (no pressure term) does not fly", file.display()))?;
+    let no_pressure_term_change_pct =
+        100.0 * (agl_m(bare.apogee.altitude_ft) / simulated_apogee_agl_m - 1.0);
     let log_end = case.log.last().map_or(f64::INFINITY, |p| p.time_s);
     let history = flight
         .rows
@@ -107,6 +116,7 @@ fn run_case(file: &Path) -> Result<CaseResult> {
         measured_apogee_time_s,
         error_pct,
         hot_day_change_pct,
+        no_pressure_term_change_pct,
         max_mach: flight.rows.iter().map(|r| r.mach).fold(0.0, f64::max),
         impact_range_m: flight.impact.range_ft * METRES_PER_FOOT,
         impact_time_s: flight.impact.time_s,
@@ -116,6 +126,26 @@ fn run_case(file: &Path) -> Result<CaseResult> {
         case,
     })
 }
+
+/// The deck with every nozzle exit area shrunk to a negligible [`NEGLIGIBLE_EXIT_AREA_FT2`] and
+/// Cp_base scaled up to match, so that the power-off drag Cd_on + Cp_base·A_e/S_ref (model §6)
+/// is unchanged while the thrust's ambient-pressure term p·A_e (model §5) vanishes.
+fn without_pressure_term(deck: &Deck) -> Deck {
+    let mut d = deck.clone();
+    for s in &mut d.stages {
+        if s.nozzle_exit_area_ft2 > 0.0 {
+            let k = s.nozzle_exit_area_ft2 / NEGLIGIBLE_EXIT_AREA_FT2;
+            for p in &mut s.drag {
+                p.cp_base *= k;
+            }
+            s.nozzle_exit_area_ft2 = NEGLIGIBLE_EXIT_AREA_FT2;
+        }
+    }
+    d
+}
+
+/// An exit area whose pressure thrust, 2116 lbf/ft² × 1e-9 ft², is two micro-pounds.
+const NEGLIGIBLE_EXIT_AREA_FT2: f64 = 1e-9;
 
 /// Mean absolute apogee error over the flight cases, %, ours and RocketPy's.
 pub fn mean_absolute_errors(results: &[CaseResult]) -> (f64, f64) {
@@ -151,8 +181,8 @@ fn signed(v: Option<f64>) -> String {
 pub fn markdown(results: &[CaseResult]) -> String {
     let mut s = String::from(
         "| Case | Measured apogee, m | Simulated apogee, m | Error, % | RocketPy apogee, m | \
-         RocketPy error, % | Time to apogee, s (sim / log) | +10 °C day, % |\n\
-         | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n",
+         RocketPy error, % | Time to apogee, s (sim / log) | +10 °C day, % | No p·A_e term, % |\n\
+         | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n",
     );
     for r in results {
         let c = &r.case;
@@ -162,7 +192,7 @@ pub fn markdown(results: &[CaseResult]) -> String {
             (None, None) => "—".to_owned(),
         };
         s.push_str(&format!(
-            "| {} | {} | {:.0} | {} | {} | {} | {:.1} / {} | {:+.1} |\n",
+            "| {} | {} | {:.0} | {} | {} | {} | {:.1} / {} | {:+.1} | {:+.1} |\n",
             c.name,
             measured,
             r.simulated_apogee_agl_m,
@@ -172,6 +202,7 @@ pub fn markdown(results: &[CaseResult]) -> String {
             r.apogee_time_s,
             opt(r.measured_apogee_time_s, 1),
             r.hot_day_change_pct,
+            r.no_pressure_term_change_pct,
         ));
     }
     let (ours, theirs) = mean_absolute_errors(results);
@@ -182,7 +213,7 @@ pub fn markdown(results: &[CaseResult]) -> String {
 }
 
 /// The column headers of the report's Summary sheet.
-const SUMMARY: [&str; 14] = [
+const SUMMARY: [&str; 15] = [
     "Case",
     "Kind",
     "Measured apogee AGL, m",
@@ -197,6 +228,7 @@ const SUMMARY: [&str; 14] = [
     "Apogee change, +10 °C day, %",
     "Max Mach",
     "Impact range, m",
+    "Apogee change without the p·A_e thrust term, %",
 ];
 
 /// Writes the report workbook: a Summary sheet, a History sheet of simulated and measured
@@ -251,6 +283,7 @@ fn report_workbook(results: &[CaseResult]) -> Result<Workbook, XlsxError> {
             (11, Some(x.hot_day_change_pct), &one),
             (12, Some(x.max_mach), &Format::new().set_num_format("0.00")),
             (13, Some(x.impact_range_m), &none),
+            (14, Some(x.no_pressure_term_change_pct), &one),
         ];
         for (col, v, f) in cells {
             if let Some(v) = v {
