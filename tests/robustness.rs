@@ -1,7 +1,9 @@
 //! No panic on any file: deterministic mutations of real inputs through every parser must give
 //! `Ok` or an error, never a panic (a seed for the fuzzing the roadmap asks for).
 
-use skyaero::convert::{parse_drag_csv, parse_eng, parse_rse, parse_thrust_csv, DragOptions};
+use skyaero::convert::{
+    parse_drag_csv, parse_eng, parse_rse, parse_thrust_csv, DragOptions, ThrustUnits,
+};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// A small deterministic generator (64-bit LCG) so failures reproduce.
@@ -81,7 +83,14 @@ fn text_parsers_never_panic_on_mutated_files() {
             no_panic(what, case, || match what {
                 "eng" => drop(parse_eng(&text, "x.eng")),
                 "rse" => drop(parse_rse(&text, "x.rse")),
-                "thrust csv" => drop(parse_thrust_csv(&text, "x.csv")),
+                "thrust csv" => {
+                    drop(parse_thrust_csv(&text, "x.csv", &ThrustUnits::default()));
+                    drop(parse_thrust_csv(
+                        &text,
+                        "x.csv",
+                        &ThrustUnits::SECONDS_NEWTONS,
+                    ));
+                }
                 "drag csv" => drop(parse_drag_csv(&text, "x.csv", &DragOptions::default())),
                 _ => drop(skyaero::Deck::from_json(&text)),
             });
