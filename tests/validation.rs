@@ -265,6 +265,13 @@ fn flight_case(f: &Value) -> (Deck, Case) {
         drag.points.len()
     ));
     notes.extend(drag.warnings.iter().map(|w| format!("Drag converter: {w}")));
+    notes.push(format!(
+        "Thrust is the curve as sea-level thrust with A_e = {:.5} ft² from the notebook's nozzle \
+         radius, so model §5 adds (p0 − p)·A_e at the site's altitude; RocketPy flies the curve \
+         as given. The notebooks' radii are not reliable exit areas; `skyaero validate` reports \
+         the apogee without that term.",
+        exit_area_ft2
+    ));
     if let Some(k) = f
         .pointer("/drag/multipliers/factor")
         .and_then(Value::as_f64)

@@ -2,7 +2,7 @@
 
 use anyhow::{bail, Context, Result};
 use calamine::{open_workbook_auto, Data, Reader};
-use rust_xlsxwriter::{Format, Workbook, XlsxError};
+use rust_xlsxwriter::{Format, FormatAlign, Workbook, XlsxError};
 use std::path::Path;
 
 /// The sheet of a validation workbook that holds the case's reference data.
@@ -82,8 +82,9 @@ const LOG_ALTITUDE: &str = "Log altitude AGL, m";
 pub fn add_case_sheet(wb: &mut Workbook, case: &Case) -> Result<(), XlsxError> {
     let ws = wb.add_worksheet();
     ws.set_name(CASE_SHEET)?;
-    let bold = Format::new().set_bold();
-    let wrap = Format::new().set_text_wrap();
+    ws.set_landscape().set_print_fit_to_pages(1, 0);
+    let bold = Format::new().set_bold().set_align(FormatAlign::Top);
+    let wrap = Format::new().set_text_wrap().set_align(FormatAlign::Top);
     ws.set_column_width(0, 32)?;
     ws.set_column_width(1, 90)?;
     ws.set_column_width(3, 12)?;
@@ -114,6 +115,10 @@ pub fn add_case_sheet(wb: &mut Workbook, case: &Case) -> Result<(), XlsxError> {
         let label = if i == 0 { NOTES } else { "" };
         ws.write_string_with_format(row, 0, label, &bold)?;
         ws.write_string_with_format(row, 1, note, &wrap)?;
+        // Row heights of wrapped text are not recomputed on opening: about 100 characters fit
+        // a line of the 90-wide column, 15 points each.
+        let lines = note.chars().count().div_ceil(100).max(1);
+        ws.set_row_height(row, 15.0 * lines as f64)?;
         row += 1;
     }
     if !case.log.is_empty() {
