@@ -143,7 +143,8 @@ pub fn read_case(path: &Path) -> Result<Case> {
             path.display()
         )
     })?;
-    let cell = |r: usize, c: usize| range.get((r, c));
+    // Absolute positions (A1 is (0, 0)), whatever cell the used range starts at.
+    let cell = |r: usize, c: u32| u32::try_from(r).ok().and_then(|r| range.get_value((r, c)));
     let text = |d: Option<&Data>| match d {
         Some(Data::String(s)) => s.clone(),
         Some(Data::Empty) | None => String::new(),
@@ -173,7 +174,8 @@ pub fn read_case(path: &Path) -> Result<Case> {
         log: Vec::new(),
     };
     let mut in_notes = false;
-    for r in 0..range.height() {
+    let last_row = range.end().map_or(0, |(r, _)| r as usize);
+    for r in 0..=last_row {
         let label = text(cell(r, 0));
         let value = cell(r, 1);
         in_notes = label == NOTES || (in_notes && label.is_empty());
