@@ -668,3 +668,25 @@ fn skyaero_validate_writes_the_report_the_table_and_the_plot() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("no validation workbooks"));
 }
+
+#[test]
+fn a_workbook_without_a_validation_sheet_is_refused_by_name() {
+    let e =
+        skyaero::validation::read_case(Path::new("samples/manual-single-stage.xlsx")).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("no \"Validation\" sheet: not a validation workbook"),
+        "{e}"
+    );
+    // A flight case must state its measured apogee.
+    let mut wb = input_workbook(&rx450()).unwrap();
+    let mut case = rx450_case().1;
+    case.kind = CaseKind::Flight;
+    case.measured_apogee_agl_m = None;
+    add_case_sheet(&mut wb, &case).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("x.xlsx");
+    wb.save(&path).unwrap();
+    let e = skyaero::validation::read_case(&path).unwrap_err();
+    assert!(e.to_string().contains("a flight case needs"), "{e}");
+}
