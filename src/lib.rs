@@ -30,6 +30,7 @@ mod label;
 pub mod physics;
 mod report;
 mod sim;
+pub mod validation;
 pub mod workbook;
 
 pub use deck::{Deck, DeckError};
