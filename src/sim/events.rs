@@ -1,6 +1,11 @@
 //! Recording the flight as it is flown: Solution rows at the print interval and at events, the
 //! critical events, maxima, and SKYAERO's own apogee and impact estimates for VBA-compatible
 //! mode (model §7, S9–S10).
+//!
+//! `max_q` and `max_mach` are the ascent's (lift-off to apogee): the values SKYAERO users size
+//! structures and pick drag tables with. A descent that exceeds them (a ballistic body falling
+//! into denser air) is reported as well, as `max_q_descent` / `max_mach_descent`, so a table
+//! never hides either.
 
 use super::flight::{CriticalEvent, EventPoint, Flight, PhaseSummary, SolutionRow, StageDerived};
 use super::model::{Config, Eval, Model, State, H, VX, VZ, X};
@@ -49,6 +54,9 @@ pub struct Recorder {
     impact: Option<CriticalEvent>,
     max_q: Option<Moment>,
     max_mach: Option<Moment>,
+    /// The maxima up to the highest apogee, taken when that apogee is recorded.
+    ascent_max_q: Option<Moment>,
+    ascent_max_mach: Option<Moment>,
     print_interval_s: f64,
     next_print_s: f64,
     print_count: u64,
@@ -70,6 +78,8 @@ impl Recorder {
             impact: None,
             max_q: None,
             max_mach: None,
+            ascent_max_q: None,
+            ascent_max_mach: None,
             print_interval_s: p,
             next_print_s: 0.0,
             print_count: 0,
@@ -105,14 +115,21 @@ impl Recorder {
     /// Record the apogee located inside a step (precise mode); the highest apogee wins.
     pub fn apogee(&mut self, model: &Model, cfg: &Config, t: f64, y: &State) {
         let ev = self.snapshot("apogee", model, cfg, t, y);
-        if self
+        let highest = self
             .apogee
             .as_ref()
-            .is_none_or(|a| ev.altitude_ft > a.altitude_ft)
-        {
-            self.apogee = Some(ev);
-        }
+            .is_none_or(|a| ev.altitude_ft > a.altitude_ft);
         self.row(model, cfg, t, y, true);
+        if highest {
+            self.apogee = Some(ev);
+            self.close_ascent();
+        }
+    }
+
+    /// The ascent ends at the highest apogee: its maxima are the running maxima now.
+    fn close_ascent(&mut self) {
+        self.ascent_max_q = self.max_q;
+        self.ascent_max_mach = self.max_mach;
     }
 
     /// SKYAERO's apogee estimate from the last row before Vz changes sign (S9):
@@ -147,6 +164,7 @@ impl Recorder {
             .is_none_or(|a| ev.altitude_ft > a.altitude_ft)
         {
             self.apogee = Some(ev);
+            self.close_ascent();
         }
     }
 
@@ -225,8 +243,19 @@ impl Recorder {
         lsim: f64,
         phases: Vec<PhaseSummary>,
     ) -> Flight {
-        // Max q and max Mach are found at step ends between print times: give them their rows.
-        for m in [self.max_q, self.max_mach].into_iter().flatten() {
+        // Without an apogee the whole flight is the ascent.
+        let ascent_q = self.ascent_max_q.or(self.max_q);
+        let ascent_mach = self.ascent_max_mach.or(self.max_mach);
+        let beyond = |whole: Option<Moment>, ascent: Option<Moment>, value: fn(&Eval) -> f64| {
+            whole.filter(|w| ascent.is_some_and(|a| value(&w.e) > value(&a.e)))
+        };
+        let descent_q = beyond(self.max_q, ascent_q, |e| e.dynamic_pressure_psf);
+        let descent_mach = beyond(self.max_mach, ascent_mach, |e| e.mach);
+        // The maxima are found at step ends between print times: give them their rows.
+        for m in [ascent_q, ascent_mach, descent_q, descent_mach]
+            .into_iter()
+            .flatten()
+        {
             let at = self.rows.partition_point(|r| r.talo_s <= m.t);
             if !self.rows.iter().any(|r| r.talo_s == m.t) {
                 self.rows.insert(at, solution_row(m.phase, m.t, &m.y, &m.e));
@@ -237,8 +266,10 @@ impl Recorder {
             .extend(super::derived::cached_differences(deck, &derived));
         let mut events = std::mem::take(&mut self.events);
         events.extend(self.apogee.clone());
-        events.extend(self.max_q.map(|m| m.event("max_q")));
-        events.extend(self.max_mach.map(|m| m.event("max_mach")));
+        events.extend(ascent_q.map(|m| m.event("max_q")));
+        events.extend(ascent_mach.map(|m| m.event("max_mach")));
+        events.extend(descent_q.map(|m| m.event("max_q_descent")));
+        events.extend(descent_mach.map(|m| m.event("max_mach_descent")));
         events.extend(self.impact.clone());
         events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
         let point = |e: &Option<CriticalEvent>| {

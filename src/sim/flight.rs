@@ -167,7 +167,8 @@ impl Quantity {
 pub struct CriticalEvent {
     /// Stable event name: `liftoff`, `launcher_exit`, `ignition_N`, `burnout_N`,
     /// `separation_N`, `pre_ignition_chute`, `apogee`, `drogue_deploy`, `main_deploy`, `max_q`,
-    /// `max_mach`, `impact`.
+    /// `max_mach` (both lift-off to apogee), `max_q_descent`, `max_mach_descent` (only when the
+    /// descent exceeds the ascent's), `impact`.
     pub event: String,
     /// TALO, s.
     pub time_s: f64,

@@ -6,8 +6,9 @@
 use super::write::CHART_DATA_SHEET;
 use crate::sim::Quantity;
 use rust_xlsxwriter::{
-    Chart, ChartAxisLabelPosition, ChartFormat, ChartLegendPosition, ChartLine, ChartLineDashType,
-    ChartType, ColNum, RowNum, Workbook, Worksheet, XlsxError,
+    Chart, ChartAxisLabelPosition, ChartDataLabel, ChartDataLabelPosition, ChartFont, ChartFormat,
+    ChartLegendPosition, ChartLine, ChartLineDashType, ChartMarker, ChartMarkerType,
+    ChartSolidFill, ChartType, ColNum, RowNum, Workbook, Worksheet, XlsxError,
 };
 
 /// Name of the sheet holding the charts.
@@ -28,8 +29,43 @@ pub const CHART_DATA_COLUMNS: [Quantity; 11] = [
     Quantity::WindSimulated,
 ];
 
+/// The event-marker table of `Chart Data`: event name, then these columns, one row per marked
+/// event. It sits right of the history, below the sheet's note.
+pub const MARKER_COLUMNS: [Quantity; 4] = [
+    Quantity::Talo,
+    Quantity::Altitude,
+    Quantity::Range,
+    Quantity::Velocity,
+];
+/// Header row of the marker table (its data follows).
+pub const MARKER_HEADER_ROW: RowNum = 2;
+/// Column of the marker table's event names (the quantities follow).
+pub const MARKER_FIRST_COL: ColNum = CHART_DATA_COLUMNS.len() as ColNum + 1;
+
+/// Whether an event gets a marker on the altitude and velocity charts: the moments a user
+/// reads a trajectory by (launcher exit, burnouts, separations, apogee, chute openings,
+/// impact). Lift-off and ignition sit on launcher exit; the maxima have their own rows.
+pub fn is_marked(event: &str) -> bool {
+    let staged = |prefix: &str| {
+        event
+            .strip_prefix(prefix)
+            .is_some_and(|n| n.parse::<u8>().is_ok())
+    };
+    staged("burnout_")
+        || staged("separation_")
+        || matches!(
+            event,
+            "launcher_exit"
+                | "apogee"
+                | "pre_ignition_chute"
+                | "drogue_deploy"
+                | "main_deploy"
+                | "impact"
+        )
+}
+
 /// Where the charts find their data on `Chart Data` (data from row 1, below the header).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ChartData {
     /// Number of data rows.
     pub rows: RowNum,
@@ -41,6 +77,11 @@ pub struct ChartData {
     pub apogee_time_s: f64,
     /// Whether any wind was flown; the wind chart says so when not.
     pub has_wind: bool,
+    /// Whether a descent maximum (`max_q_descent`) is reported: the q chart then covers the
+    /// whole flight, as the table does.
+    pub q_beyond_ascent: bool,
+    /// The marked events, in the order of the marker table's rows: their data labels.
+    pub markers: Vec<String>,
 }
 
 /// One curve: x and y columns, whether it uses the secondary y axis, and a dashed line (so a
@@ -72,6 +113,9 @@ enum Span {
     /// Lift-off to apogee: where q, thrust and drag matter and where the finite-inertia wind
     /// correction applies (model §8); over the whole flight the burn would be a sliver.
     Ascent,
+    /// The ascent, or the whole flight when a maximum lies on the descent, so the chart shows
+    /// every maximum the Critical Events table reports.
+    Maxima,
 }
 
 /// One chart: its title, axis titles (with units) and curves.
@@ -82,6 +126,8 @@ struct Plot {
     y2_title: Option<&'static str>,
     curves: &'static [Curve],
     span: Span,
+    /// The event markers' (x, y), when the chart carries them.
+    markers: Option<(Quantity, Quantity)>,
 }
 
 impl Plot {
@@ -125,6 +171,7 @@ const PLOTS: [Plot; 7] = [
         y2_title: None,
         curves: &[altitude_vs(Quantity::Range)],
         span: Span::Flight,
+        markers: Some((Quantity::Range, Quantity::Altitude)),
     },
     Plot {
         title: "Altitude vs time",
@@ -133,6 +180,7 @@ const PLOTS: [Plot; 7] = [
         y2_title: None,
         curves: &[vs_time(Quantity::Altitude)],
         span: Span::Flight,
+        markers: Some((Quantity::Talo, Quantity::Altitude)),
     },
     Plot {
         title: "Velocity and Mach vs time",
@@ -149,6 +197,7 @@ const PLOTS: [Plot; 7] = [
             },
         ],
         span: Span::Flight,
+        markers: Some((Quantity::Talo, Quantity::Velocity)),
     },
     Plot {
         title: "Acceleration vs time",
@@ -157,25 +206,28 @@ const PLOTS: [Plot; 7] = [
         y2_title: None,
         curves: &[vs_time(Quantity::Acceleration)],
         span: Span::Flight,
+        markers: None,
     },
     Plot {
-        title: "Dynamic pressure vs time (ascent)",
+        title: "Dynamic pressure vs time",
         x_title: "TALO, s",
         y_title: "Dynamic pressure, lbf/ft²",
         y2_title: None,
         curves: &[vs_time(Quantity::DynamicPressure)],
-        span: Span::Ascent,
+        span: Span::Maxima,
+        markers: None,
     },
     Plot {
-        title: "Thrust and drag vs time (ascent)",
+        title: "Thrust and drag vs time",
         x_title: "TALO, s",
         y_title: "Force, lbf",
         y2_title: None,
         curves: &[vs_time(Quantity::Thrust), vs_time(Quantity::Drag)],
         span: Span::Ascent,
+        markers: None,
     },
     Plot {
-        title: "Physical vs simulated wind (ascent)",
+        title: "Physical vs simulated wind",
         x_title: "Wind, ft/s",
         y_title: "Altitude, ft",
         y2_title: None,
@@ -189,6 +241,7 @@ const PLOTS: [Plot; 7] = [
             },
         ],
         span: Span::Ascent,
+        markers: None,
     },
 ];
 
@@ -196,9 +249,11 @@ const PLOTS: [Plot; 7] = [
 /// small enough that two rows of two fit a landscape A4 or Letter page at about 80 %.
 const CHART_WIDTH: u32 = 576;
 const CHART_HEIGHT: u32 = 350;
-/// Gaps between charts, px.
+/// Gaps between charts, px. The vertical gap is two rows, so a page break can fall in its
+/// middle with a clear row on either side (a frame anchored on the break row bleeds onto the
+/// page above in LibreOffice).
 const GAP_X: u32 = 32;
-const GAP_Y: u32 = 20;
+const GAP_Y: u32 = 2 * CELL_HEIGHT;
 /// Space above the first row of charts for the sheet's title, px.
 const TOP: u32 = 40;
 /// Default cell size, px (Excel's 8.43-character column, 15-point row).
@@ -254,7 +309,7 @@ fn set_print_layout(ws: &mut Worksheet) -> Result<(), XlsxError> {
     let grid_rows = PLOTS.len().div_ceil(PER_ROW);
     let breaks: Vec<RowNum> = (ROWS_PER_PAGE..grid_rows)
         .step_by(ROWS_PER_PAGE)
-        .map(|r| position(r * PER_ROW).1 / CELL_HEIGHT)
+        .map(|r| (position(r * PER_ROW).1 - GAP_Y / 2) / CELL_HEIGHT)
         .collect();
     let (right, bottom) = (
         position(PER_ROW - 1).0 + CHART_WIDTH,
@@ -281,9 +336,11 @@ fn column(q: Quantity) -> Result<ColNum, XlsxError> {
 /// One straight-line scatter chart (no markers), with a legend only when it has several curves.
 fn build_chart(plot: &Plot, data: &ChartData) -> Result<Chart, XlsxError> {
     let mut chart = Chart::new(ChartType::ScatterStraight);
-    let (last_row, end_s) = match plot.span {
-        Span::Flight => (data.rows, data.end_time_s),
-        Span::Ascent => (data.ascent_rows.max(1), data.apogee_time_s),
+    let ascent = is_ascent(plot.span, data);
+    let (last_row, end_s) = if ascent {
+        (data.ascent_rows.max(1), data.apogee_time_s)
+    } else {
+        (data.rows, data.end_time_s)
     };
     for curve in plot.curves {
         let (x, y) = (column(curve.x)?, column(curve.y)?);
@@ -299,6 +356,9 @@ fn build_chart(plot: &Plot, data: &ChartData) -> Result<Chart, XlsxError> {
             .set_values((CHART_DATA_SHEET, 1, y, last_row, y))
             .set_secondary_axis(curve.secondary)
             .set_format(ChartFormat::new().set_line(&line));
+    }
+    if let Some((x, y)) = plot.markers.filter(|_| !data.markers.is_empty()) {
+        add_markers(&mut chart, data, x, y)?;
     }
     chart.title().set_name(title(plot, data).as_str());
     chart.set_width(CHART_WIDTH).set_height(CHART_HEIGHT);
@@ -322,20 +382,87 @@ fn build_chart(plot: &Plot, data: &ChartData) -> Result<Chart, XlsxError> {
     }
     if plot.curves.len() > 1 {
         chart.legend().set_position(ChartLegendPosition::Bottom);
+        if plot.markers.is_some() && !data.markers.is_empty() {
+            // The markers explain themselves by their labels.
+            chart.legend().delete_entries(&[plot.curves.len()]);
+        }
     } else {
         chart.legend().set_hidden();
     }
     Ok(chart)
 }
 
-/// The chart title; the wind chart says when the run flew no wind, since its curves then lie
-/// on the altitude axis.
-fn title(plot: &Plot, data: &ChartData) -> String {
-    if plot.is_wind_plot() && !data.has_wind {
-        format!("{}: no wind flown", plot.title)
-    } else {
-        plot.title.to_string()
+/// Whether a chart plots the ascent only.
+fn is_ascent(span: Span, data: &ChartData) -> bool {
+    match span {
+        Span::Flight => false,
+        Span::Ascent => true,
+        Span::Maxima => !data.q_beyond_ascent,
     }
+}
+
+/// The event markers: a series of diamonds without a line, one per row of the marker table,
+/// each labelled with its event name (the names of the Critical Events sheet and the JSON).
+fn add_markers(
+    chart: &mut Chart,
+    data: &ChartData,
+    x: Quantity,
+    y: Quantity,
+) -> Result<(), XlsxError> {
+    let col = |q: Quantity| {
+        MARKER_COLUMNS
+            .iter()
+            .position(|c| *c == q)
+            .map(|k| MARKER_FIRST_COL + 1 + k as ColNum)
+            .ok_or_else(|| {
+                XlsxError::ParameterError(format!("{} has no marker column", q.header()))
+            })
+    };
+    let (xc, yc) = (col(x)?, col(y)?);
+    let first = MARKER_HEADER_ROW + 1;
+    let last = MARKER_HEADER_ROW + data.markers.len() as RowNum;
+    let labels: Vec<ChartDataLabel> = data
+        .markers
+        .iter()
+        .map(|name| {
+            ChartDataLabel::new()
+                .set_value(name.as_str())
+                .set_position(ChartDataLabelPosition::Right)
+                .set_font(ChartFont::new().set_size(7))
+                .to_custom()
+        })
+        .collect();
+    chart
+        .add_series()
+        .set_name("Critical events")
+        .set_categories((CHART_DATA_SHEET, first, xc, last, xc))
+        .set_values((CHART_DATA_SHEET, first, yc, last, yc))
+        .set_format(ChartFormat::new().set_no_line())
+        .set_marker(
+            ChartMarker::new()
+                .set_type(ChartMarkerType::Diamond)
+                .set_size(6)
+                .set_format(
+                    ChartFormat::new()
+                        .set_solid_fill(ChartSolidFill::new().set_color("#C00000"))
+                        .set_no_line(),
+                ),
+        )
+        .set_custom_data_labels(&labels);
+    Ok(())
+}
+
+/// The chart title: "(ascent)" when it ends at apogee; the wind chart says when the run flew
+/// no wind, since its curves then lie on the altitude axis.
+fn title(plot: &Plot, data: &ChartData) -> String {
+    let mut t = plot.title.to_string();
+    if is_ascent(plot.span, data) {
+        t.push_str(" (ascent)");
+    }
+    if plot.is_wind_plot() && !data.has_wind {
+        t.push_str(": no wind flown");
+    }
+    t
 }
 
 #[cfg(test)]
@@ -364,6 +491,45 @@ mod tests {
     }
 
     #[test]
+    fn page_breaks_fall_between_charts_with_a_clear_row_each_side() {
+        let grid_rows = PLOTS.len().div_ceil(PER_ROW);
+        for r in (ROWS_PER_PAGE..grid_rows).step_by(ROWS_PER_PAGE) {
+            let brk = (position(r * PER_ROW).1 - GAP_Y / 2) / CELL_HEIGHT;
+            let above_bottom = position((r - 1) * PER_ROW).1 + CHART_HEIGHT;
+            let below_top = position(r * PER_ROW).1;
+            // The break row starts the next page: the chart above ends at least a row before
+            // it, the chart below starts at least a row after it.
+            assert!(above_bottom <= (brk - 1) * CELL_HEIGHT, "row {r}");
+            assert!(below_top >= (brk + 1) * CELL_HEIGHT, "row {r}");
+        }
+    }
+
+    #[test]
+    fn marked_events_are_the_ones_a_trajectory_is_read_by() {
+        for e in [
+            "launcher_exit",
+            "burnout_2",
+            "separation_1",
+            "apogee",
+            "drogue_deploy",
+            "main_deploy",
+            "pre_ignition_chute",
+            "impact",
+        ] {
+            assert!(is_marked(e), "{e}");
+        }
+        for e in [
+            "liftoff",
+            "ignition_1",
+            "max_q",
+            "max_mach_descent",
+            "burnout_x",
+        ] {
+            assert!(!is_marked(e), "{e}");
+        }
+    }
+
+    #[test]
     fn an_empty_flight_gets_a_note_and_no_charts() {
         let mut wb = Workbook::new();
         let data = ChartData {
@@ -372,6 +538,8 @@ mod tests {
             end_time_s: f64::NAN,
             apogee_time_s: f64::NAN,
             has_wind: false,
+            q_beyond_ascent: false,
+            markers: Vec::new(),
         };
         add_charts_sheet(&mut wb, &data).unwrap();
         assert!(wb.save_to_buffer().is_ok());

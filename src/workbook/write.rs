@@ -9,7 +9,10 @@
 //! most of the save). Excel has no NaN or infinity, so a non-finite value (an event that did not
 //! happen) is written as an empty cell.
 
-use super::charts::{self, ChartData, CHART_DATA_COLUMNS};
+use super::charts::{
+    self, is_marked, ChartData, CHART_DATA_COLUMNS, MARKER_COLUMNS, MARKER_FIRST_COL,
+    MARKER_HEADER_ROW,
+};
 use crate::deck::{Deck, EventMode};
 use crate::sim::{
     CriticalEvent, EventPoint, Flight, PhaseSummary, Quantity, SolutionRow, SOLUTION_COLUMNS,
@@ -291,8 +294,14 @@ pub fn describe_event(name: &str) -> String {
         "apogee" => "Apogee: the vertical velocity changes sign",
         "drogue_deploy" => "Drogue parachute deploys",
         "main_deploy" => "Main parachute deploys (the drogue stays attached)",
-        "max_q" => "Maximum dynamic pressure",
-        "max_mach" => "Maximum Mach number",
+        "max_q" => "Maximum dynamic pressure of the ascent (lift-off to apogee)",
+        "max_mach" => "Maximum Mach number of the ascent (lift-off to apogee)",
+        "max_q_descent" => {
+            "Maximum dynamic pressure of the flight, on the descent: above the ascent's"
+        }
+        "max_mach_descent" => {
+            "Maximum Mach number of the flight, on the descent: above the ascent's"
+        }
         "impact" => "Impact: the altitude returns to the desired impact altitude",
         other => other,
     }
@@ -709,13 +718,40 @@ fn write_chart_data(
         kept.len(),
         flight.rows.len()
     );
-    ws.write_string_with_format(
-        0,
-        CHART_DATA_COLUMNS.len() as ColNum + 1,
-        note,
-        &styles.note,
-    )?;
+    ws.write_string_with_format(0, MARKER_FIRST_COL, note, &styles.note)?;
+    write_markers(ws, &flight.events, styles)?;
     ws.set_freeze_panes(1, 1)?;
+    ws.set_repeat_rows(0, 0)?;
+    ws.set_print_area(
+        0,
+        0,
+        kept.len() as RowNum,
+        CHART_DATA_COLUMNS.len() as ColNum - 1,
+    )?;
+    ws.set_landscape();
+    ws.set_print_fit_to_pages(1, 0);
+    Ok(())
+}
+
+/// The event-marker table the altitude and velocity charts plot: one row per marked event.
+fn write_markers(
+    ws: &mut Worksheet,
+    events: &[CriticalEvent],
+    styles: &Styles,
+) -> Result<(), XlsxError> {
+    let headers = std::iter::once("Event marker").chain(MARKER_COLUMNS.iter().map(|q| q.header()));
+    write_headers(ws, MARKER_HEADER_ROW, MARKER_FIRST_COL, headers, styles)?;
+    ws.set_column_width(MARKER_FIRST_COL, 18)?;
+    let marked = events.iter().filter(|e| is_marked(&e.event));
+    for (r, e) in marked.enumerate() {
+        let row = MARKER_HEADER_ROW + 1 + r as RowNum;
+        ws.write_string(row, MARKER_FIRST_COL, &e.event)?;
+        let values = [e.time_s, e.altitude_ft, e.range_ft, e.velocity_fps];
+        for (k, (q, v)) in MARKER_COLUMNS.iter().zip(values).enumerate() {
+            let c = MARKER_FIRST_COL + 1 + k as ColNum;
+            put_fmt(ws, row, c, v, &num(q.num_format()))?;
+        }
+    }
     Ok(())
 }
 
@@ -776,6 +812,13 @@ fn chart_data(flight: &Flight, kept: &[usize]) -> ChartData {
             end_time_s
         },
         has_wind: flight.rows.iter().any(|r| r.wind_physical_fps != 0.0),
+        q_beyond_ascent: flight.event("max_q_descent").is_some(),
+        markers: flight
+            .events
+            .iter()
+            .filter(|e| is_marked(&e.event))
+            .map(|e| e.event.clone())
+            .collect(),
     }
 }
 
