@@ -128,7 +128,8 @@ fn a_planted_difference_is_found_at_its_talo_and_column() {
         .find(|d| d.column == "altitude_ft")
         .unwrap();
     assert!(!alt.ok, "{}", c.render());
-    assert_eq!(alt.at_row, "Solution!A304");
+    // The differing cell itself: Altitude is their column G.
+    assert_eq!(alt.at_cell, "Solution!G304");
     let mut deck = manual_single_stage();
     deck.options.event_mode = EventMode::VbaCompatible;
     deck.options.print_interval_s = 0.05;
@@ -179,4 +180,22 @@ fn our_own_vba_compatible_output_compares_within_tolerance() {
     assert!(c.events.len() >= 8, "{}", c.render());
     let c = compare_workbook(&out, Some(&out), 1e-12).unwrap();
     assert!(c.ok, "{}", c.render());
+}
+
+#[test]
+fn events_are_named_as_everywhere_else_and_no_value_reads_minus_zero() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("vba.xlsx");
+    // Their range a hair longer: ours − theirs is −1e-7 ft, which rounds to zero.
+    vba_workbook(&p, |_, c, x| if c == 4 { x + 1e-7 } else { x });
+    let c = compare_workbook(&p, None, 1e-3).unwrap();
+    let names: Vec<&str> = c.events.iter().map(|e| e.event.as_str()).collect();
+    assert_eq!(names, ["launcher_exit", "burnout_1", "apogee", "impact"]);
+    let text = c.render();
+    for word in text.split_whitespace() {
+        let digits = word.trim_start_matches('-');
+        let zero = !digits.is_empty() && digits.chars().all(|ch| ch == '0' || ch == '.');
+        assert!(!(word.starts_with('-') && zero), "{word:?} in\n{text}");
+    }
+    assert!(text.contains("launcher_exit") && !text.contains("launcherexit"));
 }

@@ -36,10 +36,11 @@ pub fn run(args: Args) -> Result<()> {
     let mut warnings = read.warnings.clone();
     warnings.extend(skyaero::sim::cached_differences(&read.deck, &derived));
     if args.json {
+        let deck = serde_json::to_value(&read.deck)?;
         let inputs: Vec<_> = read
             .found
             .iter()
-            .map(|f| serde_json::json!({"key": f.key, "label": f.label, "cell": f.cell, "value": f.value}))
+            .map(|f| serde_json::json!({"key": f.key, "label": f.label, "cell": f.cell, "value": typed(&deck, &f.key, &f.value)}))
             .collect();
         let doc = serde_json::json!({"inputs": inputs, "derived": derived, "warnings": warnings});
         writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
@@ -64,4 +65,18 @@ pub fn run(args: Args) -> Result<()> {
         writeln!(out, "warning: {w}")?;
     }
     Ok(())
+}
+
+/// A found input's value as JSON of its type: the deck's own number, boolean or text at the
+/// input's key (`initial.altitude_ft` → 1898.0), `false` for an option the workbook leaves
+/// FALSE, and the reader's description ("27 rows") for a table.
+fn typed(deck: &serde_json::Value, key: &str, shown: &str) -> serde_json::Value {
+    use serde_json::Value;
+    let pointer = format!("/{}", key.replace('.', "/").replace('[', "/").replace(']', ""));
+    match deck.pointer(&pointer) {
+        Some(v @ (Value::Number(_) | Value::Bool(_) | Value::String(_))) => v.clone(),
+        Some(Value::Array(_) | Value::Object(_)) => Value::String(shown.to_string()),
+        Some(Value::Null) | None if shown == "FALSE" => Value::Bool(false),
+        _ => Value::String(shown.to_string()),
+    }
 }

@@ -77,14 +77,41 @@ pub struct History {
     pub talo_s: Vec<f64>,
     /// The columns present, with one value per row (NaN where a cell was empty).
     pub columns: Vec<(Column, Vec<f64>)>,
-    /// Where each row came from, for messages (e.g. "Solution!A12").
-    pub row_labels: Vec<String>,
+    /// Where the values are, for messages that name the cell (`Solution!H301`).
+    pub cells: SheetCells,
+}
+
+/// Where a history's values sit on its sheet.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SheetCells {
+    /// The sheet's name.
+    pub sheet: String,
+    /// Each row's 1-based number on the sheet.
+    pub rows: Vec<usize>,
+    /// Each column's letters on the sheet.
+    pub columns: Vec<(Column, String)>,
+}
+
+impl SheetCells {
+    /// `Sheet!H301` for column `c` of history row `i`; the sheet and row alone when the
+    /// column's letters are unknown.
+    pub fn cell(&self, c: Column, i: usize) -> String {
+        let letters = self
+            .columns
+            .iter()
+            .find(|(k, _)| *k == c)
+            .map_or("", |(_, l)| l.as_str());
+        match self.rows.get(i) {
+            Some(r) => format!("{}!{letters}{r}", self.sheet),
+            None => String::new(),
+        }
+    }
 }
 
 /// One critical event: name (normalised) and its time, altitude and range.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct EventValues {
-    /// Normalised event name (`apogee`, `burnout1`, …).
+    /// Event name, as every output spells it (`apogee`, `burnout_1`, …).
     pub name: String,
     /// TALO, s.
     pub time_s: f64,
@@ -95,16 +122,23 @@ pub struct EventValues {
 }
 
 impl History {
-    /// Our flight as a history.
+    /// Our flight as a history, with the cells our Solution sheet puts its values in (the
+    /// header in row 1, a column per [`SOLUTION_COLUMNS`] entry).
     pub fn from_flight(flight: &Flight) -> History {
         History {
             talo_s: flight.rows.iter().map(|r| r.talo_s).collect(),
             columns: compared_columns()
                 .map(|c| (c, flight.rows.iter().map(|r| c.value(r)).collect()))
                 .collect(),
-            row_labels: (0..flight.rows.len())
-                .map(|i| format!("row {}", i + 1))
-                .collect(),
+            cells: SheetCells {
+                sheet: "Solution".into(),
+                rows: (0..flight.rows.len()).map(|i| i + 2).collect(),
+                columns: SOLUTION_COLUMNS
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &c)| (c, super::sheet::column_letters(k)))
+                    .collect(),
+            },
         }
     }
 
@@ -162,7 +196,7 @@ pub fn events_of(flight: &Flight) -> Vec<EventValues> {
         .events
         .iter()
         .map(|e| EventValues {
-            name: normalise(&e.event),
+            name: e.event.clone(),
             time_s: e.time_s,
             altitude_ft: e.altitude_ft,
             range_ft: e.range_ft,
@@ -200,7 +234,7 @@ mod tests {
                 (Column::Altitude, vec![0.0, 10.0, 12.0, 20.0]),
                 (Column::Phase, vec![3.0, 3.0, 4.0, 4.0]),
             ],
-            row_labels: vec![],
+            cells: SheetCells::default(),
         };
         assert_eq!(h.value_at(Column::Altitude, 1.0, Some(4.0), 0), Some(12.0));
         assert_eq!(h.value_at(Column::Altitude, 1.0, Some(3.0), 1), Some(10.0));

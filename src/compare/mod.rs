@@ -24,8 +24,8 @@ pub struct ColumnDiff {
     pub max_rel: f64,
     /// TALO of the largest relative difference, s.
     pub at_talo_s: f64,
-    /// Where that row sits in their sheet (e.g. `Solution!A123`).
-    pub at_row: String,
+    /// Their cell that differs most (e.g. `Solution!H301`).
+    pub at_cell: String,
     /// Theirs and ours there.
     pub theirs: f64,
     /// Ours there.
@@ -37,7 +37,7 @@ pub struct ColumnDiff {
 /// One event compared.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct EventDiff {
-    /// Normalised event name.
+    /// Event name, as every output spells it (`burnout_1`).
     pub event: String,
     /// Ours − theirs: TALO, s.
     pub dt_s: f64,
@@ -154,7 +154,7 @@ fn column_diff(theirs: &History, ours: &History, c: Column, tol: f64) -> Option<
                 max_abs: 0.0,
                 max_rel: rel,
                 at_talo_s: t,
-                at_row: theirs.row_labels.get(i).cloned().unwrap_or_default(),
+                at_cell: theirs.cells.cell(c, i),
                 theirs: v,
                 ours: o,
                 ok: true,
@@ -177,15 +177,15 @@ impl Comparison {
         );
         for c in &self.columns {
             s.push_str(&format!(
-                "{:<22} {:>6} {:>12.5} {:>10.2e} {:>11.4} {:>14.6} {:>14.6}  {}{}\n",
+                "{:<22} {:>6} {:>12} {:>10.2e} {:>11} {:>14} {:>14}  {}{}\n",
                 c.column,
                 c.rows_compared,
-                c.max_abs,
+                fixed(c.max_abs, 5),
                 c.max_rel,
-                c.at_talo_s,
-                c.theirs,
-                c.ours,
-                c.at_row,
+                fixed(c.at_talo_s, 4),
+                fixed(c.theirs, 6),
+                fixed(c.ours, 6),
+                c.at_cell,
                 if c.ok { "" } else { "  OUTSIDE TOLERANCE" }
             ));
         }
@@ -195,11 +195,11 @@ impl Comparison {
         ));
         for e in &self.events {
             s.push_str(&format!(
-                "{:<18} {:>12.5} {:>14.4} {:>12.4}{}\n",
+                "{:<18} {:>12} {:>14} {:>12}{}\n",
                 e.event,
-                e.dt_s,
-                e.daltitude_ft,
-                e.drange_ft,
+                fixed(e.dt_s, 5),
+                fixed(e.daltitude_ft, 4),
+                fixed(e.drange_ft, 4),
                 if e.ok { "" } else { "  OUTSIDE TOLERANCE" }
             ));
         }
@@ -212,8 +212,13 @@ impl Comparison {
                 "derived constant", "theirs", "ours"
             ));
             for d in &self.derived {
-                let theirs = d.theirs.map_or("—".to_string(), |v| format!("{v:.6}"));
-                s.push_str(&format!("{:<34} {:>18} {:>18.6}\n", d.key, theirs, d.ours));
+                let theirs = d.theirs.map_or("—".to_string(), |v| fixed(v, 6));
+                s.push_str(&format!(
+                    "{:<34} {:>18} {:>18}\n",
+                    d.key,
+                    theirs,
+                    fixed(d.ours, 6)
+                ));
             }
         }
         s.push_str(&format!(
@@ -229,16 +234,39 @@ impl Comparison {
     }
 }
 
+/// `v` with `decimals` decimals, without the sign of a value that rounds to zero: a
+/// difference of −0.00001 reads "0.0000", not "-0.0000".
+pub fn fixed(v: f64, decimals: usize) -> String {
+    let text = format!("{v:.decimals$}");
+    match text.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => text,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn values_that_round_to_zero_have_no_sign() {
+        assert_eq!(fixed(-0.00001, 4), "0.0000");
+        assert_eq!(fixed(-0.0, 2), "0.00");
+        assert_eq!(fixed(-0.00005, 4), "-0.0001");
+        assert_eq!(fixed(-12.5, 1), "-12.5");
+        assert_eq!(fixed(f64::NAN, 3), "NaN");
+    }
 
     fn hist(alt: Vec<f64>) -> History {
         let n = alt.len();
         History {
             talo_s: (0..n).map(|i| i as f64 * 0.1).collect(),
             columns: vec![(Column::Altitude, alt), (Column::Range, vec![5.0; n])],
-            row_labels: (0..n).map(|i| format!("Solution!A{}", i + 2)).collect(),
+            cells: history::SheetCells {
+                sheet: "Solution".into(),
+                rows: (0..n).map(|i| i + 2).collect(),
+                columns: vec![(Column::Altitude, "H".into()), (Column::Range, "F".into())],
+            },
         }
     }
 
@@ -256,7 +284,7 @@ mod tests {
             .unwrap();
         assert!(!alt.ok);
         assert!((alt.at_talo_s - 0.2).abs() < 1e-12);
-        assert_eq!(alt.at_row, "Solution!A4");
+        assert_eq!(alt.at_cell, "Solution!H4");
         assert!((alt.max_abs - 1.0).abs() < 1e-12);
         assert!(
             c.columns

@@ -3,7 +3,7 @@
 //! row without a TALO. The values at critical events are found by their names anywhere on the
 //! sheet (SKYAERO puts them at the far right).
 
-use super::history::{is_talo_header, normalise, Column, EventValues, History};
+use super::history::{is_talo_header, normalise, Column, EventValues, History, SheetCells};
 use calamine::{Data, Range};
 
 /// A cell as a number: numbers, and numbers stored as text.
@@ -79,8 +79,17 @@ pub fn read_history(range: &Range<Data>, sheet: &str) -> Result<History, String>
         )
     })?;
     let (height, _) = range.get_size();
+    let (r0, c0) = range.start().unwrap_or((0, 0));
     let mut h = History {
         columns: cols.iter().map(|&(_, c)| (c, Vec::new())).collect(),
+        cells: SheetCells {
+            sheet: sheet.to_string(),
+            rows: Vec::new(),
+            columns: cols
+                .iter()
+                .map(|&(c, k)| (k, column_letters(c + c0 as usize)))
+                .collect(),
+        },
         ..History::default()
     };
     for r in hr + 1..height {
@@ -88,8 +97,7 @@ pub fn read_history(range: &Range<Data>, sheet: &str) -> Result<History, String>
             break;
         };
         h.talo_s.push(t);
-        h.row_labels
-            .push(format!("{sheet}!{}", address(range, r, tc)));
+        h.cells.rows.push(r + r0 as usize + 1);
         for (k, &(c, _)) in cols.iter().enumerate() {
             h.columns[k]
                 .1
@@ -110,27 +118,31 @@ pub fn read_history(range: &Range<Data>, sheet: &str) -> Result<History, String>
     Ok(h)
 }
 
-/// Normalised event name of a label, if it names a critical event.
+/// The event a label names, in the vocabulary of every other output (`launcher_exit`,
+/// `burnout_2`, `max_q`, …), if it names one.
 fn event_name(label: &str) -> Option<String> {
     let n = normalise(label);
+    // Longer keys first where one starts another (`maxqdescent` before `maxq`).
     let known = [
         ("liftoff", "liftoff"),
-        ("launcherexit", "launcherexit"),
-        ("railexit", "launcherexit"),
-        ("leavelauncher", "launcherexit"),
+        ("launcherexit", "launcher_exit"),
+        ("railexit", "launcher_exit"),
+        ("leavelauncher", "launcher_exit"),
         ("ignition", "ignition"),
         ("burnout", "burnout"),
         ("separation", "separation"),
-        ("preignitionchute", "preignitionchute"),
+        ("preignitionchute", "pre_ignition_chute"),
         ("apogee", "apogee"),
-        ("droguedeploy", "droguedeploy"),
-        ("drogue", "droguedeploy"),
-        ("maindeploy", "maindeploy"),
-        ("main", "maindeploy"),
-        ("maxq", "maxq"),
-        ("maximumdynamicpressure", "maxq"),
-        ("maxmach", "maxmach"),
-        ("maximummach", "maxmach"),
+        ("droguedeploy", "drogue_deploy"),
+        ("drogue", "drogue_deploy"),
+        ("maindeploy", "main_deploy"),
+        ("main", "main_deploy"),
+        ("maxqdescent", "max_q_descent"),
+        ("maxq", "max_q"),
+        ("maximumdynamicpressure", "max_q"),
+        ("maxmachdescent", "max_mach_descent"),
+        ("maxmach", "max_mach"),
+        ("maximummach", "max_mach"),
         ("impact", "impact"),
     ];
     for (key, name) in known {
@@ -142,7 +154,7 @@ fn event_name(label: &str) -> Option<String> {
                 .collect();
             let staged = matches!(name, "ignition" | "burnout" | "separation");
             return Some(if staged {
-                format!("{name}{}", if digits.is_empty() { "1" } else { &digits })
+                format!("{name}_{}", if digits.is_empty() { "1" } else { &digits })
             } else {
                 name.to_string()
             });
@@ -224,11 +236,14 @@ mod tests {
     #[test]
     fn event_labels() {
         assert_eq!(event_name("Apogee").as_deref(), Some("apogee"));
-        assert_eq!(event_name("burnout_1").as_deref(), Some("burnout1"));
+        assert_eq!(event_name("burnout_1").as_deref(), Some("burnout_1"));
         assert_eq!(event_name("Stage 2 Burnout"), None);
-        assert_eq!(event_name("Burnout 2").as_deref(), Some("burnout2"));
-        assert_eq!(event_name("Launcher Exit").as_deref(), Some("launcherexit"));
-        assert_eq!(event_name("max_q").as_deref(), Some("maxq"));
+        assert_eq!(event_name("Burnout 2").as_deref(), Some("burnout_2"));
+        assert_eq!(event_name("Launcher Exit").as_deref(), Some("launcher_exit"));
+        assert_eq!(event_name("max_q").as_deref(), Some("max_q"));
+        assert_eq!(event_name("max_q_descent").as_deref(), Some("max_q_descent"));
+        assert_eq!(event_name("Maximum Mach").as_deref(), Some("max_mach"));
+        assert_eq!(event_name("Drogue").as_deref(), Some("drogue_deploy"));
         assert_eq!(event_name("Mach"), None);
     }
 }

@@ -54,7 +54,7 @@ pub fn add_comparison_sheet(wb: &mut Workbook, c: &Comparison) -> Result<(), Xls
         num(ws, r, 4, d.at_talo_s, &g)?;
         num(ws, r, 5, d.theirs, &g)?;
         num(ws, r, 6, d.ours, &g)?;
-        ws.write_string(r, 7, &d.at_row)?;
+        ws.write_string(r, 7, &d.at_cell)?;
         if d.ok {
             ws.write_boolean(r, 8, true)?;
         } else {
