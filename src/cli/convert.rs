@@ -102,7 +102,7 @@ fn thrust(a: ThrustArgs) -> Result<()> {
         None => read_thrust_file(&a.file)?,
     };
     let curve = select_motor(curves, a.motor.as_deref())?;
-    report_motor(&curve);
+    report_motor(&curve, a.vacuum);
     let Some(into) = &a.target.into else {
         std::io::stdout()
             .lock()
@@ -186,39 +186,44 @@ fn drag(a: DragArgs) -> Result<()> {
     write_deck(&output, &[&a.file, into], &deck, stage, "drag")
 }
 
-/// The motor's facts as the file states them and as the table integrates them.
-fn report_motor(c: &ThrustCurve) {
+/// The motor's facts as the file states them and as the table integrates them; the impulse
+/// says which thrust the table is (the run's Critical Events integrate the vacuum thrust).
+fn report_motor(c: &ThrustCurve, vacuum: bool) {
     let i = c.integrated();
     let s = &c.stated;
     let show = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.3}"));
     eprintln!("motor {}", c.motor_name);
-    eprintln!("  {:<28} {:>14} {:>14}", "", "file states", "table gives");
+    eprintln!("  {:<30} {:>14} {:>14}", "", "file states", "table gives");
     eprintln!(
-        "  {:<28} {:>14} {:>14.3}",
-        "total impulse, lbf·s",
+        "  {:<30} {:>14} {:>14.3}",
+        if vacuum {
+            "vacuum total impulse, lbf·s"
+        } else {
+            "sea-level total impulse, lbf·s"
+        },
         show(s.total_impulse_lbf_s),
         i.total_impulse_lbf_s
     );
     eprintln!(
-        "  {:<28} {:>14} {:>14.3}",
+        "  {:<30} {:>14} {:>14.3}",
         "burn time, s",
         show(s.burn_time_s),
         i.burn_time_s
     );
     eprintln!(
-        "  {:<28} {:>14} {:>14.3}",
+        "  {:<30} {:>14} {:>14.3}",
         "average thrust, lbf",
         show(s.average_thrust_lbf),
         i.average_thrust_lbf
     );
     eprintln!(
-        "  {:<28} {:>14} {:>14.3}",
+        "  {:<30} {:>14} {:>14.3}",
         "peak thrust, lbf",
         show(s.peak_thrust_lbf),
         i.peak_thrust_lbf
     );
     eprintln!(
-        "  {:<28} {:>14} {:>14}",
+        "  {:<30} {:>14} {:>14}",
         "propellant weight, lb",
         show(s.propellant_weight_lb),
         "—"
