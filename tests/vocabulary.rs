@@ -90,11 +90,23 @@ fn event_names_are_the_same_in_json_sheets_and_compare() {
     let c = skyaero::compare::workbook::compare_workbook(&out, Some(&out), 1e-9).unwrap();
     let mut compared: Vec<String> = c.events.iter().map(|e| e.event.clone()).collect();
     compared.sort();
-    for name in ["ignition_1", "burnout_1", "separation_1", "launcher_exit", "max_q"] {
-        assert!(json_names.iter().any(|n| n == name), "{name} in {json_names:?}");
+    for name in [
+        "ignition_1",
+        "burnout_1",
+        "separation_1",
+        "launcher_exit",
+        "max_q",
+    ] {
+        assert!(
+            json_names.iter().any(|n| n == name),
+            "{name} in {json_names:?}"
+        );
         assert!(compared.iter().any(|n| n == name), "{name} in {compared:?}");
     }
-    assert!(compared.iter().all(|n| json_names.contains(n)), "{compared:?}");
+    assert!(
+        compared.iter().all(|n| json_names.contains(n)),
+        "{compared:?}"
+    );
 }
 
 #[test]
@@ -102,7 +114,12 @@ fn impulse_totals_say_vacuum_or_sea_level() {
     // The Critical Events sheet integrates the vacuum thrust; `convert` the table as given.
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("m.xlsx");
-    let o = skyaero(&["run", "samples/manual-single-stage.xlsx", "-o", out.to_str().unwrap()]);
+    let o = skyaero(&[
+        "run",
+        "samples/manual-single-stage.xlsx",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
     assert!(o.status.success());
     let mut xlsx: Xlsx<_> = open_workbook(&out).unwrap();
     let sheet = xlsx.worksheet_range("Critical Events").unwrap();
@@ -117,7 +134,15 @@ fn impulse_totals_say_vacuum_or_sea_level() {
     let lines: Vec<&str> = report.lines().filter(|l| l.contains("impulse")).collect();
     assert!(!lines.is_empty(), "{report}");
     assert!(lines.iter().all(|l| l.contains("sea-level")), "{lines:?}");
-    let o = skyaero(&["convert", "thrust", "samples/motors/AeroTech_K1000T.eng", "--vacuum"]);
+    let o = skyaero(&[
+        "convert",
+        "thrust",
+        "samples/motors/AeroTech_K1000T.eng",
+        "--vacuum",
+    ]);
     let report = String::from_utf8_lossy(&o.stderr).to_lowercase();
-    assert!(report.lines().filter(|l| l.contains("impulse")).all(|l| l.contains("vacuum")));
+    assert!(report
+        .lines()
+        .filter(|l| l.contains("impulse"))
+        .all(|l| l.contains("vacuum")));
 }

@@ -115,6 +115,12 @@ fn thrust(a: ThrustArgs) -> Result<()> {
         .deck;
     let s = stage_mut(&mut deck, stage)?;
     s.thrust = curve.points.clone();
+    if s.motor_name != curve.motor_name {
+        eprintln!(
+            "stage {stage} motor name: \"{}\" → \"{}\"",
+            s.motor_name, curve.motor_name
+        );
+    }
     s.motor_name = curve.motor_name.clone();
     s.thrust_is_vacuum = a.vacuum;
     if let Some(wp) = curve.stated.propellant_weight_lb {
@@ -125,6 +131,14 @@ fn thrust(a: ThrustArgs) -> Result<()> {
                 s.propellant_weight_lb
             );
         }
+    }
+    let burn = curve.points.last().map_or(0.0, |p| p.time_s);
+    if let Some((phase, old, new)) = skyaero::sim::checks::fit_powered_phase(&mut deck, stage, burn)
+    {
+        eprintln!(
+            "phase {phase} duration: {old:.3} s → {new:.3} s, so burnout_{stage} falls at the new \
+             motor's burn time ({burn:.3} s); later phases keep their durations"
+        );
     }
     write_deck(&output, &[&a.file, into], &deck, stage, "thrust")
 }

@@ -72,7 +72,10 @@ pub fn run(args: Args) -> Result<()> {
 /// FALSE, and the reader's description ("27 rows") for a table.
 fn typed(deck: &serde_json::Value, key: &str, shown: &str) -> serde_json::Value {
     use serde_json::Value;
-    let pointer = format!("/{}", key.replace('.', "/").replace('[', "/").replace(']', ""));
+    let pointer = format!(
+        "/{}",
+        key.replace('.', "/").replace('[', "/").replace(']', "")
+    );
     match deck.pointer(&pointer) {
         Some(v @ (Value::Number(_) | Value::Bool(_) | Value::String(_))) => v.clone(),
         Some(Value::Array(_) | Value::Object(_)) => Value::String(shown.to_string()),

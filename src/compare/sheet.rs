@@ -239,9 +239,15 @@ mod tests {
         assert_eq!(event_name("burnout_1").as_deref(), Some("burnout_1"));
         assert_eq!(event_name("Stage 2 Burnout"), None);
         assert_eq!(event_name("Burnout 2").as_deref(), Some("burnout_2"));
-        assert_eq!(event_name("Launcher Exit").as_deref(), Some("launcher_exit"));
+        assert_eq!(
+            event_name("Launcher Exit").as_deref(),
+            Some("launcher_exit")
+        );
         assert_eq!(event_name("max_q").as_deref(), Some("max_q"));
-        assert_eq!(event_name("max_q_descent").as_deref(), Some("max_q_descent"));
+        assert_eq!(
+            event_name("max_q_descent").as_deref(),
+            Some("max_q_descent")
+        );
         assert_eq!(event_name("Maximum Mach").as_deref(), Some("max_mach"));
         assert_eq!(event_name("Drogue").as_deref(), Some("drogue_deploy"));
         assert_eq!(event_name("Mach"), None);

@@ -7,6 +7,7 @@
 //! The parsers take text and a source name, so they serve files, tests and pasted input alike;
 //! [`read_thrust_file`] and [`read_drag_file`] read from disk.
 
+mod catalogue;
 mod drag;
 mod drag_csv;
 mod eng;
@@ -18,6 +19,7 @@ mod thrust;
 mod thrust_csv;
 mod units;
 
+pub use catalogue::{designations, known_motor, KnownMotor};
 pub use drag::{
     drag_table_csv, power_on_from_power_off, BaseGeometry, CdKind, DragCurve, DragOptions,
     DragPoint,

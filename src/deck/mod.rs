@@ -341,6 +341,10 @@ pub struct Options {
     /// chute opens (model §2); 0 keeps the chute step throughout, as VBA does.
     #[serde(default = "default_fine_window")]
     pub chute_fine_step_time_constants: f64,
+    /// A chute opening at a dynamic pressure above this, lbf/ft², is warned about (issue 10);
+    /// state the chute's rated opening load here.
+    #[serde(default = "default_opening_limit")]
+    pub chute_opening_limit_psf: f64,
 }
 
 fn default_print_interval() -> f64 {
@@ -352,6 +356,11 @@ fn default_max_time() -> f64 {
 fn default_fine_window() -> f64 {
     0.25
 }
+/// 100 lbf/ft² (4.8 kPa): about 290 ft/s at sea level, beyond what sport and most sounding
+/// rocket recovery chutes are rated to open at.
+fn default_opening_limit() -> f64 {
+    100.0
+}
 
 impl Default for Options {
     fn default() -> Self {
@@ -361,6 +370,7 @@ impl Default for Options {
             print_interval_s: default_print_interval(),
             max_time_s: default_max_time(),
             chute_fine_step_time_constants: default_fine_window(),
+            chute_opening_limit_psf: default_opening_limit(),
         }
     }
 }

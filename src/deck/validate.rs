@@ -444,6 +444,11 @@ fn check_options(c: &mut Checker) {
         o.chute_fine_step_time_constants,
         "chute fine-step window (time constants)",
     );
+    c.non_negative(
+        "options.chute_opening_limit_psf",
+        o.chute_opening_limit_psf,
+        "chute opening dynamic-pressure limit (lbf/ft²)",
+    );
 }
 
 #[cfg(test)]

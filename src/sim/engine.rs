@@ -100,7 +100,9 @@ pub fn run(deck: &Deck) -> Result<Flight, RunError> {
             row.end_s = Some(*e);
         }
     }
-    Ok(sim.rec.finish(deck, &sim.model, lsim, phases))
+    let mut flight = sim.rec.finish(deck, &sim.model, lsim, phases);
+    flight.warnings.extend(super::checks::review(deck, &flight));
+    Ok(flight)
 }
 
 /// The simulation launcher length flown (model §8): a given value, the workbook's cached value

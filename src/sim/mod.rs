@@ -1,6 +1,7 @@
 //! The simulation: the phase/event machine, the RK4 stepper and the flight record
 //! (architecture.md). Pure functions of a deck; no I/O.
 
+pub mod checks;
 mod derived;
 mod engine;
 mod events;

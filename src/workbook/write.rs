@@ -605,7 +605,11 @@ fn write_stages(
     write_headers(ws, row + 1, 0, ["Stage", "Motor"], styles)?;
     // The impulse is always the vacuum one (Tvac = T_SL + p0·A_e, model §5), whatever the
     // table holds: the label says so, since `convert` reports the table's own integral.
-    let headers = ["Total vacuum impulse, lbf·s", "Vacuum Isp, s", "Burn time, s"];
+    let headers = [
+        "Total vacuum impulse, lbf·s",
+        "Vacuum Isp, s",
+        "Burn time, s",
+    ];
     write_headers(ws, row + 1, EVENTS_VALUE_COL, headers, styles)?;
     ws.set_row_height(row + 1, 30)?;
     let formats = [num("0.00"), num("0.00"), num("0.000")];

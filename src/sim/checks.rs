@@ -1,0 +1,615 @@
+//! Consistency checks of a run (issue 10: "never silently wrong"): what in a deck disagrees with
+//! itself before it flies, and what in a flight went outside what its deck describes. Each
+//! finding names the cells involved and what to change; they join the flight's warnings, so
+//! the terminal, the Critical Events sheet and the JSON `warnings` all show them.
+//!
+//! Before the flight: the powered phase against its thrust table (the schedule, not the table,
+//! ends the burn, model §7), the title and motor names against the tables, the propellant
+//! weight against the motor file of a motor skyaero knows by name. After it: phases the impact
+//! cut off (a chute that never opened), Mach and altitude beyond the drag and wind tables (their
+//! end values are held, model §6, §9), a descent under a chute faster than the ascent, and a
+//! chute opening above the dynamic-pressure limit.
+
+use super::flight::{CriticalEvent, Flight};
+use crate::convert::{designations, known_motor};
+use crate::deck::{Deck, DeployTrigger, PhaseId, PhaseKind, Stage, WindComponent};
+use crate::physics::atmosphere::SEA_LEVEL_PRESSURE_PSF;
+
+/// One finding: the cells it concerns (`Input!D50`, or a deck field path) and the message,
+/// which names them too.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Finding {
+    /// The cells (or deck fields) involved.
+    pub cells: Vec<String>,
+    /// What is wrong and what to change.
+    pub message: String,
+}
+
+/// A powered phase may outlast its thrust table by this much, s, or this fraction of the burn
+/// time, before the schedule is said to disagree with it (a table's last point is often a
+/// little before the schedule's round number).
+const POWERED_SLACK_S: f64 = 0.1;
+const POWERED_SLACK_FRACTION: f64 = 0.02;
+/// A thrust table whose impulse or burn time differs from the named motor's by more than this
+/// fraction is not that motor.
+const MOTOR_TOLERANCE: f64 = 0.05;
+/// Propellant weight tolerance against a motor file, as `convert` uses.
+const PROPELLANT_TOLERANCE: f64 = 0.01;
+
+/// Every check, before and after the flight, as the flight's warning texts.
+pub fn review(deck: &Deck, flight: &Flight) -> Vec<String> {
+    before_flight(deck)
+        .into_iter()
+        .chain(after_flight(deck, flight))
+        .map(|f| f.message)
+        .collect()
+}
+
+/// The checks of the deck alone.
+pub fn before_flight(deck: &Deck) -> Vec<Finding> {
+    let mut out = Vec::new();
+    for (i, stage) in deck.stages.iter().enumerate() {
+        if stage.has_motor() {
+            out.extend(powered_phase(deck, i, stage));
+            out.extend(named_motor(deck, i, stage));
+        }
+    }
+    out.extend(title_motors(deck));
+    out
+}
+
+/// The checks of the flight against its deck.
+pub fn after_flight(deck: &Deck, flight: &Flight) -> Vec<Finding> {
+    let mut out = Vec::new();
+    out.extend(cut_off_phases(deck, flight));
+    out.extend(drag_ranges(deck, flight));
+    out.extend(wind_range(deck, flight));
+    out.extend(chute_descent(deck, flight));
+    out.extend(chute_openings(deck, flight));
+    out
+}
+
+/// The powered phase of stage `i` (0-based) and the phases whose durations make its schedule
+/// from ignition: the launcher phase counts for stage 1 (model §7).
+fn powered_phases(i: usize) -> (PhaseId, Vec<PhaseId>) {
+    match i {
+        0 => (PhaseId(4), vec![PhaseId(3), PhaseId(4)]),
+        1 => (PhaseId(7), vec![PhaseId(7)]),
+        _ => (PhaseId(10), vec![PhaseId(10)]),
+    }
+}
+
+/// The last enabled phase runs until impact whatever its duration.
+fn last_enabled(deck: &Deck) -> Option<PhaseId> {
+    PhaseId::all().filter(|&p| deck.phase(p).enabled).last()
+}
+
+/// The cell a deck field came from (`Input!D50`), or the field path for a deck without origins.
+fn cell_of(deck: &Deck, field: &str) -> String {
+    let origin = deck.origin_of(field);
+    match origin.split_once(" (") {
+        Some((cell, _)) => cell.to_string(),
+        None => origin,
+    }
+}
+
+fn duration_cell(deck: &Deck, p: PhaseId) -> String {
+    cell_of(deck, &format!("phases[{}].duration_s", p.index()))
+}
+
+fn stage_cell(deck: &Deck, i: usize, field: &str) -> String {
+    cell_of(deck, &format!("stages[{i}].{field}"))
+}
+
+/// Trapezoidal impulse of a thrust table between two times from ignition, lbf·s.
+fn table_impulse(stage: &Stage, from: f64, to: f64) -> f64 {
+    stage
+        .thrust
+        .windows(2)
+        .map(|w| {
+            let (a, b) = (w[0], w[1]);
+            let (lo, hi) = (a.time_s.max(from), b.time_s.min(to));
+            if hi <= lo || b.time_s <= a.time_s {
+                return 0.0;
+            }
+            let at = |t: f64| {
+                a.thrust_lbf
+                    + (b.thrust_lbf - a.thrust_lbf) * (t - a.time_s) / (b.time_s - a.time_s)
+            };
+            0.5 * (at(lo) + at(hi)) * (hi - lo)
+        })
+        .sum()
+}
+
+/// The burn the schedule gives against the thrust table's length.
+fn powered_phase(deck: &Deck, i: usize, stage: &Stage) -> Option<Finding> {
+    let (powered, counted) = powered_phases(i);
+    if !deck.phase(powered).enabled || last_enabled(deck) == Some(powered) {
+        return None;
+    }
+    let scheduled: f64 = counted
+        .iter()
+        .filter(|&&p| deck.phase(p).enabled)
+        .map(|&p| deck.phase(p).duration_s)
+        .sum();
+    let table_end = stage.thrust.last()?.time_s;
+    let mut cells: Vec<String> = counted
+        .iter()
+        .filter(|&&p| deck.phase(p).enabled)
+        .map(|&p| duration_cell(deck, p))
+        .collect();
+    let table = stage_cell(deck, i, "thrust");
+    cells.push(table.clone());
+    let n = i + 1;
+    let durations = cells[..cells.len() - 1].join(" + ");
+    let message = if scheduled < table_end - 1e-6 {
+        let lost = table_impulse(stage, scheduled, table_end);
+        let total = table_impulse(stage, 0.0, table_end);
+        format!(
+            "stage {n}'s powered phase ends {scheduled:.3} s after ignition ({durations}) but its \
+             thrust table ({table}) runs to {table_end:.3} s: burnout_{n} at {scheduled:.3} s cuts \
+             off {lost:.1} of the table's {total:.1} lbf·s; set the powered duration to \
+             {table_end:.3} s"
+        )
+    } else if scheduled > table_end + POWERED_SLACK_S.max(POWERED_SLACK_FRACTION * table_end) {
+        format!(
+            "stage {n}'s powered phase lasts {scheduled:.3} s from ignition ({durations}) but its \
+             thrust table ({table}) ends at {table_end:.3} s: the motor gives no thrust for the \
+             last {:.3} s, yet burnout_{n} is reported at {scheduled:.3} s after ignition; set the \
+             powered duration to {table_end:.3} s",
+            scheduled - table_end
+        )
+    } else {
+        return None;
+    };
+    Some(Finding { cells, message })
+}
+
+/// A stage whose motor name names a motor skyaero knows: its table and propellant weight
+/// against that motor's file.
+fn named_motor(deck: &Deck, i: usize, stage: &Stage) -> Option<Finding> {
+    let known = known_motor(&stage.motor_name)?;
+    let name_cell = stage_cell(deck, i, "motor_name");
+    let table = stage_cell(deck, i, "thrust");
+    let n = i + 1;
+    let theirs = &known.curve;
+    let their_end = theirs.points.last().map_or(0.0, |p| p.time_s);
+    let mut their_impulse = theirs.integrated().total_impulse_lbf_s;
+    if stage.thrust_is_vacuum {
+        // The file is sea-level thrust; the table vacuum: Tvac = T_SL + p0·A_e (model §5).
+        their_impulse += SEA_LEVEL_PRESSURE_PSF * stage.nozzle_exit_area_ft2 * their_end;
+    }
+    let our_end = stage.thrust.last().map_or(0.0, |p| p.time_s);
+    let our_impulse = table_impulse(stage, 0.0, our_end);
+    let differs = |a: f64, b: f64| (a - b).abs() > MOTOR_TOLERANCE * b.abs();
+    if differs(our_impulse, their_impulse) || differs(our_end, their_end) {
+        return Some(Finding {
+            message: format!(
+                "stage {n}'s thrust table ({table}: {our_impulse:.1} lbf·s over {our_end:.3} s) \
+                 is not the {} its motor name ({name_cell}: \"{}\") names ({their_impulse:.1} \
+                 lbf·s over {their_end:.3} s, {}): change the motor name or the table",
+                theirs.motor_name, stage.motor_name, known.file
+            ),
+            cells: vec![table, name_cell],
+        });
+    }
+    let stated = theirs.stated.propellant_weight_lb?;
+    let wp = stage.propellant_weight_lb;
+    ((wp - stated).abs() > PROPELLANT_TOLERANCE * stated).then(|| {
+        let cell = stage_cell(deck, i, "propellant_weight_lb");
+        Finding {
+            message: format!(
+                "stage {n}'s propellant weight W_p ({cell}) is {wp:.3} lb but the file of the {} \
+                 its motor name ({name_cell}) names ({}) states {stated:.3} lb: the Isp is ∫T dt / W_p and the mass falls by W_p over the \
+                 burn (model §5), so check W_p",
+                theirs.motor_name, known.file
+            ),
+            cells: vec![cell, name_cell],
+        }
+    })
+}
+
+/// A motor the title names that no stage's motor name carries (a motor swapped in, the title
+/// left as it was).
+fn title_motors(deck: &Deck) -> Option<Finding> {
+    let stage_designations: Vec<String> = deck
+        .stages
+        .iter()
+        .flat_map(|s| designations(&s.motor_name))
+        .collect();
+    if stage_designations.is_empty() {
+        return None;
+    }
+    let stale: Vec<String> = designations(&deck.title)
+        .into_iter()
+        .filter(|d| !stage_designations.contains(d))
+        .collect();
+    if stale.is_empty() {
+        return None;
+    }
+    let title = cell_of(deck, "title");
+    let motors: Vec<String> = deck
+        .stages
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| !s.motor_name.is_empty())
+        .map(|(i, s)| {
+            format!(
+                "stage {}: \"{}\" ({})",
+                i + 1,
+                s.motor_name,
+                stage_cell(deck, i, "motor_name")
+            )
+        })
+        .collect();
+    let mut cells = vec![title.clone()];
+    cells.extend((0..deck.stages.len()).map(|i| stage_cell(deck, i, "motor_name")));
+    Some(Finding {
+        message: format!(
+            "the title ({title}) names {} but no stage's motor is one ({}): update the title",
+            stale.join(", "),
+            motors.join("; ")
+        ),
+        cells,
+    })
+}
+
+/// What a chute phase's deployment waits for, with the cells that say so.
+fn deployment(deck: &Deck, p: PhaseId, flight: &Flight) -> (String, Vec<String>) {
+    let c = &deck.chutes;
+    let (chute, key, trigger, trigger_key) = match p.kind() {
+        PhaseKind::Drogue => (&c.drogue, "drogue", c.drogue_trigger, "drogue_trigger"),
+        PhaseKind::Main => (&c.main, "main", c.main_trigger, "main_trigger"),
+        _ => (&c.pre_ignition, "pre_ignition", DeployTrigger::Schedule, ""),
+    };
+    match (trigger, chute.deploy_time_s) {
+        (DeployTrigger::Apogee, _) => {
+            let cell = cell_of(deck, &format!("chutes.{trigger_key}.at"));
+            (format!("its apogee trigger ({cell})"), vec![cell])
+        }
+        (DeployTrigger::DescentAltitude { altitude_agl_ft }, _) => {
+            let cell = cell_of(deck, &format!("chutes.{trigger_key}.altitude_agl_ft"));
+            (
+                format!("its trigger at {altitude_agl_ft:.0} ft AGL on descent ({cell})"),
+                vec![cell],
+            )
+        }
+        (DeployTrigger::Schedule, Some(t)) => {
+            let cell = cell_of(deck, &format!("chutes.{key}.deploy_time_s"));
+            (format!("its deployment time {t:.3} s ({cell})"), vec![cell])
+        }
+        (DeployTrigger::Schedule, None) => scheduled_start(deck, p, flight),
+    }
+}
+
+/// When the phase schedule would have started `p`: at the scheduled end of the last phase
+/// flown (its start plus its duration; the powered phase after the launcher from the launcher's
+/// start, model §7), plus the durations of the enabled phases between that never flew.
+fn scheduled_start(deck: &Deck, p: PhaseId, flight: &Flight) -> (String, Vec<String>) {
+    let flown = flight
+        .phases
+        .iter()
+        .filter(|s| s.start_s.is_some() && s.number < p.0)
+        .max_by(|a, b| {
+            a.start_s
+                .unwrap_or(0.0)
+                .total_cmp(&b.start_s.unwrap_or(0.0))
+        });
+    let Some(last) = flown else {
+        return ("its place in the phase schedule".into(), vec![]);
+    };
+    let id = PhaseId(last.number);
+    let mut start = last.start_s.unwrap_or(0.0);
+    let mut cells = vec![duration_cell(deck, id)];
+    let mut duration = deck.phase(id).duration_s;
+    if id == PhaseId(4) && deck.phase(PhaseId(3)).enabled {
+        if let Some(s) = flight
+            .phases
+            .get(PhaseId(3).index())
+            .and_then(|s| s.start_s)
+        {
+            start = s;
+            duration += deck.phase(PhaseId(3)).duration_s;
+            cells.insert(0, duration_cell(deck, PhaseId(3)));
+        }
+    }
+    let mut after = String::new();
+    for q in (id.0 + 1..p.0)
+        .map(PhaseId)
+        .filter(|&q| deck.phase(q).enabled)
+    {
+        duration += deck.phase(q).duration_s;
+        after.push_str(&format!(
+            ", then phase {} for {:.3} s",
+            q.0,
+            deck.phase(q).duration_s
+        ));
+        cells.push(duration_cell(deck, q));
+    }
+    (
+        format!(
+            "its scheduled start at {:.3} s (phase {} from {start:.3} s for {:.3} s{after}; {})",
+            start + duration,
+            id.0,
+            duration - after_total(deck, id, p),
+            cells.join(", ")
+        ),
+        cells,
+    )
+}
+
+/// The durations of the enabled phases strictly between `from` and `to`, s.
+fn after_total(deck: &Deck, from: PhaseId, to: PhaseId) -> f64 {
+    (from.0 + 1..to.0)
+        .map(PhaseId)
+        .filter(|&q| deck.phase(q).enabled)
+        .map(|q| deck.phase(q).duration_s)
+        .sum()
+}
+
+/// Set stage `n`'s (1-based) powered phase so the burn lasts `burn_time_s` from ignition, as
+/// the schedule needs when a new motor goes in (model §7: the schedule, not the table, ends the
+/// powered phase). Returns the phase and its old and new durations, or `None` when the deck has
+/// no such stage or the duration already fits.
+pub fn fit_powered_phase(
+    deck: &mut Deck,
+    n: usize,
+    burn_time_s: f64,
+) -> Option<(PhaseId, f64, f64)> {
+    let (powered, counted) = powered_phases(n.checked_sub(1)?);
+    let before: f64 = counted
+        .iter()
+        .filter(|&&p| p != powered && deck.phase(p).enabled)
+        .map(|&p| deck.phase(p).duration_s)
+        .sum();
+    let setting = deck.phases.get_mut(powered.index())?;
+    let new = (burn_time_s - before).max(0.0);
+    let old = setting.duration_s;
+    ((old - new).abs() > 1e-9).then(|| {
+        setting.duration_s = new;
+        (powered, old, new)
+    })
+}
+
+/// Enabled phases the impact came before: above all, chutes that never opened.
+fn cut_off_phases(deck: &Deck, flight: &Flight) -> Vec<Finding> {
+    let impact = &flight.impact;
+    // Phases a deployment time skipped lie before the last phase flown; only those after it
+    // were cut off by the impact.
+    let Some(last_flown) = flight
+        .phases
+        .iter()
+        .filter(|s| s.start_s.is_some())
+        .map(|s| s.number)
+        .max()
+    else {
+        return Vec::new();
+    };
+    let missed: Vec<PhaseId> = flight
+        .phases
+        .iter()
+        .filter(|s| s.enabled && s.start_s.is_none() && s.number > last_flown)
+        .map(|s| PhaseId(s.number))
+        .collect();
+    let at = format!(
+        "the flight impacted at {:.3} s at {:.1} ft/s",
+        impact.time_s, impact.velocity_fps
+    );
+    let mut out = Vec::new();
+    for &p in missed.iter().filter(|p| p.is_chute()) {
+        let (when, mut cells) = deployment(deck, p, flight);
+        let what = match p.kind() {
+            PhaseKind::Drogue => "drogue parachute",
+            PhaseKind::Main => "main parachute",
+            _ => "pre-ignition parachute",
+        };
+        cells.push(duration_cell(deck, p));
+        out.push(Finding {
+            message: format!(
+                "the {what} never opened: {at}, before {when}; deploy it earlier (or by trigger) \
+                 or check the phase durations"
+            ),
+            cells,
+        });
+    }
+    let others: Vec<PhaseId> = missed.iter().copied().filter(|p| !p.is_chute()).collect();
+    if !others.is_empty() {
+        let names: Vec<String> = others.iter().map(|p| p.to_string()).collect();
+        out.push(Finding {
+            message: format!(
+                "{at}, before enabled phase(s) {} could fly; check the phase durations",
+                names.join(", ")
+            ),
+            cells: others.iter().map(|&p| duration_cell(deck, p)).collect(),
+        });
+    }
+    out
+}
+
+/// The stage flying each Solution row (chute phases keep the stage before them), with the row.
+fn stage_rows(flight: &Flight) -> impl Iterator<Item = (usize, &super::flight::SolutionRow)> {
+    let mut stage = 1;
+    flight.rows.iter().map(move |r| {
+        if let Some(s) = PhaseId(r.phase).stage() {
+            stage = s;
+        }
+        (stage, r)
+    })
+}
+
+/// Mach beyond a stage's drag table: Cd is held at the table's end (model §6).
+fn drag_ranges(deck: &Deck, flight: &Flight) -> Vec<Finding> {
+    let mut out = Vec::new();
+    for (i, stage) in deck.stages.iter().enumerate() {
+        let (Some(first), Some(last)) = (stage.drag.first(), stage.drag.last()) else {
+            continue;
+        };
+        let n = i + 1;
+        let rows = || stage_rows(flight).filter(|(s, _)| *s == n).map(|(_, r)| r);
+        let Some(fastest) = rows().max_by(|a, b| a.mach.total_cmp(&b.mach)) else {
+            continue;
+        };
+        // The tracked maxima are exact (between printed rows).
+        let peak = flight
+            .events
+            .iter()
+            .filter(|e| e.event.starts_with("max_mach") && stage_of(flight, e) == n)
+            .map(|e| (e.mach, e.time_s))
+            .fold((fastest.mach, fastest.talo_s), |m, e| {
+                if e.0 > m.0 {
+                    e
+                } else {
+                    m
+                }
+            });
+        let table = stage_cell(deck, i, "drag");
+        if peak.0 > last.mach + 1e-9 {
+            out.push(Finding {
+                message: format!(
+                    "stage {n} flew to Mach {:.3} (at {:.3} s) but its drag table ({table}) ends \
+                     at Mach {:.3}: Cd {:.4} (its last row) was held for the {:.3} Mach beyond \
+                     it; extend the table",
+                    peak.0,
+                    peak.1,
+                    last.mach,
+                    last.cd_power_on,
+                    peak.0 - last.mach
+                ),
+                cells: vec![table.clone()],
+            });
+        }
+        // Tables that start a little above Mach 0 are normal; a late start is not.
+        let slowest = rows()
+            .filter(|r| r.phase != 3)
+            .map(|r| r.mach)
+            .fold(f64::INFINITY, f64::min);
+        if first.mach > 0.1 && slowest < first.mach - 1e-9 {
+            out.push(Finding {
+                message: format!(
+                    "stage {n} flew at Mach {slowest:.3} but its drag table ({table}) starts at \
+                     Mach {:.3}: Cd {:.4} (its first row) was held for the {:.3} Mach below it; \
+                     extend the table",
+                    first.mach,
+                    first.cd_power_on,
+                    first.mach - slowest
+                ),
+                cells: vec![table],
+            });
+        }
+    }
+    out
+}
+
+/// The stage flying at an event's time.
+fn stage_of(flight: &Flight, e: &CriticalEvent) -> usize {
+    stage_rows(flight)
+        .take_while(|(_, r)| r.talo_s <= e.time_s)
+        .last()
+        .map_or(1, |(s, _)| s)
+}
+
+/// Altitude beyond the wind profile: the end values are held (model §9).
+fn wind_range(deck: &Deck, flight: &Flight) -> Option<Finding> {
+    let w = &deck.wind;
+    if w.component == WindComponent::None {
+        return None;
+    }
+    let top = w.profile.last()?;
+    let agl = flight.apogee.altitude_ft - deck.initial.impact_altitude_ft;
+    (agl > top.altitude_agl_ft + 1e-6).then(|| {
+        let cell = cell_of(deck, "wind.profile");
+        Finding {
+            message: format!(
+                "the flight reached {agl:.0} ft AGL (apogee) but the wind profile ({cell}) ends at \
+                 {:.0} ft: its last row ({:.2} ft/s north, {:.2} ft/s east) was held for the \
+                 {:.0} ft above it; extend the profile",
+                top.altitude_agl_ft,
+                top.north_fps,
+                top.east_fps,
+                agl - top.altitude_agl_ft
+            ),
+            cells: vec![cell],
+        }
+    })
+}
+
+/// The chute a chute phase flies.
+fn chute_key(p: PhaseId) -> &'static str {
+    match p.kind() {
+        PhaseKind::Drogue => "drogue",
+        PhaseKind::Main => "main",
+        _ => "pre_ignition",
+    }
+}
+
+/// A descent under a chute faster than the ascent ever was: the chute is too small, opens too
+/// late, or its Cd or diameter is mistyped.
+fn chute_descent(deck: &Deck, flight: &Flight) -> Option<Finding> {
+    let apogee = flight.apogee.time_s;
+    if !apogee.is_finite() {
+        return None;
+    }
+    let ascent = flight
+        .rows
+        .iter()
+        .filter(|r| r.talo_s <= apogee)
+        .map(|r| r.velocity_fps)
+        .fold(0.0, f64::max);
+    let fastest = flight
+        .rows
+        .iter()
+        .filter(|r| r.talo_s > apogee && PhaseId(r.phase).is_chute())
+        .max_by(|a, b| a.velocity_fps.total_cmp(&b.velocity_fps))?;
+    (fastest.velocity_fps > ascent).then(|| {
+        let key = chute_key(PhaseId(fastest.phase));
+        let cells = vec![
+            cell_of(deck, &format!("chutes.{key}.diameter_ft")),
+            cell_of(deck, &format!("chutes.{key}.cd")),
+        ];
+        Finding {
+            message: format!(
+                "under the {} chute the descent reached {:.1} ft/s at {:.3} s, faster than the \
+                 ascent's maximum {ascent:.1} ft/s: check the chute's diameter and Cd ({}) and \
+                 when it opens",
+                key.replace('_', "-"),
+                fastest.velocity_fps,
+                fastest.talo_s,
+                cells.join(", ")
+            ),
+            cells,
+        }
+    })
+}
+
+/// Chutes opening above the dynamic-pressure limit (`options.chute_opening_limit_psf`).
+fn chute_openings(deck: &Deck, flight: &Flight) -> Vec<Finding> {
+    let limit = deck.options.chute_opening_limit_psf;
+    let limit_cell = cell_of(deck, "options.chute_opening_limit_psf");
+    flight
+        .events
+        .iter()
+        .filter(|e| e.dynamic_pressure_psf > limit)
+        .filter_map(|e| {
+            let phase = match e.event.as_str() {
+                "drogue_deploy" => PhaseId(12),
+                "main_deploy" => PhaseId(13),
+                "pre_ignition_chute" => PhaseId(2),
+                _ => return None,
+            };
+            let (when, mut cells) = deployment(deck, phase, flight);
+            cells.push(limit_cell.clone());
+            Some(Finding {
+                message: format!(
+                    "the {} chute opens at {:.1} lbf/ft² ({:.1} ft/s at {:.3} s, by {when}), above \
+                     the opening limit of {limit:.1} lbf/ft² ({limit_cell}): open it where the \
+                     rocket is slower, or state the chute's rating as the limit",
+                    chute_key(phase).replace('_', "-"),
+                    e.dynamic_pressure_psf,
+                    e.velocity_fps,
+                    e.time_s
+                ),
+                cells,
+            })
+        })
+        .collect()
+}
