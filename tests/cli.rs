@@ -195,10 +195,12 @@ fn convert_thrust_prints_the_table_and_fills_a_stage() {
     let k = skyaero::convert::read_thrust_file(Path::new("samples/motors/AeroTech_K1000T.eng"))
         .unwrap();
     assert_eq!(read.deck.stages[0].thrust, k[0].points);
-    // Everything else is preserved.
+    // The motor name and the powered phase follow the new motor (its burn ends at its last
+    // point, 2.5 s); everything else is preserved.
     let mut expected = skyaero::deck::example::manual_single_stage();
     expected.stages[0].thrust = k[0].points.clone();
     expected.stages[0].motor_name = k[0].motor_name.clone();
+    expected.phases[3].duration_s = k[0].points.last().unwrap().time_s;
     let mut got = read.deck.clone();
     got.origins.clear();
     got.cached.clear();

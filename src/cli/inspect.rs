@@ -32,11 +32,12 @@ pub fn run(args: Args) -> Result<()> {
         writeln!(out, "{}", read.deck.to_json())?;
         return Ok(());
     }
-    let derived = skyaero::sim::derived_constants(&read.deck);
+    let prepared = skyaero::Prepared::unvalidated(read.deck);
+    let derived = prepared.derived();
     let mut warnings = read.warnings.clone();
-    warnings.extend(skyaero::sim::cached_differences(&read.deck, &derived));
+    warnings.extend(prepared.warnings().iter().cloned());
     if args.json {
-        let deck = serde_json::to_value(&read.deck)?;
+        let deck = serde_json::to_value(prepared.deck())?;
         let inputs: Vec<_> = read
             .found
             .iter()
@@ -72,10 +73,7 @@ pub fn run(args: Args) -> Result<()> {
 /// FALSE, and the reader's description ("27 rows") for a table.
 fn typed(deck: &serde_json::Value, key: &str, shown: &str) -> serde_json::Value {
     use serde_json::Value;
-    let pointer = format!(
-        "/{}",
-        key.replace('.', "/").replace('[', "/").replace(']', "")
-    );
+    let pointer = format!("/{}", key.replace(['.', '['], "/").replace(']', ""));
     match deck.pointer(&pointer) {
         Some(v @ (Value::Number(_) | Value::Bool(_) | Value::String(_))) => v.clone(),
         Some(Value::Array(_) | Value::Object(_)) => Value::String(shown.to_string()),

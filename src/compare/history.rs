@@ -196,7 +196,7 @@ pub fn events_of(flight: &Flight) -> Vec<EventValues> {
         .events
         .iter()
         .map(|e| EventValues {
-            name: e.event.clone(),
+            name: e.event.name().to_string(),
             time_s: e.time_s,
             altitude_ft: e.altitude_ft,
             range_ft: e.range_ft,

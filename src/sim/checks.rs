@@ -10,6 +10,7 @@
 //! end values are held, model §6, §9), a descent under a chute faster than the ascent, and a
 //! chute opening above the dynamic-pressure limit.
 
+use super::event::Event;
 use super::flight::{CriticalEvent, Flight};
 use crate::convert::{designations, known_motor};
 use crate::deck::{Deck, DeployTrigger, PhaseId, PhaseKind, Stage, WindComponent};
@@ -36,11 +37,16 @@ const MOTOR_TOLERANCE: f64 = 0.05;
 /// Propellant weight tolerance against a motor file, as `convert` uses.
 const PROPELLANT_TOLERANCE: f64 = 0.01;
 
-/// Every check, before and after the flight, as the flight's warning texts.
-pub fn review(deck: &Deck, flight: &Flight) -> Vec<String> {
-    before_flight(deck)
+/// The checks of the deck as warning texts: part of the prepared run's warnings, so `inspect`
+/// shows them too.
+pub fn deck_warnings(deck: &Deck) -> Vec<String> {
+    before_flight(deck).into_iter().map(|f| f.message).collect()
+}
+
+/// The checks of a flight as warning texts, added to the flight's warnings.
+pub fn flight_warnings(deck: &Deck, flight: &Flight) -> Vec<String> {
+    after_flight(deck, flight)
         .into_iter()
-        .chain(after_flight(deck, flight))
         .map(|f| f.message)
         .collect()
 }
@@ -453,7 +459,8 @@ fn drag_ranges(deck: &Deck, flight: &Flight) -> Vec<Finding> {
         let peak = flight
             .events
             .iter()
-            .filter(|e| e.event.starts_with("max_mach") && stage_of(flight, e) == n)
+            .filter(|e| matches!(e.event, Event::MaxMach | Event::MaxMachDescent))
+            .filter(|e| stage_of(flight, e) == n)
             .map(|e| (e.mach, e.time_s))
             .fold((fastest.mach, fastest.talo_s), |m, e| {
                 if e.0 > m.0 {
@@ -590,10 +597,10 @@ fn chute_openings(deck: &Deck, flight: &Flight) -> Vec<Finding> {
         .iter()
         .filter(|e| e.dynamic_pressure_psf > limit)
         .filter_map(|e| {
-            let phase = match e.event.as_str() {
-                "drogue_deploy" => PhaseId(12),
-                "main_deploy" => PhaseId(13),
-                "pre_ignition_chute" => PhaseId(2),
+            let phase = match e.event {
+                Event::DrogueDeploy => PhaseId(12),
+                Event::MainDeploy => PhaseId(13),
+                Event::PreIgnitionChute => PhaseId(2),
                 _ => return None,
             };
             let (when, mut cells) = deployment(deck, phase, flight);

@@ -3,13 +3,15 @@
 //! `Chart Data` sheet, laid out two to a row on a `Charts` sheet that prints two rows of charts
 //! to a landscape page.
 
-use super::write::CHART_DATA_SHEET;
-use crate::sim::Quantity;
+use crate::sim::{Event, Quantity};
 use rust_xlsxwriter::{
     Chart, ChartAxisLabelPosition, ChartDataLabel, ChartDataLabelPosition, ChartFont, ChartFormat,
     ChartLegendPosition, ChartLine, ChartLineDashType, ChartMarker, ChartMarkerType,
     ChartSolidFill, ChartType, ColNum, RowNum, Workbook, Worksheet, XlsxError,
 };
+
+/// Name of the sheet the charts read from.
+pub const CHART_DATA_SHEET: &str = "Chart Data";
 
 /// Name of the sheet holding the charts.
 pub const CHARTS_SHEET: &str = "Charts";
@@ -45,23 +47,18 @@ pub const MARKER_FIRST_COL: ColNum = CHART_DATA_COLUMNS.len() as ColNum + 1;
 /// Whether an event gets a marker on the altitude and velocity charts: the moments a user
 /// reads a trajectory by (launcher exit, burnouts, separations, apogee, chute openings,
 /// impact). Lift-off and ignition sit on launcher exit; the maxima have their own rows.
-pub fn is_marked(event: &str) -> bool {
-    let staged = |prefix: &str| {
-        event
-            .strip_prefix(prefix)
-            .is_some_and(|n| n.parse::<u8>().is_ok())
-    };
-    staged("burnout_")
-        || staged("separation_")
-        || matches!(
-            event,
-            "launcher_exit"
-                | "apogee"
-                | "pre_ignition_chute"
-                | "drogue_deploy"
-                | "main_deploy"
-                | "impact"
-        )
+pub fn is_marked(event: Event) -> bool {
+    matches!(
+        event,
+        Event::LauncherExit
+            | Event::Burnout(_)
+            | Event::Separation(_)
+            | Event::Apogee
+            | Event::PreIgnitionChute
+            | Event::DrogueDeploy
+            | Event::MainDeploy
+            | Event::Impact
+    )
 }
 
 /// Where the charts find their data on `Chart Data` (data from row 1, below the header).
@@ -506,25 +503,21 @@ mod tests {
 
     #[test]
     fn marked_events_are_the_ones_a_trajectory_is_read_by() {
-        for e in [
-            "launcher_exit",
-            "burnout_2",
-            "separation_1",
-            "apogee",
-            "drogue_deploy",
-            "main_deploy",
-            "pre_ignition_chute",
-            "impact",
-        ] {
+        use Event::*;
+        let marked = [
+            LauncherExit,
+            Burnout(2),
+            Separation(1),
+            Apogee,
+            DrogueDeploy,
+            MainDeploy,
+            PreIgnitionChute,
+            Impact,
+        ];
+        for e in marked {
             assert!(is_marked(e), "{e}");
         }
-        for e in [
-            "liftoff",
-            "ignition_1",
-            "max_q",
-            "max_mach_descent",
-            "burnout_x",
-        ] {
+        for e in [Liftoff, Ignition(1), MaxQ, MaxMachDescent] {
             assert!(!is_marked(e), "{e}");
         }
     }
