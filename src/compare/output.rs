@@ -114,5 +114,6 @@ pub fn add_comparison_sheet(wb: &mut Workbook, c: &Comparison) -> Result<(), Xls
     ws.set_column_width(0, 34)?;
     ws.set_column_range_width(1, 8, 16)?;
     ws.set_freeze_panes(3, 0)?;
+    crate::workbook::print::whole_sheet(ws, true, Some((2, 2)))?;
     Ok(())
 }

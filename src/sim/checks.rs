@@ -205,8 +205,8 @@ fn named_motor(deck: &Deck, i: usize, stage: &Stage) -> Option<Finding> {
         let cell = stage_cell(deck, i, "propellant_weight_lb");
         Finding {
             message: format!(
-                "stage {n}'s propellant weight W_p ({cell}) is {wp:.3} lb but the file of the {} \
-                 its motor name ({name_cell}) names ({}) states {stated:.3} lb: the Isp is ∫T dt / W_p and the mass falls by W_p over the \
+                "stage {n}'s propellant weight W_p ({cell}) is {wp:.3} lb but the motor file of \
+                 the {} named in {name_cell} ({}) states {stated:.3} lb: the Isp is ∫T dt / W_p and the mass falls by W_p over the \
                  burn (model §5), so check W_p",
                 theirs.motor_name, known.file
             ),

@@ -78,7 +78,7 @@ pub struct ChartData {
     /// whole flight, as the table does.
     pub q_beyond_ascent: bool,
     /// The marked events, in the order of the marker table's rows: their data labels.
-    pub markers: Vec<String>,
+    pub markers: Vec<Event>,
 }
 
 /// One curve: x and y columns, whether it uses the secondary y axis, and a dashed line (so a
@@ -379,10 +379,6 @@ fn build_chart(plot: &Plot, data: &ChartData) -> Result<Chart, XlsxError> {
     }
     if plot.curves.len() > 1 {
         chart.legend().set_position(ChartLegendPosition::Bottom);
-        if plot.markers.is_some() && !data.markers.is_empty() {
-            // The markers explain themselves by their labels.
-            chart.legend().delete_entries(&[plot.curves.len()]);
-        }
     } else {
         chart.legend().set_hidden();
     }
@@ -421,10 +417,10 @@ fn add_markers(
     let labels: Vec<ChartDataLabel> = data
         .markers
         .iter()
-        .map(|name| {
+        .map(|&event| {
             ChartDataLabel::new()
-                .set_value(name.as_str())
-                .set_position(ChartDataLabelPosition::Right)
+                .set_value(event.name())
+                .set_position(label_position(event))
                 .set_font(ChartFont::new().set_size(7))
                 .to_custom()
         })
@@ -447,6 +443,17 @@ fn add_markers(
         )
         .set_custom_data_labels(&labels);
     Ok(())
+}
+
+/// Where an event's label goes, so the labels of events that fall close together (launcher
+/// exit by the lift-off point, the drogue by apogee) do not overprint each other.
+fn label_position(event: Event) -> ChartDataLabelPosition {
+    match event {
+        Event::LauncherExit | Event::Apogee => ChartDataLabelPosition::Above,
+        Event::Separation(_) | Event::PreIgnitionChute => ChartDataLabelPosition::Below,
+        Event::Impact => ChartDataLabelPosition::Left,
+        _ => ChartDataLabelPosition::Right,
+    }
 }
 
 /// The chart title: "(ascent)" when it ends at apogee; the wind chart says when the run flew

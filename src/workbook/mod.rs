@@ -5,6 +5,7 @@
 pub mod atomic;
 pub mod charts;
 pub mod layout;
+pub mod print;
 pub mod range;
 pub mod read;
 pub mod template;

@@ -52,9 +52,11 @@ pub fn add_input_sheets(wb: &mut Workbook, deck: &Deck) -> Result<(), XlsxError>
     let ws = wb.add_worksheet();
     ws.set_name(&l.sheet)?;
     plan.write_input(ws)?;
+    super::print::input_sheet(ws, l)?;
     let ws = wb.add_worksheet();
     ws.set_name(&l.launcher_angles.sheet)?;
-    write_launcher_angles(ws, l, &prepared)
+    write_launcher_angles(ws, l, &prepared)?;
+    super::print::whole_sheet(ws, true, None)
 }
 
 /// A workbook holding only a deck's Input sheets, with fixed document properties so the file
@@ -687,7 +689,15 @@ fn write_launcher_angles(
         ws.set_column_width(c, *w)?;
     }
     ws.write_string_with_format(0, 0, &la.title, &class_format(l, Class::Title))?;
-    ws.write_string_with_format(1, 0, &la.guidance, &class_format(l, Class::Guidance))?;
+    // The guidance is a paragraph: wrapped across the sheet's columns, its row tall enough.
+    let last = la.widths.len().saturating_sub(1) as u16;
+    let per_line: f64 = la.widths.iter().sum::<f64>() * 0.95;
+    let lines = (la.guidance.chars().count() as f64 / per_line)
+        .ceil()
+        .max(1.0);
+    let wrapped = class_format(l, Class::Guidance).set_text_wrap();
+    ws.merge_range(1, 0, 1, last, &la.guidance, &wrapped)?;
+    ws.set_row_height(1, 15.0 * lines)?;
     write_headers(ws, l, la.cross_at, &la.cross_groups, &la.cross_headers)?;
     write_headers(
         ws,

@@ -13,6 +13,7 @@ use super::charts::{
     self, is_marked, ChartData, CHART_DATA_COLUMNS, CHART_DATA_SHEET, MARKER_COLUMNS,
     MARKER_FIRST_COL, MARKER_HEADER_ROW,
 };
+use super::print;
 use crate::deck::{Deck, EventMode};
 use crate::sim::{
     CriticalEvent, Event, EventPoint, Flight, PhaseSummary, Quantity, SolutionRow, SOLUTION_COLUMNS,
@@ -115,6 +116,9 @@ struct Styles {
     section: Format,
     header: Format,
     note: Format,
+    /// Long texts (warnings, notes) wrapped across the sheet.
+    wrapped: Format,
+    wrapped_note: Format,
 }
 
 impl Styles {
@@ -134,6 +138,12 @@ impl Styles {
             note: Format::new()
                 .set_italic()
                 .set_font_color(Color::RGB(0x59_5959)),
+            wrapped: Format::new().set_text_wrap().set_align(FormatAlign::Top),
+            wrapped_note: Format::new()
+                .set_italic()
+                .set_font_color(Color::RGB(0x59_5959))
+                .set_text_wrap()
+                .set_align(FormatAlign::Top),
         }
     }
 }
@@ -238,11 +248,9 @@ fn write_solution(ws: &mut Worksheet, flight: &Flight, styles: &Styles) -> Resul
         styles,
     )?;
     ws.set_freeze_panes(1, 1)?;
-    ws.set_repeat_rows(0, 0)?;
     let last_col = SOLUTION_COLUMNS.len() as ColNum - 1;
     ws.set_print_area(0, 0, flight.rows.len() as RowNum, last_col)?;
-    ws.set_landscape();
-    ws.set_print_fit_to_pages(1, 0);
+    print::whole_sheet(ws, true, Some((0, 0)))?;
     Ok(())
 }
 
@@ -332,15 +340,19 @@ fn write_events_sheet(
         format!("SKYAERO results: {}", deck.title)
     };
     ws.write_string_with_format(0, 0, title, &styles.title)?;
-    ws.write_string_with_format(1, 0, event_mode_note(flight.event_mode), &styles.note)?;
+    write_wrapped(
+        ws,
+        1,
+        event_mode_note(flight.event_mode),
+        &styles.wrapped_note,
+    )?;
     let mut row = write_events_table(ws, 3, &flight.events, styles)?;
     row = write_apogee_impact(ws, row + 1, &flight.apogee, &flight.impact, styles)?;
     row = write_coriolis(ws, row + 1, flight, styles)?;
     row = write_derived(ws, row + 1, deck, flight, styles)?;
     row = write_stages(ws, row + 1, deck, flight, styles)?;
     write_warnings(ws, row + 1, &flight.warnings, styles)?;
-    ws.set_landscape();
-    ws.set_print_fit_to_pages(1, 0);
+    print::whole_sheet(ws, true, None)?;
     Ok(())
 }
 
@@ -356,6 +368,24 @@ fn event_mode_note(mode: EventMode) -> &'static str {
              and impact estimates (model §7)."
         }
     }
+}
+
+/// A long text across the Critical Events sheet's columns, wrapped, its row as tall as its
+/// lines (Excel does not grow merged rows by itself).
+fn write_wrapped(
+    ws: &mut Worksheet,
+    row: RowNum,
+    text: &str,
+    format: &Format,
+) -> Result<(), XlsxError> {
+    let last = EVENTS_SHEET_WIDTHS.len() as ColNum - 1;
+    // Characters per line: the columns' width in characters; proportional text is narrower
+    // than the digit widths that count, so this errs towards a spare line.
+    let per_line: f64 = EVENTS_SHEET_WIDTHS.iter().sum::<f64>() * 0.95;
+    let lines = (text.chars().count() as f64 / per_line).ceil().max(1.0);
+    ws.merge_range(row, 0, row, last, text, format)?;
+    ws.set_row_height(row, 15.0 * lines)?;
+    Ok(())
 }
 
 /// A section title in SKYAERO's orange, across the sheet's used columns.
@@ -485,13 +515,13 @@ fn write_coriolis(
         ),
     ];
     let next = write_labelled(ws, row + 1, &values, styles)?;
-    ws.write_string_with_format(
+    write_wrapped(
+        ws,
         next,
-        0,
         "Off-line corrections (model §10, slide S38): a regular perturbation of a drag-free \
          parabola through this apogee and impact. They are not applied to the Solution; add them \
          to the nominal apogee and impact.",
-        &styles.note,
+        &styles.wrapped_note,
     )?;
     Ok(next + 1)
 }
@@ -609,7 +639,7 @@ fn write_warnings(
         return Ok(row + 2);
     }
     for (k, w) in warnings.iter().enumerate() {
-        ws.write_string(row + 1 + k as RowNum, 0, w)?;
+        write_wrapped(ws, row + 1 + k as RowNum, w, &styles.wrapped)?;
     }
     Ok(row + 1 + warnings.len() as RowNum)
 }
@@ -671,8 +701,7 @@ fn write_phases(
         put_or_na(ws, r, 7, p.end_s, &time)?;
     }
     ws.set_freeze_panes(PHASES_HEADER_ROW + 1, 0)?;
-    ws.set_landscape();
-    ws.set_print_fit_to_pages(1, 0);
+    print::whole_sheet(ws, true, Some((PHASES_HEADER_ROW, PHASES_HEADER_ROW)))?;
     Ok(())
 }
 
@@ -695,15 +724,13 @@ fn write_chart_data(
     ws.write_string_with_format(0, MARKER_FIRST_COL, note, &styles.note)?;
     write_markers(ws, &flight.events, styles)?;
     ws.set_freeze_panes(1, 1)?;
-    ws.set_repeat_rows(0, 0)?;
     ws.set_print_area(
         0,
         0,
         kept.len() as RowNum,
         CHART_DATA_COLUMNS.len() as ColNum - 1,
     )?;
-    ws.set_landscape();
-    ws.set_print_fit_to_pages(1, 0);
+    print::whole_sheet(ws, true, Some((0, 0)))?;
     Ok(())
 }
 
@@ -790,8 +817,8 @@ fn chart_data(flight: &Flight, kept: &[usize]) -> ChartData {
         markers: flight
             .events
             .iter()
-            .filter(|e| is_marked(e.event))
-            .map(|e| e.event.name().to_string())
+            .map(|e| e.event)
+            .filter(|&e| is_marked(e))
             .collect(),
     }
 }

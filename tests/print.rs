@@ -1,0 +1,151 @@
+//! Print setup (issue 10): every sheet of the output workbook prints one page wide with its
+//! sheet name and page in the margins; the Input sheet's label, value and unit columns print
+//! portrait on at most three pages; long texts are wrapped across their sheet. The pages
+//! themselves are looked at with `scripts/render.sh` (LibreOffice).
+
+use skyaero::deck::example::manual_single_stage;
+use skyaero::workbook::layout::layout;
+use std::io::Read;
+use std::path::Path;
+
+/// The XML of a package part.
+fn part(path: &Path, name: &str) -> String {
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(path).unwrap()).unwrap();
+    let mut xml = String::new();
+    zip.by_name(name).unwrap().read_to_string(&mut xml).unwrap();
+    xml
+}
+
+/// The attribute `name` of the first `<tag …>` in `xml`.
+fn attribute(xml: &str, tag: &str, name: &str) -> Option<String> {
+    let start = xml.find(&format!("<{tag} "))?;
+    let element = &xml[start..start + xml[start..].find('>')?];
+    let at = element.find(&format!(" {name}=\""))? + name.len() + 3;
+    Some(element[at..at + element[at..].find('"')?].to_string())
+}
+
+fn written() -> (tempfile::TempDir, std::path::PathBuf, skyaero::Flight) {
+    let deck = manual_single_stage();
+    let flight = skyaero::run(&deck).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("out.xlsx");
+    skyaero::workbook::write_output(&path, &[], &deck, &flight).unwrap();
+    (dir, path, flight)
+}
+
+#[test]
+fn every_sheet_prints_one_page_wide_with_its_name_and_page() {
+    let (_d, path, _) = written();
+    let workbook = part(&path, "xl/workbook.xml");
+    let sheets = workbook.matches("<sheet ").count();
+    assert_eq!(
+        sheets, 7,
+        "Input, launcher angles, Solution, Critical Events, Phases, Chart Data, Charts"
+    );
+    for k in 1..=sheets {
+        let xml = part(&path, &format!("xl/worksheets/sheet{k}.xml"));
+        assert_eq!(
+            attribute(&xml, "pageSetUpPr", "fitToPage").as_deref(),
+            Some("1"),
+            "sheet {k}"
+        );
+        // fitToWidth defaults to 1 and is then left out.
+        assert!(
+            attribute(&xml, "pageSetup", "fitToWidth").is_none_or(|w| w == "1"),
+            "sheet {k}"
+        );
+        assert!(
+            attribute(&xml, "pageSetup", "orientation").is_some(),
+            "sheet {k}"
+        );
+        if k != sheets {
+            assert!(xml.contains("<oddFooter>"), "sheet {k} has no page number");
+        }
+    }
+}
+
+#[test]
+fn the_input_sheet_prints_label_value_and_unit_on_at_most_three_portrait_pages() {
+    let (_d, path, _) = written();
+    let workbook = part(&path, "xl/workbook.xml");
+    let l = layout();
+    // The main block ends with Figure 12, 13 rows under its header.
+    let last = l.weights.at.row + 13 + 1;
+    assert!(
+        workbook.contains(&format!("Input!$B$1:$D${last}</definedName>")),
+        "{workbook}"
+    );
+    let xml = part(&path, "xl/worksheets/sheet1.xml");
+    assert_eq!(
+        attribute(&xml, "pageSetup", "orientation").as_deref(),
+        Some("portrait")
+    );
+    assert_eq!(
+        attribute(&xml, "pageSetup", "fitToHeight").as_deref(),
+        Some("3")
+    );
+    // Labels in B, values in C, units in D: every scalar row's three cells are in the area.
+    for r in &l.rows {
+        let v = r.value_at();
+        if v.col == 2 {
+            assert!(v.row < last, "{}", r.key);
+        }
+    }
+}
+
+#[test]
+fn long_texts_are_wrapped_across_their_sheet() {
+    let mut deck = manual_single_stage();
+    deck.chutes.drogue.deploy_time_s = Some(5.0);
+    let flight = skyaero::run(&deck).unwrap();
+    assert!(
+        flight.warnings.iter().any(|w| w.len() > 200),
+        "the case needs a long warning"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("out.xlsx");
+    skyaero::workbook::write_output(&path, &[], &deck, &flight).unwrap();
+    // Critical Events (sheet 4): each warning sits in a merged A:J row whose height fits it.
+    let xml = part(&path, "xl/worksheets/sheet4.xml");
+    let styles = part(&path, "xl/styles.xml");
+    assert!(styles.contains("wrapText=\"1\""));
+    let merged: Vec<&str> = xml
+        .split("<mergeCell ref=\"")
+        .skip(1)
+        .filter_map(|s| s.split('"').next())
+        .collect();
+    let mut tall = 0;
+    // The warnings are shared strings: their rows are the merged A:J ranges after "Warnings".
+    let shared = part(&path, "xl/sharedStrings.xml");
+    for w in &flight.warnings {
+        assert!(
+            shared.contains(
+                &w.replace('&', "&amp;")
+                    .replace('<', "&lt;")
+                    .replace('>', "&gt;")
+            ),
+            "{w}"
+        );
+    }
+    for m in &merged {
+        let (a, j) = m.split_once(':').unwrap();
+        if a.starts_with('A') && j.starts_with('J') && a[1..] == j[1..] {
+            let row = &a[1..];
+            let element = xml.split(&format!("<row r=\"{row}\"")).nth(1).unwrap();
+            let height: f64 = attribute(&format!("<row {element}"), "row", "ht")
+                .map_or(15.0, |h| h.parse().unwrap());
+            if height >= 30.0 {
+                tall += 1;
+            }
+        }
+    }
+    let long = flight
+        .warnings
+        .iter()
+        .filter(|w| w.chars().count() > 170)
+        .count();
+    assert!(
+        long > 0 && tall >= long,
+        "{tall} tall merged rows for {long} long warnings"
+    );
+}
