@@ -149,3 +149,22 @@ fn long_texts_are_wrapped_across_their_sheet() {
         "{tall} tall merged rows for {long} long warnings"
     );
 }
+
+#[test]
+fn the_launcher_angles_guidance_is_wrapped_across_the_sheet() {
+    let (_d, path, _) = written();
+    // Sheet 2: the guidance paragraph (row 2) was cut off at column A's edge.
+    let xml = part(&path, "xl/worksheets/sheet2.xml");
+    let widths = &layout().launcher_angles.widths;
+    let last = skyaero::compare::sheet::column_letters(widths.len() - 1);
+    assert!(
+        xml.contains(&format!("<mergeCell ref=\"A2:{last}2\"/>")),
+        "{xml}"
+    );
+    let row = xml.split("<row r=\"2\"").nth(1).unwrap();
+    let height: f64 = attribute(&format!("<row {row}"), "row", "ht")
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(height >= 30.0, "{height}");
+}
