@@ -359,9 +359,15 @@ fn findings_name_cells_and_the_samples_raise_none_but_the_known_motor_weight() {
         }
         // The samples fly the manual's W_p = 10 lb with the M1939, whose file states 12.47 lb;
         // nothing else in them disagrees.
+        // A sample whose wind profile stops below its apogee is told so, truly.
+        let above_profile = read.wind.component != WindComponent::None
+            && read.wind.profile.last().is_some_and(|top| {
+                f.apogee.altitude_ft - read.initial.impact_altitude_ft > top.altitude_agl_ft
+            });
         let others: Vec<_> = found
             .iter()
             .filter(|f| !f.message.contains("propellant weight W_p"))
+            .filter(|f| !(above_profile && f.message.contains("wind profile")))
             .collect();
         assert!(others.is_empty(), "{stem}: {others:#?}");
         let _ = deck;
