@@ -8,12 +8,18 @@ use skyaero::{Deck, Flight};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
-/// A deck flown and written as `run` writes it.
+/// A deck flown and written by `skyaero run` (every Chart Data table it writes).
 fn written(deck: &Deck) -> (tempfile::TempDir, PathBuf, Flight) {
     let flight = skyaero::run(deck).expect("the deck flies");
     let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("deck.json");
+    std::fs::write(&input, deck.to_json()).unwrap();
     let path = dir.path().join("out.xlsx");
-    skyaero::workbook::write_output(&path, &[], deck, &flight).unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_skyaero"))
+        .args(["run", input.to_str().unwrap(), "-o", path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     (dir, path, flight)
 }
 

@@ -41,8 +41,9 @@ pub const MARKER_COLUMNS: [Quantity; 4] = [
 ];
 /// Header row of the marker table (its data follows).
 pub const MARKER_HEADER_ROW: RowNum = 2;
-/// Column of the marker table's event names (the quantities follow).
-pub const MARKER_FIRST_COL: ColNum = CHART_DATA_COLUMNS.len() as ColNum + 1;
+/// Column of the marker table's event names (the quantities follow): right of the note and
+/// of the ground-track and wind tables (`write/wind.rs`, nine columns from the history's + 3).
+pub const MARKER_FIRST_COL: ColNum = CHART_DATA_COLUMNS.len() as ColNum + 13;
 
 /// Whether an event gets a marker on the altitude and velocity charts: the moments a user
 /// reads a trajectory by (launcher exit, burnouts, separations, apogee, chute openings,

@@ -767,7 +767,12 @@ fn write_chart_data(
         kept.len(),
         flight.rows.len()
     );
-    ws.write_string_with_format(0, MARKER_FIRST_COL, note, &styles.note)?;
+    ws.write_string_with_format(
+        0,
+        CHART_DATA_COLUMNS.len() as ColNum + 1,
+        note,
+        &styles.note,
+    )?;
     write_markers(ws, &flight.events, styles)?;
     ws.set_freeze_panes(1, 1)?;
     ws.set_print_area(
