@@ -38,6 +38,7 @@ pub use report::{
     angles_json, angles_summary, events_csv, solution_csv, summary, summary_json, winds_summary,
     winds_summary_json, AnglesSummary, ImpactSummary, Summary, SweepPoint,
 };
+pub use sim::checks::{after_flight, before_flight, fit_powered_phase};
 pub use sim::{
     fly_winds, launcher_settings, range_at, run, with_component, AnglesError, AnglesIteration,
     AnglesRequest, AnglesSolution, CoriolisApplied, CoriolisCorrections, CriticalEvent, Derived,

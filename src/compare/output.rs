@@ -68,7 +68,7 @@ pub fn add_comparison_sheet(wb: &mut Workbook, c: &Comparison) -> Result<(), Xls
         num(ws, r, 4, d.at_talo_s, &g)?;
         num(ws, r, 5, d.theirs, &g)?;
         num(ws, r, 6, d.ours, &g)?;
-        ws.write_string(r, 7, &d.at_row)?;
+        ws.write_string(r, 7, &d.at_cell)?;
         if d.ok {
             ws.write_boolean(r, 8, true)?;
         } else {
@@ -118,5 +118,6 @@ pub fn add_comparison_sheet(wb: &mut Workbook, c: &Comparison) -> Result<(), Xls
     ws.set_column_width(0, 34)?;
     ws.set_column_range_width(1, 8, 16)?;
     ws.set_freeze_panes(3, 0)?;
+    crate::workbook::print::whole_sheet(ws, true, Some((2, 2)))?;
     Ok(())
 }

@@ -26,10 +26,14 @@ pub enum Event {
     MainDeploy,
     /// Highest point of the trajectory.
     Apogee,
-    /// Largest dynamic pressure.
+    /// Largest dynamic pressure of the ascent (lift-off to apogee): what structures are sized by.
     MaxQ,
-    /// Largest Mach number.
+    /// Largest Mach number of the ascent (lift-off to apogee).
     MaxMach,
+    /// Largest dynamic pressure of the flight, on the descent, when above the ascent's.
+    MaxQDescent,
+    /// Largest Mach number of the flight, on the descent, when above the ascent's.
+    MaxMachDescent,
     /// Return to the desired impact altitude.
     Impact,
 }
@@ -55,6 +59,8 @@ impl Event {
             Event::Apogee => "apogee",
             Event::MaxQ => "max_q",
             Event::MaxMach => "max_mach",
+            Event::MaxQDescent => "max_q_descent",
+            Event::MaxMachDescent => "max_mach_descent",
             Event::Impact => "impact",
         }
     }

@@ -7,6 +7,7 @@ pub mod cell;
 pub mod charts;
 pub mod layout;
 pub mod open;
+pub mod print;
 pub mod range;
 pub mod read;
 pub mod template;

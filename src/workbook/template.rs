@@ -82,9 +82,11 @@ fn add_sheets(
     let ws = wb.add_worksheet();
     ws.set_name(&l.sheet)?;
     plan.write_input(ws)?;
+    super::print::input_sheet(ws, l)?;
     let ws = wb.add_worksheet();
     ws.set_name(&l.launcher_angles.sheet)?;
-    write_launcher_angles(ws, l, &prepared, sheet, refinement)
+    write_launcher_angles(ws, l, &prepared, sheet, refinement)?;
+    super::print::whole_sheet(ws, true, None)
 }
 
 /// A workbook holding only a deck's Input sheets, with fixed document properties so the file
@@ -733,7 +735,13 @@ fn write_launcher_angles(
                     below (both wind components and Coriolis applied)."
             .to_string(),
     };
-    ws.write_string_with_format(1, 0, &guidance, &class_format(l, Class::Guidance))?;
+    // The guidance is a paragraph: wrapped across the sheet's columns, its row tall enough.
+    let last = la.widths.len().saturating_sub(1) as u16;
+    let per_line: f64 = la.widths.iter().sum::<f64>() * 0.95;
+    let lines = (guidance.chars().count() as f64 / per_line).ceil().max(1.0);
+    let wrapped = class_format(l, Class::Guidance).set_text_wrap();
+    ws.merge_range(1, 0, 1, last, &guidance, &wrapped)?;
+    ws.set_row_height(1, 15.0 * lines)?;
     write_headers(ws, l, la.cross_at, &la.cross_groups, &la.cross_headers)?;
     // The in-plane table goes below the zero-wind table, however long the sweep.
     let below = la.cross_at.row + 1 + sheet.zero_wind.len() as u32 + 2;

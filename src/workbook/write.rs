@@ -11,7 +11,11 @@
 
 mod wind;
 
-use super::charts::{self, ChartData, CHART_DATA_COLUMNS, CHART_DATA_SHEET};
+use super::charts::{
+    self, is_marked, ChartData, CHART_DATA_COLUMNS, CHART_DATA_SHEET, MARKER_COLUMNS,
+    MARKER_FIRST_COL, MARKER_HEADER_ROW,
+};
+use super::print;
 use crate::deck::{Deck, EventMode};
 use crate::sim::{
     CriticalEvent, Event, EventPoint, Flight, PhaseSummary, Quantity, SolutionRow, WindFlights,
@@ -149,6 +153,9 @@ struct Styles {
     section: Format,
     header: Format,
     note: Format,
+    /// Long texts (warnings, notes) wrapped across the sheet.
+    wrapped: Format,
+    wrapped_note: Format,
 }
 
 impl Styles {
@@ -168,6 +175,12 @@ impl Styles {
             note: Format::new()
                 .set_italic()
                 .set_font_color(Color::RGB(0x59_5959)),
+            wrapped: Format::new().set_text_wrap().set_align(FormatAlign::Top),
+            wrapped_note: Format::new()
+                .set_italic()
+                .set_font_color(Color::RGB(0x59_5959))
+                .set_text_wrap()
+                .set_align(FormatAlign::Top),
         }
     }
 }
@@ -277,11 +290,9 @@ fn write_solution(
         styles,
     )?;
     ws.set_freeze_panes(1, 1)?;
-    ws.set_repeat_rows(0, 0)?;
     let last_col = SOLUTION_COLUMNS.len() as ColNum - 1;
     ws.set_print_area(0, 0, flight.rows.len() as RowNum, last_col)?;
-    ws.set_landscape();
-    ws.set_print_fit_to_pages(1, 0);
+    print::whole_sheet(ws, true, Some((0, 0)))?;
     Ok(())
 }
 
@@ -316,7 +327,11 @@ fn write_event_values(
 pub fn describe_event(event: Event) -> String {
     match event {
         Event::Ignition(n) => format!("Stage {n} ignition"),
-        Event::Burnout(n) => format!("Stage {n} burnout: end of its thrust table"),
+        Event::Burnout(n) => {
+            format!(
+                "Stage {n} burnout: the end of its powered phase (the phase schedule, model §7)"
+            )
+        }
         Event::Separation(n) => {
             format!("Stage {n} separation: its structure and payload are dropped")
         }
@@ -330,8 +345,14 @@ pub fn describe_event(event: Event) -> String {
         Event::Apogee => "Apogee: the vertical velocity changes sign".into(),
         Event::DrogueDeploy => "Drogue parachute deploys".into(),
         Event::MainDeploy => "Main parachute deploys (the drogue stays attached)".into(),
-        Event::MaxQ => "Maximum dynamic pressure".into(),
-        Event::MaxMach => "Maximum Mach number".into(),
+        Event::MaxQ => "Maximum dynamic pressure of the ascent (lift-off to apogee)".into(),
+        Event::MaxMach => "Maximum Mach number of the ascent (lift-off to apogee)".into(),
+        Event::MaxQDescent => {
+            "Maximum dynamic pressure of the flight, on the descent: above the ascent's".into()
+        }
+        Event::MaxMachDescent => {
+            "Maximum Mach number of the flight, on the descent: above the ascent's".into()
+        }
         Event::Impact => "Impact: the altitude returns to the desired impact altitude".into(),
     }
 }
@@ -362,7 +383,12 @@ fn write_events_sheet(
         format!("SKYAERO results: {}", deck.title)
     };
     ws.write_string_with_format(0, 0, title, &styles.title)?;
-    ws.write_string_with_format(1, 0, event_mode_note(flight.event_mode), &styles.note)?;
+    write_wrapped(
+        ws,
+        1,
+        event_mode_note(flight.event_mode),
+        &styles.wrapped_note,
+    )?;
     let mut row = write_events_table(ws, 3, &flight.events, styles)?;
     row = write_apogee_impact(ws, row + 1, &flight.apogee, &flight.impact, styles)?;
     if let Some(w) = winds {
@@ -372,8 +398,7 @@ fn write_events_sheet(
     row = write_derived(ws, row + 1, deck, flight, styles)?;
     row = write_stages(ws, row + 1, deck, flight, styles)?;
     write_warnings(ws, row + 1, &flight.warnings, styles)?;
-    ws.set_landscape();
-    ws.set_print_fit_to_pages(1, 0);
+    print::whole_sheet(ws, true, None)?;
     Ok(())
 }
 
@@ -389,6 +414,24 @@ fn event_mode_note(mode: EventMode) -> &'static str {
              and impact estimates (model §7)."
         }
     }
+}
+
+/// A long text across the Critical Events sheet's columns, wrapped, its row as tall as its
+/// lines (Excel does not grow merged rows by itself).
+fn write_wrapped(
+    ws: &mut Worksheet,
+    row: RowNum,
+    text: &str,
+    format: &Format,
+) -> Result<(), XlsxError> {
+    let last = EVENTS_SHEET_WIDTHS.len() as ColNum - 1;
+    // Characters per line: the columns' width in characters; proportional text is narrower
+    // than the digit widths that count, so this errs towards a spare line.
+    let per_line: f64 = EVENTS_SHEET_WIDTHS.iter().sum::<f64>() * 0.95;
+    let lines = (text.chars().count() as f64 / per_line).ceil().max(1.0);
+    ws.merge_range(row, 0, row, last, text, format)?;
+    ws.set_row_height(row, 15.0 * lines)?;
+    Ok(())
 }
 
 /// A section title in SKYAERO's orange, across the sheet's used columns.
@@ -518,13 +561,13 @@ fn write_coriolis(
         ),
     ];
     let next = write_labelled(ws, row + 1, &values, styles)?;
-    ws.write_string_with_format(
+    write_wrapped(
+        ws,
         next,
-        0,
         "Off-line corrections (model §10, slide S38): a regular perturbation of a drag-free \
          parabola through this apogee and impact, kept for comparison with SKYAERO. They are not \
          applied: the predicted impact point applies the correction integrated along the flight.",
-        &styles.note,
+        &styles.wrapped_note,
     )?;
     Ok(next + 1)
 }
@@ -604,7 +647,13 @@ fn write_stages(
 ) -> Result<RowNum, XlsxError> {
     write_section(ws, row, "Stages", styles)?;
     write_headers(ws, row + 1, 0, ["Stage", "Motor"], styles)?;
-    let headers = ["Total impulse, lbf·s", "Vacuum Isp, s", "Burn time, s"];
+    // The impulse is always the vacuum one (Tvac = T_SL + p0·A_e, model §5), whatever the
+    // table holds: the label says so, since `convert` reports the table's own integral.
+    let headers = [
+        "Total vacuum impulse, lbf·s",
+        "Vacuum Isp, s",
+        "Burn time, s",
+    ];
     write_headers(ws, row + 1, EVENTS_VALUE_COL, headers, styles)?;
     ws.set_row_height(row + 1, 30)?;
     let formats = [num("0.00"), num("0.00"), num("0.000")];
@@ -636,7 +685,7 @@ fn write_warnings(
         return Ok(row + 2);
     }
     for (k, w) in warnings.iter().enumerate() {
-        ws.write_string(row + 1 + k as RowNum, 0, w)?;
+        write_wrapped(ws, row + 1 + k as RowNum, w, &styles.wrapped)?;
     }
     Ok(row + 1 + warnings.len() as RowNum)
 }
@@ -698,8 +747,7 @@ fn write_phases(
         put_or_na(ws, r, 7, p.end_s, &time)?;
     }
     ws.set_freeze_panes(PHASES_HEADER_ROW + 1, 0)?;
-    ws.set_landscape();
-    ws.set_print_fit_to_pages(1, 0);
+    print::whole_sheet(ws, true, Some((PHASES_HEADER_ROW, PHASES_HEADER_ROW)))?;
     Ok(())
 }
 
@@ -725,7 +773,37 @@ fn write_chart_data(
         note,
         &styles.note,
     )?;
+    write_markers(ws, &flight.events, styles)?;
     ws.set_freeze_panes(1, 1)?;
+    ws.set_print_area(
+        0,
+        0,
+        kept.len() as RowNum,
+        CHART_DATA_COLUMNS.len() as ColNum - 1,
+    )?;
+    print::whole_sheet(ws, true, Some((0, 0)))?;
+    Ok(())
+}
+
+/// The event-marker table the altitude and velocity charts plot: one row per marked event.
+fn write_markers(
+    ws: &mut Worksheet,
+    events: &[CriticalEvent],
+    styles: &Styles,
+) -> Result<(), XlsxError> {
+    let headers = std::iter::once("Event marker").chain(MARKER_COLUMNS.iter().map(|q| q.header()));
+    write_headers(ws, MARKER_HEADER_ROW, MARKER_FIRST_COL, headers, styles)?;
+    ws.set_column_width(MARKER_FIRST_COL, 18)?;
+    let marked = events.iter().filter(|e| is_marked(e.event));
+    for (r, e) in marked.enumerate() {
+        let row = MARKER_HEADER_ROW + 1 + r as RowNum;
+        ws.write_string(row, MARKER_FIRST_COL, e.event.name())?;
+        let values = [e.time_s, e.altitude_ft, e.range_ft, e.velocity_fps];
+        for (k, (q, v)) in MARKER_COLUMNS.iter().zip(values).enumerate() {
+            let c = MARKER_FIRST_COL + 1 + k as ColNum;
+            put_fmt(ws, row, c, v, &num(q.num_format()))?;
+        }
+    }
     Ok(())
 }
 
@@ -786,6 +864,13 @@ fn chart_data(flight: &Flight, kept: &[usize]) -> ChartData {
             end_time_s
         },
         has_wind: flight.rows.iter().any(|r| r.wind_physical_fps != 0.0),
+        q_beyond_ascent: flight.event("max_q_descent").is_some(),
+        markers: flight
+            .events
+            .iter()
+            .map(|e| e.event)
+            .filter(|&e| is_marked(e))
+            .collect(),
     }
 }
 
