@@ -6,6 +6,7 @@
 pub mod compare;
 pub mod convert;
 pub mod deck;
+pub mod outputs;
 pub mod physics;
 pub mod report;
 pub mod sim;

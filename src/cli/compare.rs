@@ -1,6 +1,7 @@
 //! `skyaero compare`: exit 0 within tolerance, 1 outside, 2 on unreadable input (issue 4).
 
 use skyaero::compare::workbook::compare_workbook;
+use skyaero::outputs::{Format, Kind, OutputPlan};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -22,13 +23,27 @@ pub struct Args {
     /// Print the comparison as JSON.
     #[arg(long)]
     json: bool,
-    /// Also write the comparison as a workbook sheet.
+    /// Also write the comparison as a workbook sheet (.xlsx).
     #[arg(short, long)]
     output: Option<PathBuf>,
+    /// Replace an existing -o file even when it is not a skyaero result.
+    #[arg(long)]
+    force: bool,
 }
 
 /// Run the subcommand.
 pub fn run(a: Args) -> ExitCode {
+    let mut inputs = vec![a.vba_workbook.as_path()];
+    if let Some(o) = &a.ours {
+        inputs.push(o);
+    }
+    // The output is checked before anything is compared or printed (issue 9).
+    if let Some(out) = &a.output {
+        if let Err(e) = OutputPlan::new(&inputs, a.force).file(out, Kind::Result, &[Format::Xlsx]) {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    }
     let c = match compare_workbook(&a.vba_workbook, a.ours.as_deref(), a.tol_rel) {
         Ok(c) => c,
         Err(e) => {
@@ -44,10 +59,6 @@ pub fn run(a: Args) -> ExitCode {
     // A closed pipe is the reader's choice; the exit status still reports the comparison.
     let _ = std::io::Write::write_all(&mut std::io::stdout().lock(), text.as_bytes());
     if let Some(out) = &a.output {
-        let mut inputs = vec![a.vba_workbook.as_path()];
-        if let Some(o) = &a.ours {
-            inputs.push(o);
-        }
         if let Err(e) = skyaero::workbook::write_comparison(out, &inputs, &c) {
             eprintln!("error: {e:#}");
             return ExitCode::from(2);

@@ -6,6 +6,7 @@ use skyaero::convert::{
     drag_table_csv, parse_drag_csv, parse_thrust_csv, read_drag_file, read_thrust_file,
     select_motor, thrust_table_csv, BaseGeometry, CdKind, DragCurve, DragOptions, ThrustCurve,
 };
+use skyaero::outputs::{Format, Kind, OutputPlan};
 use skyaero::workbook::read::read_deck_file;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -38,9 +39,12 @@ pub struct Target {
     /// Stage number 1..=3 for --into.
     #[arg(long, value_parser = clap::value_parser!(u8).range(1..=3))]
     stage: Option<u8>,
-    /// The new workbook (.xlsx) for --into; never the --into file itself.
+    /// The new workbook (.xlsx) or deck (.json, .toml) for --into; never the --into file itself.
     #[arg(short, long)]
     output: Option<PathBuf>,
+    /// Replace an existing -o file (it is never replaced without this).
+    #[arg(long)]
+    force: bool,
     /// Take the table from a workbook range ('Sheet!A1:C40') or a whole sheet ('Sheet').
     #[arg(long, value_name = "SHEET!RANGE")]
     from: Option<String>,
@@ -94,6 +98,7 @@ pub fn run(cmd: Command) -> Result<()> {
 }
 
 fn thrust(a: ThrustArgs) -> Result<()> {
+    let planned = plan_output(&a.file, &a.target)?;
     let curves = match &a.target.from {
         Some(spec) => vec![parse_thrust_csv(
             &range_csv(&a.file, spec)?,
@@ -109,7 +114,9 @@ fn thrust(a: ThrustArgs) -> Result<()> {
             .write_all(thrust_table_csv(&curve).as_bytes())?;
         return Ok(());
     };
-    let (stage, output) = stage_and_output(&a.target)?;
+    let Some((stage, output, format)) = planned else {
+        bail!("--into needs --stage N and -o OUTPUT");
+    };
     let mut deck = read_deck_file(into)
         .with_context(|| format!("cannot read {}", into.display()))?
         .deck;
@@ -126,10 +133,11 @@ fn thrust(a: ThrustArgs) -> Result<()> {
             );
         }
     }
-    write_deck(&output, &[&a.file, into], &deck, stage, "thrust")
+    write_deck(&output, format, &[&a.file, into], &deck, stage, "thrust")
 }
 
 fn drag(a: DragArgs) -> Result<()> {
+    let planned = plan_output(&a.file, &a.target)?;
     let mut options = DragOptions {
         kind: if a.power_off {
             CdKind::PowerOff
@@ -181,9 +189,11 @@ fn drag(a: DragArgs) -> Result<()> {
             .write_all(drag_table_csv(&curve).as_bytes())?;
         return Ok(());
     };
-    let (stage, output) = stage_and_output(&a.target)?;
+    let Some((stage, output, format)) = planned else {
+        bail!("--into needs --stage N and -o OUTPUT");
+    };
     stage_mut(&mut deck, stage)?.drag = curve.points.clone();
-    write_deck(&output, &[&a.file, into], &deck, stage, "drag")
+    write_deck(&output, format, &[&a.file, into], &deck, stage, "drag")
 }
 
 /// The motor's facts as the file states them and as the table integrates them.
@@ -228,11 +238,22 @@ fn report_motor(c: &ThrustCurve) {
     }
 }
 
-fn stage_and_output(t: &Target) -> Result<(usize, PathBuf)> {
-    match (t.stage, &t.output) {
-        (Some(s), Some(o)) => Ok((usize::from(s), o.clone())),
-        _ => bail!("--into needs --stage N and -o OUTPUT.xlsx"),
-    }
+/// With --into: the stage, the output and its format, checked before any work (issue 9). The
+/// output is a deck the user goes on to edit, so an existing file is never replaced without
+/// --force; its format follows its extension (a .json --into target may become a .json deck).
+fn plan_output(file: &Path, t: &Target) -> Result<Option<(usize, PathBuf, Format)>> {
+    let Some(into) = &t.into else {
+        return Ok(None);
+    };
+    let (Some(stage), Some(output)) = (t.stage, &t.output) else {
+        bail!("--into needs --stage N and -o OUTPUT");
+    };
+    let format = OutputPlan::new(&[file, into.as_path()], t.force).file(
+        output,
+        Kind::UserFile,
+        &[Format::Xlsx, Format::Json, Format::Toml],
+    )?;
+    Ok(Some((usize::from(stage), output.clone(), format)))
 }
 
 fn stage_mut(deck: &mut skyaero::Deck, n: usize) -> Result<&mut skyaero::deck::Stage> {
@@ -256,12 +277,13 @@ fn stage_mut(deck: &mut skyaero::Deck, n: usize) -> Result<&mut skyaero::deck::S
 
 fn write_deck(
     output: &Path,
+    format: Format,
     inputs: &[&Path],
     deck: &skyaero::Deck,
     stage: usize,
     what: &str,
 ) -> Result<()> {
-    skyaero::workbook::write_input_workbook(output, inputs, deck)?;
+    super::deck_file::write(output, format, inputs, deck)?;
     eprintln!(
         "wrote {} with the {what} table in stage {stage}",
         output.display()

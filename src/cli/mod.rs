@@ -3,6 +3,8 @@
 
 mod compare;
 mod convert;
+mod deck_file;
+mod exit;
 mod inspect;
 mod run;
 mod template;
@@ -52,7 +54,7 @@ pub fn main() -> ExitCode {
         Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            ExitCode::FAILURE
+            ExitCode::from(exit::code(&e))
         }
     }
 }

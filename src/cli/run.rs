@@ -1,7 +1,8 @@
 //! `skyaero run`: read a deck, fly it, write the output workbook (and JSON / CSV on request).
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use skyaero::deck::EventMode;
+use skyaero::outputs::{Format, Kind, OutputPlan};
 use skyaero::workbook::atomic::write_atomically;
 use skyaero::workbook::read::read_deck_file;
 use std::io::Write;
@@ -29,6 +30,9 @@ pub struct Args {
     /// Time events as SKYAERO's VBA does (end of step, the slides' estimates, two-layer air).
     #[arg(long)]
     vba_compatible: bool,
+    /// Replace existing output files even when they are not skyaero results.
+    #[arg(long)]
+    force: bool,
 }
 
 /// `<stem>.skyaero.xlsx` beside the input.
@@ -42,6 +46,24 @@ pub fn default_output(input: &Path) -> PathBuf {
 /// Run the subcommand.
 pub fn run(args: Args) -> Result<()> {
     let started = std::time::Instant::now();
+    // Every output is checked before any work (issue 9): the command fails whole or succeeds whole.
+    // A missing input is named as such, before its default output's directory is looked at.
+    std::fs::metadata(&args.input)
+        .with_context(|| format!("cannot read {}", args.input.display()))?;
+    let mut plan = OutputPlan::new(&[&args.input], args.force);
+    let output = args
+        .output
+        .clone()
+        .unwrap_or_else(|| default_output(&args.input));
+    plan.file(&output, Kind::Result, &[Format::Xlsx])?;
+    let to_stdout = args.json.as_deref() == Some(Path::new("-"));
+    if let (Some(json), false) = (&args.json, to_stdout) {
+        plan.file(json, Kind::Result, &[Format::Json])?;
+    }
+    let csv = match &args.csv {
+        Some(dir) => Some(plan.directory(dir, &["solution.csv", "events.csv"], Kind::Result)?),
+        None => None,
+    };
     let read = read_deck_file(&args.input)
         .with_context(|| format!("cannot read {}", args.input.display()))?;
     let mut deck = read.deck;
@@ -50,24 +72,10 @@ pub fn run(args: Args) -> Result<()> {
     }
     let flight =
         skyaero::run(&deck).with_context(|| format!("cannot fly {}", args.input.display()))?;
-    let output = args
-        .output
-        .clone()
-        .unwrap_or_else(|| default_output(&args.input));
-    if output
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-        != Some("xlsx")
-    {
-        bail!(
-            "the output workbook must be an .xlsx file, got {}",
-            output.display()
-        );
-    }
+    // Text outputs are assembled before the first file is written.
+    let solution = skyaero::report::solution_csv(&flight)?;
+    let events = skyaero::report::events_csv(&flight)?;
     skyaero::workbook::write_output(&output, &[&args.input], &deck, &flight)?;
-    let to_stdout = args.json.as_deref() == Some(Path::new("-"));
     if let Some(json) = &args.json {
         let text = skyaero::report::summary_json(&flight);
         if to_stdout {
@@ -76,16 +84,10 @@ pub fn run(args: Args) -> Result<()> {
             write_atomically(json, &[&args.input], text.as_bytes())?;
         }
     }
-    if let Some(dir) = &args.csv {
+    if let (Some(dir), Some(files)) = (&args.csv, &csv) {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-        let solution = skyaero::report::solution_csv(&flight)?;
-        let events = skyaero::report::events_csv(&flight)?;
-        write_atomically(
-            &dir.join("solution.csv"),
-            &[&args.input],
-            solution.as_bytes(),
-        )?;
-        write_atomically(&dir.join("events.csv"), &[&args.input], events.as_bytes())?;
+        write_atomically(&files[0], &[&args.input], solution.as_bytes())?;
+        write_atomically(&files[1], &[&args.input], events.as_bytes())?;
     }
     let mut out: Box<dyn Write> = if to_stdout {
         Box::new(std::io::stderr())

@@ -6,6 +6,7 @@ pub mod atomic;
 pub mod charts;
 pub mod comparison;
 pub mod layout;
+pub mod mark;
 pub mod range;
 pub mod read;
 pub mod template;
@@ -23,6 +24,7 @@ use std::path::Path;
 /// written atomically and never over one of `inputs`.
 pub fn write_output(output: &Path, inputs: &[&Path], deck: &Deck, flight: &Flight) -> Result<()> {
     let mut wb = Workbook::new();
+    wb.set_properties(&mark::result_properties(mark::ResultKind::Run));
     template::add_input_sheets(&mut wb, deck)?;
     write::add_flight_sheets(&mut wb, deck, flight)?;
     atomic::save_workbook(&mut wb, output, inputs)
@@ -38,6 +40,7 @@ pub fn write_input_workbook(output: &Path, inputs: &[&Path], deck: &Deck) -> Res
 /// The `compare -o` workbook.
 pub fn write_comparison(output: &Path, inputs: &[&Path], c: &Comparison) -> Result<()> {
     let mut wb = Workbook::new();
+    wb.set_properties(&mark::result_properties(mark::ResultKind::Comparison));
     comparison::add_comparison_sheet(&mut wb, c)?;
     atomic::save_workbook(&mut wb, output, inputs)
 }

@@ -1,0 +1,24 @@
+//! Writing a deck in the format its file name asks for (issue 9): an .xlsx input workbook in the
+//! template layout, or a .json / .toml deck. `template` and `convert --into` share it.
+
+use anyhow::{Context, Result};
+use skyaero::outputs::Format;
+use skyaero::workbook::atomic::write_atomically;
+use skyaero::Deck;
+use std::path::Path;
+
+/// Write `deck` to `path` atomically as `format` (never over one of `inputs`).
+pub fn write(path: &Path, format: Format, inputs: &[&Path], deck: &Deck) -> Result<()> {
+    let bytes = match format {
+        Format::Xlsx => skyaero::workbook::template::input_workbook(deck)?
+            .save_to_buffer()
+            .with_context(|| format!("could not assemble the workbook for {}", path.display()))?,
+        Format::Json => (deck.to_json() + "\n").into_bytes(),
+        Format::Toml => deck
+            .to_toml()
+            .with_context(|| format!("could not write the deck as TOML for {}", path.display()))?
+            .into_bytes(),
+        Format::Csv => anyhow::bail!("{}: a deck is not a CSV table", path.display()),
+    };
+    write_atomically(path, inputs, &bytes)
+}

@@ -1,0 +1,419 @@
+//! The output policy (issue 9): no command ever destroys a file the user made.
+//!
+//! Every command declares all the files it will write in one [`OutputPlan`] before it does any
+//! work, so it fails whole (nothing written, exit 2) or succeeds whole. Each declaration is
+//! checked at once:
+//!
+//! * its format follows its extension, and the command must be able to write that format
+//!   (no xlsx bytes under an `.ods` name);
+//! * it is not one of the command's inputs, by any spelling, nor another output of the same
+//!   command;
+//! * its directory exists and can be written to;
+//! * an existing file is replaced only with `--force`, or when the new file is a
+//!   [`Kind::Result`] and the existing one is a skyaero result of the same format — a marked
+//!   workbook ([`crate::workbook::mark`]), our JSON summary, our Solution or events CSV. A
+//!   [`Kind::UserFile`] (a template, a deck) is the user's the moment it is written: it never
+//!   replaces anything without `--force`.
+//!
+//! The writers themselves stay atomic and refuse inputs again
+//! ([`crate::workbook::atomic`]); the plan only decides, up front, what may be written.
+//!
+//! A new command calls it like this, before reading its inputs:
+//!
+//! ```
+//! use skyaero::outputs::{Format, Kind, OutputPlan};
+//! # let dir = tempfile::tempdir().unwrap();
+//! # let input = dir.path().join("deck.xlsx");
+//! # let out = dir.path().join("batch.xlsx");
+//! let mut plan = OutputPlan::new(&[&input], false);
+//! let format = plan.file(&out, Kind::Result, &[Format::Xlsx])?;
+//! assert_eq!(format, Format::Xlsx);
+//! # Ok::<(), skyaero::outputs::OutputError>(())
+//! ```
+
+use std::fmt;
+use std::io::{BufRead, Read};
+use std::path::{Path, PathBuf};
+
+/// A file format an output can have, named by its extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// An Excel workbook, `.xlsx` (what rust_xlsxwriter writes; LibreOffice opens it too).
+    Xlsx,
+    /// `.json`: a JSON summary or a JSON deck.
+    Json,
+    /// `.toml`: a TOML deck.
+    Toml,
+    /// `.csv`: a table.
+    Csv,
+}
+
+impl Format {
+    /// The format an extension names (any case), if skyaero can write it.
+    pub fn of(path: &Path) -> Option<Format> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        match ext.as_str() {
+            "xlsx" => Some(Format::Xlsx),
+            "json" => Some(Format::Json),
+            "toml" => Some(Format::Toml),
+            "csv" => Some(Format::Csv),
+            _ => None,
+        }
+    }
+
+    /// The extension, with its dot.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Format::Xlsx => ".xlsx",
+            Format::Json => ".json",
+            Format::Toml => ".toml",
+            Format::Csv => ".csv",
+        }
+    }
+}
+
+/// Whose a written file is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// A result (`run`, `compare`, `dispersion` …): it may replace an earlier skyaero result.
+    Result,
+    /// A file the user goes on to edit (a template, a deck from `convert --into`): it replaces
+    /// nothing without `--force`.
+    UserFile,
+}
+
+/// Why an output was refused. Every message names the file and what to do.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum OutputError {
+    /// The extension names a format this output cannot be written in.
+    #[error("{path}: cannot write {found} here: {advice}")]
+    Format {
+        /// The output.
+        path: String,
+        /// The extension found, e.g. "an .ods file".
+        found: String,
+        /// The formats accepted and how to name the file.
+        advice: String,
+    },
+    /// The output is one of the command's inputs.
+    #[error("refusing to write {path}: it is the input {input}; choose a different output file")]
+    IsInput {
+        /// The output.
+        path: String,
+        /// The input it names.
+        input: String,
+    },
+    /// Two outputs of one command name the same file.
+    #[error("{path} is named for two outputs of this command; give each output its own file")]
+    Twice {
+        /// The output.
+        path: String,
+    },
+    /// The directory to write into does not exist.
+    #[error("cannot write {path}: the directory {dir} does not exist; create it or choose another output")]
+    MissingDirectory {
+        /// The output.
+        path: String,
+        /// Its directory.
+        dir: String,
+    },
+    /// The directory exists but cannot be written to.
+    #[error("cannot write {path}: the directory {dir} is not writable ({reason}); choose another output")]
+    NotWritable {
+        /// The output.
+        path: String,
+        /// Its directory.
+        dir: String,
+        /// What the system said.
+        reason: String,
+    },
+    /// A file was named where a directory is needed, or the reverse.
+    #[error("cannot write {path}: it is {found}; {advice}")]
+    WrongType {
+        /// The output.
+        path: String,
+        /// "a directory" or "a file".
+        found: String,
+        /// What to name instead.
+        advice: String,
+    },
+    /// An existing file that is not ours (or not replaceable by this command).
+    #[error(
+        "refusing to replace {path}: {why}; choose another output, or add --force to replace it"
+    )]
+    Exists {
+        /// The output.
+        path: String,
+        /// Why it is not replaced.
+        why: String,
+    },
+}
+
+/// The outputs of one command, checked as they are declared (see the module doc).
+#[derive(Debug, Clone)]
+pub struct OutputPlan {
+    inputs: Vec<PathBuf>,
+    force: bool,
+    outputs: Vec<PathBuf>,
+}
+
+impl OutputPlan {
+    /// A plan for a command reading `inputs`; `force` is the command's `--force`.
+    pub fn new<P: AsRef<Path>>(inputs: &[P], force: bool) -> OutputPlan {
+        OutputPlan {
+            inputs: inputs.iter().map(|p| p.as_ref().to_path_buf()).collect(),
+            force,
+            outputs: Vec::new(),
+        }
+    }
+
+    /// Declare an output file the command can write in any of `accepts`; returns the format its
+    /// extension names, which the command must then write.
+    pub fn file(
+        &mut self,
+        path: &Path,
+        kind: Kind,
+        accepts: &[Format],
+    ) -> Result<Format, OutputError> {
+        let shown = path.display().to_string();
+        let format = Format::of(path)
+            .filter(|f| accepts.contains(f))
+            .ok_or_else(|| format_error(path, accepts))?;
+        let target = self.claim(path)?;
+        match std::fs::metadata(path) {
+            Ok(m) if m.is_dir() => {
+                return Err(OutputError::WrongType {
+                    path: shown,
+                    found: "a directory".into(),
+                    advice: "name a file inside it".into(),
+                })
+            }
+            Ok(_) => self.may_replace(path, format, kind)?,
+            Err(_) => {}
+        }
+        check_writable(path, &directory_of(&target))?;
+        Ok(format)
+    }
+
+    /// Declare a directory of result files (`run --csv DIR`): `dir` may exist (then it must be a
+    /// directory) or be created in an existing directory; returns the files' paths.
+    pub fn directory(
+        &mut self,
+        dir: &Path,
+        files: &[&str],
+        kind: Kind,
+    ) -> Result<Vec<PathBuf>, OutputError> {
+        let shown = dir.display().to_string();
+        match std::fs::metadata(dir) {
+            Ok(m) if !m.is_dir() => {
+                return Err(OutputError::WrongType {
+                    path: shown,
+                    found: "a file".into(),
+                    advice: "name a directory (it is created if missing)".into(),
+                })
+            }
+            Ok(_) => {}
+            Err(_) => {
+                let target = canonical(dir)?;
+                check_writable(dir, &directory_of(&target))?;
+            }
+        }
+        let mut paths = Vec::new();
+        for name in files {
+            let path = dir.join(name);
+            if dir.exists() {
+                self.file(&path, kind, &[Format::of(&path).unwrap_or(Format::Csv)])?;
+            } else {
+                let target = canonical(dir)?.join(name);
+                self.claim_canonical(&path, target)?;
+            }
+            paths.push(path);
+        }
+        Ok(paths)
+    }
+
+    /// Record `path` as an output: not an input, not declared twice. Returns its canonical form.
+    fn claim(&mut self, path: &Path) -> Result<PathBuf, OutputError> {
+        let target = canonical(path)?;
+        self.claim_canonical(path, target)
+    }
+
+    fn claim_canonical(&mut self, path: &Path, target: PathBuf) -> Result<PathBuf, OutputError> {
+        for input in &self.inputs {
+            if canonical(input).is_ok_and(|i| i == target) {
+                return Err(OutputError::IsInput {
+                    path: path.display().to_string(),
+                    input: input.display().to_string(),
+                });
+            }
+        }
+        if self.outputs.contains(&target) {
+            return Err(OutputError::Twice {
+                path: path.display().to_string(),
+            });
+        }
+        self.outputs.push(target.clone());
+        Ok(target)
+    }
+
+    fn may_replace(&self, path: &Path, format: Format, kind: Kind) -> Result<(), OutputError> {
+        if self.force {
+            return Ok(());
+        }
+        let why = match kind {
+            Kind::UserFile => "it exists, and a template or deck may hold your inputs".to_string(),
+            Kind::Result if is_skyaero_result(path, format) => return Ok(()),
+            Kind::Result => format!("it exists and is not a skyaero result {}", what(format)),
+        };
+        Err(OutputError::Exists {
+            path: path.display().to_string(),
+            why,
+        })
+    }
+}
+
+/// What a skyaero result of a format looks like, for the refusal message.
+fn what(format: Format) -> &'static str {
+    match format {
+        Format::Xlsx => "(its document properties carry no skyaero mark)",
+        Format::Json => "(not a skyaero JSON summary)",
+        Format::Csv => "(not a skyaero Solution or events table)",
+        Format::Toml => "(skyaero writes no TOML results)",
+    }
+}
+
+/// Whether an existing file is a result skyaero wrote in that format.
+pub fn is_skyaero_result(path: &Path, format: Format) -> bool {
+    match format {
+        Format::Xlsx => crate::workbook::mark::is_marked_result(path),
+        Format::Json => is_summary_json(path),
+        Format::Csv => is_result_csv(path),
+        Format::Toml => false,
+    }
+}
+
+/// A summary is far smaller than this; a larger JSON file is not one.
+const SUMMARY_LIMIT: u64 = 64 << 20;
+
+/// The top-level keys of [`crate::report::Summary`] (a test keeps them in step).
+const SUMMARY_KEYS: [&str; 5] = ["derived", "phases", "events", "apogee", "impact"];
+
+fn is_summary_json(path: &Path) -> bool {
+    let Ok(file) = std::fs::File::open(path) else {
+        return false;
+    };
+    let Ok(value) = serde_json::from_reader::<_, serde_json::Value>(file.take(SUMMARY_LIMIT))
+    else {
+        return false;
+    };
+    value
+        .as_object()
+        .is_some_and(|o| SUMMARY_KEYS.iter().all(|k| o.contains_key(*k)))
+}
+
+/// The first column of `run --csv`'s solution.csv and the first two of events.csv.
+fn is_result_csv(path: &Path) -> bool {
+    let Ok(file) = std::fs::File::open(path) else {
+        return false;
+    };
+    let mut header = String::new();
+    if std::io::BufReader::new(file.take(4096))
+        .read_line(&mut header)
+        .is_err()
+    {
+        return false;
+    }
+    let header = header.trim_end();
+    let snake = header.split(',').all(|c| {
+        !c.is_empty()
+            && c.bytes()
+                .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'_')
+    });
+    snake && (header.starts_with("talo_s,") || header.starts_with("event,time_s,"))
+}
+
+fn format_error(path: &Path, accepts: &[Format]) -> OutputError {
+    let found = match path.extension().and_then(|e| e.to_str()) {
+        Some(e) => format!("a .{e} file"),
+        None => "a file without an extension".to_string(),
+    };
+    let names: Vec<&str> = accepts.iter().map(|f| f.extension()).collect();
+    let stem = path
+        .file_stem()
+        .map_or_else(|| "output".into(), |s| s.to_string_lossy().into_owned());
+    let first = accepts.first().map_or(".xlsx", |f| f.extension());
+    let mut advice = format!(
+        "this output is written as {}; name it e.g. {stem}{first}",
+        names.join(" or ")
+    );
+    if accepts.contains(&Format::Xlsx) {
+        advice.push_str(" (Excel and LibreOffice open .xlsx and can save it as .xls or .ods)");
+    }
+    OutputError::Format {
+        path: path.display().to_string(),
+        found,
+        advice,
+    }
+}
+
+/// The canonical path of a file that may not exist yet (its directory canonicalised).
+fn canonical(path: &Path) -> Result<PathBuf, OutputError> {
+    if let Ok(p) = path.canonicalize() {
+        return Ok(p);
+    }
+    let shown = path.display().to_string();
+    let Some(name) = path.file_name() else {
+        return Err(OutputError::WrongType {
+            path: shown,
+            found: "not a file name".into(),
+            advice: "name a file".into(),
+        });
+    };
+    let dir = directory_of(path);
+    match dir.canonicalize() {
+        Ok(d) => Ok(d.join(name)),
+        Err(_) => Err(OutputError::MissingDirectory {
+            path: shown,
+            dir: dir.display().to_string(),
+        }),
+    }
+}
+
+fn directory_of(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+/// Create and remove a probe file: the only test of writability that holds for every user
+/// (root ignores permission bits) and every file system (a read-only mount).
+fn check_writable(path: &Path, dir: &Path) -> Result<(), OutputError> {
+    let probe = dir.join(format!(".skyaero-probe-{}", std::process::id()));
+    match std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+    {
+        Ok(_) => {
+            let _ = std::fs::remove_file(&probe);
+            Ok(())
+        }
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Ok(()),
+        Err(e) => Err(OutputError::NotWritable {
+            path: path.display().to_string(),
+            dir: dir.display().to_string(),
+            reason: e.to_string(),
+        }),
+    }
+}
+
+impl fmt::Display for Format {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.extension())
+    }
+}
+
+#[cfg(test)]
+mod tests;

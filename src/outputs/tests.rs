@@ -1,0 +1,105 @@
+use super::*;
+use crate::deck::example::manual_single_stage;
+
+fn flight() -> crate::Flight {
+    crate::run(&manual_single_stage()).unwrap()
+}
+
+#[test]
+fn formats_follow_extensions_in_any_case() {
+    assert_eq!(Format::of(Path::new("a/b.XLSX")), Some(Format::Xlsx));
+    assert_eq!(Format::of(Path::new("b.json")), Some(Format::Json));
+    assert_eq!(Format::of(Path::new("b.Toml")), Some(Format::Toml));
+    assert_eq!(Format::of(Path::new("b.csv")), Some(Format::Csv));
+    for name in ["b.ods", "b.xls", "b.xlsm", "b", "b.txt"] {
+        assert_eq!(Format::of(Path::new(name)), None, "{name}");
+    }
+}
+
+#[test]
+fn our_summary_and_tables_are_recognised_and_a_deck_is_not() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = flight();
+    let summary = dir.path().join("s.json");
+    std::fs::write(&summary, crate::report::summary_json(&f)).unwrap();
+    let solution = dir.path().join("solution.csv");
+    std::fs::write(&solution, crate::report::solution_csv(&f).unwrap()).unwrap();
+    let events = dir.path().join("events.csv");
+    std::fs::write(&events, crate::report::events_csv(&f).unwrap()).unwrap();
+    assert!(is_skyaero_result(&summary, Format::Json));
+    assert!(is_skyaero_result(&solution, Format::Csv));
+    assert!(is_skyaero_result(&events, Format::Csv));
+
+    let deck = dir.path().join("deck.json");
+    std::fs::write(&deck, manual_single_stage().to_json()).unwrap();
+    assert!(!is_skyaero_result(&deck, Format::Json));
+    let thrust = dir.path().join("thrust.csv");
+    std::fs::write(&thrust, "time_s,thrust_lbf\n0,0\n").unwrap();
+    assert!(!is_skyaero_result(&thrust, Format::Csv));
+    let toml = dir.path().join("d.toml");
+    std::fs::write(&toml, manual_single_stage().to_toml().unwrap()).unwrap();
+    assert!(!is_skyaero_result(&toml, Format::Toml));
+}
+
+#[test]
+fn one_file_cannot_be_two_outputs_even_by_another_spelling() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = dir.path().join("out.json");
+    let b = dir.path().join(".").join("out.json");
+    let none: [&Path; 0] = [];
+    let mut plan = OutputPlan::new(&none, false);
+    plan.file(&a, Kind::Result, &[Format::Json]).unwrap();
+    let e = plan.file(&b, Kind::Result, &[Format::Json]).unwrap_err();
+    assert!(matches!(e, OutputError::Twice { .. }), "{e}");
+}
+
+#[test]
+fn a_result_replaces_a_result_but_a_user_file_replaces_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let summary = dir.path().join("s.json");
+    std::fs::write(&summary, crate::report::summary_json(&flight())).unwrap();
+    let none: [&Path; 0] = [];
+    assert!(OutputPlan::new(&none, false)
+        .file(&summary, Kind::Result, &[Format::Json])
+        .is_ok());
+    let e = OutputPlan::new(&none, false)
+        .file(&summary, Kind::UserFile, &[Format::Json])
+        .unwrap_err();
+    assert!(e.to_string().contains("--force"), "{e}");
+    assert!(OutputPlan::new(&none, true)
+        .file(&summary, Kind::UserFile, &[Format::Json])
+        .is_ok());
+}
+
+#[test]
+fn a_csv_directory_may_be_new_but_not_a_file_or_under_a_missing_parent() {
+    let dir = tempfile::tempdir().unwrap();
+    let none: [&Path; 0] = [];
+    let new = dir.path().join("new");
+    let files = OutputPlan::new(&none, false)
+        .directory(&new, &["a.csv", "b.csv"], Kind::Result)
+        .unwrap();
+    assert_eq!(files, vec![new.join("a.csv"), new.join("b.csv")]);
+    assert!(!new.exists(), "declaring writes nothing");
+    let file = dir.path().join("file.xlsx");
+    std::fs::write(&file, b"x").unwrap();
+    let e = OutputPlan::new(&none, false)
+        .directory(&file, &["a.csv"], Kind::Result)
+        .unwrap_err();
+    assert!(matches!(e, OutputError::WrongType { .. }), "{e}");
+    let deep = dir.path().join("no").join("such");
+    let e = OutputPlan::new(&none, false)
+        .directory(&deep, &["a.csv"], Kind::Result)
+        .unwrap_err();
+    assert!(matches!(e, OutputError::MissingDirectory { .. }), "{e}");
+}
+
+#[test]
+fn nothing_is_left_behind_by_the_checks() {
+    let dir = tempfile::tempdir().unwrap();
+    let none: [&Path; 0] = [];
+    OutputPlan::new(&none, false)
+        .file(&dir.path().join("x.xlsx"), Kind::Result, &[Format::Xlsx])
+        .unwrap();
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
