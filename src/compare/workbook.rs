@@ -25,6 +25,8 @@ fn sheet(path: &Path, wanted: &[&str]) -> Result<Option<Range<Data>>, CompareErr
 }
 
 fn sheet_unguarded(path: &Path, wanted: &[&str]) -> Result<Option<Range<Data>>, CompareError> {
+    crate::workbook::limits::check_workbook(path, true)
+        .map_err(|e| CompareError(format!("cannot open {} as a workbook: {e}", path.display())))?;
     let mut wb = open_workbook_auto(path)
         .map_err(|e| CompareError(format!("cannot open {} as a workbook: {e}", path.display())))?;
     let names = wb.sheet_names();

@@ -6,6 +6,7 @@ pub mod atomic;
 pub mod charts;
 pub mod comparison;
 pub mod layout;
+pub mod limits;
 pub mod mark;
 pub mod range;
 pub mod read;

@@ -62,6 +62,8 @@ pub fn read_range(file: &Path, spec: &str) -> Result<Vec<Vec<String>>> {
 
 fn read_range_unguarded(file: &Path, spec: &str) -> Result<Vec<Vec<String>>> {
     let (sheet, corners) = parse_spec(spec)?;
+    super::limits::check_workbook(file, true)
+        .with_context(|| format!("cannot open {} as a workbook", file.display()))?;
     let mut wb = open_workbook_auto(file)
         .with_context(|| format!("cannot open {} as a workbook", file.display()))?;
     let names = wb.sheet_names();

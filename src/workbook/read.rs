@@ -183,6 +183,10 @@ fn validated(
 
 /// A workbook: find the input sheet, read it, validate.
 fn read_workbook_file(path: &Path, shown: &str) -> Result<ReadResult, ReadError> {
+    super::limits::check_workbook(path, false).map_err(|e| ReadError::Unreadable {
+        path: shown.to_string(),
+        message: e.to_string(),
+    })?;
     // calamine parses untrusted bytes; should it ever panic on a corrupted file, the user still
     // gets an error naming the file rather than a crash.
     let grid = std::panic::catch_unwind(|| input_sheet(path, shown)).unwrap_or_else(|_| {
@@ -249,7 +253,14 @@ fn load_grid<RS: Read + Seek>(wb: &mut Sheets<RS>, name: &str) -> Result<Grid, c
 fn xlsx_grid<RS: Read + Seek>(x: &mut Xlsx<RS>, name: &str) -> Result<Grid, XlsxError> {
     let mut reader = x.worksheet_cells_reader(name)?;
     let mut grid = Grid::empty(name);
+    let mut count: u64 = 0;
     while let Some(cell) = reader.next_cell()? {
+        count += 1;
+        if count > super::limits::MAX_CELLS {
+            return Err(XlsxError::Unexpected(
+                "the sheet has more cells than a workbook may have",
+            ));
+        }
         let (row, col) = cell.get_position();
         grid.insert(row, col, Data::from(cell.get_value().clone()));
     }
