@@ -56,7 +56,14 @@ pub fn check_workbook(path: &Path, dense: bool) -> Result<(), LimitError> {
             MAX_FILE_BYTES >> 20
         )));
     }
-    let file = std::fs::File::open(path).map_err(|e| refuse(e.to_string()))?;
+    let mut file = std::fs::File::open(path).map_err(|e| refuse(e.to_string()))?;
+    // calamine looks inside any compound file (an encrypted .xlsx is one) with its own CFB
+    // reader, whose header counts become allocation sizes.
+    let mut head = [0u8; 512];
+    if file.read_exact(&mut head).is_ok() && head[..8] == xls::SIGNATURE {
+        xls::header(&head, len)?;
+    }
+    file.rewind().map_err(|e| refuse(e.to_string()))?;
     match ext.as_str() {
         "xls" => xls::check(file, len),
         "ods" => zip_parts(file, Measure::Ods),
@@ -359,10 +366,10 @@ mod xls {
             .map(|b| u64::from(u32::from_le_bytes([b[0], b[1], b[2], b[3]])))
     }
 
-    const SIGNATURE: [u8; 8] = [0xD0, 0xCF, 0x11, 0xE0, 0xA1, 0xB1, 0x1A, 0xE1];
+    pub const SIGNATURE: [u8; 8] = [0xD0, 0xCF, 0x11, 0xE0, 0xA1, 0xB1, 0x1A, 0xE1];
 
     /// The CFB header fields calamine turns into allocation sizes must fit in the file.
-    fn header(h: &[u8], len: u64) -> Result<(), LimitError> {
+    pub fn header(h: &[u8], len: u64) -> Result<(), LimitError> {
         let corrupted = || refuse("its compound-file header is inconsistent (corrupted?)");
         if h.get(..8) != Some(&SIGNATURE[..]) {
             // Not a compound file at all: calamine says so.

@@ -198,3 +198,15 @@ fn a_file_over_the_size_limit_is_refused_unread() {
     let e = check_workbook(&path, false).unwrap_err();
     assert!(e.to_string().contains("MiB"), "{e}");
 }
+
+#[test]
+fn an_encrypted_workbook_passes_to_calamine_and_a_corrupted_one_does_not() {
+    let pw = fixture("tests/data/workbooks/password-protected.xlsx");
+    check_workbook(&pw, false).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let mut bytes = std::fs::read(&pw).unwrap();
+    bytes[44..48].copy_from_slice(&u32::MAX.to_le_bytes());
+    let bad = dir.path().join("bad.xlsx");
+    std::fs::write(&bad, bytes).unwrap();
+    assert!(check_workbook(&bad, false).is_err());
+}

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Regenerates tests/data/workbooks/libreoffice/: files LibreOffice itself wrote from our template
+# (issue 9: legacy files read as they are). The tests never call LibreOffice.
+#   scripts/libreoffice-fixtures.sh
+# * skyaero-template.{xls,xlsx,xlsm,ods}: templates/skyaero-template.xlsx saved by LibreOffice in
+#   each format. Our TRUE()/FALSE() formula booleans come back as 1/0 numbers with cached
+#   formula results in .xls/.xlsx/.xlsm, as in old SKYAERO workbooks.
+# * hand-edits.{xls,xlsx,xlsm,ods}: the same after the edits users make by hand, saved by
+#   LibreOffice: phase-table booleans typed as text (TRUE, false, "TRUE ") and as plain 1/0
+#   numbers, numbers typed as text (C21 "100", C35 " 12 "), an input given as a formula whose
+#   cached result is the value (C30 =1000+898).
+# A profile that recalculates every formula on load makes the white cells LibreOffice's own
+# results.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=tests/data/workbooks/libreoffice
+profile=$(mktemp -d)
+work=$(mktemp -d)
+trap 'rm -rf "$profile" "$work"' EXIT
+mkdir -p "$profile/user" "$out"
+cat > "$profile/user/registrymodifications.xcu" <<'XCU'
+<?xml version="1.0" encoding="UTF-8"?>
+<oor:items xmlns:oor="http://openoffice.org/2001/registry" xmlns:xs="http://www.w3.org/2001/XMLSchema" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance">
+<item oor:path="/org.openoffice.Office.Calc/Formula/Load"><prop oor:name="OOXMLRecalcMode" oor:op="fuse"><value>0</value></prop></item>
+<item oor:path="/org.openoffice.Office.Calc/Formula/Load"><prop oor:name="ODFRecalcMode" oor:op="fuse"><value>0</value></prop></item>
+</oor:items>
+XCU
+lo() { # lo FORMAT[:FILTER] OUTDIR FILE
+  soffice -env:UserInstallation="file://$profile" --headless --convert-to "$1" --outdir "$2" "$3" >/dev/null
+}
+# LibreOffice's own .xlsx of the template, then the hand edits applied to its sheet XML.
+lo xlsx "$work/lo" templates/skyaero-template.xlsx
+python3 - "$work/lo/skyaero-template.xlsx" "$work/hand-edits.xlsx" <<'PY'
+import re, sys, zipfile
+src, dst = sys.argv[1], sys.argv[2]
+def text(ref, s): return f'<c r="{ref}" t="inlineStr"><is><t xml:space="preserve">{s}</t></is></c>'
+edits = {
+    "C47": text("C47", "FALSE"), "C48": text("C48", "false"), "C49": text("C49", "TRUE "),
+    "C50": '<c r="C50" t="n"><v>1</v></c>', "C51": '<c r="C51" t="n"><v>0</v></c>',
+    "C21": text("C21", "100"), "C35": text("C35", " 12 "),
+    "C30": '<c r="C30" t="n"><f>1000+898</f><v>1898</v></c>',
+}
+zin = zipfile.ZipFile(src)
+with zipfile.ZipFile(dst, "w", zipfile.ZIP_DEFLATED) as zout:
+    for item in zin.infolist():
+        data = zin.read(item.filename)
+        if item.filename == "xl/worksheets/sheet1.xml":
+            s = data.decode()
+            for ref, cell in edits.items():
+                s, n = re.subn(r'<c r="%s"[^>]*?(?:/>|>.*?</c>)' % ref, cell, s, count=1)
+                assert n == 1, ref
+            data = s.encode()
+        zout.writestr(item, data)
+PY
+for name in templates/skyaero-template.xlsx "$work/hand-edits.xlsx"; do
+  for fmt in xls xlsx ods 'xlsm:Calc MS Excel 2007 VBA XML'; do
+    lo "$fmt" "$out" "$name"
+  done
+done
+ls -l "$out"
