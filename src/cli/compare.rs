@@ -40,15 +40,15 @@ pub fn run(a: Args) -> ExitCode {
     // The output is checked before anything is compared or printed (issue 9).
     if let Some(out) = &a.output {
         if let Err(e) = OutputPlan::new(&inputs, a.force).file(out, Kind::Result, &[Format::Xlsx]) {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
+            eprintln!("error: {}", super::errors::render(&e.into()));
+            return ExitCode::from(super::errors::UNUSABLE);
         }
     }
     let c = match compare_workbook(&a.vba_workbook, a.ours.as_deref(), a.tol_rel) {
         Ok(c) => c,
         Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
+            eprintln!("error: {}", super::errors::render(&e.into()));
+            return ExitCode::from(super::errors::UNUSABLE);
         }
     };
     let text = if a.json {
@@ -60,8 +60,8 @@ pub fn run(a: Args) -> ExitCode {
     let _ = std::io::Write::write_all(&mut std::io::stdout().lock(), text.as_bytes());
     if let Some(out) = &a.output {
         if let Err(e) = skyaero::workbook::write_comparison(out, &inputs, &c) {
-            eprintln!("error: {e:#}");
-            return ExitCode::from(2);
+            eprintln!("error: {}", super::errors::render(&e));
+            return ExitCode::from(super::errors::UNUSABLE);
         }
         eprintln!("wrote {}", out.display());
     }

@@ -4,7 +4,7 @@
 mod compare;
 mod convert;
 mod deck_file;
-mod exit;
+mod errors;
 mod inspect;
 mod run;
 mod template;
@@ -53,8 +53,8 @@ pub fn main() -> ExitCode {
         // A closed pipe (`skyaero inspect x.xlsx | head`) is the reader's choice, not an error.
         Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
-            ExitCode::from(exit::code(&e))
+            eprintln!("error: {}", errors::render(&e));
+            ExitCode::from(errors::code(&e))
         }
     }
 }

@@ -1,0 +1,92 @@
+//! How an error reaches the user (issue 9): one message that says what, where and what to do,
+//! in one or two lines (no backtrace), and an exit status by class — 2 for input that cannot be
+//! used or an output that was refused, 1 for a run that fails physically (never leaves the
+//! launcher, no impact within the time bound, diverges). Questionable-but-usable input is not an
+//! error: the run prints its warnings and exits 0. The README's error table lists every class.
+
+use skyaero::RunError;
+
+/// Input unusable or output refused.
+pub const UNUSABLE: u8 = 2;
+/// The deck was usable but the flight failed.
+pub const PHYSICAL: u8 = 1;
+
+/// The exit status for an error that reached the command line.
+pub fn code(e: &anyhow::Error) -> u8 {
+    let physical = e.chain().any(|c| {
+        c.downcast_ref::<RunError>()
+            .is_some_and(|r| !matches!(r, RunError::Deck(_)))
+    });
+    if physical {
+        PHYSICAL
+    } else {
+        UNUSABLE
+    }
+}
+
+/// What to do, for the classes whose message cannot say it where it is made.
+fn hint(message: &str) -> Option<&'static str> {
+    if message.contains("password protected") || message.contains("password-protected") {
+        return Some(
+            "the workbook is password-protected and skyaero cannot decrypt it: open it in \
+             Excel or LibreOffice with its password, save a copy without one (Excel: File > \
+             Info > Protect Workbook > Encrypt with Password, clear it; LibreOffice: File > \
+             Save As, untick \"Save with password\"), and run the copy",
+        );
+    }
+    None
+}
+
+/// The message: the error and its causes, each said once. A cause already contained in what is
+/// written is dropped, and a cause that starts by naming what the message already names
+/// ("deck.json: …" after "cannot read deck.json") loses that prefix.
+pub fn render(e: &anyhow::Error) -> String {
+    let mut out = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if out.contains(&text) {
+            continue;
+        }
+        let text = match text.split_once(": ") {
+            Some((prefix, rest)) if prefix.len() >= 3 && out.contains(prefix) => rest.to_string(),
+            _ => text,
+        };
+        if out.contains(&text) {
+            continue;
+        }
+        if !out.is_empty() {
+            out.push_str(": ");
+        }
+        out.push_str(&text);
+    }
+    if let Some(h) = hint(&out) {
+        out.push_str("\n  what to do: ");
+        out.push_str(h);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Debug, thiserror::Error)]
+    #[error("deck.json: the deck has 1 invalid input(s):\n  a: b")]
+    struct Inner {
+        #[source]
+        source: Leaf,
+    }
+
+    #[derive(Debug, thiserror::Error)]
+    #[error("the deck has 1 invalid input(s):\n  a: b")]
+    struct Leaf;
+
+    #[test]
+    fn each_cause_is_said_once_and_the_file_named_once() {
+        let e = anyhow::Error::new(Inner { source: Leaf }).context("cannot read deck.json");
+        assert_eq!(
+            render(&e),
+            "cannot read deck.json: the deck has 1 invalid input(s):\n  a: b"
+        );
+    }
+}
