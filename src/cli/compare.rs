@@ -59,7 +59,7 @@ pub fn run(a: Args) -> ExitCode {
     // A closed pipe is the reader's choice; the exit status still reports the comparison.
     let _ = std::io::Write::write_all(&mut std::io::stdout().lock(), text.as_bytes());
     if let Some(out) = &a.output {
-        if let Err(e) = skyaero::workbook::write_comparison(out, &inputs, &c) {
+        if let Err(e) = skyaero::compare::write_comparison(out, &inputs, &c) {
             eprintln!("error: {}", super::errors::render(&e));
             return ExitCode::from(super::errors::UNUSABLE);
         }
