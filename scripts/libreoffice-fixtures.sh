@@ -6,7 +6,7 @@
 #   each format. Our TRUE()/FALSE() formula booleans come back as 1/0 numbers with cached
 #   formula results in .xls/.xlsx/.xlsm, as in old SKYAERO workbooks.
 # * hand-edits.{xls,xlsx,xlsm,ods}: the same after the edits users make by hand, saved by
-#   LibreOffice: phase-table booleans typed as text (TRUE, false, "TRUE ") and as plain 1/0
+#   LibreOffice: phase-table booleans typed as text (false, "TRUE ", TRUE) and as plain 0/1
 #   numbers, numbers typed as text (C21 "100", C35 " 12 "), an input given as a formula whose
 #   cached result is the value (C30 =1000+898).
 # A profile that recalculates every formula on load makes the white cells LibreOffice's own
@@ -35,8 +35,8 @@ import re, sys, zipfile
 src, dst = sys.argv[1], sys.argv[2]
 def text(ref, s): return f'<c r="{ref}" t="inlineStr"><is><t xml:space="preserve">{s}</t></is></c>'
 edits = {
-    "C47": text("C47", "FALSE"), "C48": text("C48", "false"), "C49": text("C49", "TRUE "),
-    "C50": '<c r="C50" t="n"><v>1</v></c>', "C51": '<c r="C51" t="n"><v>0</v></c>',
+    "C47": '<c r="C47" t="n"><v>0</v></c>', "C48": text("C48", "false"),
+    "C49": text("C49", "TRUE "), "C50": '<c r="C50" t="n"><v>1</v></c>', "C51": text("C51", "TRUE"),
     "C21": text("C21", "100"), "C35": text("C35", " 12 "),
     "C30": '<c r="C30" t="n"><f>1000+898</f><v>1898</v></c>',
 }

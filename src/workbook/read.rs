@@ -13,7 +13,8 @@
 //!   told apart by the nearest "Stage N" heading above and left of a label or table;
 //! * numbers may be stored as text ("12.5", " 12 "); text with a comma ("1,898") is rejected as
 //!   ambiguous (thousands separator or decimal comma); booleans are Excel booleans or
-//!   TRUE/FALSE text in any case; FALSE (or a blank) means "not given" for deployment times.
+//!   TRUE/FALSE text in any case, or 1/0 as .xls files and LibreOffice's .xlsx store TRUE() and
+//!   FALSE(); FALSE (or a blank, or 0 as in VBA) means "not given" for deployment times.
 //!
 //! Every value found records its cell in `deck.origins`, every computed (white) cell the
 //! workbook carries goes to `deck.cached` for the engine to cross-check, every missing or
@@ -462,11 +463,19 @@ fn number_text(t: &str, expected: &str) -> Result<f64, String> {
     }
 }
 
-/// TRUE/FALSE from an Excel boolean or the text in any case; `None` for a blank.
+/// TRUE/FALSE from an Excel boolean, the text in any case, or the numbers 1 and 0: BIFF .xls
+/// files from LibreOffice and old Excel, and LibreOffice's .xlsx, store TRUE()/FALSE() results
+/// as 1/0 (issue 9); `None` for a blank.
 fn boolean(cell: &Cell) -> Result<Option<bool>, String> {
     match cell {
         Cell::Blank => Ok(None),
         Cell::Bool(b) => Ok(Some(*b)),
+        Cell::Number(v) if *v == 1.0 => Ok(Some(true)),
+        Cell::Number(v) if *v == 0.0 => Ok(Some(false)),
+        Cell::Number(_) => Err(format!(
+            "found {}, expected TRUE or FALSE (or 1 for TRUE, 0 for FALSE)",
+            shown(cell)
+        )),
         Cell::Text(t) => match squash(t).as_str() {
             "true" => Ok(Some(true)),
             "false" => Ok(Some(false)),
@@ -505,8 +514,11 @@ fn parse_value(r: &Row, cell: &Cell, warnings: &mut Vec<String>) -> Result<Optio
             Some(b) => Ok(Some(Json::Bool(b))),
             None => Err(format!("found a blank cell, expected {want}")),
         },
+        // 0 is FALSE too: .xls files keep FALSE() as 0, and SKYAERO's VBA, comparing the cell
+        // with False (= 0 in VBA), reads a 0 there as "not given" as well (issue 9).
         Kind::NumberOrFalse => match cell {
             Cell::Bool(false) => Ok(None),
+            Cell::Number(v) if *v == 0.0 => Ok(None),
             Cell::Text(t) if squash(t) == "false" => Ok(None),
             _ => Ok(number(cell, &want)?.map(Json::from)),
         },
@@ -527,6 +539,9 @@ fn wind_selector(cell: &Cell, warnings: &mut Vec<String>) -> Result<&'static str
     let word = match cell {
         Cell::Bool(true) => "true".to_string(),
         Cell::Bool(false) => "false".to_string(),
+        // TRUE()/FALSE() as .xls and LibreOffice's .xlsx store them.
+        Cell::Number(v) if *v == 1.0 => "true".to_string(),
+        Cell::Number(v) if *v == 0.0 => "false".to_string(),
         Cell::Text(t) => squash(t),
         Cell::Blank => {
             warnings.push("the wind selector is blank: read as none (no wind)".into());
@@ -1417,7 +1432,13 @@ mod tests {
         assert_eq!(boolean(&Cell::Text(" FALSE ")), Ok(Some(false)));
         assert_eq!(boolean(&Cell::Bool(true)), Ok(Some(true)));
         assert!(boolean(&Cell::Text("yes")).unwrap_err().contains("\"yes\""));
-        assert!(boolean(&Cell::Number(1.0)).is_err());
+        // .xls and LibreOffice's .xlsx keep TRUE()/FALSE() as 1/0; other numbers stay errors.
+        assert_eq!(boolean(&Cell::Number(1.0)), Ok(Some(true)));
+        assert_eq!(boolean(&Cell::Number(0.0)), Ok(Some(false)));
+        assert!(boolean(&Cell::Number(2.0))
+            .unwrap_err()
+            .contains("1 for TRUE"));
+        assert!(boolean(&Cell::Number(0.5)).is_err());
     }
 
     #[test]

@@ -1,0 +1,120 @@
+//! Legacy files read as they are (issue 9): workbooks LibreOffice itself wrote from our template,
+//! as .xls, .xlsx, .xlsm and .ods (tests/data/workbooks/libreoffice, made by
+//! scripts/libreoffice-fixtures.sh), straight and after the hand edits users make — booleans as
+//! 1/0 numbers and as TRUE/FALSE text, numbers typed as text, an input given as a formula with its
+//! cached result. Each reads to the manual's example deck and flies it.
+
+use serde_json::Value;
+use skyaero::deck::example::manual_single_stage;
+use skyaero::workbook::read::read_deck_file;
+use skyaero::Deck;
+use std::path::{Path, PathBuf};
+
+const FORMATS: [&str; 4] = ["xls", "xlsx", "xlsm", "ods"];
+
+fn fixture(name: &str, ext: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/workbooks/libreoffice")
+        .join(format!("{name}.{ext}"))
+}
+
+/// The deck without what only a workbook carries (cell origins, cached white cells).
+fn bare(mut d: Deck) -> Value {
+    d.origins.clear();
+    d.cached.clear();
+    serde_json::to_value(d).unwrap()
+}
+
+/// Equal, numbers to `rel` (LibreOffice writes ODS numbers with 15 significant digits).
+fn close(a: &Value, b: &Value, rel: f64, at: &str) -> Result<(), String> {
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            if (x - y).abs() <= rel * x.abs().max(y.abs()) {
+                Ok(())
+            } else {
+                Err(format!("{at}: {x} vs {y}"))
+            }
+        }
+        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => x
+            .iter()
+            .zip(y)
+            .enumerate()
+            .try_for_each(|(i, (x, y))| close(x, y, rel, &format!("{at}[{i}]"))),
+        (Value::Object(x), Value::Object(y)) if x.len() == y.len() => {
+            x.iter().try_for_each(|(k, v)| {
+                close(
+                    v,
+                    y.get(k).ok_or(format!("{at}.{k} missing"))?,
+                    rel,
+                    &format!("{at}.{k}"),
+                )
+            })
+        }
+        _ if a == b => Ok(()),
+        _ => Err(format!("{at}: {a} vs {b}")),
+    }
+}
+
+fn reads_to_the_manual_deck(name: &str) {
+    let want = bare(manual_single_stage());
+    for ext in FORMATS {
+        let path = fixture(name, ext);
+        let read = read_deck_file(&path).unwrap_or_else(|e| panic!("{name}.{ext}: {e}"));
+        close(
+            &bare(read.deck.clone()),
+            &want,
+            1e-14,
+            &format!("{name}.{ext}"),
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+        let f = skyaero::run(&read.deck).unwrap();
+        let reference = skyaero::run(&manual_single_stage()).unwrap();
+        assert!(
+            (f.apogee.altitude_ft - reference.apogee.altitude_ft).abs() < 1e-6,
+            "{name}.{ext}: apogee {} vs {}",
+            f.apogee.altitude_ft,
+            reference.apogee.altitude_ft
+        );
+    }
+}
+
+#[test]
+fn the_template_libreoffice_saved_in_every_format_reads_as_written() {
+    // Its TRUE()/FALSE() booleans come back as the numbers 1/0 in .xls/.xlsx/.xlsm.
+    reads_to_the_manual_deck("skyaero-template");
+}
+
+#[test]
+fn hand_edits_saved_by_libreoffice_read_as_the_user_meant() {
+    reads_to_the_manual_deck("hand-edits");
+}
+
+#[test]
+fn hand_edited_cells_are_found_where_the_user_typed_them() {
+    for ext in FORMATS {
+        let read = read_deck_file(&fixture("hand-edits", ext)).unwrap();
+        let cell = |key: &str| {
+            read.found
+                .iter()
+                .find(|f| f.key == key)
+                .unwrap_or_else(|| panic!("{ext}: {key} not found"))
+                .clone()
+        };
+        // Text "100", a formula =1000+898, text " 12 ".
+        assert_eq!(cell("site.launch_temperature_f").cell, "Input!C21", "{ext}");
+        assert_eq!(cell("initial.altitude_ft").cell, "Input!C30", "{ext}");
+        assert_eq!(
+            cell("initial.physical_launcher_length_ft").cell,
+            "Input!C35",
+            "{ext}"
+        );
+        let d = &read.deck;
+        assert_eq!(d.site.launch_temperature_f, 100.0, "{ext}");
+        assert_eq!(d.initial.altitude_ft, 1898.0, "{ext}");
+        assert_eq!(d.initial.physical_launcher_length_ft, 12.0, "{ext}");
+        // Phases 1–5 typed as the number 0, "false", "TRUE ", the number 1, "TRUE".
+        let flags: Vec<bool> = d.phases.iter().take(5).map(|p| p.enabled).collect();
+        assert_eq!(flags, [false, false, true, true, true], "{ext}");
+    }
+}
