@@ -125,7 +125,11 @@ fn a_truncated_workbook() {
     let bytes = std::fs::read("templates/skyaero-template.xlsx").unwrap();
     let p = dir.path().join("truncated.xlsx");
     std::fs::write(&p, &bytes[..bytes.len() / 2]).unwrap();
-    expect(&run(&p), 2, &["truncated.xlsx", "cannot read"]);
+    expect(
+        &run(&p),
+        2,
+        &["truncated.xlsx", "cannot read", "save it again"],
+    );
 }
 
 #[test]
@@ -139,7 +143,7 @@ fn a_file_that_is_not_a_spreadsheet() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("report.xlsx");
     std::fs::write(&p, b"%PDF-1.4 this is a PDF renamed").unwrap();
-    expect(&run(&p), 2, &["report.xlsx", "cannot read"]);
+    expect(&run(&p), 2, &["report.xlsx", "not a workbook"]);
     let p = dir.path().join("notes.txt");
     std::fs::write(&p, b"QE 85").unwrap();
     expect(&run(&p), 2, &["notes.txt", "unknown file type", ".xlsx"]);

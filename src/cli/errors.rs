@@ -34,6 +34,12 @@ fn hint(message: &str) -> Option<&'static str> {
              Save As, untick \"Save with password\"), and run the copy",
         );
     }
+    if message.contains("cannot read it:") {
+        return Some(
+            "the file is damaged (truncated?) or not a workbook (a PDF or CSV renamed?): if \
+             Excel or LibreOffice opens it, save it again there as .xlsx and run that copy",
+        );
+    }
     None
 }
 
