@@ -34,7 +34,8 @@ fn hint(message: &str) -> Option<&'static str> {
              Save As, untick \"Save with password\"), and run the copy",
         );
     }
-    if message.contains("cannot read it:") {
+    // The size limits say what to do themselves.
+    if message.contains("cannot read it:") && !message.contains("may have") {
         return Some(
             "the file is damaged (truncated?) or not a workbook (a PDF or CSV renamed?): if \
              Excel or LibreOffice opens it, save it again there as .xlsx and run that copy",

@@ -51,7 +51,8 @@ pub fn check_workbook(path: &Path, dense: bool) -> Result<(), LimitError> {
         .len();
     if len > MAX_FILE_BYTES {
         return Err(refuse(format!(
-            "the file is {} MiB, more than the {} MiB a workbook may have",
+            "the file is {} MiB, more than the {} MiB a workbook may have; delete what the \
+             run does not need (old Solution sheets, pictures) and save it again",
             len >> 20,
             MAX_FILE_BYTES >> 20
         )));
@@ -121,7 +122,7 @@ fn zip_parts<R: Read + Seek>(file: R, measure: Measure) -> Result<(), LimitError
         };
         if used > budget {
             return Err(refuse(format!(
-                "its parts inflate to more than {} MiB (a zip bomb?)",
+                "its parts inflate to more than {} MiB, more than a workbook may have (a zip bomb?)",
                 MAX_INFLATED_BYTES >> 20
             )));
         }
@@ -146,7 +147,7 @@ impl<R: Read> Read for Counting<'_, R> {
 
 fn too_many_cells(cells: u64) -> LimitError {
     refuse(format!(
-        "loading it would take {cells} cells, more than the {MAX_CELLS} a workbook may have \
+        "loading it would take about {cells} cells, more than the {MAX_CELLS} a workbook may have \
          (a sheet with content at its far corners or hugely repeated cells); delete the unused \
          rows and columns and save it again"
     ))
