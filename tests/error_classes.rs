@@ -70,6 +70,9 @@ fn expect(o: &Output, code: i32, needles: &[&str]) {
     }
 }
 
+/// An edit of the manual's example deck, and the field it breaks.
+type Case = (&'static str, fn(&mut skyaero::Deck));
+
 fn deck_file(dir: &Path, name: &str, edit: impl FnOnce(&mut skyaero::Deck)) -> PathBuf {
     let mut d = skyaero::deck::example::manual_single_stage();
     edit(&mut d);
@@ -237,7 +240,7 @@ fn time_or_mach_not_increasing() {
 #[test]
 fn negative_or_zero_weights_areas_diameters_steps() {
     let dir = tempfile::tempdir().unwrap();
-    let cases: [(&str, fn(&mut skyaero::Deck)); 4] = [
+    let cases: [Case; 4] = [
         ("stages[0].structure_weight_lb", |d| {
             d.stages[0].structure_weight_lb = -5.0
         }),
@@ -291,7 +294,7 @@ fn no_enabled_phase() {
 #[test]
 fn absurd_values() {
     let dir = tempfile::tempdir().unwrap();
-    let cases: [(&str, fn(&mut skyaero::Deck)); 3] = [
+    let cases: [Case; 3] = [
         ("site.latitude_deg", |d| d.site.latitude_deg = 120.0),
         ("initial.quadrant_elevation_deg", |d| {
             d.initial.quadrant_elevation_deg = 0.0

@@ -1,0 +1,140 @@
+//! The fuzz targets' inputs, replayed under `cargo test` (issue 9): every file of the committed
+//! seed corpora (`fuzz/corpus/TARGET/`) goes through the same entry point as its fuzz target,
+//! without a panic and within a time bound. An input the fuzzer finds crashing is fixed and its
+//! file added there, so it stays a regression test.
+
+use skyaero::convert::{BaseGeometry, CdKind, DragOptions};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// Far above any input here (the slowest takes milliseconds).
+const BOUND: Duration = Duration::from_secs(10);
+
+fn corpus(target: &str) -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("fuzz/corpus")
+        .join(target);
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    assert!(!files.is_empty(), "{target}: no seeds");
+    files
+}
+
+/// Feed every seed of `target` to `f`, which must not panic and must return within [`BOUND`].
+fn replay(target: &str, f: impl Fn(&[u8])) {
+    for file in corpus(target) {
+        let data = std::fs::read(&file).unwrap();
+        let started = Instant::now();
+        let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(&data)));
+        assert!(outcome.is_ok(), "{} panicked", file.display());
+        assert!(
+            started.elapsed() < BOUND,
+            "{} took {:?}",
+            file.display(),
+            started.elapsed()
+        );
+    }
+}
+
+fn text(data: &[u8]) -> String {
+    String::from_utf8_lossy(data).into_owned()
+}
+
+#[test]
+fn workbook_seeds() {
+    let dir = tempfile::tempdir().unwrap();
+    replay("workbook", |data| {
+        let Some((&pick, bytes)) = data.split_first() else {
+            return;
+        };
+        let ext = ["xlsx", "xlsm", "xls", "ods"][usize::from(pick) % 4];
+        let path = dir.path().join(format!("seed.{ext}"));
+        std::fs::write(&path, bytes).unwrap();
+        let _ = skyaero::workbook::read::read_deck_file(&path);
+    });
+}
+
+#[test]
+fn motor_seeds() {
+    replay("eng", |d| {
+        drop(skyaero::convert::parse_eng(&text(d), "seed.eng"))
+    });
+    replay("rse", |d| {
+        drop(skyaero::convert::parse_rse(&text(d), "seed.rse"))
+    });
+    replay("thrust_csv", |d| {
+        drop(skyaero::convert::parse_thrust_csv(&text(d), "seed.csv"))
+    });
+}
+
+#[test]
+fn drag_seeds() {
+    replay("drag_csv", |data| {
+        let Some((&pick, bytes)) = data.split_first() else {
+            return;
+        };
+        let options = DragOptions {
+            kind: if pick & 1 == 0 {
+                CdKind::PowerOn
+            } else {
+                CdKind::PowerOff
+            },
+            cp_base: (pick & 2 != 0).then_some(0.15),
+            geometry: (pick & 4 != 0).then_some(BaseGeometry {
+                exit_area_ft2: 0.05,
+                sref_ft2: 0.2,
+            }),
+        };
+        drop(skyaero::convert::parse_drag_csv(
+            &text(bytes),
+            "seed.csv",
+            &options,
+        ));
+    });
+}
+
+#[test]
+fn deck_seeds() {
+    replay("deck", |data| {
+        let Some((&pick, bytes)) = data.split_first() else {
+            return;
+        };
+        let Ok(t) = std::str::from_utf8(bytes) else {
+            return;
+        };
+        let deck = if pick & 1 == 0 {
+            skyaero::Deck::from_json(t).ok()
+        } else {
+            skyaero::Deck::from_toml(t).ok()
+        };
+        if let Some(d) = deck {
+            drop(d.validate());
+        }
+    });
+}
+
+/// The seeds are real inputs: each format's seeds parse.
+#[test]
+fn the_seeds_are_valid_inputs() {
+    for f in corpus("eng") {
+        let t = text(&std::fs::read(&f).unwrap());
+        assert!(
+            skyaero::convert::parse_eng(&t, "seed").is_ok(),
+            "{}",
+            f.display()
+        );
+    }
+    for f in corpus("deck") {
+        let d = std::fs::read(&f).unwrap();
+        let t = std::str::from_utf8(&d[1..]).unwrap();
+        let deck = if d[0] & 1 == 0 {
+            skyaero::Deck::from_json(t).unwrap()
+        } else {
+            skyaero::Deck::from_toml(t).unwrap()
+        };
+        deck.validate().unwrap();
+    }
+}
