@@ -138,3 +138,31 @@ fn the_seeds_are_valid_inputs() {
         deck.validate().unwrap();
     }
 }
+
+/// Found by the workbook fuzzer: an .xls whose formula record makes calamine 0.32 index past
+/// its data (xls.rs parse_formula). The guard turns the panic into an error, and the user sees
+/// the error alone — no panic message, no backtrace.
+#[test]
+fn a_corrupted_xls_that_panics_calamine_is_one_clean_error() {
+    let seed = std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("fuzz/corpus/workbook/regression-calamine-xls-formula-panic"),
+    )
+    .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let xls = dir.path().join("corrupted.xls");
+    std::fs::write(&xls, &seed[1..]).unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_skyaero"))
+        .args(["run", xls.to_str().unwrap()])
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(stderr.starts_with("error: cannot read"), "{stderr}");
+    assert!(stderr.contains("corrupted.xls"), "{stderr}");
+    assert!(
+        !stderr.contains("panicked") && !stderr.contains("backtrace"),
+        "{stderr}"
+    );
+}

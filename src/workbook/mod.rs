@@ -4,6 +4,7 @@
 
 pub mod atomic;
 pub mod charts;
+pub mod guard;
 pub mod layout;
 pub mod limits;
 pub mod mark;
