@@ -17,7 +17,7 @@ pub struct CompareError(pub String);
 /// A named sheet (case and spacing ignored) as a cell range; a panic inside calamine on a
 /// corrupted file becomes an error.
 fn sheet(path: &Path, wanted: &[&str]) -> Result<Option<Range<Data>>, CompareError> {
-    crate::workbook::guard::catch(|| sheet_unguarded(path, wanted)).unwrap_or_else(|_| {
+    crate::workbook::guard::catch(|| sheet_unguarded(path, wanted)).unwrap_or_else(|| {
         Err(CompareError(format!(
             "{}: the workbook reader failed on this file (corrupted?)",
             path.display()

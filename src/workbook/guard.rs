@@ -1,5 +1,5 @@
 //! The guard around calamine (issue 9): calamine parses untrusted bytes and can panic on a
-//! corrupted file; [`catch`] turns such a panic into an error the reader reports with the file's
+//! corrupted file; [`catch`] turns such a panic into `None`, which the reader reports as an error the reader reports with the file's
 //! name. A panic hook prints its message before anything catches it, so a caught panic would
 //! still look like a crash ("thread 'main' panicked at …") above the clean error;
 //! [`install_quiet_hook`] keeps the hook silent for panics inside [`catch`] only — any other
@@ -12,12 +12,12 @@ thread_local! {
     static GUARDED: Cell<u32> = const { Cell::new(0) };
 }
 
-/// Run `f`, turning a panic inside it into `Err(())`.
-pub fn catch<T>(f: impl FnOnce() -> T) -> Result<T, ()> {
+/// Run `f`; `None` if it panicked.
+pub fn catch<T>(f: impl FnOnce() -> T) -> Option<T> {
     GUARDED.with(|g| g.set(g.get() + 1));
     let result = catch_unwind(AssertUnwindSafe(f));
     GUARDED.with(|g| g.set(g.get().saturating_sub(1)));
-    result.map_err(|_| ())
+    result.ok()
 }
 
 /// Wrap the current panic hook so that it stays silent for panics that [`catch`] will catch.
@@ -37,9 +37,9 @@ mod tests {
 
     #[test]
     fn a_panic_inside_is_an_error_and_the_guard_is_released() {
-        assert_eq!(catch(|| 2), Ok(2));
-        let caught: Result<(), ()> = catch(|| panic!("calamine fell over"));
-        assert!(caught.is_err());
+        assert_eq!(catch(|| 2), Some(2));
+        let caught: Option<()> = catch(|| panic!("calamine fell over"));
+        assert!(caught.is_none());
         assert_eq!(GUARDED.with(Cell::get), 0);
     }
 }

@@ -52,7 +52,7 @@ fn cell_text(d: &Data) -> String {
 /// The rows of a workbook table as text (trailing empty rows dropped).
 pub fn read_range(file: &Path, spec: &str) -> Result<Vec<Vec<String>>> {
     // calamine parses untrusted bytes: a panic inside it becomes an error naming the file.
-    super::guard::catch(|| read_range_unguarded(file, spec)).unwrap_or_else(|_| {
+    super::guard::catch(|| read_range_unguarded(file, spec)).unwrap_or_else(|| {
         bail!(
             "{}: the workbook reader failed on this file (corrupted?)",
             file.display()

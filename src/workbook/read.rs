@@ -190,7 +190,7 @@ fn read_workbook_file(path: &Path, shown: &str) -> Result<ReadResult, ReadError>
     })?;
     // calamine parses untrusted bytes; should it ever panic on a corrupted file, the user still
     // gets an error naming the file rather than a crash.
-    let grid = super::guard::catch(|| input_sheet(path, shown)).unwrap_or_else(|_| {
+    let grid = super::guard::catch(|| input_sheet(path, shown)).unwrap_or_else(|| {
         Err(ReadError::Unreadable {
             path: shown.to_string(),
             message: "the workbook reader failed on this file (corrupted?)".into(),
