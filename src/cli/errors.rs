@@ -24,9 +24,22 @@ pub fn code(e: &anyhow::Error) -> u8 {
     }
 }
 
+/// Whether calamine refused the file as password-protected.
+fn password_protected(e: &anyhow::Error) -> bool {
+    use calamine::{Error, OdsError, XlsError, XlsxError};
+    e.chain().any(|c| {
+        matches!(
+            c.downcast_ref::<Error>(),
+            Some(Error::Xlsx(XlsxError::Password))
+                | Some(Error::Xls(XlsError::Password))
+                | Some(Error::Ods(OdsError::Password))
+        )
+    })
+}
+
 /// What to do, for the classes whose message cannot say it where it is made.
-fn hint(message: &str) -> Option<&'static str> {
-    if message.contains("password protected") || message.contains("password-protected") {
+fn hint(e: &anyhow::Error, message: &str) -> Option<&'static str> {
+    if password_protected(e) || message.contains("password protected") {
         return Some(
             "the workbook is password-protected and skyaero cannot decrypt it: open it in \
              Excel or LibreOffice with its password, save a copy without one (Excel: File > \
@@ -66,7 +79,7 @@ pub fn render(e: &anyhow::Error) -> String {
         }
         out.push_str(&text);
     }
-    if let Some(h) = hint(&out) {
+    if let Some(h) = hint(e, &out) {
         out.push_str("\n  what to do: ");
         out.push_str(h);
     }
