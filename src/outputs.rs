@@ -296,8 +296,17 @@ pub fn is_skyaero_result(path: &Path, format: Format) -> bool {
 /// A summary is far smaller than this; a larger JSON file is not one.
 const SUMMARY_LIMIT: u64 = 64 << 20;
 
-/// The top-level keys of [`crate::report::Summary`] (a test keeps them in step).
-const SUMMARY_KEYS: [&str; 5] = ["derived", "phases", "events", "apogee", "impact"];
+/// The top-level keys of [`crate::report::Summary`] and of the `angles --json` document (tests
+/// keep them in step).
+const SUMMARY_KEYS: [&[&str]; 2] = [
+    &["derived", "phases", "events", "apogee", "impact"],
+    &[
+        "d_c_ft",
+        "zero_wind_sweep",
+        "in_plane_wind_sweep",
+        "t_t_deg",
+    ],
+];
 
 fn is_summary_json(path: &Path) -> bool {
     let Ok(file) = std::fs::File::open(path) else {
@@ -307,9 +316,11 @@ fn is_summary_json(path: &Path) -> bool {
     else {
         return false;
     };
-    value
-        .as_object()
-        .is_some_and(|o| SUMMARY_KEYS.iter().all(|k| o.contains_key(*k)))
+    value.as_object().is_some_and(|o| {
+        SUMMARY_KEYS
+            .iter()
+            .any(|keys| keys.iter().all(|k| o.contains_key(*k)))
+    })
 }
 
 /// The first column of `run --csv`'s solution.csv and the first two of events.csv.

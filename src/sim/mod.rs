@@ -1,6 +1,7 @@
 //! The simulation: the prepared run, the phase/event machine, the RK4 stepper and the flight
 //! record (architecture.md). Pure functions of a deck; no I/O.
 
+mod angles;
 mod assemble;
 mod derived;
 mod engine;
@@ -11,10 +12,13 @@ pub mod model;
 mod plan;
 mod prepare;
 pub mod stepper;
+mod wind_runs;
 
 pub use crate::physics::coriolis::CoriolisCorrections;
+pub use crate::physics::coriolis_online::OnlineCoriolis;
 pub use crate::physics::launcher_angles::{LauncherAngles, LauncherAnglesInput};
 pub use crate::physics::wind::ResolvedWind;
+pub use angles::{launcher_settings, AnglesError, AnglesIteration, AnglesRequest, AnglesSolution};
 pub use engine::{run, RunError};
 pub use event::Event;
 pub use flight::{
@@ -22,3 +26,6 @@ pub use flight::{
     SOLUTION_COLUMNS,
 };
 pub use prepare::Prepared;
+pub use wind_runs::{
+    fly_winds, range_at, with_component, CoriolisApplied, GroundPoint, ImpactPoint, WindFlights,
+};

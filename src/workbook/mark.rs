@@ -18,6 +18,8 @@ pub enum ResultKind {
     Run,
     /// `skyaero compare -o`'s workbook.
     Comparison,
+    /// `skyaero angles -o`'s workbook.
+    Angles,
 }
 
 impl ResultKind {
@@ -25,6 +27,7 @@ impl ResultKind {
         match self {
             ResultKind::Run => "run",
             ResultKind::Comparison => "comparison",
+            ResultKind::Angles => "angles",
         }
     }
 }
