@@ -46,6 +46,10 @@ pub enum Format {
     Toml,
     /// `.csv`: a table.
     Csv,
+    /// `.md`: a Markdown table (`validate --markdown`).
+    Markdown,
+    /// `.png`: a plot (`validate --plot`).
+    Png,
 }
 
 impl Format {
@@ -57,6 +61,8 @@ impl Format {
             "json" => Some(Format::Json),
             "toml" => Some(Format::Toml),
             "csv" => Some(Format::Csv),
+            "md" => Some(Format::Markdown),
+            "png" => Some(Format::Png),
             _ => None,
         }
     }
@@ -68,6 +74,8 @@ impl Format {
             Format::Json => ".json",
             Format::Toml => ".toml",
             Format::Csv => ".csv",
+            Format::Markdown => ".md",
+            Format::Png => ".png",
         }
     }
 }
@@ -280,6 +288,8 @@ fn what(format: Format) -> &'static str {
         Format::Json => "(not a skyaero JSON summary)",
         Format::Csv => "(not a skyaero Solution or events table)",
         Format::Toml => "(skyaero writes no TOML results)",
+        Format::Markdown => "(not a skyaero validation table)",
+        Format::Png => "(a PNG carries no skyaero mark)",
     }
 }
 
@@ -289,8 +299,20 @@ pub fn is_skyaero_result(path: &Path, format: Format) -> bool {
         Format::Xlsx => crate::workbook::mark::is_marked_result(path),
         Format::Json => is_summary_json(path),
         Format::Csv => is_result_csv(path),
-        Format::Toml => false,
+        Format::Toml | Format::Png => false,
+        Format::Markdown => is_validation_markdown(path),
     }
+}
+
+/// The first line of `validate --markdown`'s table ([`crate::validation::markdown`]).
+fn is_validation_markdown(path: &Path) -> bool {
+    let Ok(file) = std::fs::File::open(path) else {
+        return false;
+    };
+    let mut header = String::new();
+    std::io::BufReader::new(file.take(4096))
+        .read_line(&mut header)
+        .is_ok_and(|_| header.starts_with(crate::validation::MARKDOWN_HEADER))
 }
 
 /// A summary is far smaller than this; a larger JSON file is not one.

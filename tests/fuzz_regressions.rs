@@ -66,7 +66,11 @@ fn motor_seeds() {
         drop(skyaero::convert::parse_rse(&text(d), "seed.rse"))
     });
     replay("thrust_csv", |d| {
-        drop(skyaero::convert::parse_thrust_csv(&text(d), "seed.csv"))
+        drop(skyaero::convert::parse_thrust_csv(
+            &text(d),
+            "seed.csv",
+            &skyaero::convert::ThrustUnits::SECONDS_NEWTONS,
+        ))
     });
 }
 

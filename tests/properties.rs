@@ -226,7 +226,7 @@ proptest! {
         let last_thrust = f.rows.iter().rposition(|row| row.thrust_lbf > 0.0).unwrap_or(0);
         let coast = &f.rows[last_thrust + 1..];
         prop_assume!(coast.len() > 10);
-        let energy = |row: &skyaero::sim::SolutionRow| {
+        let energy = |row: &skyaero::SolutionRow| {
             0.5 * (row.vz_fps * row.vz_fps + row.vx_fps * row.vx_fps) - g0 * r * r / (r + row.altitude_ft)
         };
         let e0 = energy(&coast[0]);

@@ -6,7 +6,7 @@
 use skyaero::deck::example::{dart_off_north_with_wind, manual_single_stage, manual_with_wind};
 use skyaero::deck::{Deck, WindComponent, WindPoint};
 use skyaero::physics::wind::resolve;
-use skyaero::sim::{fly_winds, launcher_settings, AnglesError, AnglesRequest};
+use skyaero::{fly_winds, launcher_settings, AnglesError, AnglesRequest};
 
 /// A steady wind of `north`, `east` ft/s at every altitude.
 fn steady(deck: &mut Deck, north: f64, east: f64, component: WindComponent) {

@@ -4,9 +4,9 @@
 
 use anyhow::{Context, Result};
 use skyaero::outputs::{Format, Kind, OutputPlan};
-use skyaero::sim::{launcher_settings, AnglesRequest};
 use skyaero::workbook::atomic::write_atomically;
 use skyaero::workbook::read::read_deck_file;
+use skyaero::{launcher_settings, AnglesRequest};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -78,7 +78,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     let to_stdout = args.json.as_deref() == Some(Path::new("-"));
     if let Some(json) = &args.json {
-        let text = skyaero::report::angles_json(&s);
+        let text = skyaero::angles_json(&s);
         if to_stdout {
             writeln!(std::io::stdout().lock(), "{text}")?;
         } else {

@@ -60,7 +60,7 @@ pub fn run(a: Args) -> ExitCode {
     let _ = std::io::Write::write_all(&mut std::io::stdout().lock(), text.as_bytes());
     if let Some(out) = &a.output {
         if let Err(e) = skyaero::compare::write_comparison(out, &inputs, &c) {
-            eprintln!("error: {}", super::errors::render(&e));
+            eprintln!("error: {}", super::errors::render(&e.into()));
             return ExitCode::from(super::errors::UNUSABLE);
         }
         eprintln!("wrote {}", out.display());

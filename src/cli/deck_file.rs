@@ -18,7 +18,12 @@ pub fn write(path: &Path, format: Format, inputs: &[&Path], deck: &Deck) -> Resu
             .to_toml()
             .with_context(|| format!("could not write the deck as TOML for {}", path.display()))?
             .into_bytes(),
-        Format::Csv => anyhow::bail!("{}: a deck is not a CSV table", path.display()),
+        Format::Csv | Format::Markdown | Format::Png => {
+            anyhow::bail!(
+                "{}: a deck is written as .xlsx, .json or .toml",
+                path.display()
+            )
+        }
     };
-    write_atomically(path, inputs, &bytes)
+    Ok(write_atomically(path, inputs, &bytes)?)
 }

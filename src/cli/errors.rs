@@ -37,6 +37,20 @@ fn password_protected(e: &anyhow::Error) -> bool {
     })
 }
 
+/// Whether calamine could not open the file at all (damaged, or not a workbook).
+fn not_opened(e: &anyhow::Error) -> bool {
+    use skyaero::workbook::open::OpenError;
+    e.chain().any(|c| {
+        let open = c
+            .downcast_ref::<OpenError>()
+            .or_else(|| match c.downcast_ref() {
+                Some(skyaero::ReadError::Workbook(o)) => Some(o),
+                _ => None,
+            });
+        matches!(open, Some(OpenError::Open { .. }))
+    })
+}
+
 /// What to do, for the classes whose message cannot say it where it is made.
 fn hint(e: &anyhow::Error, message: &str) -> Option<&'static str> {
     if password_protected(e) || message.contains("password protected") {
@@ -47,8 +61,8 @@ fn hint(e: &anyhow::Error, message: &str) -> Option<&'static str> {
              Save As, untick \"Save with password\"), and run the copy",
         );
     }
-    // The size limits say what to do themselves.
-    if message.contains("cannot read it:") && !message.contains("may have") {
+    // The size limits say what to do themselves; calamine's refusals do not.
+    if not_opened(e) || (message.contains("cannot read it:") && !message.contains("may have")) {
         return Some(
             "the file is damaged (truncated?) or not a workbook (a PDF or CSV renamed?): if \
              Excel or LibreOffice opens it, save it again there as .xlsx and run that copy",

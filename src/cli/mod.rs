@@ -10,6 +10,7 @@ mod errors;
 mod inspect;
 mod run;
 mod template;
+mod validate;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -40,6 +41,8 @@ enum Command {
     Compare(compare::Args),
     /// Launcher QE and azimuth for a desired impact point (the manual's procedure, then refined).
     Angles(angles::Args),
+    /// Fly the validation set of real flights and published cases and report the errors.
+    Validate(validate::Args),
 }
 
 /// Parse the command line and run it.
@@ -53,6 +56,7 @@ pub fn main() -> ExitCode {
         Command::Convert(c) => convert::run(c),
         Command::Compare(a) => return compare::run(a),
         Command::Angles(a) => angles::run(a),
+        Command::Validate(a) => validate::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -111,15 +111,15 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(w) = args.wind {
         deck.wind.component = w.into();
     }
-    let winds = skyaero::sim::fly_winds(&deck)
+    let winds = skyaero::fly_winds(&deck)
         .with_context(|| format!("cannot fly {}", args.input.display()))?;
     let flight = &winds.primary;
     // Text outputs are assembled before the first file is written.
-    let solution = skyaero::report::solution_csv(flight)?;
-    let events = skyaero::report::events_csv(flight)?;
+    let solution = skyaero::solution_csv(flight)?;
+    let events = skyaero::events_csv(flight)?;
     skyaero::workbook::write_wind_output(&output, &[&args.input], &deck, &winds)?;
     if let Some(json) = &args.json {
-        let text = skyaero::report::winds_summary_json(&winds);
+        let text = skyaero::winds_summary_json(&winds);
         if to_stdout {
             writeln!(std::io::stdout().lock(), "{text}")?;
         } else {

@@ -3,17 +3,14 @@
 //! row without a TALO. The values at critical events are found by their names anywhere on the
 //! sheet (SKYAERO puts them at the far right).
 
-use super::history::{is_talo_header, normalise, Column, EventValues, History};
+use super::history::{is_talo_header, Column, EventValues, History};
+use crate::label::squash;
+use crate::workbook::cell::number_of;
 use calamine::{Data, Range};
 
-/// A cell as a number: numbers, and numbers stored as text.
+/// A cell as a number: numbers, and numbers stored as text (the reader's parser).
 fn number(cell: Option<&Data>) -> Option<f64> {
-    match cell? {
-        Data::Float(f) => Some(*f),
-        Data::Int(i) => Some(*i as f64),
-        Data::String(s) => s.trim().parse().ok(),
-        _ => None,
-    }
+    number_of(cell?)
 }
 
 fn text(cell: Option<&Data>) -> Option<String> {
@@ -52,7 +49,7 @@ fn header(range: &Range<Data>) -> Option<Header> {
             let Some(h) = text(at(range, r, c)) else {
                 continue;
             };
-            let h = normalise(&h);
+            let h = squash(&h);
             if talo.is_none() && is_talo_header(&h) {
                 talo = Some(c);
             } else if let Some(col) = Column::from_header(&h) {
@@ -112,7 +109,7 @@ pub fn read_history(range: &Range<Data>, sheet: &str) -> Result<History, String>
 
 /// Normalised event name of a label, if it names a critical event.
 fn event_name(label: &str) -> Option<String> {
-    let n = normalise(label);
+    let n = squash(label);
     let known = [
         ("liftoff", "liftoff"),
         ("launcherexit", "launcherexit"),
@@ -193,7 +190,7 @@ fn event_columns(range: &Range<Data>, r: usize, c: usize) -> Option<(usize, usiz
             let Some(h) = text(at(range, hr, col)) else {
                 continue;
             };
-            let h = normalise(&h);
+            let h = squash(&h);
             if t.is_none() && (is_talo_header(&h) || h.starts_with("talo")) {
                 t = Some(col);
             } else if a.is_none() && (h.starts_with("altitude") || h.starts_with("height")) {

@@ -15,14 +15,15 @@ mod error;
 mod files;
 mod rse;
 mod table;
+mod template;
 mod thrust;
 mod thrust_csv;
 mod units;
 mod wind;
 
 pub use drag::{
-    drag_table_csv, power_on_from_power_off, BaseGeometry, CdKind, DragCurve, DragOptions,
-    DragPoint,
+    combine_power_on_off, drag_table_csv, power_on_from_power_off, BaseGeometry, CdKind, DragCurve,
+    DragOptions, DragPoint,
 };
 pub use drag_csv::parse_drag_csv;
 pub use eng::parse_eng;
@@ -33,7 +34,10 @@ pub use thrust::{
     select_motor, thrust_table_csv, CurveSummary, MotorFacts, ThrustCurve, ThrustPoint,
 };
 pub use thrust_csv::parse_thrust_csv;
-pub use units::{KILOGRAMS_PER_LB, MILLIMETRES_PER_INCH, NEWTONS_PER_LBF};
+pub use units::{
+    ForceUnit, ThrustUnits, TimeUnit, KILOGRAMS_PER_LB, MILLIMETRES_PER_INCH, NEWTONS_PER_KGF,
+    NEWTONS_PER_LBF,
+};
 pub use wind::{
     components_from, is_sounding, parse_sounding, parse_wind_csv, wind_table_csv, AltitudeDatum,
     AltitudeUnit, SpeedUnit, WindCsvOptions, WindTable,

@@ -8,8 +8,9 @@
 //! `north = −speed·cos(from)`, `east = −speed·sin(from)`.
 
 use super::error::ConvertError;
-use super::table::{normalized_name, Row, Table};
+use super::table::{Row, Table};
 use crate::deck::WindPoint;
+use crate::label::squash_name;
 
 /// Metres in one foot (exact by definition).
 pub const METRES_PER_FOOT: f64 = 0.3048;
@@ -163,7 +164,7 @@ fn find_columns(header: &Row, source: &str) -> Result<Columns, ConvertError> {
         .map(|f| {
             // "altitude_m" → "altitude": drop a trailing unit after an underscore.
             let base = f.split('_').next().unwrap_or(f);
-            normalized_name(base)
+            squash_name(base)
         })
         .collect();
     let find = |keys: &[&str]| {

@@ -103,3 +103,19 @@ fn nothing_is_left_behind_by_the_checks() {
         .unwrap();
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
 }
+
+#[test]
+fn a_validation_table_is_recognised_and_other_markdown_and_pngs_are_not() {
+    let dir = tempfile::tempdir().unwrap();
+    let table = dir.path().join("t.md");
+    std::fs::write(&table, crate::validation::markdown(&[])).unwrap();
+    assert!(is_skyaero_result(&table, Format::Markdown));
+    let notes = dir.path().join("notes.md");
+    std::fs::write(&notes, "# My notes\n| Case | x |\n").unwrap();
+    assert!(!is_skyaero_result(&notes, Format::Markdown));
+    let png = dir.path().join("p.png");
+    std::fs::write(&png, b"\x89PNG\r\n\x1a\n").unwrap();
+    assert!(!is_skyaero_result(&png, Format::Png));
+    assert_eq!(Format::of(Path::new("a.MD")), Some(Format::Markdown));
+    assert_eq!(Format::of(Path::new("a.png")), Some(Format::Png));
+}

@@ -20,6 +20,8 @@ pub enum ResultKind {
     Comparison,
     /// `skyaero angles -o`'s workbook.
     Angles,
+    /// `skyaero validate -o`'s report workbook.
+    Validation,
 }
 
 impl ResultKind {
@@ -28,6 +30,7 @@ impl ResultKind {
             ResultKind::Run => "run",
             ResultKind::Comparison => "comparison",
             ResultKind::Angles => "angles",
+            ResultKind::Validation => "validation",
         }
     }
 }

@@ -3,11 +3,13 @@
 //! (`templates/layout.toml`) drives both the reader and the template writer.
 
 pub mod atomic;
+pub mod cell;
 pub mod charts;
 pub mod guard;
 pub mod layout;
 pub mod limits;
 pub mod mark;
+pub mod open;
 pub mod range;
 pub mod read;
 pub mod template;
@@ -15,18 +17,24 @@ pub mod write;
 
 use crate::sim::{AnglesSolution, Flight, WindFlights};
 use crate::Deck;
-use anyhow::Result;
+pub use atomic::WriteError;
 use rust_xlsxwriter::Workbook;
 use std::path::Path;
 
 /// The output workbook of a run: Input (the deck in the template layout, so it runs again to
 /// the same flight), launcher angles, Solution, Critical Events, Phases, Chart Data and Charts;
 /// written atomically and never over one of `inputs`.
-pub fn write_output(output: &Path, inputs: &[&Path], deck: &Deck, flight: &Flight) -> Result<()> {
+pub fn write_output(
+    output: &Path,
+    inputs: &[&Path],
+    deck: &Deck,
+    flight: &Flight,
+) -> Result<(), WriteError> {
     let mut wb = Workbook::new();
     wb.set_properties(&mark::result_properties(mark::ResultKind::Run));
-    template::add_input_sheets(&mut wb, deck)?;
-    write::add_flight_sheets(&mut wb, deck, flight)?;
+    let assembled = template::add_input_sheets(&mut wb, deck)
+        .and_then(|()| write::add_flight_sheets(&mut wb, deck, flight));
+    assembled.map_err(|source| sheet_error(output, source))?;
     atomic::save_workbook(&mut wb, output, inputs)
 }
 
@@ -39,11 +47,12 @@ pub fn write_wind_output(
     inputs: &[&Path],
     deck: &Deck,
     winds: &WindFlights,
-) -> Result<()> {
+) -> Result<(), WriteError> {
     let mut wb = Workbook::new();
     wb.set_properties(&mark::result_properties(mark::ResultKind::Run));
-    template::add_input_sheets(&mut wb, deck)?;
-    write::add_wind_flight_sheets(&mut wb, deck, winds)?;
+    let assembled = template::add_input_sheets(&mut wb, deck)
+        .and_then(|()| write::add_wind_flight_sheets(&mut wb, deck, winds));
+    assembled.map_err(|source| sheet_error(output, source))?;
     atomic::save_workbook(&mut wb, output, inputs)
 }
 
@@ -54,16 +63,28 @@ pub fn write_angles_output(
     inputs: &[&Path],
     deck: &Deck,
     solution: &AnglesSolution,
-) -> Result<()> {
+) -> Result<(), WriteError> {
     let mut wb = Workbook::new();
     wb.set_properties(&mark::result_properties(mark::ResultKind::Angles));
-    template::add_angles_sheets(&mut wb, deck, solution)?;
+    template::add_angles_sheets(&mut wb, deck, solution)
+        .map_err(|source| sheet_error(output, source))?;
     atomic::save_workbook(&mut wb, output, inputs)
 }
 
 /// A workbook holding only the deck's Input sheets (what `convert --into` writes).
-pub fn write_input_workbook(output: &Path, inputs: &[&Path], deck: &Deck) -> Result<()> {
+pub fn write_input_workbook(
+    output: &Path,
+    inputs: &[&Path],
+    deck: &Deck,
+) -> Result<(), WriteError> {
     let mut wb = Workbook::new();
-    template::add_input_sheets(&mut wb, deck)?;
+    template::add_input_sheets(&mut wb, deck).map_err(|source| sheet_error(output, source))?;
     atomic::save_workbook(&mut wb, output, inputs)
+}
+
+fn sheet_error(output: &Path, source: rust_xlsxwriter::XlsxError) -> WriteError {
+    WriteError::Workbook {
+        path: output.to_path_buf(),
+        source,
+    }
 }
