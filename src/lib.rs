@@ -27,6 +27,7 @@ pub mod compare;
 pub mod convert;
 pub mod deck;
 mod label;
+pub mod outputs;
 pub mod physics;
 mod report;
 mod sim;

@@ -53,7 +53,7 @@ fn event_names_are_the_same_in_json_sheets_and_compare() {
     let deck_path = dir.path().join("dart.json");
     std::fs::write(&deck_path, two_stage_dart().to_json()).unwrap();
     let out = dir.path().join("dart.skyaero.xlsx");
-    let json = dir.path().join("dart.json.out");
+    let json = dir.path().join("dart.summary.json");
     let o = skyaero(&[
         "run",
         deck_path.to_str().unwrap(),

@@ -2,7 +2,8 @@
 //! §3.3), by the manual's procedure with runs of its own, then refined in a closed loop until
 //! the full two-component flight lands within the tolerance of the target.
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
+use skyaero::outputs::{Format, Kind, OutputPlan};
 use skyaero::workbook::atomic::write_atomically;
 use skyaero::workbook::read::read_deck_file;
 use skyaero::{launcher_settings, AnglesRequest};
@@ -41,11 +42,22 @@ pub struct Args {
     /// Also write the JSON summary to FILE, or to standard output with "-".
     #[arg(long, value_name = "FILE|-")]
     json: Option<PathBuf>,
+    /// Replace existing output files even when they are not skyaero results.
+    #[arg(long)]
+    force: bool,
 }
 
 /// Run the subcommand.
 pub fn run(args: Args) -> Result<()> {
     let started = std::time::Instant::now();
+    // Every output is checked before any work (issue 9).
+    let mut plan = OutputPlan::new(&[&args.input], args.force);
+    if let Some(out) = &args.output {
+        plan.file(out, Kind::Result, &[Format::Xlsx])?;
+    }
+    if let Some(json) = args.json.as_deref().filter(|j| *j != Path::new("-")) {
+        plan.file(json, Kind::Result, &[Format::Json])?;
+    }
     let deck = read_deck_file(&args.input)
         .with_context(|| format!("cannot read {}", args.input.display()))?
         .deck;
@@ -62,18 +74,6 @@ pub fn run(args: Args) -> Result<()> {
     let s = launcher_settings(&deck, &request)
         .with_context(|| format!("no launcher setting for {}", args.input.display()))?;
     if let Some(out) = &args.output {
-        if out
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase)
-            .as_deref()
-            != Some("xlsx")
-        {
-            bail!(
-                "the output workbook must be an .xlsx file, got {}",
-                out.display()
-            );
-        }
         skyaero::workbook::write_angles_output(out, &[&args.input], &deck, &s)?;
     }
     let to_stdout = args.json.as_deref() == Some(Path::new("-"));

@@ -7,6 +7,7 @@ use skyaero::convert::{
     read_thrust_file, select_motor, thrust_table_csv, BaseGeometry, CdKind, DragCurve, DragOptions,
     ForceUnit, ThrustCurve, ThrustUnits, TimeUnit,
 };
+use skyaero::outputs::{Format, Kind, OutputPlan};
 use skyaero::workbook::read::read_deck_file;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -43,9 +44,12 @@ pub struct Target {
     /// Stage number 1..=3 for --into.
     #[arg(long, value_parser = clap::value_parser!(u8).range(1..=3))]
     stage: Option<u8>,
-    /// The new workbook (.xlsx) for --into; never the --into file itself.
+    /// The new workbook (.xlsx) or deck (.json, .toml) for --into; never the --into file itself.
     #[arg(short, long)]
     output: Option<PathBuf>,
+    /// Replace an existing -o file (it is never replaced without this).
+    #[arg(long)]
+    force: bool,
     /// Take the table from a workbook range ('Sheet!A1:C40') or a whole sheet ('Sheet').
     #[arg(long, value_name = "SHEET!RANGE")]
     from: Option<String>,
@@ -115,6 +119,7 @@ fn thrust(a: ThrustArgs) -> Result<()> {
         time: a.time_unit,
         thrust: a.unit,
     };
+    let planned = plan_output(&[&a.file], &a.target)?;
     let curves = match &a.target.from {
         Some(spec) => vec![parse_thrust_csv(
             &range_csv(&a.file, spec)?,
@@ -131,7 +136,9 @@ fn thrust(a: ThrustArgs) -> Result<()> {
             .write_all(thrust_table_csv(&curve).as_bytes())?;
         return Ok(());
     };
-    let (stage, output) = stage_and_output(&a.target)?;
+    let Some((stage, output, format)) = planned else {
+        bail!("--into needs --stage N and -o OUTPUT");
+    };
     let mut deck = read_deck_file(into)
         .with_context(|| format!("cannot read {}", into.display()))?
         .deck;
@@ -161,7 +168,7 @@ fn thrust(a: ThrustArgs) -> Result<()> {
              motor's burn time ({burn:.3} s); later phases keep their durations"
         );
     }
-    write_deck(&output, &[&a.file, into], &deck, stage, "thrust")
+    write_deck(&output, format, &[&a.file, into], &deck, stage, "thrust")
 }
 
 fn drag(a: DragArgs) -> Result<()> {
@@ -181,6 +188,11 @@ fn drag(a: DragArgs) -> Result<()> {
     if off_file.is_some() && a.target.from.is_some() {
         bail!("--from reads one table; it cannot be combined with --power-on/--power-off files");
     }
+    let mut planned_inputs: Vec<&Path> = vec![&file];
+    if let Some(off) = &off_file {
+        planned_inputs.push(off);
+    }
+    let planned = plan_output(&planned_inputs, &a.target)?;
     let mut options = DragOptions {
         kind: if power_off {
             CdKind::PowerOff
@@ -248,13 +260,15 @@ fn drag(a: DragArgs) -> Result<()> {
             .write_all(drag_table_csv(&curve).as_bytes())?;
         return Ok(());
     };
-    let (stage, output) = stage_and_output(&a.target)?;
+    let Some((stage, output, format)) = planned else {
+        bail!("--into needs --stage N and -o OUTPUT");
+    };
     stage_mut(&mut deck, stage)?.drag = curve.points.clone();
     let mut inputs: Vec<&Path> = vec![&file, into];
     if let Some(off) = &off_file {
         inputs.push(off);
     }
-    write_deck(&output, &inputs, &deck, stage, "drag")
+    write_deck(&output, format, &inputs, &deck, stage, "drag")
 }
 
 /// The motor's facts as the file states them and as the table integrates them; the impulse
@@ -307,11 +321,24 @@ fn report_motor(c: &ThrustCurve, vacuum: bool) {
     }
 }
 
-fn stage_and_output(t: &Target) -> Result<(usize, PathBuf)> {
-    match (t.stage, &t.output) {
-        (Some(s), Some(o)) => Ok((usize::from(s), o.clone())),
-        _ => bail!("--into needs --stage N and -o OUTPUT.xlsx"),
-    }
+/// With --into: the stage, the output and its format, checked before any work (issue 9). The
+/// output is a deck the user goes on to edit, so an existing file is never replaced without
+/// --force; its format follows its extension (a .json --into target may become a .json deck).
+fn plan_output(files: &[&Path], t: &Target) -> Result<Option<(usize, PathBuf, Format)>> {
+    let Some(into) = &t.into else {
+        return Ok(None);
+    };
+    let (Some(stage), Some(output)) = (t.stage, &t.output) else {
+        bail!("--into needs --stage N and -o OUTPUT");
+    };
+    let mut inputs = files.to_vec();
+    inputs.push(into);
+    let format = OutputPlan::new(&inputs, t.force).file(
+        output,
+        Kind::UserFile,
+        &[Format::Xlsx, Format::Json, Format::Toml],
+    )?;
+    Ok(Some((usize::from(stage), output.clone(), format)))
 }
 
 fn stage_mut(deck: &mut skyaero::Deck, n: usize) -> Result<&mut skyaero::deck::Stage> {
@@ -335,12 +362,13 @@ fn stage_mut(deck: &mut skyaero::Deck, n: usize) -> Result<&mut skyaero::deck::S
 
 fn write_deck(
     output: &Path,
+    format: Format,
     inputs: &[&Path],
     deck: &skyaero::Deck,
     stage: usize,
     what: &str,
 ) -> Result<()> {
-    skyaero::workbook::write_input_workbook(output, inputs, deck)?;
+    super::deck_file::write(output, format, inputs, deck)?;
     eprintln!(
         "wrote {} with the {what} table in stage {stage}",
         output.display()

@@ -8,6 +8,7 @@ use skyaero::convert::{
     SpeedUnit, WindCsvOptions, WindTable,
 };
 use skyaero::deck::WindComponent;
+use skyaero::outputs::{Format, Kind, OutputPlan};
 use skyaero::physics::boundary_layer::PowerLawProfile;
 use skyaero::workbook::read::read_deck_file;
 use std::io::Write;
@@ -59,13 +60,28 @@ pub struct WindArgs {
     /// Put the table into this workbook (or deck) instead of printing CSV.
     #[arg(long, requires = "output")]
     into: Option<PathBuf>,
-    /// The new workbook (.xlsx) for --into; never the --into file itself.
+    /// The new workbook (.xlsx) or deck (.json, .toml) for --into; never the --into file itself.
     #[arg(short, long)]
     output: Option<PathBuf>,
+    /// Replace an existing -o file (it is never replaced without this).
+    #[arg(long)]
+    force: bool,
 }
 
 /// Run `convert wind`.
 pub fn run(a: WindArgs) -> Result<()> {
+    // The output is a deck the user goes on to edit: checked before any work (issue 9).
+    let format = match (&a.into, &a.output) {
+        (Some(into), Some(output)) => {
+            let inputs = [into.as_path(), a.file.as_deref().unwrap_or(into)];
+            Some(OutputPlan::new(&inputs, a.force).file(
+                output,
+                Kind::UserFile,
+                &[Format::Xlsx, Format::Json, Format::Toml],
+            )?)
+        }
+        _ => None,
+    };
     let table = if a.power_law {
         power_law(&a)?
     } else {
@@ -111,8 +127,9 @@ pub fn run(a: WindArgs) -> Result<()> {
         deck.wind.component = WindComponent::Both;
         eprintln!("the wind selector was none: set to both (in-plane and cross-plane runs)");
     }
-    skyaero::workbook::write_input_workbook(
+    super::deck_file::write(
         output,
+        format.unwrap_or(Format::Xlsx),
         &[into, a.file.as_deref().unwrap_or(into)],
         &deck,
     )?;

@@ -5,6 +5,8 @@ mod angles;
 mod compare;
 mod convert;
 mod convert_wind;
+mod deck_file;
+mod errors;
 mod inspect;
 mod run;
 mod template;
@@ -45,6 +47,7 @@ enum Command {
 
 /// Parse the command line and run it.
 pub fn main() -> ExitCode {
+    skyaero::workbook::guard::install_quiet_hook();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(a) => run::run(a),
@@ -60,27 +63,10 @@ pub fn main() -> ExitCode {
         // A closed pipe (`skyaero inspect x.xlsx | head`) is the reader's choice, not an error.
         Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {}", render(&e));
-            ExitCode::FAILURE
+            eprintln!("error: {}", errors::render(&e));
+            ExitCode::from(errors::code(&e))
         }
     }
-}
-
-/// An error and its causes on one line, each cause once: some sources (calamine's) repeat their
-/// own source in their message.
-pub(crate) fn render(e: &anyhow::Error) -> String {
-    let mut out = String::new();
-    for cause in e.chain() {
-        let text = cause.to_string();
-        if out.contains(&text) {
-            continue;
-        }
-        if !out.is_empty() {
-            out.push_str(": ");
-        }
-        out.push_str(&text);
-    }
-    out
 }
 
 fn is_broken_pipe(e: &anyhow::Error) -> bool {

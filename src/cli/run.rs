@@ -1,7 +1,8 @@
 //! `skyaero run`: read a deck, fly it, write the output workbook (and JSON / CSV on request).
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use skyaero::deck::{EventMode, WindComponent};
+use skyaero::outputs::{Format, Kind, OutputPlan};
 use skyaero::workbook::atomic::write_atomically;
 use skyaero::workbook::read::read_deck_file;
 use std::io::Write;
@@ -29,6 +30,9 @@ pub struct Args {
     /// Time events as SKYAERO's VBA does (end of step, the slides' estimates, two-layer air).
     #[arg(long)]
     vba_compatible: bool,
+    /// Replace existing output files even when they are not skyaero results.
+    #[arg(long)]
+    force: bool,
     /// Which wind runs to fly [default: the workbook's wind selector]: both (in-plane and
     /// cross-plane runs combined into one impact point), in-plane, cross or none.
     #[arg(long, value_name = "WIND")]
@@ -80,6 +84,24 @@ pub fn default_output(input: &Path) -> PathBuf {
 /// Run the subcommand.
 pub fn run(args: Args) -> Result<()> {
     let started = std::time::Instant::now();
+    // Every output is checked before any work (issue 9): the command fails whole or succeeds whole.
+    // A missing input is named as such, before its default output's directory is looked at.
+    std::fs::metadata(&args.input)
+        .with_context(|| format!("cannot read {}", args.input.display()))?;
+    let mut plan = OutputPlan::new(&[&args.input], args.force);
+    let output = args
+        .output
+        .clone()
+        .unwrap_or_else(|| default_output(&args.input));
+    plan.file(&output, Kind::Result, &[Format::Xlsx])?;
+    let to_stdout = args.json.as_deref() == Some(Path::new("-"));
+    if let (Some(json), false) = (&args.json, to_stdout) {
+        plan.file(json, Kind::Result, &[Format::Json])?;
+    }
+    let csv = match &args.csv {
+        Some(dir) => Some(plan.directory(dir, &["solution.csv", "events.csv"], Kind::Result)?),
+        None => None,
+    };
     let read = read_deck_file(&args.input)
         .with_context(|| format!("cannot read {}", args.input.display()))?;
     let mut deck = read.deck;
@@ -92,24 +114,10 @@ pub fn run(args: Args) -> Result<()> {
     let winds = skyaero::fly_winds(&deck)
         .with_context(|| format!("cannot fly {}", args.input.display()))?;
     let flight = &winds.primary;
-    let output = args
-        .output
-        .clone()
-        .unwrap_or_else(|| default_output(&args.input));
-    if output
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-        != Some("xlsx")
-    {
-        bail!(
-            "the output workbook must be an .xlsx file, got {}",
-            output.display()
-        );
-    }
+    // Text outputs are assembled before the first file is written.
+    let solution = skyaero::solution_csv(flight)?;
+    let events = skyaero::events_csv(flight)?;
     skyaero::workbook::write_wind_output(&output, &[&args.input], &deck, &winds)?;
-    let to_stdout = args.json.as_deref() == Some(Path::new("-"));
     if let Some(json) = &args.json {
         let text = skyaero::winds_summary_json(&winds);
         if to_stdout {
@@ -118,16 +126,10 @@ pub fn run(args: Args) -> Result<()> {
             write_atomically(json, &[&args.input], text.as_bytes())?;
         }
     }
-    if let Some(dir) = &args.csv {
+    if let (Some(dir), Some(files)) = (&args.csv, &csv) {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-        let solution = skyaero::solution_csv(flight)?;
-        let events = skyaero::events_csv(flight)?;
-        write_atomically(
-            &dir.join("solution.csv"),
-            &[&args.input],
-            solution.as_bytes(),
-        )?;
-        write_atomically(&dir.join("events.csv"), &[&args.input], events.as_bytes())?;
+        write_atomically(&files[0], &[&args.input], solution.as_bytes())?;
+        write_atomically(&files[1], &[&args.input], events.as_bytes())?;
     }
     let mut out: Box<dyn Write> = if to_stdout {
         Box::new(std::io::stderr())

@@ -57,7 +57,7 @@ pub enum CompareError {
 /// corrupted file becomes an error.
 fn sheet(path: &Path, wanted: &[&str]) -> Result<Option<Range<Data>>, CompareError> {
     guarded(path, || {
-        let mut wb = open_workbook(path)?;
+        let mut wb = open_workbook(path, true)?;
         let names = wb.sheet_names();
         for w in wanted {
             if let Some(n) = find_sheet(&names, w) {

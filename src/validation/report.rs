@@ -177,10 +177,15 @@ fn signed(v: Option<f64>) -> String {
     v.map_or("—".to_owned(), |v| format!("{v:+.1}"))
 }
 
+/// The start of [`markdown`]'s table, by which the output policy knows an earlier one
+/// (issue 9).
+pub const MARKDOWN_HEADER: &str = "| Case | Measured apogee, m |";
+
 /// The report as a Markdown table (docs/validation.md), one row per case and the means.
 pub fn markdown(results: &[CaseResult]) -> String {
-    let mut s = String::from(
-        "| Case | Measured apogee, m | Simulated apogee, m | Error, % | RocketPy apogee, m | \
+    let mut s = String::from(MARKDOWN_HEADER);
+    s.push_str(
+        " Simulated apogee, m | Error, % | RocketPy apogee, m | \
          RocketPy error, % | Time to apogee, s (sim / log) | +10 °C day, % | No p·A_e term, % |\n\
          | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n",
     );
@@ -239,6 +244,9 @@ pub fn write_report_workbook(
     results: &[CaseResult],
 ) -> Result<()> {
     let mut wb = report_workbook(results)?;
+    wb.set_properties(&crate::workbook::mark::result_properties(
+        crate::workbook::mark::ResultKind::Validation,
+    ));
     crate::workbook::atomic::save_workbook(&mut wb, output, inputs)?;
     Ok(())
 }

@@ -77,11 +77,19 @@ pub fn number_text(t: &str, expected: &str) -> Result<f64, String> {
     }
 }
 
-/// TRUE/FALSE from an Excel boolean or the text in any case; `None` for a blank.
+/// TRUE/FALSE from an Excel boolean, the text in any case, or the numbers 1 and 0: BIFF .xls
+/// files from LibreOffice and old Excel, and LibreOffice's .xlsx, store TRUE()/FALSE() results
+/// as 1/0 (issue 9); `None` for a blank.
 pub fn boolean(cell: &Cell) -> Result<Option<bool>, String> {
     match cell {
         Cell::Blank => Ok(None),
         Cell::Bool(b) => Ok(Some(*b)),
+        Cell::Number(v) if *v == 1.0 => Ok(Some(true)),
+        Cell::Number(v) if *v == 0.0 => Ok(Some(false)),
+        Cell::Number(_) => Err(format!(
+            "found {}, expected TRUE or FALSE (or 1 for TRUE, 0 for FALSE)",
+            shown(cell)
+        )),
         Cell::Text(t) => match squash(t).as_str() {
             "true" => Ok(Some(true)),
             "false" => Ok(Some(false)),
@@ -121,7 +129,13 @@ mod tests {
         assert_eq!(boolean(&Cell::Text(" FALSE ")), Ok(Some(false)));
         assert_eq!(boolean(&Cell::Bool(true)), Ok(Some(true)));
         assert!(boolean(&Cell::Text("yes")).unwrap_err().contains("\"yes\""));
-        assert!(boolean(&Cell::Number(1.0)).is_err());
+        // .xls and LibreOffice's .xlsx keep TRUE()/FALSE() as 1/0; other numbers stay errors.
+        assert_eq!(boolean(&Cell::Number(1.0)), Ok(Some(true)));
+        assert_eq!(boolean(&Cell::Number(0.0)), Ok(Some(false)));
+        assert!(boolean(&Cell::Number(2.0))
+            .unwrap_err()
+            .contains("1 for TRUE"));
+        assert!(boolean(&Cell::Number(0.5)).is_err());
     }
 
     #[test]

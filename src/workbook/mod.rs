@@ -5,7 +5,10 @@
 pub mod atomic;
 pub mod cell;
 pub mod charts;
+pub mod guard;
 pub mod layout;
+pub mod limits;
+pub mod mark;
 pub mod open;
 pub mod print;
 pub mod range;
@@ -29,6 +32,7 @@ pub fn write_output(
     flight: &Flight,
 ) -> Result<(), WriteError> {
     let mut wb = Workbook::new();
+    wb.set_properties(&mark::result_properties(mark::ResultKind::Run));
     let assembled = template::add_input_sheets(&mut wb, deck)
         .and_then(|()| write::add_flight_sheets(&mut wb, deck, flight));
     assembled.map_err(|source| sheet_error(output, source))?;
@@ -46,6 +50,7 @@ pub fn write_wind_output(
     winds: &WindFlights,
 ) -> Result<(), WriteError> {
     let mut wb = Workbook::new();
+    wb.set_properties(&mark::result_properties(mark::ResultKind::Run));
     let assembled = template::add_input_sheets(&mut wb, deck)
         .and_then(|()| write::add_wind_flight_sheets(&mut wb, deck, winds));
     assembled.map_err(|source| sheet_error(output, source))?;
@@ -61,6 +66,7 @@ pub fn write_angles_output(
     solution: &AnglesSolution,
 ) -> Result<(), WriteError> {
     let mut wb = Workbook::new();
+    wb.set_properties(&mark::result_properties(mark::ResultKind::Angles));
     template::add_angles_sheets(&mut wb, deck, solution)
         .map_err(|source| sheet_error(output, source))?;
     atomic::save_workbook(&mut wb, output, inputs)

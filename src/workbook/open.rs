@@ -2,10 +2,11 @@
 //! panic inside it on a corrupted file becomes an error naming the file (no input makes skyaero
 //! panic). The reader, `convert --from` and `compare` all open workbooks here.
 
+use super::guard::catch;
+use super::limits::{check_workbook, LimitError};
 use calamine::{open_workbook_auto, Sheets};
 use std::fs::File;
 use std::io::BufReader;
-use std::panic::UnwindSafe;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -37,6 +38,16 @@ pub enum OpenError {
         #[source]
         source: Arc<calamine::Error>,
     },
+    /// The file is over the size or cell-count limits (issue 9), refused before calamine
+    /// allocates for it.
+    #[error("cannot open {} as a workbook", path.display())]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// Which limit.
+        #[source]
+        source: LimitError,
+    },
     /// calamine panicked on the file.
     #[error("{}: the workbook reader failed on this file (corrupted?)", path.display())]
     Crashed {
@@ -56,8 +67,13 @@ impl OpenError {
     }
 }
 
-/// Open a workbook file.
-pub fn open_workbook(path: &Path) -> Result<WorkbookFile, OpenError> {
+/// Open a workbook file once it is within the limits ([`check_workbook`]; `dense` for callers
+/// that load its sheets as whole calamine ranges).
+pub fn open_workbook(path: &Path, dense: bool) -> Result<WorkbookFile, OpenError> {
+    check_workbook(path, dense).map_err(|source| OpenError::TooLarge {
+        path: path.to_path_buf(),
+        source,
+    })?;
     open_workbook_auto(path).map_err(|source| OpenError::Open {
         path: path.to_path_buf(),
         source: Arc::new(source),
@@ -65,12 +81,12 @@ pub fn open_workbook(path: &Path) -> Result<WorkbookFile, OpenError> {
 }
 
 /// Run `read` (which opens and reads `path`) so that a panic inside calamine becomes
-/// [`OpenError::Crashed`].
+/// [`OpenError::Crashed`]; [`catch`] keeps the panic hook quiet for it.
 pub fn guarded<T, E: From<OpenError>>(
     path: &Path,
-    read: impl FnOnce() -> Result<T, E> + UnwindSafe,
+    read: impl FnOnce() -> Result<T, E>,
 ) -> Result<T, E> {
-    std::panic::catch_unwind(read).unwrap_or_else(|_| {
+    catch(read).unwrap_or_else(|| {
         Err(E::from(OpenError::Crashed {
             path: path.to_path_buf(),
         }))

@@ -105,7 +105,7 @@ pub fn read_range(file: &Path, spec: &str) -> Result<Vec<Vec<String>>, RangeErro
 
 fn read_range_unguarded(file: &Path, spec: &str) -> Result<Vec<Vec<String>>, RangeError> {
     let (sheet, corners) = parse_spec(spec)?;
-    let mut wb = open_workbook(file)?;
+    let mut wb = open_workbook(file, true)?;
     let names = wb.sheet_names();
     let Some(name) = find_sheet(&names, &sheet).cloned() else {
         return Err(RangeError::NoSheet {

@@ -13,7 +13,8 @@
 //!   told apart by the nearest "Stage N" heading above and left of a label or table;
 //! * numbers may be stored as text ("12.5", " 12 "); text with a comma ("1,898") is rejected as
 //!   ambiguous (thousands separator or decimal comma); booleans are Excel booleans or
-//!   TRUE/FALSE text in any case; FALSE (or a blank) means "not given" for deployment times.
+//!   TRUE/FALSE text in any case, or 1/0 as .xls files and LibreOffice's .xlsx store TRUE() and
+//!   FALSE(); FALSE (or a blank, or 0 as in VBA) means "not given" for deployment times.
 //!
 //! Every value found records its cell in `deck.origins`, every computed (white) cell the
 //! workbook carries goes to `deck.cached` for the engine to cross-check, every missing or
@@ -210,7 +211,7 @@ fn read_workbook_file(path: &Path, shown: &str) -> Result<ReadResult, ReadError>
 /// The sheet named "Input" (any case or spacing), else the one with the most known labels
 /// (sheets that cannot be loaded, such as chart sheets, count none).
 fn input_sheet(path: &Path, shown: &str) -> Result<Grid, ReadError> {
-    let mut wb = open_workbook(path)?;
+    let mut wb = open_workbook(path, false)?;
     let l = layout();
     let names = wb.sheet_names();
     if let Some(name) = find_sheet(&names, &l.sheet) {
@@ -248,7 +249,14 @@ fn load_grid<RS: Read + Seek>(wb: &mut Sheets<RS>, name: &str) -> Result<Grid, c
 fn xlsx_grid<RS: Read + Seek>(x: &mut Xlsx<RS>, name: &str) -> Result<Grid, XlsxError> {
     let mut reader = x.worksheet_cells_reader(name)?;
     let mut grid = Grid::empty(name);
+    let mut count: u64 = 0;
     while let Some(cell) = reader.next_cell()? {
+        count += 1;
+        if count > super::limits::MAX_CELLS {
+            return Err(XlsxError::Unexpected(
+                "the sheet has more cells than a workbook may have",
+            ));
+        }
         let (row, col) = cell.get_position();
         grid.insert(row, col, Data::from(cell.get_value().clone()));
     }
@@ -404,8 +412,11 @@ fn parse_value(r: &Row, cell: &Cell, warnings: &mut Vec<String>) -> Result<Optio
             Some(b) => Ok(Some(Json::Bool(b))),
             None => Err(format!("found a blank cell, expected {want}")),
         },
+        // 0 is FALSE too: .xls files keep FALSE() as 0, and SKYAERO's VBA, comparing the cell
+        // with False (= 0 in VBA), reads a 0 there as "not given" as well (issue 9).
         Kind::NumberOrFalse => match cell {
             Cell::Bool(false) => Ok(None),
+            Cell::Number(v) if *v == 0.0 => Ok(None),
             Cell::Text(t) if squash(t) == "false" => Ok(None),
             _ => Ok(number(cell, &want)?.map(Json::from)),
         },
@@ -426,6 +437,9 @@ fn wind_selector(cell: &Cell, warnings: &mut Vec<String>) -> Result<&'static str
     let word = match cell {
         Cell::Bool(true) => "true".to_string(),
         Cell::Bool(false) => "false".to_string(),
+        // TRUE()/FALSE() as .xls and LibreOffice's .xlsx store them.
+        Cell::Number(v) if *v == 1.0 => "true".to_string(),
+        Cell::Number(v) if *v == 0.0 => "false".to_string(),
         Cell::Text(t) => squash(t),
         Cell::Blank => {
             warnings.push("the wind selector is blank: read as none (no wind)".into());
