@@ -3,6 +3,7 @@
 //! A workbook goes in, a workbook comes out, and the physics never sees a cell
 //! (`docs` of the repository, architecture): [`deck::Deck`] → [`sim::run`] → [`sim::Flight`].
 
+pub mod batch;
 pub mod compare;
 pub mod convert;
 pub mod deck;

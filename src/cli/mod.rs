@@ -1,9 +1,11 @@
 //! The `skyaero` command line (clap): thin subcommands that parse arguments, call the library and
 //! report. Every error reaches the user as one clear message and a non-zero exit status.
 
+mod batch;
 mod compare;
 mod convert;
 mod inspect;
+mod progress;
 mod run;
 mod template;
 
@@ -34,6 +36,8 @@ enum Command {
     Convert(convert::Command),
     /// Cross-check against a workbook SKYAERO's VBA has already run.
     Compare(compare::Args),
+    /// Fly many workbooks in parallel into one summary (exit 1 if any failed).
+    Batch(batch::Args),
 }
 
 /// Parse the command line and run it.
@@ -45,6 +49,7 @@ pub fn main() -> ExitCode {
         Command::Template(a) => template::run(a),
         Command::Convert(c) => convert::run(c),
         Command::Compare(a) => return compare::run(a),
+        Command::Batch(a) => return batch::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,242 @@
+//! Many workbooks at once (`skyaero batch`): which files a batch flies, one summary row per
+//! file, and the summary tables. Flying a file never panics and never stops the batch: a file
+//! that cannot be read or flown becomes a row with its error message.
+
+use crate::workbook::read::read_deck_file;
+use crate::{Deck, Flight};
+use rust_xlsxwriter::{Format, Workbook, XlsxError};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// Extensions a batch picks up when it walks a directory (the formats `run` accepts).
+const INPUT_EXTENSIONS: [&str; 6] = ["xlsx", "xlsm", "xls", "ods", "json", "toml"];
+
+/// Suffixes of files skyaero itself writes, skipped when walking a directory so a second batch
+/// over the same folder does not fly the first batch's outputs.
+const OUTPUT_SUFFIXES: [&str; 3] = [".skyaero.xlsx", ".dispersion.xlsx", ".batch.xlsx"];
+
+/// The summary of one file of a batch.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BatchRow {
+    /// The file as given or found.
+    pub file: String,
+    /// `ok` or `failed`.
+    pub status: &'static str,
+    /// Apogee altitude, ft MSL.
+    pub apogee_ft: Option<f64>,
+    /// Apogee TALO, s.
+    pub apogee_time_s: Option<f64>,
+    /// Impact range, ft.
+    pub impact_range_ft: Option<f64>,
+    /// Impact TALO, s.
+    pub impact_time_s: Option<f64>,
+    /// Maximum Mach number.
+    pub max_mach: Option<f64>,
+    /// Maximum dynamic pressure, lbf/ft².
+    pub max_q_psf: Option<f64>,
+    /// Why the file failed (empty when it flew).
+    pub error: String,
+}
+
+impl BatchRow {
+    /// True when the file flew.
+    pub fn ok(&self) -> bool {
+        self.error.is_empty()
+    }
+
+    fn failed(file: String, error: String) -> BatchRow {
+        BatchRow {
+            file,
+            status: "failed",
+            apogee_ft: None,
+            apogee_time_s: None,
+            impact_range_ft: None,
+            impact_time_s: None,
+            max_mach: None,
+            max_q_psf: None,
+            error,
+        }
+    }
+
+    fn flown(file: String, flight: &Flight) -> BatchRow {
+        let max = |name: &str, f: fn(&crate::sim::CriticalEvent) -> f64| flight.event(name).map(f);
+        BatchRow {
+            file,
+            status: "ok",
+            apogee_ft: Some(flight.apogee.altitude_ft),
+            apogee_time_s: Some(flight.apogee.time_s),
+            impact_range_ft: Some(flight.impact.range_ft),
+            impact_time_s: Some(flight.impact.time_s),
+            max_mach: max("max_mach", |e| e.mach),
+            max_q_psf: max("max_q", |e| e.dynamic_pressure_psf),
+            error: String::new(),
+        }
+    }
+}
+
+/// The input files of a batch: files as given, directories walked recursively for workbooks and
+/// decks (skyaero's own outputs and Office lock files skipped), sorted so the summary's order
+/// does not depend on the file system. A path that does not exist is kept: flying it reports it.
+pub fn collect_inputs(paths: &[PathBuf]) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            let mut found = Vec::new();
+            walk(p, &mut found);
+            found.sort();
+            out.extend(found);
+        } else {
+            out.push(p.clone());
+        }
+    }
+    out
+}
+
+fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            walk(&path, out);
+        } else if is_input(&path) {
+            out.push(path);
+        }
+    }
+}
+
+fn is_input(path: &Path) -> bool {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    let ext_ok = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| INPUT_EXTENSIONS.contains(&e.to_ascii_lowercase().as_str()));
+    ext_ok && !name.starts_with("~$") && !OUTPUT_SUFFIXES.iter().any(|s| name.ends_with(s))
+}
+
+/// Read and fly one file; `after` sees the deck and flight of a file that flew (to write its
+/// output workbook) and may turn it into a failure.
+pub fn fly_file(
+    path: &Path,
+    after: impl FnOnce(&Deck, &Flight) -> Result<(), String>,
+) -> BatchRow {
+    let file = path.display().to_string();
+    let read = match read_deck_file(path) {
+        Ok(r) => r,
+        Err(e) => return BatchRow::failed(file, e.to_string()),
+    };
+    match crate::run(&read.deck) {
+        Ok(flight) => match after(&read.deck, &flight) {
+            Ok(()) => BatchRow::flown(file, &flight),
+            Err(e) => BatchRow::failed(file, e),
+        },
+        Err(e) => BatchRow::failed(file, format!("cannot fly: {e}")),
+    }
+}
+
+/// The summary as CSV, one row per file.
+pub fn summary_csv(rows: &[BatchRow]) -> Result<String, csv::Error> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r)?;
+    }
+    let bytes = w
+        .into_inner()
+        .map_err(|e| csv::Error::from(e.into_error()))?;
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
+}
+
+/// Column headers of the summary sheet, with units.
+const HEADERS: [&str; 9] = [
+    "file",
+    "status",
+    "apogee_ft",
+    "apogee_time_s",
+    "impact_range_ft",
+    "impact_time_s",
+    "max_mach",
+    "max_q_psf",
+    "error",
+];
+
+/// The summary as a `Batch` sheet.
+pub fn summary_workbook(rows: &[BatchRow]) -> Result<Workbook, XlsxError> {
+    let mut wb = Workbook::new();
+    let ws = wb.add_worksheet();
+    ws.set_name("Batch")?;
+    let bold = Format::new().set_bold();
+    let number = Format::new().set_num_format("#,##0.000");
+    for (c, h) in HEADERS.iter().enumerate() {
+        ws.write_string_with_format(0, c as u16, *h, &bold)?;
+    }
+    for (i, r) in rows.iter().enumerate() {
+        let row = i as u32 + 1;
+        ws.write_string(row, 0, &r.file)?;
+        ws.write_string(row, 1, r.status)?;
+        let values = [
+            r.apogee_ft,
+            r.apogee_time_s,
+            r.impact_range_ft,
+            r.impact_time_s,
+            r.max_mach,
+            r.max_q_psf,
+        ];
+        for (k, v) in values.into_iter().enumerate() {
+            if let Some(v) = v.filter(|v| v.is_finite()) {
+                ws.write_number_with_format(row, k as u16 + 2, v, &number)?;
+            }
+        }
+        ws.write_string(row, 8, &r.error)?;
+    }
+    ws.set_column_width(0, 40)?;
+    ws.set_column_width(8, 80)?;
+    for c in 2..8 {
+        ws.set_column_width(c, 16)?;
+    }
+    ws.set_freeze_panes(1, 0)?;
+    Ok(wb)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn walking_skips_our_outputs_and_lock_files() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        std::fs::create_dir(d.join("sub")).unwrap();
+        for name in [
+            "a.xlsx",
+            "a.skyaero.xlsx",
+            "~$a.xlsx",
+            "b.JSON",
+            "notes.txt",
+            "sub/c.ods",
+            "x.dispersion.xlsx",
+        ] {
+            std::fs::write(d.join(name), b"").unwrap();
+        }
+        let found = collect_inputs(&[d.to_path_buf()]);
+        let names: Vec<String> = found
+            .iter()
+            .map(|p| p.strip_prefix(d).unwrap().display().to_string())
+            .collect();
+        assert_eq!(names, ["a.xlsx", "b.JSON", "sub/c.ods"]);
+    }
+
+    #[test]
+    fn a_file_that_is_no_workbook_is_a_failed_row() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("broken.xlsx");
+        std::fs::write(&p, b"not a zip").unwrap();
+        let row = fly_file(&p, |_, _| Ok(()));
+        assert_eq!(row.status, "failed");
+        assert!(row.error.contains("broken.xlsx"), "{}", row.error);
+        assert!(row.apogee_ft.is_none());
+    }
+}
