@@ -120,10 +120,7 @@ fn is_input(path: &Path) -> bool {
 
 /// Read and fly one file; `after` sees the deck and flight of a file that flew (to write its
 /// output workbook) and may turn it into a failure.
-pub fn fly_file(
-    path: &Path,
-    after: impl FnOnce(&Deck, &Flight) -> Result<(), String>,
-) -> BatchRow {
+pub fn fly_file(path: &Path, after: impl FnOnce(&Deck, &Flight) -> Result<(), String>) -> BatchRow {
     let file = path.display().to_string();
     let read = match read_deck_file(path) {
         Ok(r) => r,

@@ -7,6 +7,7 @@ pub mod batch;
 pub mod compare;
 pub mod convert;
 pub mod deck;
+pub mod dispersion;
 pub mod physics;
 pub mod report;
 pub mod sim;

@@ -31,7 +31,11 @@ fn a_batch_of_100_with_3_broken_reports_them_and_fails() {
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("100 files: 97 flew, 3 failed"), "{stderr}");
-    for name in ["broken-zip.xlsx", "broken-invalid.json", "broken-heavy.json"] {
+    for name in [
+        "broken-zip.xlsx",
+        "broken-invalid.json",
+        "broken-heavy.json",
+    ] {
         assert!(
             stderr
                 .lines()
@@ -46,14 +50,17 @@ fn a_batch_of_100_with_3_broken_reports_them_and_fails() {
     assert_eq!(rows.len(), 100);
     let failed: Vec<&serde_json::Value> = rows.iter().filter(|r| r["status"] == "failed").collect();
     assert_eq!(failed.len(), 3);
-    assert!(failed.iter().all(|r| !r["error"].as_str().unwrap().is_empty()
-        && r["apogee_ft"].is_null()));
+    assert!(failed
+        .iter()
+        .all(|r| !r["error"].as_str().unwrap().is_empty() && r["apogee_ft"].is_null()));
     // Every good copy flies the same deck: one apogee, and the same as `run` gives.
-    let nominal = skyaero::run(&skyaero::workbook::read::read_deck_file(
-        std::path::Path::new("samples/manual-single-stage.xlsx"),
+    let nominal = skyaero::run(
+        &skyaero::workbook::read::read_deck_file(std::path::Path::new(
+            "samples/manual-single-stage.xlsx",
+        ))
+        .unwrap()
+        .deck,
     )
-    .unwrap()
-    .deck)
     .unwrap();
     for r in rows.iter().filter(|r| r["status"] == "ok") {
         assert_eq!(r["apogee_ft"].as_f64().unwrap(), nominal.apogee.altitude_ft);
@@ -72,7 +79,12 @@ fn a_batch_where_everything_flies_exits_zero_and_writes_an_xlsx_summary() {
     let dir = tempfile::tempdir().unwrap();
     let summary = dir.path().join("s.xlsx");
     let o = Command::new(env!("CARGO_BIN_EXE_skyaero"))
-        .args(["batch", "samples/manual-single-stage.xlsx", "samples/rockoon.xlsx", "--summary"])
+        .args([
+            "batch",
+            "samples/manual-single-stage.xlsx",
+            "samples/rockoon.xlsx",
+            "--summary",
+        ])
         .arg(&summary)
         .output()
         .unwrap();

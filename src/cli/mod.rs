@@ -4,6 +4,7 @@
 mod batch;
 mod compare;
 mod convert;
+mod dispersion;
 mod inspect;
 mod progress;
 mod run;
@@ -38,6 +39,8 @@ enum Command {
     Compare(compare::Args),
     /// Fly many workbooks in parallel into one summary (exit 1 if any failed).
     Batch(batch::Args),
+    /// Monte Carlo impact dispersion over the deck's uncertainties; `merge` combines shards.
+    Dispersion(dispersion::Args),
 }
 
 /// Parse the command line and run it.
@@ -50,6 +53,7 @@ pub fn main() -> ExitCode {
         Command::Convert(c) => convert::run(c),
         Command::Compare(a) => return compare::run(a),
         Command::Batch(a) => return batch::run(a),
+        Command::Dispersion(a) => dispersion::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

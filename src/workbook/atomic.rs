@@ -20,6 +20,40 @@ pub fn save_workbook(wb: &mut Workbook, output: &Path, inputs: &[&Path]) -> Resu
     write_atomically(output, inputs, &bytes)
 }
 
+/// Save a workbook straight to a temporary file beside `output`, then rename it into place: for
+/// workbooks with constant-memory sheets, which are never assembled in memory as a whole.
+pub fn save_workbook_streaming(wb: &mut Workbook, output: &Path, inputs: &[&Path]) -> Result<()> {
+    write_atomically_with(output, inputs, |temp| {
+        wb.save(temp)
+            .with_context(|| format!("could not write the workbook {}", output.display()))
+    })
+}
+
+/// Let `write` create and fill a temporary file beside `output` (its path is passed), then
+/// rename it over `output`; for outputs written as they are produced. Refuses to overwrite any
+/// of `inputs`; on error the temporary file is removed.
+pub fn write_atomically_with(
+    output: &Path,
+    inputs: &[&Path],
+    write: impl FnOnce(&Path) -> Result<()>,
+) -> Result<()> {
+    refuse_inputs(output, inputs)?;
+    let temp = temp_path(output)?;
+    let result = write(&temp).and_then(|()| {
+        fs::rename(&temp, output).with_context(|| {
+            format!(
+                "could not move {} into place as {}",
+                temp.display(),
+                output.display()
+            )
+        })
+    });
+    if result.is_err() {
+        let _ = fs::remove_file(&temp);
+    }
+    result
+}
+
 /// Write `bytes` to `output` atomically (temporary file in the same directory, then rename), for
 /// the text outputs (JSON, CSV). Refuses to overwrite any of `inputs`; on error the temporary
 /// file is removed and an existing `output` is left as it was.

@@ -5,6 +5,7 @@
 pub mod atomic;
 pub mod charts;
 pub mod comparison;
+pub mod dispersion;
 pub mod layout;
 pub mod range;
 pub mod read;

@@ -1,0 +1,456 @@
+//! `skyaero dispersion`: a Monte Carlo impact dispersion study, or one shard of it, and
+//! `skyaero dispersion merge`, which combines shards into exactly the single study's results.
+
+use super::progress::{bar, pool};
+use anyhow::{bail, Context, Result};
+use skyaero::dispersion::{
+    order_statistics, percentile_ranks, read_dispersion_table, shard_range, Accumulator, RunRecord,
+    RunsReader, RunsWriter, Statistics, Study, StudyHeader, Uncertainties, PERCENTILES,
+};
+use skyaero::workbook::atomic::{save_workbook_streaming, write_atomically, write_atomically_with};
+use skyaero::workbook::dispersion::DispersionWorkbook;
+use skyaero::workbook::read::read_deck_file;
+use std::fs::File;
+use std::io::{BufReader, BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Arguments of `skyaero dispersion`.
+#[derive(Debug, clap::Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+#[command(
+    after_help = "Examples:\n  skyaero dispersion rocket.xlsx --runs 20000 --seed 7\n  \
+skyaero dispersion rocket.xlsx --uncertainties u.toml --runs 100000 --shard 3/8 -o shard-3.xlsx\n  \
+skyaero dispersion merge shard-*.xlsx -o study.xlsx --json -"
+)]
+pub struct Args {
+    #[command(subcommand)]
+    merge: Option<Merge>,
+    #[command(flatten)]
+    study: StudyArgs,
+}
+
+#[derive(Debug, clap::Subcommand)]
+enum Merge {
+    /// Combine shard outputs (their .xlsx or .runs.csv) into the whole study's statistics.
+    Merge(MergeArgs),
+}
+
+#[derive(Debug, clap::Args)]
+struct StudyArgs {
+    /// Input workbook or deck.
+    #[arg(required = true)]
+    input: Option<PathBuf>,
+    /// Runs of the whole study (all shards).
+    #[arg(long, required = true)]
+    runs: Option<u64>,
+    /// Seed: the same seed gives the same runs on any machine, thread count or sharding.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Worker threads [default: one per core].
+    #[arg(short = 'j', long, value_name = "N")]
+    jobs: Option<usize>,
+    /// Fly only shard K of M (K = 0..M-1), e.g. --shard $SLURM_ARRAY_TASK_ID/8.
+    #[arg(long, value_name = "K/M")]
+    shard: Option<String>,
+    /// The uncertainties as TOML or JSON (default: the input sheet's Dispersion table).
+    #[arg(long, value_name = "FILE")]
+    uncertainties: Option<PathBuf>,
+    /// Output workbook [default: <input stem>.dispersion.xlsx]; the runs go to <OUT stem>.runs.csv.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Also write the statistics as JSON to FILE, or to standard output with "-".
+    #[arg(long, value_name = "FILE|-")]
+    json: Option<PathBuf>,
+}
+
+#[derive(Debug, clap::Args)]
+struct MergeArgs {
+    /// The shards' workbooks or runs files, every shard of one study.
+    #[arg(required = true)]
+    shards: Vec<PathBuf>,
+    /// Output workbook; the merged runs go to <OUT stem>.runs.csv.
+    #[arg(short, long, required = true)]
+    output: PathBuf,
+    /// Also write the statistics as JSON to FILE, or to standard output with "-".
+    #[arg(long, value_name = "FILE|-")]
+    json: Option<PathBuf>,
+}
+
+/// The `--json` document.
+#[derive(serde::Serialize)]
+struct Report<'a> {
+    study: StudyInfo<'a>,
+    #[serde(flatten)]
+    statistics: &'a Statistics,
+    workbook: String,
+    runs_csv: String,
+}
+
+#[derive(serde::Serialize)]
+struct StudyInfo<'a> {
+    title: &'a str,
+    seed: u64,
+    runs: u64,
+    shard: u64,
+    shards: u64,
+}
+
+/// Run the subcommand.
+pub fn run(args: Args) -> Result<()> {
+    match args.merge {
+        Some(Merge::Merge(m)) => merge(m),
+        None => study(args.study),
+    }
+}
+
+/// `OUT.xlsx` → `OUT.runs.csv`.
+fn runs_path(output: &Path) -> PathBuf {
+    output.with_extension("runs.csv")
+}
+
+fn check_xlsx(output: &Path) -> Result<()> {
+    let ext = output
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    if ext.as_deref() != Some("xlsx") {
+        bail!(
+            "the output workbook must be an .xlsx file, got {}",
+            output.display()
+        );
+    }
+    Ok(())
+}
+
+fn parse_shard(s: &str) -> Result<(u64, u64)> {
+    let bad = || format!("--shard {s:?}: expected K/M with 0 ≤ K < M, e.g. 0/4");
+    let (k, m) = s.split_once('/').with_context(bad)?;
+    let (k, m): (u64, u64) = (
+        k.trim().parse().with_context(bad)?,
+        m.trim().parse().with_context(bad)?,
+    );
+    if m == 0 || k >= m {
+        bail!(bad());
+    }
+    Ok((k, m))
+}
+
+fn study(a: StudyArgs) -> Result<()> {
+    let started = Instant::now();
+    let (Some(input), Some(runs)) = (a.input.clone(), a.runs) else {
+        bail!("give the input and --runs");
+    };
+    let (shard, shards) = a
+        .shard
+        .as_deref()
+        .map(parse_shard)
+        .transpose()?
+        .unwrap_or((0, 1));
+    let output = a.output.clone().unwrap_or_else(|| {
+        let stem = input
+            .file_stem()
+            .map_or("skyaero".into(), |s| s.to_string_lossy().into_owned());
+        let name = if shards > 1 {
+            format!("{stem}.dispersion-{shard}-of-{shards}.xlsx")
+        } else {
+            format!("{stem}.dispersion.xlsx")
+        };
+        input.with_file_name(name)
+    });
+    check_xlsx(&output)?;
+    let deck = read_deck_file(&input)
+        .with_context(|| format!("cannot read {}", input.display()))?
+        .deck;
+    let uncertainties = match &a.uncertainties {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read {}", path.display()))?;
+            Uncertainties::parse(&text, &path.display().to_string())?
+        }
+        None => read_dispersion_table(&input)
+            .map_err(anyhow::Error::msg)?
+            .with_context(|| {
+                format!(
+                    "{} has no Dispersion table on its input sheet: add one or give --uncertainties FILE",
+                    input.display()
+                )
+            })?,
+    };
+    uncertainties.check(deck.stages.len())?;
+    // The nominal flight must fly: a study of a deck that cannot is all failures.
+    skyaero::run(&deck)
+        .with_context(|| format!("the nominal deck {} does not fly", input.display()))?;
+    let header = StudyHeader {
+        title: deck.title.clone(),
+        deck_hash: skyaero::dispersion::deck_hash(&deck),
+        seed: a.seed,
+        runs,
+        shard,
+        shards,
+        uncertainties: uncertainties.clone(),
+    };
+    let study = Study {
+        nominal: deck,
+        uncertainties,
+        seed: a.seed,
+        runs,
+    };
+    let range = shard_range(runs, shard, shards);
+    let progress = bar(range.end - range.start, "runs");
+    let inputs = [input.as_path()];
+    let stats = pool(a.jobs)?.install(|| {
+        write_outputs(&output, &inputs, &header, |sink| {
+            study.fly_range(range.clone(), |r| {
+                progress.inc(1);
+                sink(r)
+            })
+        })
+    })?;
+    progress.finish_and_clear();
+    finish(
+        &header,
+        &stats,
+        &output,
+        a.json.as_deref(),
+        &inputs,
+        started,
+    )
+}
+
+/// Stream the records `fly` produces into the runs CSV, the workbook and the statistics, then
+/// find the apogee percentiles from the runs file and save the workbook.
+fn write_outputs(
+    output: &Path,
+    inputs: &[&Path],
+    header: &StudyHeader,
+    fly: impl FnOnce(&mut dyn FnMut(RunRecord) -> Result<()>) -> Result<()>,
+) -> Result<Statistics> {
+    let csv_path = runs_path(output);
+    let mut acc = Accumulator::default();
+    let mut book = DispersionWorkbook::new(header)?;
+    let mut stats = None;
+    write_atomically_with(&csv_path, inputs, |temp| {
+        let file =
+            File::create(temp).with_context(|| format!("cannot create {}", temp.display()))?;
+        let mut runs = RunsWriter::new(BufWriter::new(file), header)?;
+        fly(&mut |r: RunRecord| {
+            runs.push(&r)?;
+            book.push(&r)?;
+            acc.push(r.run, &r.outcome);
+            Ok(())
+        })?;
+        let mut file = runs.finish()?;
+        file.flush()?;
+        file.get_ref().sync_all()?;
+        let ranks = percentile_ranks(&PERCENTILES, acc.apogee_count());
+        let percentiles = if acc.apogee_count() > 0 {
+            apogees(temp, &ranks)?
+        } else {
+            Vec::new()
+        };
+        stats = Some(acc.statistics(&percentiles));
+        Ok(())
+    })?;
+    let stats = stats.context("no statistics")?;
+    let mut wb = book.finish(&stats)?;
+    save_workbook_streaming(&mut wb, output, inputs)?;
+    Ok(stats)
+}
+
+/// The apogee order statistics of a runs file (exact; a few passes over the file).
+fn apogees(path: &Path, ranks: &[u64]) -> Result<Vec<f64>> {
+    order_statistics(
+        |f: &mut dyn FnMut(f64)| -> Result<()> {
+            let file =
+                File::open(path).with_context(|| format!("cannot reopen {}", path.display()))?;
+            for r in RunsReader::new(BufReader::new(file), &path.display().to_string())
+                .map_err(anyhow::Error::msg)?
+            {
+                if let Ok(o) = r.map_err(anyhow::Error::msg)?.outcome {
+                    f(o.apogee_ft);
+                }
+            }
+            Ok(())
+        },
+        ranks,
+    )
+}
+
+fn finish(
+    header: &StudyHeader,
+    stats: &Statistics,
+    output: &Path,
+    json: Option<&Path>,
+    inputs: &[&Path],
+    started: Instant,
+) -> Result<()> {
+    let to_stdout = json == Some(Path::new("-"));
+    if let Some(json) = json {
+        let report = Report {
+            study: StudyInfo {
+                title: &header.title,
+                seed: header.seed,
+                runs: header.runs,
+                shard: header.shard,
+                shards: header.shards,
+            },
+            statistics: stats,
+            workbook: output.display().to_string(),
+            runs_csv: runs_path(output).display().to_string(),
+        };
+        let text = serde_json::to_string_pretty(&report)?;
+        if to_stdout {
+            writeln!(std::io::stdout().lock(), "{text}")?;
+        } else {
+            write_atomically(json, inputs, text.as_bytes())?;
+        }
+    }
+    let mut out: Box<dyn Write> = if to_stdout {
+        Box::new(std::io::stderr())
+    } else {
+        Box::new(std::io::stdout())
+    };
+    let secs = started.elapsed().as_secs_f64();
+    let s = stats;
+    writeln!(
+        out,
+        "{}: {} runs ({} flew, {} failed) in {:.2} s, {:.0} runs/s",
+        header.title,
+        s.runs.total,
+        s.runs.ok,
+        s.runs.failed,
+        secs,
+        s.runs.total as f64 / secs
+    )?;
+    writeln!(
+        out,
+        "  mean impact {:.1} ft downrange, {:.1} ft crossrange",
+        s.mean_impact.downrange_ft, s.mean_impact.crossrange_ft
+    )?;
+    for e in &s.ellipses {
+        writeln!(
+            out,
+            "  {}σ ellipse: {:.1} × {:.1} ft at {:.1}°",
+            e.sigma, e.semi_major_ft, e.semi_minor_ft, e.orientation_deg
+        )?;
+    }
+    if let Some(f) = s.farthest_impact {
+        writeln!(
+            out,
+            "  farthest impact: run {} at {:.1} ft",
+            f.run, f.distance_ft
+        )?;
+    }
+    let p = s.apogee_percentiles;
+    writeln!(
+        out,
+        "  apogee p1 {:.1}, p50 {:.1}, p99 {:.1} ft",
+        p.p1_ft, p.p50_ft, p.p99_ft
+    )?;
+    for f in s.failures.iter().take(5) {
+        writeln!(out, "  failed run {}: {}", f.run, f.error)?;
+    }
+    writeln!(
+        out,
+        "  wrote {} and {}",
+        output.display(),
+        runs_path(output).display()
+    )?;
+    Ok(())
+}
+
+fn merge(m: MergeArgs) -> Result<()> {
+    let started = Instant::now();
+    check_xlsx(&m.output)?;
+    let files: Vec<PathBuf> = m
+        .shards
+        .iter()
+        .map(|p| {
+            if p.to_string_lossy()
+                .to_ascii_lowercase()
+                .ends_with(".runs.csv")
+            {
+                p.clone()
+            } else {
+                runs_path(p)
+            }
+        })
+        .collect();
+    let mut readers = Vec::new();
+    for f in &files {
+        let file =
+            File::open(f).with_context(|| format!("cannot open the runs file {}", f.display()))?;
+        readers.push(
+            RunsReader::new(BufReader::new(file), &f.display().to_string())
+                .map_err(anyhow::Error::msg)?,
+        );
+    }
+    let first = readers[0].header.clone();
+    for (r, f) in readers.iter().zip(&files) {
+        if !r.header.same_study(&first) {
+            bail!(
+                "{} belongs to another study than {} (deck, seed, runs, shard count or uncertainties differ)",
+                f.display(),
+                files[0].display()
+            );
+        }
+    }
+    readers.sort_by_key(|r| r.header.shard);
+    let have: Vec<u64> = readers.iter().map(|r| r.header.shard).collect();
+    let missing: Vec<String> = (0..first.shards)
+        .filter(|k| !have.contains(k))
+        .map(|k| k.to_string())
+        .collect();
+    if !missing.is_empty() || have.len() as u64 != first.shards {
+        bail!(
+            "the study has {} shards: missing {}{}",
+            first.shards,
+            if missing.is_empty() {
+                "none".into()
+            } else {
+                missing.join(", ")
+            },
+            if have.windows(2).any(|w| w[0] == w[1]) {
+                "; a shard is given twice"
+            } else {
+                ""
+            }
+        );
+    }
+    let header = StudyHeader {
+        shard: 0,
+        shards: 1,
+        ..first.clone()
+    };
+    let inputs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
+    let stats = write_outputs(&m.output, &inputs, &header, |sink| {
+        let mut next = 0u64;
+        for (reader, f) in readers.into_iter().zip(&files) {
+            for r in reader {
+                let r = r.map_err(anyhow::Error::msg)?;
+                if r.run != next {
+                    bail!(
+                        "{}: run {} where run {next} was expected",
+                        f.display(),
+                        r.run
+                    );
+                }
+                next += 1;
+                sink(r)?;
+            }
+        }
+        if next != header.runs {
+            bail!("the shards hold {next} runs, the study has {}", header.runs);
+        }
+        Ok(())
+    })?;
+    finish(
+        &header,
+        &stats,
+        &m.output,
+        m.json.as_deref(),
+        &inputs,
+        started,
+    )
+}

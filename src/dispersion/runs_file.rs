@@ -1,0 +1,277 @@
+//! The runs file of a study or shard (`OUT.runs.csv`): a `# skyaero-dispersion {...}` line
+//! identifying the study, a header, then one row per run in index order — draws, apogee,
+//! impact, or the error. It is both the user's table of every run and what `dispersion merge`
+//! reads: numbers are written in Rust's shortest round-trip form, so a merge re-reads exactly
+//! the values a single run accumulated and reproduces its statistics bit for bit.
+
+use super::stats::RunOutcome;
+use super::uncertainty::Uncertainties;
+use super::RunRecord;
+use serde::{Deserialize, Serialize};
+use std::io::{BufRead, BufReader, Read, Write};
+
+/// The first line's marker.
+const MARKER: &str = "# skyaero-dispersion ";
+
+/// The fixed columns before the draws.
+const FIXED: [&str; 7] = [
+    "run",
+    "status",
+    "apogee_ft",
+    "apogee_time_s",
+    "impact_downrange_ft",
+    "impact_crossrange_ft",
+    "impact_time_s",
+];
+
+/// What identifies a study and which part of it a file holds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StudyHeader {
+    /// The deck's title.
+    pub title: String,
+    /// FNV-1a hash of the nominal deck's JSON, hex: shards of one study share it.
+    pub deck_hash: String,
+    /// Seed.
+    pub seed: u64,
+    /// Runs of the whole study.
+    pub runs: u64,
+    /// This file's shard, 0-based.
+    pub shard: u64,
+    /// Number of shards.
+    pub shards: u64,
+    /// The uncertainty model.
+    pub uncertainties: Uncertainties,
+}
+
+impl StudyHeader {
+    /// True when `other` is another part of the same study.
+    pub fn same_study(&self, other: &StudyHeader) -> bool {
+        self.deck_hash == other.deck_hash
+            && self.seed == other.seed
+            && self.runs == other.runs
+            && self.shards == other.shards
+            && self.uncertainties == other.uncertainties
+    }
+}
+
+/// FNV-1a, 64 bit, of some text, as 16 hex digits.
+pub fn fnv_hex(text: &str) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+/// Writes a runs file row by row.
+pub struct RunsWriter<W: Write> {
+    out: csv::Writer<W>,
+    draws: usize,
+}
+
+impl<W: Write> RunsWriter<W> {
+    /// Start a runs file: the study line and the header.
+    pub fn new(mut w: W, header: &StudyHeader) -> std::io::Result<RunsWriter<W>> {
+        let line = serde_json::to_string(header).map_err(std::io::Error::other)?;
+        writeln!(w, "{MARKER}{line}")?;
+        let mut out = csv::Writer::from_writer(w);
+        let columns: Vec<String> = FIXED
+            .iter()
+            .map(|s| s.to_string())
+            .chain(header.uncertainties.uncertainty.iter().map(|u| u.column()))
+            .chain(["error".to_string()])
+            .collect();
+        out.write_record(&columns)?;
+        Ok(RunsWriter {
+            out,
+            draws: header.uncertainties.uncertainty.len(),
+        })
+    }
+
+    /// One run.
+    pub fn push(&mut self, r: &RunRecord) -> std::io::Result<()> {
+        let num = |v: f64| format!("{v}");
+        let mut fields: Vec<String> = Vec::with_capacity(FIXED.len() + self.draws + 1);
+        fields.push(r.run.to_string());
+        match &r.outcome {
+            Ok(o) => {
+                fields.push("ok".into());
+                for v in [
+                    o.apogee_ft,
+                    o.apogee_time_s,
+                    o.downrange_ft,
+                    o.crossrange_ft,
+                    o.impact_time_s,
+                ] {
+                    fields.push(num(v));
+                }
+            }
+            Err(_) => {
+                fields.push("failed".into());
+                fields.extend(std::iter::repeat_n(String::new(), 5));
+            }
+        }
+        fields.extend(r.deltas.iter().map(|&d| num(d)));
+        fields.push(r.outcome.as_ref().err().cloned().unwrap_or_default());
+        self.out.write_record(&fields)?;
+        Ok(())
+    }
+
+    /// Flush and hand back the writer.
+    pub fn finish(self) -> std::io::Result<W> {
+        self.out.into_inner().map_err(|e| e.into_error())
+    }
+}
+
+/// Reads a runs file back.
+pub struct RunsReader<R: Read> {
+    /// The study line.
+    pub header: StudyHeader,
+    records: csv::StringRecordsIntoIter<BufReader<R>>,
+    draws: usize,
+    shown: String,
+}
+
+impl<R: Read> RunsReader<R> {
+    /// Open a runs file; `shown` names it in errors.
+    pub fn new(r: R, shown: &str) -> Result<RunsReader<R>, String> {
+        let mut buf = BufReader::new(r);
+        let mut first = String::new();
+        buf.read_line(&mut first)
+            .map_err(|e| format!("{shown}: {e}"))?;
+        let json = first.trim_end().strip_prefix(MARKER).ok_or_else(|| {
+            format!("{shown}: not a skyaero dispersion runs file (no \"{MARKER}\" first line)")
+        })?;
+        let header: StudyHeader =
+            serde_json::from_str(json).map_err(|e| format!("{shown}: study line: {e}"))?;
+        let mut csv = csv::ReaderBuilder::new().from_reader(buf);
+        let draws = header.uncertainties.uncertainty.len();
+        let columns = csv.headers().map_err(|e| format!("{shown}: {e}"))?.len();
+        if columns != FIXED.len() + draws + 1 {
+            return Err(format!(
+                "{shown}: {columns} columns, expected {} for its uncertainties",
+                FIXED.len() + draws + 1
+            ));
+        }
+        Ok(RunsReader {
+            header,
+            records: csv.into_records(),
+            draws,
+            shown: shown.to_string(),
+        })
+    }
+}
+
+impl<R: Read> Iterator for RunsReader<R> {
+    type Item = Result<RunRecord, String>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        let rec = self.records.next()?;
+        Some(
+            rec.map_err(|e| format!("{}: {e}", self.shown))
+                .and_then(|r| {
+                    let at = || {
+                        r.position()
+                            .map_or(String::new(), |p| format!(" line {}", p.line()))
+                    };
+                    let bad = |what: &str| format!("{}{}: bad {what}", self.shown, at());
+                    let num = |i: usize| -> Result<f64, String> {
+                        r.get(i)
+                            .and_then(|s| s.parse().ok())
+                            .ok_or_else(|| bad(FIXED.get(i).copied().unwrap_or("draw")))
+                    };
+                    let run: u64 = r
+                        .get(0)
+                        .and_then(|s| s.parse().ok())
+                        .ok_or_else(|| bad("run"))?;
+                    let deltas = (0..self.draws)
+                        .map(|j| num(FIXED.len() + j))
+                        .collect::<Result<Vec<f64>, String>>()?;
+                    let outcome = match r.get(1) {
+                        Some("ok") => Ok(RunOutcome {
+                            apogee_ft: num(2)?,
+                            apogee_time_s: num(3)?,
+                            downrange_ft: num(4)?,
+                            crossrange_ft: num(5)?,
+                            impact_time_s: num(6)?,
+                        }),
+                        Some("failed") => {
+                            Err(r.get(FIXED.len() + self.draws).unwrap_or("").to_string())
+                        }
+                        _ => return Err(bad("status")),
+                    };
+                    Ok(RunRecord {
+                        run,
+                        deltas,
+                        outcome,
+                    })
+                }),
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dispersion::uncertainty::{Parameter, Uncertainty};
+
+    #[test]
+    fn records_round_trip_bit_for_bit() {
+        let header = StudyHeader {
+            title: "t".into(),
+            deck_hash: fnv_hex("deck"),
+            seed: 3,
+            runs: 2,
+            shard: 0,
+            shards: 1,
+            uncertainties: Uncertainties {
+                uncertainty: vec![Uncertainty {
+                    parameter: Parameter::Azimuth,
+                    sigma: 1.0,
+                    distribution: Default::default(),
+                    stage: None,
+                    chute: None,
+                }],
+            },
+        };
+        let records = vec![
+            RunRecord {
+                run: 0,
+                deltas: vec![0.1 + 0.2],
+                outcome: Ok(RunOutcome {
+                    apogee_ft: 17_324.561_199_258_154,
+                    apogee_time_s: 1.0 / 3.0,
+                    downrange_ft: -1e-300,
+                    crossrange_ft: 2.5e17,
+                    impact_time_s: f64::NAN,
+                }),
+            },
+            RunRecord {
+                run: 1,
+                deltas: vec![-0.0],
+                outcome: Err("no impact, \"quoted\",\nnew line".into()),
+            },
+        ];
+        let mut w = RunsWriter::new(Vec::new(), &header).unwrap();
+        for r in &records {
+            w.push(r).unwrap();
+        }
+        let bytes = w.finish().unwrap();
+        let reader = RunsReader::new(bytes.as_slice(), "x.csv").unwrap();
+        assert_eq!(reader.header, header);
+        let back: Vec<RunRecord> = reader.map(Result::unwrap).collect();
+        assert_eq!(back.len(), 2);
+        let (a, b) = (
+            back[0].outcome.as_ref().unwrap(),
+            records[0].outcome.as_ref().unwrap(),
+        );
+        assert_eq!(a.apogee_ft.to_bits(), b.apogee_ft.to_bits());
+        assert_eq!(a.apogee_time_s.to_bits(), b.apogee_time_s.to_bits());
+        assert_eq!(a.downrange_ft.to_bits(), b.downrange_ft.to_bits());
+        assert!(a.impact_time_s.is_nan());
+        assert_eq!(back[0].deltas[0].to_bits(), (0.1f64 + 0.2).to_bits());
+        assert_eq!(back[1], records[1]);
+        assert!(RunsReader::new(&b"run,status\n"[..], "y.csv").is_err());
+    }
+}
