@@ -1,0 +1,346 @@
+//! Dispersion studies: deterministic for any thread count and any sharding (with merge), equal
+//! to the nominal flight when every σ is zero, spread linear in a small σ, and the Dispersion
+//! table of a workbook read as the TOML file says the same.
+
+use skyaero::deck::example::manual_single_stage;
+use skyaero::dispersion::{
+    Accumulator, ChuteId, Distribution, Parameter, Study, Uncertainties, Uncertainty,
+};
+use std::path::Path;
+use std::process::Command;
+
+fn u(parameter: Parameter, sigma: f64, chute: Option<ChuteId>) -> Uncertainty {
+    Uncertainty {
+        parameter,
+        sigma,
+        distribution: Distribution::Normal,
+        stage: None,
+        chute,
+    }
+}
+
+/// Every uncertainty the issue lists.
+fn all_uncertainties() -> Uncertainties {
+    use Parameter::*;
+    let d = Some(ChuteId::Drogue);
+    let m = Some(ChuteId::Main);
+    Uncertainties {
+        uncertainty: vec![
+            u(ThrustScale, 0.02, None),
+            u(BurnTimeScale, 0.02, None),
+            u(PropellantWeight, 0.1, None),
+            u(StructureWeight, 0.3, None),
+            u(CdScale, 0.05, None),
+            u(QuadrantElevation, 0.5, None),
+            u(Azimuth, 1.0, None),
+            u(LaunchTemperature, 5.0, None),
+            u(WindSpeedScale, 0.2, None),
+            u(WindDirection, 10.0, None),
+            u(ChuteCdScale, 0.05, d),
+            u(ChuteCdScale, 0.05, m),
+            u(DeploymentDelay, 0.5, d),
+            u(DeploymentDelay, 0.5, m),
+        ],
+    }
+}
+
+fn windy_manual() -> skyaero::Deck {
+    let mut deck = manual_single_stage();
+    deck.wind.component = skyaero::deck::WindComponent::InPlane;
+    for (h, n) in [(0.0, 8.0), (2_000.0, 15.0), (20_000.0, 30.0)] {
+        deck.wind.profile.push(skyaero::deck::WindPoint {
+            altitude_agl_ft: h,
+            north_fps: n,
+            east_fps: 3.0,
+        });
+    }
+    deck
+}
+
+#[test]
+fn with_every_sigma_zero_every_run_is_the_nominal_flight() {
+    let deck = windy_manual();
+    let nominal = skyaero::run(&deck).unwrap();
+    let study = Study {
+        nominal: deck,
+        uncertainties: all_uncertainties().scaled(0.0),
+        seed: 11,
+        runs: 8,
+    };
+    study
+        .fly_range(0..8, |r| -> Result<(), ()> {
+            let o = r.outcome.unwrap();
+            assert!(r.deltas.iter().all(|&d| d == 0.0));
+            assert_eq!(o.apogee_ft.to_bits(), nominal.apogee.altitude_ft.to_bits());
+            assert_eq!(o.apogee_time_s.to_bits(), nominal.apogee.time_s.to_bits());
+            assert_eq!(o.downrange_ft.to_bits(), nominal.impact.range_ft.to_bits());
+            assert_eq!(o.crossrange_ft, 0.0);
+            assert_eq!(o.impact_time_s.to_bits(), nominal.impact.time_s.to_bits());
+            Ok(())
+        })
+        .unwrap();
+}
+
+/// Standard deviations of (downrange, crossrange, apogee) over `runs` runs.
+fn spread(uncertainties: Uncertainties, runs: u64) -> (f64, f64, f64) {
+    let study = Study {
+        nominal: windy_manual(),
+        uncertainties,
+        seed: 5,
+        runs,
+    };
+    let mut acc = Accumulator::default();
+    let mut apogees = Vec::new();
+    study
+        .fly_range(0..runs, |r| -> Result<(), ()> {
+            apogees.push(r.outcome.as_ref().unwrap().apogee_ft);
+            acc.push(r.run, &r.outcome);
+            Ok(())
+        })
+        .unwrap();
+    let s = acc.statistics(&[]);
+    let n = apogees.len() as f64;
+    let m = apogees.iter().sum::<f64>() / n;
+    let sd = (apogees.iter().map(|a| (a - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    (
+        s.covariance_ft2.downrange_downrange.sqrt(),
+        s.covariance_ft2.crossrange_crossrange.sqrt(),
+        sd,
+    )
+}
+
+#[test]
+fn the_spread_scales_linearly_with_a_small_sigma() {
+    // The same seed draws the same z for both: δ doubles exactly, and for small δ the impact
+    // moves linearly, so every spread doubles (to the curvature's few per mille).
+    let one = |p: Parameter, s: f64| Uncertainties {
+        uncertainty: vec![u(p, s, None)],
+    };
+    let (a, _, ha) = spread(one(Parameter::QuadrantElevation, 0.05), 60);
+    let (b, _, hb) = spread(one(Parameter::QuadrantElevation, 0.10), 60);
+    assert!(a > 1.0, "QE moves the impact: {a}");
+    assert!((b / a - 2.0).abs() < 0.02, "downrange {a} → {b}");
+    assert!((hb / ha - 2.0).abs() < 0.02, "apogee {ha} → {hb}");
+    // Azimuth: crossrange = R·sin δ, linear to 1e-4 at these angles.
+    let (_, ca, _) = spread(one(Parameter::Azimuth, 0.1), 60);
+    let (_, cb, _) = spread(one(Parameter::Azimuth, 0.2), 60);
+    assert!((cb / ca - 2.0).abs() < 1e-3, "crossrange {ca} → {cb}");
+    // And the crossrange σ is R·σ_az in radians (R is the nominal range here).
+    let r = skyaero::run(&windy_manual()).unwrap().impact.range_ft;
+    assert!(
+        (ca / (r * 0.1f64.to_radians()) - 1.0).abs() < 0.25,
+        "{ca} vs {r}"
+    );
+}
+
+fn skyaero(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_skyaero"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+/// The statistics of a `--json` file without the output paths.
+fn statistics(json: &Path) -> serde_json::Value {
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap();
+    let o = v.as_object_mut().unwrap();
+    o.remove("workbook");
+    o.remove("runs_csv");
+    o.remove("study");
+    v
+}
+
+/// The run rows of a runs file (without its study line, which names the shard).
+fn run_rows(csv: &Path) -> Vec<String> {
+    std::fs::read_to_string(csv)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(str::to_string)
+        .collect()
+}
+
+struct Setup {
+    dir: tempfile::TempDir,
+}
+
+impl Setup {
+    fn new() -> Setup {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("deck.json"), windy_manual().to_json()).unwrap();
+        let text = toml::to_string(&all_uncertainties()).unwrap();
+        std::fs::write(dir.path().join("u.toml"), text).unwrap();
+        Setup { dir }
+    }
+    fn p(&self, name: &str) -> String {
+        self.dir.path().join(name).display().to_string()
+    }
+    fn study(&self, out: &str, extra: &[&str]) -> std::process::Child {
+        Command::new(env!("CARGO_BIN_EXE_skyaero"))
+            .args([
+                "dispersion",
+                &self.p("deck.json"),
+                "--uncertainties",
+                &self.p("u.toml"),
+            ])
+            .args([
+                "--runs",
+                "90",
+                "--seed",
+                "42",
+                "-o",
+                &self.p(&format!("{out}.xlsx")),
+            ])
+            .args(["--json", &self.p(&format!("{out}.json"))])
+            .args(extra)
+            .spawn()
+            .unwrap()
+    }
+}
+
+fn wait(mut c: std::process::Child) {
+    assert!(c.wait().unwrap().success());
+}
+
+#[test]
+fn same_seed_same_results_for_any_threads_and_a_3_way_shard_with_merge() {
+    let s = Setup::new();
+    wait(s.study("j1", &["-j", "1"]));
+    wait(s.study("j2", &["-j", "2"]));
+    for k in 0..3 {
+        wait(s.study(
+            &format!("shard{k}"),
+            &["--shard", &format!("{k}/3"), "-j", "1"],
+        ));
+    }
+    let o = skyaero(&[
+        "dispersion",
+        "merge",
+        &s.p("shard2.xlsx"),
+        &s.p("shard0.runs.csv"),
+        &s.p("shard1.xlsx"),
+        "-o",
+        &s.p("merged.xlsx"),
+        "--json",
+        &s.p("merged.json"),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j1 = statistics(&s.dir.path().join("j1.json"));
+    assert_eq!(j1["runs"]["ok"], 90);
+    assert!(j1["ellipses"][0]["semi_major_ft"].as_f64().unwrap() > 10.0);
+    assert_eq!(j1, statistics(&s.dir.path().join("j2.json")));
+    assert_eq!(j1, statistics(&s.dir.path().join("merged.json")));
+    let rows = run_rows(&s.dir.path().join("j1.runs.csv"));
+    assert_eq!(rows.len(), 91);
+    assert_eq!(rows, run_rows(&s.dir.path().join("j2.runs.csv")));
+    assert_eq!(rows, run_rows(&s.dir.path().join("merged.runs.csv")));
+    // A shard alone is its own smaller study.
+    let one = statistics(&s.dir.path().join("shard1.json"));
+    assert_eq!(one["runs"]["total"], 30);
+}
+
+#[test]
+fn a_4_shard_study_as_parallel_processes_merges_to_the_single_run() {
+    let s = Setup::new();
+    let single = s.study("single", &["-j", "1"]);
+    let shards: Vec<_> = (0..4)
+        .map(|k| {
+            s.study(
+                &format!("part{k}"),
+                &["--shard", &format!("{k}/4"), "-j", "1"],
+            )
+        })
+        .collect();
+    wait(single);
+    shards.into_iter().for_each(wait);
+    let parts: Vec<String> = (0..4).map(|k| s.p(&format!("part{k}.xlsx"))).collect();
+    let mut args = vec!["dispersion", "merge"];
+    args.extend(parts.iter().map(String::as_str));
+    let merged = s.p("all.xlsx");
+    let merged_json = s.p("all.json");
+    args.extend(["-o", &merged, "--json", &merged_json]);
+    let o = skyaero(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        statistics(&s.dir.path().join("single.json")),
+        statistics(&s.dir.path().join("all.json"))
+    );
+    // Missing or foreign shards are refused.
+    let o = skyaero(&[
+        "dispersion",
+        "merge",
+        &parts[0],
+        &parts[1],
+        "-o",
+        &s.p("x.xlsx"),
+    ]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("missing 2, 3"));
+    let o = skyaero(&[
+        "dispersion",
+        "merge",
+        &parts[0],
+        &parts[1],
+        &parts[2],
+        &s.p("single.xlsx"),
+        "-o",
+        &s.p("x.xlsx"),
+    ]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("another study"));
+}
+
+#[test]
+fn a_dispersion_table_on_the_input_sheet_is_the_uncertainty_model() {
+    use rust_xlsxwriter::Workbook;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("rocket.xlsx");
+    let mut wb = Workbook::new();
+    skyaero::workbook::template::add_input_sheets(&mut wb, &manual_single_stage()).unwrap();
+    let ws = wb.worksheet_from_name("Input").unwrap();
+    let (r0, c0) = (300u32, 1u16);
+    ws.write_string(r0, c0, "Dispersion").unwrap();
+    for (c, h) in ["Parameter", "Chute", "Distribution", "1 sigma"]
+        .iter()
+        .enumerate()
+    {
+        ws.write_string(r0 + 1, c0 + c as u16, *h).unwrap();
+    }
+    ws.write_string(r0 + 2, c0, "Thrust scale").unwrap();
+    ws.write_number(r0 + 2, c0 + 3, 0.02).unwrap();
+    ws.write_string(r0 + 3, c0, "deployment_delay").unwrap();
+    ws.write_string(r0 + 3, c0 + 1, "Main").unwrap();
+    ws.write_string(r0 + 3, c0 + 2, "uniform").unwrap();
+    ws.write_number(r0 + 3, c0 + 3, 0.5).unwrap();
+    wb.save(&path).unwrap();
+    let table = skyaero::dispersion::read_dispersion_table(&path)
+        .unwrap()
+        .unwrap();
+    assert_eq!(
+        table,
+        Uncertainties {
+            uncertainty: vec![
+                u(Parameter::ThrustScale, 0.02, None),
+                Uncertainty {
+                    distribution: Distribution::Uniform,
+                    ..u(Parameter::DeploymentDelay, 0.5, Some(ChuteId::Main))
+                },
+            ]
+        }
+    );
+    // A bad entry names its cell.
+    let ws = wb.worksheet_from_name("Input").unwrap();
+    ws.write_string(r0 + 4, c0, "colour").unwrap();
+    ws.write_number(r0 + 4, c0 + 3, 1.0).unwrap();
+    wb.save(&path).unwrap();
+    let err = skyaero::dispersion::read_dispersion_table(&path).unwrap_err();
+    assert!(
+        err.contains("Input!B305") && err.contains("colour"),
+        "{err}"
+    );
+    // The command line uses the table when no --uncertainties is given.
+    let o = skyaero(&["dispersion", path.to_str().unwrap(), "--runs", "3"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("Input!B305"));
+}
