@@ -97,7 +97,11 @@ fn the_kubernetes_indexed_job_and_merge() {
     let local = |cmd: String| {
         cmd.replace("/study/", &format!("{}/", study.display()))
             .replace("/results", &results.display().to_string())
-            .replacen("skyaero ", &format!("{} ", env!("CARGO_BIN_EXE_skyaero")), 1)
+            .replacen(
+                "skyaero ",
+                &format!("{} ", env!("CARGO_BIN_EXE_skyaero")),
+                1,
+            )
     };
     let shard = local(job_command(&manifest));
     let pods: Vec<Child> = (0..4)

@@ -45,6 +45,8 @@
 //! knots, at the cost of a few multiply-adds. Above 1000 km ln p and ln ρ continue linearly with
 //! their 1000 km slopes; temperature follows the standard's exponential law toward T∞ = 1000 K.
 
+use super::power_table::PowerTable;
+
 /// Standard gravity g_s, ft/s²: converts weight to mass and drives the hydrostatic equation
 /// (model §4, manual Figure 2).
 pub const STANDARD_GRAVITY_FPS2: f64 = 32.174;
@@ -237,6 +239,19 @@ pub struct Atmosphere {
     /// Model temperature minus the standard's temperature above the junction, °R (0 for US76).
     temperature_offset_r: f64,
     upper: UpperAtmosphere,
+    /// The troposphere's (T/T0)^e by table instead of `powf` (the dispersion fast path only).
+    troposphere_table: Option<&'static PowerTable>,
+}
+
+/// SKYAERO's troposphere exponent e = −g_s/(R·α) tabulated once for every run, for x = T/T0 in
+/// [0.5, 1.05]: T0 from 400 to 650 °R covers the tropopause (x ≥ 0.53) and sites below sea
+/// level; outside the table `powf` is used.
+fn troposphere_table() -> &'static PowerTable {
+    static TABLE: std::sync::OnceLock<PowerTable> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let g_over_r = STANDARD_GRAVITY_FPS2 / GAS_CONSTANT_FT_LBF_PER_SLUG_R;
+        PowerTable::new(-g_over_r / LAPSE_RATE_R_PER_FT, 0.5, 1.05, 2048)
+    })
 }
 
 impl Atmosphere {
@@ -269,7 +284,21 @@ impl Atmosphere {
             layered,
             temperature_offset_r,
             upper: UpperAtmosphere::matched_to(pressure_psf, density_slug_ft3),
+            troposphere_table: None,
         }
+    }
+
+    /// The same atmosphere with the troposphere's power law by table (see `power_table`):
+    /// within 1e-12 relative of [`Atmosphere::at`], without its `powf`. For the dispersion
+    /// fast path; `run` never uses it.
+    pub fn with_tabulated_troposphere(mut self) -> Self {
+        let table = troposphere_table();
+        let tabulable = matches!(
+            self.two_layer.layers[0].law,
+            PressureLaw::Power { exponent } if exponent == table.exponent()
+        );
+        self.troposphere_table = tabulable.then_some(table);
+        self
     }
 
     /// Air at a geometric altitude, ft MSL (model §4). Hot loop: called 4× per RK4 step.
@@ -332,6 +361,20 @@ impl Atmosphere {
 
     /// SKYAERO's two layers, in geometric altitude with g_s (model §4).
     fn two_layer_state(&self, altitude_ft: f64) -> AirState {
+        if let Some(table) = self.troposphere_table {
+            let l = &self.two_layer.layers[0];
+            if altitude_ft < self.two_layer.layers[1].base_ft {
+                let temperature_r =
+                    l.base_temperature_r + l.lapse_r_per_ft * (altitude_ft - l.base_ft);
+                if let Some(ratio) = table.get(temperature_r / l.base_temperature_r) {
+                    return self.gas.state(
+                        temperature_r,
+                        temperature_r,
+                        l.base_pressure_psf * ratio,
+                    );
+                }
+            }
+        }
         let (temperature_r, pressure_psf) = self.two_layer.temperature_pressure(altitude_ft);
         self.gas.state(temperature_r, temperature_r, pressure_psf)
     }
@@ -1160,5 +1203,50 @@ mod tests {
             assert!(rho < previous);
             previous = rho;
         }
+    }
+}
+
+#[cfg(test)]
+mod tabulated_tests {
+    use super::*;
+
+    #[test]
+    fn the_tabulated_troposphere_is_within_1e12_of_the_exact_one() {
+        for (temperature_f, site_ft) in [(100.0, 1898.0), (-40.0, 0.0), (120.0, 6000.0)] {
+            let site = AtmosphereSite {
+                launch_temperature_f: temperature_f,
+                site_altitude_ft: site_ft,
+                latitude_deg: 34.0,
+            };
+            for model in [AtmosphereModel::Extended, AtmosphereModel::TwoLayer] {
+                let exact = Atmosphere::new(model, site);
+                let fast = exact.clone().with_tabulated_troposphere();
+                assert!(fast.troposphere_table.is_some());
+                for k in 0..20_000 {
+                    let h = -1_500.0 + k as f64 * 5.0;
+                    let (a, b) = (exact.at(h), fast.at(h));
+                    let rel = |x: f64, y: f64| ((x - y) / x).abs();
+                    assert!(rel(a.pressure_psf, b.pressure_psf) < 1e-12, "{h}");
+                    assert!(rel(a.density_slug_ft3, b.density_slug_ft3) < 1e-12, "{h}");
+                    assert_eq!(a.temperature_r, b.temperature_r);
+                    assert_eq!(a.speed_of_sound_fps, b.speed_of_sound_fps);
+                }
+                // Above the tropopause nothing changes.
+                assert_eq!(exact.at(60_000.0), fast.at(60_000.0));
+            }
+        }
+        // US76's own troposphere has another exponent: left exact.
+        let us = Atmosphere::new(
+            AtmosphereModel::Us76,
+            AtmosphereSite {
+                launch_temperature_f: 59.0,
+                site_altitude_ft: 0.0,
+                latitude_deg: 45.0,
+            },
+        );
+        assert_eq!(
+            us.clone().with_tabulated_troposphere().at(10_000.0),
+            us.at(10_000.0)
+        );
     }
 }

@@ -6,6 +6,7 @@ pub mod coriolis;
 pub mod gravity;
 pub mod inertia;
 pub mod launcher_angles;
+pub mod power_table;
 pub mod propulsion;
 pub mod table;
 pub mod wind;
