@@ -2,13 +2,14 @@
 //! the power-on/power-off bookkeeping of the nozzle exit-plane pressure, and chutes that inflate
 //! exponentially with one time constant.
 
-use super::table::interpolate_clamped;
+use super::table::{interpolate_indexed, SegmentIndex};
 use crate::deck::Stage;
 
 /// A stage's drag curves, prepared for the integration loop.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DragModel {
     mach: Vec<f64>,
+    mach_index: SegmentIndex,
     cd_power_on: Vec<f64>,
     cd_power_off: Vec<f64>,
     /// Reference area S_ref, ft².
@@ -24,8 +25,10 @@ pub fn power_off_cd(cd_power_on: f64, cp_base: f64, exit_area_ft2: f64, sref_ft2
 impl DragModel {
     /// The drag model of a stage.
     pub fn from_stage(stage: &Stage) -> DragModel {
+        let mach: Vec<f64> = stage.drag.iter().map(|p| p.mach).collect();
         DragModel {
-            mach: stage.drag.iter().map(|p| p.mach).collect(),
+            mach_index: SegmentIndex::new(&mach),
+            mach,
             cd_power_on: stage.drag.iter().map(|p| p.cd_power_on).collect(),
             cd_power_off: stage
                 .drag
@@ -50,7 +53,7 @@ impl DragModel {
         } else {
             &self.cd_power_off
         };
-        interpolate_clamped(&self.mach, ys, mach)
+        interpolate_indexed(&self.mach, ys, &self.mach_index, mach)
     }
 }
 

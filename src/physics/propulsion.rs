@@ -5,13 +5,14 @@
 //! of the table, whatever the time step.
 
 use super::atmosphere::SEA_LEVEL_PRESSURE_PSF;
-use super::table::segment_within;
+use super::table::{segment_within_indexed, SegmentIndex};
 use crate::deck::Stage;
 
 /// A stage's motor, prepared for the integration loop.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Motor {
     times_s: Vec<f64>,
+    times_index: SegmentIndex,
     vacuum_thrust_lbf: Vec<f64>,
     /// Cumulative vacuum impulse at each table point, lbf·s.
     impulse_lbf_s: Vec<f64>,
@@ -58,6 +59,7 @@ impl Motor {
             impulse_lbf_s.push(total);
         }
         Some(Motor {
+            times_index: SegmentIndex::new(&times_s),
             times_s,
             vacuum_thrust_lbf,
             impulse_lbf_s,
@@ -88,7 +90,7 @@ impl Motor {
 
     /// Vacuum thrust at `t` s after ignition: linear between points, zero outside the table.
     pub fn vacuum_thrust_at(&self, t: f64) -> f64 {
-        match segment_within(&self.times_s, t) {
+        match segment_within_indexed(&self.times_s, &self.times_index, t) {
             Some(i) => super::table::lerp(
                 self.times_s[i],
                 self.vacuum_thrust_lbf[i],
@@ -116,7 +118,7 @@ impl Motor {
         if n == 0 || t <= self.times_s[0] {
             return 0.0;
         }
-        match segment_within(&self.times_s, t) {
+        match segment_within_indexed(&self.times_s, &self.times_index, t) {
             Some(i) => {
                 let f = self.vacuum_thrust_at(t);
                 self.impulse_lbf_s[i]
