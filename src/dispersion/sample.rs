@@ -188,7 +188,7 @@ fn delay_deployment(deck: &mut Deck, chute: Option<ChuteId>, d: f64) -> Result<(
         *t += d;
         return Ok(());
     }
-    let enabled = crate::sim::enabled_phases(deck);
+    let enabled: Vec<PhaseId> = PhaseId::all().filter(|&p| deck.phase(p).enabled).collect();
     let Some(pos) = enabled.iter().position(|p| p.kind() == kind) else {
         return Ok(()); // the chute never opens: nothing to delay
     };

@@ -4,7 +4,6 @@
 
 pub mod atomic;
 pub mod charts;
-pub mod comparison;
 pub mod dispersion;
 pub mod layout;
 pub mod range;
@@ -12,7 +11,6 @@ pub mod read;
 pub mod template;
 pub mod write;
 
-use crate::compare::Comparison;
 use crate::sim::Flight;
 use crate::Deck;
 use anyhow::Result;
@@ -33,12 +31,5 @@ pub fn write_output(output: &Path, inputs: &[&Path], deck: &Deck, flight: &Fligh
 pub fn write_input_workbook(output: &Path, inputs: &[&Path], deck: &Deck) -> Result<()> {
     let mut wb = Workbook::new();
     template::add_input_sheets(&mut wb, deck)?;
-    atomic::save_workbook(&mut wb, output, inputs)
-}
-
-/// The `compare -o` workbook.
-pub fn write_comparison(output: &Path, inputs: &[&Path], c: &Comparison) -> Result<()> {
-    let mut wb = Workbook::new();
-    comparison::add_comparison_sheet(&mut wb, c)?;
     atomic::save_workbook(&mut wb, output, inputs)
 }
