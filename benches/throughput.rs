@@ -49,6 +49,7 @@ fn dispersion(c: &mut Criterion) {
         uncertainties: Uncertainties::parse(&text, "manual-uncertainties.toml").expect("parses"),
         seed: 1,
         runs: 1_000_000,
+        exact: false,
     };
     let n = 512;
     let mut g = c.benchmark_group("dispersion");

@@ -59,26 +59,39 @@ fn windy_manual() -> skyaero::Deck {
 
 #[test]
 fn with_every_sigma_zero_every_run_is_the_nominal_flight() {
-    let deck = windy_manual();
-    let nominal = skyaero::run(&deck).unwrap();
-    let study = Study {
-        nominal: deck,
-        uncertainties: all_uncertainties().scaled(0.0),
-        seed: 11,
-        runs: 8,
-    };
-    study
-        .fly_range(0..8, |r| -> Result<(), ()> {
-            let o = r.outcome.unwrap();
-            assert!(r.deltas.iter().all(|&d| d == 0.0));
-            assert_eq!(o.apogee_ft.to_bits(), nominal.apogee.altitude_ft.to_bits());
-            assert_eq!(o.apogee_time_s.to_bits(), nominal.apogee.time_s.to_bits());
-            assert_eq!(o.downrange_ft.to_bits(), nominal.impact.range_ft.to_bits());
-            assert_eq!(o.crossrange_ft, 0.0);
-            assert_eq!(o.impact_time_s.to_bits(), nominal.impact.time_s.to_bits());
-            Ok(())
-        })
-        .unwrap();
+    for deck in [windy_manual(), manual_single_stage()] {
+        let nominal = skyaero::run(&deck).unwrap();
+        for exact in [true, false] {
+            let study = Study {
+                nominal: deck.clone(),
+                uncertainties: all_uncertainties().scaled(0.0),
+                seed: 11,
+                runs: 8,
+                exact,
+            };
+            study
+                .fly_range(0..8, |r| -> Result<(), ()> {
+                    let o = r.outcome.unwrap();
+                    assert!(r.deltas.iter().all(|&d| d == 0.0));
+                    assert_eq!(o.crossrange_ft, 0.0);
+                    if exact {
+                        // `--exact` flies `run` itself: bit for bit.
+                        assert_eq!(o.apogee_ft.to_bits(), nominal.apogee.altitude_ft.to_bits());
+                        assert_eq!(o.apogee_time_s.to_bits(), nominal.apogee.time_s.to_bits());
+                        assert_eq!(o.downrange_ft.to_bits(), nominal.impact.range_ft.to_bits());
+                        assert_eq!(o.impact_time_s.to_bits(), nominal.impact.time_s.to_bits());
+                    } else {
+                        // The fast path: 1e-6 relative on apogee, 1 ft on impact (src/sim/fast.rs).
+                        let a = nominal.apogee.altitude_ft;
+                        assert!(((o.apogee_ft - a) / a).abs() < 1e-6);
+                        assert!((o.downrange_ft - nominal.impact.range_ft).abs() < 1.0);
+                        assert!((o.impact_time_s - nominal.impact.time_s).abs() < 0.05);
+                    }
+                    Ok(())
+                })
+                .unwrap();
+        }
+    }
 }
 
 /// Standard deviations of (downrange, crossrange, apogee) over `runs` runs.
@@ -88,6 +101,7 @@ fn spread(uncertainties: Uncertainties, runs: u64) -> (f64, f64, f64) {
         uncertainties,
         seed: 5,
         runs,
+        exact: false,
     };
     let mut acc = Accumulator::default();
     let mut apogees = Vec::new();

@@ -62,6 +62,10 @@ struct StudyArgs {
     /// Also write the statistics as JSON to FILE, or to standard output with "-".
     #[arg(long, value_name = "FILE|-")]
     json: Option<PathBuf>,
+    /// Fly every run exactly as `run` does (slower) instead of the fast path, which agrees with
+    /// it to 1e-6 relative on apogee and 1 ft on impact.
+    #[arg(long)]
+    exact: bool,
 }
 
 #[derive(Debug, clap::Args)]
@@ -188,6 +192,7 @@ fn study(a: StudyArgs) -> Result<()> {
         runs,
         shard,
         shards,
+        exact: a.exact,
         uncertainties: uncertainties.clone(),
     };
     let study = Study {
@@ -195,6 +200,7 @@ fn study(a: StudyArgs) -> Result<()> {
         uncertainties,
         seed: a.seed,
         runs,
+        exact: a.exact,
     };
     let range = shard_range(runs, shard, shards);
     let progress = bar(range.end - range.start, "runs");

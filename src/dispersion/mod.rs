@@ -40,6 +40,11 @@ pub struct Study {
     pub seed: u64,
     /// Total number of runs of the whole study (all shards).
     pub runs: u64,
+    /// Fly every run with `run` itself (bit-identical to a nominal `run` when every δ is 0)
+    /// instead of the fast path (`Prepared::fly_fast`: no Solution rows, tabulated
+    /// troposphere, descent steps sized by the dynamics; within 1e-6 relative on apogee and
+    /// 1 ft on impact of `run`).
+    pub exact: bool,
 }
 
 /// One run's result: its draws and what it gave.
@@ -71,7 +76,13 @@ impl Study {
     pub fn fly(&self, index: u64) -> RunRecord {
         let deltas = draw(&self.uncertainties, self.seed, index);
         let outcome = apply(&self.nominal, &self.uncertainties, &deltas).and_then(|deck| {
-            let flight = crate::run(&deck).map_err(|e| e.to_string())?;
+            let prepared = deck.prepare().map_err(|e| e.to_string())?;
+            let flight = if self.exact {
+                prepared.fly()
+            } else {
+                prepared.fly_fast()
+            }
+            .map_err(|e| e.to_string())?;
             let impact = impact_point(
                 &self.nominal,
                 &flight,

@@ -39,6 +39,9 @@ pub struct StudyHeader {
     pub shard: u64,
     /// Number of shards.
     pub shards: u64,
+    /// Flown with `run` itself rather than the fast path.
+    #[serde(default)]
+    pub exact: bool,
     /// The uncertainty model.
     pub uncertainties: Uncertainties,
 }
@@ -50,6 +53,7 @@ impl StudyHeader {
             && self.seed == other.seed
             && self.runs == other.runs
             && self.shards == other.shards
+            && self.exact == other.exact
             && self.uncertainties == other.uncertainties
     }
 }
@@ -225,6 +229,7 @@ mod tests {
             runs: 2,
             shard: 0,
             shards: 1,
+            exact: false,
             uncertainties: Uncertainties {
                 uncertainty: vec![Uncertainty {
                     parameter: Parameter::Azimuth,

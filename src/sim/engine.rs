@@ -5,6 +5,7 @@
 use super::assemble::assemble;
 use super::event::Event;
 use super::events::{Recorder, StopReason};
+use super::fast::{FlyMode, FULL};
 use super::flight::Flight;
 use super::model::{Burn, Config, Model, OpenChute, Rail, State, H, VX, VZ, X};
 use super::prepare::Prepared;
@@ -67,6 +68,11 @@ impl Prepared {
     /// Fly the prepared run: a pure, deterministic function of its deck. Takes `&self`, so one
     /// prepared run can fly on many threads.
     pub fn fly(&self) -> Result<Flight, RunError> {
+        self.fly_in(self.model(), &FULL)
+    }
+
+    /// Fly with `model` (this run's, or a variant of it) the way `mode` says.
+    pub(super) fn fly_in(&self, model: &Model, mode: &FlyMode) -> Result<Flight, RunError> {
         if !self.is_validated() {
             self.deck().validate()?;
         }
@@ -75,9 +81,10 @@ impl Prepared {
         let mut sim = Sim {
             p: self,
             deck,
-            model: self.model(),
+            model,
+            mode,
             vba: self.is_vba_compatible(),
-            rec: Recorder::new(deck.options.print_interval_s),
+            rec: Recorder::new(deck.options.print_interval_s, mode.record_rows),
             cfg: Config {
                 phase: first,
                 stage_index: 0,
@@ -117,6 +124,7 @@ struct Sim<'p> {
     p: &'p Prepared,
     deck: &'p Deck,
     model: &'p Model,
+    mode: &'p FlyMode,
     vba: bool,
     rec: Recorder,
     cfg: Config,
@@ -380,10 +388,10 @@ impl Sim<'_> {
                     self.cfg.rail = None;
                 }
             }
-            let (dt, mut seg_end) = if self.t < fine_until {
-                (self.step_of(p), fine_until)
-            } else {
-                (self.deck.steps.general_s, end)
+            let (dt, mut seg_end) = match self.mode.descent {
+                Some(d) if !self.vba && p.is_chute() => d.segment(self.model, &self.cfg, self.t, &self.y, self.step_of(p), end),
+                _ if self.t < fine_until => (self.step_of(p), fine_until),
+                _ => (self.deck.steps.general_s, end),
             };
             // Precise mode lands steps on the thrust table's points, where the thrust has kinks
             // that would cost RK4 its order.

@@ -67,14 +67,20 @@ pub struct Recorder {
     print_interval_s: f64,
     next_print_s: f64,
     print_count: u64,
+    record_rows: bool,
 }
 
 impl Recorder {
-    /// An empty recorder for a print interval, s.
-    pub fn new(print_interval_s: f64) -> Recorder {
+    /// An empty recorder for a print interval, s; without `record_rows` it keeps the events
+    /// and maxima but no Solution rows (the dispersion fast path).
+    pub fn new(print_interval_s: f64, record_rows: bool) -> Recorder {
         let p = print_interval_s;
         // Room for the rows of a typical flight; growth beyond is amortised.
-        let capacity = if p > 0.0 { 4096 } else { 16_384 };
+        let capacity = match (record_rows, p > 0.0) {
+            (false, _) => 0,
+            (true, true) => 4096,
+            (true, false) => 16_384,
+        };
         Recorder {
             rows: Vec::with_capacity(capacity),
             events: Vec::with_capacity(32),
@@ -88,6 +94,7 @@ impl Recorder {
             print_interval_s: p,
             next_print_s: 0.0,
             print_count: 0,
+            record_rows,
         }
     }
 
@@ -196,7 +203,7 @@ impl Recorder {
     pub fn row_eval(&mut self, cfg: &Config, t: f64, y: &State, e: &Eval, force: bool) {
         let due = self.print_interval_s <= 0.0 || t >= self.next_print_s - 1e-9;
         self.update_maxima(cfg, t, y, e);
-        if !(due || force) {
+        if !(due || force) || !self.record_rows {
             return;
         }
         if due && self.print_interval_s > 0.0 {
@@ -235,7 +242,11 @@ impl Recorder {
     /// The record: the rows of max q and max Mach (found at step ends between print times)
     /// put in place, and every event in time order.
     pub fn finish(mut self) -> Record {
-        for m in [self.max_q, self.max_mach].into_iter().flatten() {
+        for m in [self.max_q, self.max_mach]
+            .into_iter()
+            .flatten()
+            .filter(|_| self.record_rows)
+        {
             let at = self.rows.partition_point(|r| r.talo_s <= m.t);
             if !self.rows.iter().any(|r| r.talo_s == m.t) {
                 self.rows.insert(at, solution_row(m.phase, m.t, &m.y, &m.e));

@@ -6,6 +6,7 @@ mod derived;
 mod engine;
 mod event;
 mod events;
+mod fast;
 pub mod flight;
 pub mod model;
 mod plan;
@@ -17,6 +18,7 @@ pub use crate::physics::launcher_angles::{LauncherAngles, LauncherAnglesInput};
 pub use crate::physics::wind::ResolvedWind;
 pub use engine::{run, RunError};
 pub use event::Event;
+pub use fast::DescentSteps;
 pub use flight::{
     CriticalEvent, Derived, EventPoint, Flight, PhaseSummary, Quantity, SolutionRow, StageDerived,
     SOLUTION_COLUMNS,

@@ -1,0 +1,49 @@
+//! The dispersion fast path (`Prepared::fly_fast`) against `run`: on every sample deck, and on
+//! windy and VBA-compatible variants, apogee within 1e-6 relative and impact within 1 ft (range)
+//! and 0.05 s (time); the events it keeps are the same ones.
+
+use skyaero::deck::example::samples;
+use skyaero::deck::{EventMode, WindComponent, WindPoint};
+
+fn check(name: &str, deck: &skyaero::Deck) {
+    let exact = skyaero::run(deck).unwrap();
+    let fast = deck.prepare().unwrap().fly_fast().unwrap();
+    let rel = |a: f64, b: f64| ((a - b) / a).abs();
+    let (a, b) = (exact.apogee, fast.apogee);
+    eprintln!(
+        "{name}: apogee {:e} rel, impact {:.4} ft {:.4} s, rows {} → {}",
+        rel(a.altitude_ft, b.altitude_ft),
+        exact.impact.range_ft - fast.impact.range_ft,
+        exact.impact.time_s - fast.impact.time_s,
+        exact.rows.len(),
+        fast.rows.len()
+    );
+    assert!(rel(a.altitude_ft, b.altitude_ft) < 1e-6, "{name} apogee");
+    assert!((a.time_s - b.time_s).abs() < 1e-3, "{name} apogee time");
+    assert!((exact.impact.range_ft - fast.impact.range_ft).abs() < 1.0, "{name} impact");
+    assert!((exact.impact.time_s - fast.impact.time_s).abs() < 0.05, "{name} impact time");
+    assert!(fast.rows.is_empty(), "{name}: the fast path records no rows");
+    let names = |f: &skyaero::Flight| f.events.iter().map(|e| e.event.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&exact), names(&fast), "{name}");
+}
+
+#[test]
+fn the_fast_path_agrees_with_run_on_every_sample() {
+    for (name, deck) in samples() {
+        check(name, &deck);
+        let mut windy = deck.clone();
+        windy.wind.component = WindComponent::InPlane;
+        windy.wind.profile = [(0.0, 10.0), (3_000.0, 25.0), (30_000.0, 60.0)]
+            .iter()
+            .map(|&(h, n)| WindPoint {
+                altitude_agl_ft: h,
+                north_fps: n,
+                east_fps: 5.0,
+            })
+            .collect();
+        check(&format!("{name} windy"), &windy);
+        let mut vba = deck.clone();
+        vba.options.event_mode = EventMode::VbaCompatible;
+        check(&format!("{name} vba"), &vba);
+    }
+}
