@@ -20,9 +20,18 @@ fn check(name: &str, deck: &skyaero::Deck) {
     );
     assert!(rel(a.altitude_ft, b.altitude_ft) < 1e-6, "{name} apogee");
     assert!((a.time_s - b.time_s).abs() < 1e-3, "{name} apogee time");
-    assert!((exact.impact.range_ft - fast.impact.range_ft).abs() < 1.0, "{name} impact");
-    assert!((exact.impact.time_s - fast.impact.time_s).abs() < 0.05, "{name} impact time");
-    assert!(fast.rows.is_empty(), "{name}: the fast path records no rows");
+    assert!(
+        (exact.impact.range_ft - fast.impact.range_ft).abs() < 1.0,
+        "{name} impact"
+    );
+    assert!(
+        (exact.impact.time_s - fast.impact.time_s).abs() < 0.05,
+        "{name} impact time"
+    );
+    assert!(
+        fast.rows.is_empty(),
+        "{name}: the fast path records no rows"
+    );
     let names = |f: &skyaero::Flight| f.events.iter().map(|e| e.event.clone()).collect::<Vec<_>>();
     assert_eq!(names(&exact), names(&fast), "{name}");
 }

@@ -76,7 +76,7 @@ impl Study {
     pub fn fly(&self, index: u64) -> RunRecord {
         let deltas = draw(&self.uncertainties, self.seed, index);
         let outcome = apply(&self.nominal, &self.uncertainties, &deltas).and_then(|deck| {
-            let prepared = deck.prepare().map_err(|e| e.to_string())?;
+            let prepared = crate::Prepared::new(deck).map_err(|e| e.to_string())?;
             let flight = if self.exact {
                 prepared.fly()
             } else {

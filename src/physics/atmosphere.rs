@@ -227,18 +227,29 @@ pub struct Atmosphere {
     /// Model temperature minus the standard's temperature above the junction, °R (0 for US76).
     temperature_offset_r: f64,
     upper: UpperAtmosphere,
-    /// The troposphere's (T/T0)^e by table instead of `powf` (the dispersion fast path only).
-    troposphere_table: Option<&'static PowerTable>,
+    /// The troposphere by table instead of `powf` (the dispersion fast path only).
+    troposphere_table: Option<TabulatedTroposphere>,
 }
 
-/// SKYAERO's troposphere exponent e = −g_s/(R·α) tabulated once for every run, for x = T/T0 in
-/// [0.5, 1.05]: T0 from 400 to 650 °R covers the tropopause (x ≥ 0.53) and sites below sea
-/// level; outside the table `powf` is used.
+/// The troposphere's base state and the table of its powers (see `power_table`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct TabulatedTroposphere {
+    table: &'static PowerTable,
+    inv_base_temperature_r: f64,
+    base_pressure_psf: f64,
+    base_density_slug_ft3: f64,
+    base_speed_of_sound_fps: f64,
+}
+
+/// SKYAERO's troposphere powers x^e, x^(e−1), x^½ (e = −g_s/(R·α)) tabulated once for every
+/// run, for x = T/T0 in [0.5, 1.05]: T0 from 400 to 650 °R covers the tropopause (x ≥ 0.53)
+/// and sites below sea level; outside the table the exact formulas are used.
 fn troposphere_table() -> &'static PowerTable {
     static TABLE: std::sync::OnceLock<PowerTable> = std::sync::OnceLock::new();
     TABLE.get_or_init(|| {
         let g_over_r = STANDARD_GRAVITY_FPS2 / GAS_CONSTANT_FT_LBF_PER_SLUG_R;
-        PowerTable::new(-g_over_r / LAPSE_RATE_R_PER_FT, 0.5, 1.05, 2048)
+        let e = -g_over_r / LAPSE_RATE_R_PER_FT;
+        PowerTable::new([e, e - 1.0, 0.5], 0.5, 1.05, 2048)
     })
 }
 
@@ -281,12 +292,31 @@ impl Atmosphere {
     /// fast path; `run` never uses it.
     pub fn with_tabulated_troposphere(mut self) -> Self {
         let table = troposphere_table();
+        let l = self.two_layer.layers[0];
         let tabulable = matches!(
-            self.two_layer.layers[0].law,
-            PressureLaw::Power { exponent } if exponent == table.exponent()
+            l.law,
+            PressureLaw::Power { exponent } if exponent == table.exponents()[0]
         );
-        self.troposphere_table = tabulable.then_some(table);
+        self.troposphere_table = tabulable.then(|| {
+            let base = self.gas.state(
+                l.base_temperature_r,
+                l.base_temperature_r,
+                l.base_pressure_psf,
+            );
+            TabulatedTroposphere {
+                table,
+                inv_base_temperature_r: 1.0 / l.base_temperature_r,
+                base_pressure_psf: l.base_pressure_psf,
+                base_density_slug_ft3: base.density_slug_ft3,
+                base_speed_of_sound_fps: base.speed_of_sound_fps,
+            }
+        });
         self
+    }
+
+    /// True when the troposphere comes from the table ([`Atmosphere::with_tabulated_troposphere`]).
+    pub fn is_tabulated(&self) -> bool {
+        self.troposphere_table.is_some()
     }
 
     /// Air at a geometric altitude, ft MSL (model §4). Hot loop: called 4× per RK4 step.
@@ -349,17 +379,19 @@ impl Atmosphere {
 
     /// SKYAERO's two layers, in geometric altitude with g_s (model §4).
     fn two_layer_state(&self, altitude_ft: f64) -> AirState {
-        if let Some(table) = self.troposphere_table {
+        if let Some(tab) = &self.troposphere_table {
             let l = &self.two_layer.layers[0];
             if altitude_ft < self.two_layer.layers[1].base_ft {
                 let temperature_r =
                     l.base_temperature_r + l.lapse_r_per_ft * (altitude_ft - l.base_ft);
-                if let Some(ratio) = table.get(temperature_r / l.base_temperature_r) {
-                    return self.gas.state(
+                let x = temperature_r * tab.inv_base_temperature_r;
+                if let Some([p, rho, a]) = tab.table.get(x) {
+                    return AirState {
                         temperature_r,
-                        temperature_r,
-                        l.base_pressure_psf * ratio,
-                    );
+                        pressure_psf: tab.base_pressure_psf * p,
+                        density_slug_ft3: tab.base_density_slug_ft3 * rho,
+                        speed_of_sound_fps: tab.base_speed_of_sound_fps * a,
+                    };
                 }
             }
         }
@@ -1209,7 +1241,7 @@ mod tabulated_tests {
             for model in [AtmosphereModel::Extended, AtmosphereModel::TwoLayer] {
                 let exact = Atmosphere::new(model, site);
                 let fast = exact.clone().with_tabulated_troposphere();
-                assert!(fast.troposphere_table.is_some());
+                assert!(fast.is_tabulated());
                 for k in 0..20_000 {
                     let h = -1_500.0 + k as f64 * 5.0;
                     let (a, b) = (exact.at(h), fast.at(h));
@@ -1217,7 +1249,10 @@ mod tabulated_tests {
                     assert!(rel(a.pressure_psf, b.pressure_psf) < 1e-12, "{h}");
                     assert!(rel(a.density_slug_ft3, b.density_slug_ft3) < 1e-12, "{h}");
                     assert_eq!(a.temperature_r, b.temperature_r);
-                    assert_eq!(a.speed_of_sound_fps, b.speed_of_sound_fps);
+                    assert!(
+                        rel(a.speed_of_sound_fps, b.speed_of_sound_fps) < 1e-13,
+                        "{h}"
+                    );
                 }
                 // Above the tropopause nothing changes.
                 assert_eq!(exact.at(60_000.0), fast.at(60_000.0));

@@ -389,7 +389,9 @@ impl Sim<'_> {
                 }
             }
             let (dt, mut seg_end) = match self.mode.descent {
-                Some(d) if !self.vba && p.is_chute() => d.segment(self.model, &self.cfg, self.t, &self.y, self.step_of(p), end),
+                Some(d) if !self.vba && p.is_chute() => {
+                    d.segment(self.model, &self.cfg, self.t, &self.y, self.step_of(p), end)
+                }
                 _ if self.t < fine_until => (self.step_of(p), fine_until),
                 _ => (self.deck.steps.general_s, end),
             };
