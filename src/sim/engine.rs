@@ -388,7 +388,7 @@ impl Sim<'_> {
                     self.cfg.rail = None;
                 }
             }
-            let (dt, mut seg_end) = match self.mode.descent {
+            let (dt, mut seg_end) = match self.mode.steps {
                 Some(d) if !self.vba && p.is_chute() => {
                     d.segment(self.model, &self.cfg, self.t, &self.y, self.step_of(p), end)
                 }

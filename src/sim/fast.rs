@@ -6,12 +6,14 @@
 //! * under a parachute, steps sized by the dynamics instead of SKYAERO's fixed chute and
 //!   general steps (4,300 of the manual flight's 4,900 steps are its descent): each step keeps
 //!   h·λ ≤ `stiffness` where λ = 2D/(m·V) is the drag's velocity relaxation rate, keeps the
-//!   chute area's change within `inflation_change` of full while it inflates, and stays within
-//!   [the phase's chute step, `max_s`].
+//!   chute area's change within `inflation_change` of full while it inflates, and stays between
+//!   the phase's own step and `max_s`. Powered, launcher and coasting flight are flown exactly
+//!   as `run` flies them: larger coast steps (0.1 s) moved the apogee by up to 6e-7 relative
+//!   across the Mach table's kinks, too close to the bound.
 //!
-//! Ascent is flown exactly as `run` flies it, so the apogee differs only by the table's 1e-12;
-//! the impact moves by well under a foot (tested on every sample against `run`: 1e-6 relative
-//! on apogee, 1 ft on impact). `run` itself never takes this path.
+//! The apogee moves by 1e-10 relative (6e-8 when the drogue opens before apogee), the impact
+//! by a few hundredths of a foot (tested on every sample, windy and VBA-compatible variants
+//! against `run`: 1e-6 relative on apogee, 1 ft on impact). `run` itself never takes this path.
 
 use super::engine::RunError;
 use super::flight::Flight;
@@ -23,48 +25,48 @@ use super::prepare::Prepared;
 pub(crate) struct FlyMode {
     /// Record Solution rows.
     pub record_rows: bool,
-    /// Under a chute, step by the dynamics.
-    pub descent: Option<DescentSteps>,
+    /// Under a chute and coasting, step by the dynamics.
+    pub steps: Option<FastSteps>,
 }
 
 /// `run`'s mode.
 pub(crate) const FULL: FlyMode = FlyMode {
     record_rows: true,
-    descent: None,
+    steps: None,
 };
 
 /// Step control under a parachute (fast path).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DescentSteps {
+pub struct FastSteps {
     /// Largest h·λ, λ = 2D/(m·V) (RK4 is stable to 2.78 and accurate to ~1 % of a decaying
     /// transient per step at 1).
     pub stiffness: f64,
     /// Largest change of the chute's open fraction per step.
     pub inflation_change: f64,
-    /// Largest step, s.
+    /// Largest step under a chute, s.
     pub max_s: f64,
     /// Steps flown before the step is sized again.
     pub steps_per_segment: f64,
 }
 
-impl DescentSteps {
+impl FastSteps {
     /// The fast path's settings.
-    pub const DISPERSION: DescentSteps = DescentSteps {
-        stiffness: 0.5,
+    pub const DISPERSION: FastSteps = FastSteps {
+        stiffness: 1.0,
         inflation_change: 0.05,
-        max_s: 1.0,
-        steps_per_segment: 8.0,
+        max_s: 2.0,
+        steps_per_segment: 16.0,
     };
 
     /// The step and the end of the next segment at (t, y) in a chute phase whose own step is
-    /// `chute_step_s` and which ends at `end`.
+    /// `phase_step_s` (never stepped finer) and which ends at `end`.
     pub(super) fn segment(
         &self,
         model: &Model,
         cfg: &Config,
         t: f64,
         y: &State,
-        chute_step_s: f64,
+        phase_step_s: f64,
         end: f64,
     ) -> (f64, f64) {
         let e = model.evaluate(cfg, t, y);
@@ -85,7 +87,7 @@ impl DescentSteps {
                 h = h.min(self.inflation_change * tau * (s / tau).exp());
             }
         }
-        let h = h.max(chute_step_s);
+        let h = h.max(phase_step_s);
         (h, (t + self.steps_per_segment * h).min(end))
     }
 }
@@ -93,7 +95,7 @@ impl DescentSteps {
 /// The fast path's mode.
 const FAST: FlyMode = FlyMode {
     record_rows: false,
-    descent: Some(DescentSteps::DISPERSION),
+    steps: Some(FastSteps::DISPERSION),
 };
 
 impl Prepared {

@@ -18,7 +18,7 @@ pub use crate::physics::launcher_angles::{LauncherAngles, LauncherAnglesInput};
 pub use crate::physics::wind::ResolvedWind;
 pub use engine::{run, RunError};
 pub use event::Event;
-pub use fast::DescentSteps;
+pub use fast::FastSteps;
 pub use flight::{
     CriticalEvent, Derived, EventPoint, Flight, PhaseSummary, Quantity, SolutionRow, StageDerived,
     SOLUTION_COLUMNS,
