@@ -32,7 +32,7 @@ fn check(name: &str, deck: &skyaero::Deck) {
         fast.rows.is_empty(),
         "{name}: the fast path records no rows"
     );
-    let names = |f: &skyaero::Flight| f.events.iter().map(|e| e.event.clone()).collect::<Vec<_>>();
+    let names = |f: &skyaero::Flight| f.events.iter().map(|e| e.event).collect::<Vec<_>>();
     assert_eq!(names(&exact), names(&fast), "{name}");
 }
 
