@@ -1,6 +1,7 @@
 //! The dispersion fast path (`Prepared::fly_fast`) against `run`: on every sample deck, and on
 //! windy and VBA-compatible variants, apogee within 1e-6 relative and impact within 1 ft (range)
-//! and 0.05 s (time); the events it keeps are the same ones.
+//! and 0.05 s (time); the events it keeps are the same ones, and it carries the on-line Coriolis
+//! perturbation (issue 8) to the same impact correction within 1 ft + 1 %.
 
 use skyaero::deck::example::samples;
 use skyaero::deck::{EventMode, WindComponent, WindPoint};
@@ -27,6 +28,30 @@ fn check(name: &str, deck: &skyaero::Deck) {
     assert!(
         (exact.impact.time_s - fast.impact.time_s).abs() < 0.05,
         "{name} impact time"
+    );
+    let (ca, cb) = (exact.coriolis_online, fast.coriolis_online);
+    eprintln!(
+        "{name}: Coriolis downrange {:.3} / {:.3} ft, crossrange {:.3} / {:.3} ft",
+        ca.impact_downrange_change_ft,
+        cb.impact_downrange_change_ft,
+        ca.impact_crossrange_change_ft,
+        cb.impact_crossrange_change_ft
+    );
+    let close = |a: f64, b: f64| (a - b).abs() <= 1.0 + 1e-2 * a.abs();
+    assert!(
+        close(ca.impact_downrange_change_ft, cb.impact_downrange_change_ft),
+        "{name} Coriolis downrange"
+    );
+    assert!(
+        close(
+            ca.impact_crossrange_change_ft,
+            cb.impact_crossrange_change_ft
+        ),
+        "{name} Coriolis crossrange"
+    );
+    assert!(
+        (ca.impact_time_change_s - cb.impact_time_change_s).abs() < 0.05,
+        "{name} Coriolis time"
     );
     assert!(
         fast.rows.is_empty(),

@@ -256,7 +256,7 @@ fn write_outputs(
             Vec::new()
         };
         stats = Some(acc.statistics(&percentiles));
-        Ok(())
+        Ok::<(), anyhow::Error>(())
     })?;
     let stats = stats.context("no statistics")?;
     let mut wb = book.finish(&stats)?;

@@ -1,14 +1,17 @@
 //! The `skyaero` command line (clap): thin subcommands that parse arguments, call the library and
 //! report. Every error reaches the user as one clear message and a non-zero exit status.
 
+mod angles;
 mod batch;
 mod compare;
 mod convert;
+mod convert_wind;
 mod dispersion;
 mod inspect;
 mod progress;
 mod run;
 mod template;
+mod validate;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -41,6 +44,10 @@ enum Command {
     Batch(batch::Args),
     /// Monte Carlo impact dispersion over the deck's uncertainties; `merge` combines shards.
     Dispersion(dispersion::Args),
+    /// Launcher QE and azimuth for a desired impact point (the manual's procedure, then refined).
+    Angles(angles::Args),
+    /// Fly the validation set of real flights and published cases and report the errors.
+    Validate(validate::Args),
 }
 
 /// Parse the command line and run it.
@@ -54,16 +61,35 @@ pub fn main() -> ExitCode {
         Command::Compare(a) => return compare::run(a),
         Command::Batch(a) => return batch::run(a),
         Command::Dispersion(a) => dispersion::run(a),
+        Command::Angles(a) => angles::run(a),
+        Command::Validate(a) => validate::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         // A closed pipe (`skyaero inspect x.xlsx | head`) is the reader's choice, not an error.
         Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", render(&e));
             ExitCode::FAILURE
         }
     }
+}
+
+/// An error and its causes on one line, each cause once: some sources (calamine's) repeat their
+/// own source in their message.
+pub(crate) fn render(e: &anyhow::Error) -> String {
+    let mut out = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if out.contains(&text) {
+            continue;
+        }
+        if !out.is_empty() {
+            out.push_str(": ");
+        }
+        out.push_str(&text);
+    }
+    out
 }
 
 fn is_broken_pipe(e: &anyhow::Error) -> bool {

@@ -69,11 +69,12 @@ impl<'a> Table<'a> {
                 continue;
             }
             // Only a quoted field needs the CSV reader (building one costs ~20 µs per line).
+            // A row of empty fields (`,,`, a workbook range's blank spare rows) is blank.
             if !text_line.contains('"') {
-                rows.push(Row {
-                    line,
-                    fields: split(text_line),
-                });
+                let fields = split(text_line);
+                if fields.iter().any(|f| !f.is_empty()) {
+                    rows.push(Row { line, fields });
+                }
                 continue;
             }
             let mut reader = csv::ReaderBuilder::new()
@@ -89,7 +90,9 @@ impl<'a> Table<'a> {
                 .flat_map(|record| record.iter())
                 .map(str::to_owned)
                 .collect();
-            rows.push(Row { line, fields });
+            if fields.iter().any(|f| !f.is_empty()) {
+                rows.push(Row { line, fields });
+            }
         }
         Ok(Self {
             source,
@@ -173,32 +176,13 @@ impl<'a> Table<'a> {
     }
 }
 
-/// A header cell reduced to lower-case ASCII letters and digits, with any bracketed unit
-/// removed: `"Mach number (\u{200b})"` → `"machnumber"`, `"CD Power-Off"` → `"cdpoweroff"`.
-///
-/// OpenRocket writes a zero-width space as the unit of dimensionless columns; dropping the
-/// brackets and every non-alphanumeric character makes such cells compare equal to plain ones.
-pub(super) fn normalized_name(cell: &str) -> String {
-    let mut depth = 0_u32;
-    let mut name = String::new();
-    for c in cell.chars() {
-        match c {
-            '(' | '[' => depth += 1,
-            ')' | ']' => depth = depth.saturating_sub(1),
-            c if depth == 0 && c.is_ascii_alphanumeric() => name.push(c.to_ascii_lowercase()),
-            _ => {}
-        }
-    }
-    name
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn sniffs_semicolons_and_decimal_commas() {
-        let table = Table::read("t [ms]; F [N]\n0;1,5\n\n10;2,25\n", "x.csv").unwrap();
+        let table = Table::read("t [ms]; F [N]\n0;1,5\n\n10;2,25\n;\n", "x.csv").unwrap();
         assert_eq!(table.rows.len(), 3);
         assert_eq!(table.rows[2].line, 4);
         assert_eq!(table.number(&table.rows[2], 1, "thrust").unwrap(), 2.25);
@@ -223,12 +207,5 @@ mod tests {
         assert!(table.optional_number(row, 4, "Cd").is_err());
         assert!(table.number(row, 1, "Cd").is_err());
         assert_eq!(table.number(row, 9, "Cd").unwrap_err().line(), Some(1));
-    }
-
-    #[test]
-    fn normalizes_header_cells() {
-        assert_eq!(normalized_name("Mach number (\u{200b})"), "machnumber");
-        assert_eq!(normalized_name("CD Power-Off"), "cdpoweroff");
-        assert_eq!(normalized_name("Altitude (m)"), "altitude");
     }
 }

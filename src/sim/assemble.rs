@@ -42,6 +42,7 @@ pub fn assemble(prepared: &Prepared, record: Record) -> Flight {
         apogee,
         impact,
         coriolis,
+        coriolis_online: Default::default(),
         warnings,
     }
 }

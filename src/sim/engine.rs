@@ -11,6 +11,7 @@ use super::model::{Burn, Config, Model, OpenChute, Rail, State, H, VX, VZ, X};
 use super::prepare::Prepared;
 use super::stepper::{find_crossing, rk4_step, rk4_step_from};
 use crate::deck::{Deck, DeckError, DeployTrigger, PhaseId, PhaseKind, StepKind};
+use crate::physics::coriolis_online::{CoriolisPerturbation, NominalSample};
 
 /// Why a run could not produce a flight.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -94,6 +95,7 @@ impl Prepared {
                 chutes: [None, None],
                 inflation_time_constant_s: deck.chutes.inflation_time_constant_s,
             },
+            coriolis: CoriolisPerturbation::new(deck.site.latitude_deg, deck.initial.azimuth_deg),
             t: 0.0,
             y: [
                 deck.initial.altitude_ft,
@@ -103,7 +105,26 @@ impl Prepared {
             ],
         };
         sim.fly()?;
-        Ok(assemble(self, sim.rec.finish()))
+        let coriolis_online = sim.coriolis.impact_correction();
+        let mut flight = assemble(self, sim.rec.finish());
+        flight.coriolis_online = coriolis_online;
+        Ok(flight)
+    }
+}
+
+/// The nominal flight at (t, y) as the on-line Coriolis perturbation needs it.
+fn nominal(t: f64, y: &State, e: &super::model::Eval, on_rail: bool) -> NominalSample {
+    NominalSample {
+        time_s: t,
+        vx_fps: y[VX],
+        vz_fps: y[VZ],
+        thrust_lbf: e.thrust_lbf,
+        drag_lbf: e.drag_lbf,
+        mass_slug: e.mass_slug,
+        velocity_fps: e.velocity_fps,
+        cos_gamma: e.cos_gamma,
+        sin_gamma: e.sin_gamma,
+        on_rail,
     }
 }
 
@@ -128,6 +149,8 @@ struct Sim<'p> {
     vba: bool,
     rec: Recorder,
     cfg: Config,
+    /// The on-line Coriolis perturbation carried with the flight.
+    coriolis: CoriolisPerturbation,
     t: f64,
     y: State,
 }
@@ -460,6 +483,8 @@ impl Sim<'_> {
             let h = t_next - t;
             let y0 = self.y;
             let e0 = model.evaluate(&cfg, t, &y0);
+            self.coriolis
+                .sample(nominal(t, &y0, &e0, cfg.rail.is_some()));
             if n > 0 {
                 self.rec.row_eval(&cfg, t, &y0, &e0, false);
             }
@@ -559,6 +584,8 @@ impl Sim<'_> {
                 self.t = te;
                 self.y = ye;
                 if matches!(reason, StopReason::Impact) {
+                    let e = model.evaluate(&cfg, te, &ye);
+                    self.coriolis.sample(nominal(te, &ye, &e, false));
                     self.rec.impact(model, &cfg, te, &ye, &y0, self.vba);
                 } else if matches!(reason, StopReason::Liftoff) {
                     self.rec.event(Event::Liftoff, model, &cfg, te, &ye);

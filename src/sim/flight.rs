@@ -5,6 +5,7 @@
 use super::event::Event;
 use crate::deck::EventMode;
 use crate::physics::coriolis::CoriolisCorrections;
+use crate::physics::coriolis_online::OnlineCoriolis;
 use crate::physics::wind::ResolvedWind;
 use serde::Serialize;
 
@@ -288,6 +289,16 @@ pub struct EventPoint {
 }
 
 /// Everything one run produces.
+///
+/// ```
+/// use skyaero::Event;
+/// let deck = skyaero::deck::example::manual_single_stage();
+/// let flight = deck.prepare().unwrap().fly().unwrap();
+/// let burnout = flight.find(Event::Burnout(1)).expect("the motor burns out");
+/// assert_eq!(burnout.event.name(), "burnout_1");
+/// assert!(flight.apogee.time_s > burnout.time_s);
+/// assert_eq!(flight.event("impact").unwrap().time_s, flight.impact.time_s);
+/// ```
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Flight {
     /// How events were timed.
@@ -310,6 +321,9 @@ pub struct Flight {
     pub impact: EventPoint,
     /// Off-line Coriolis corrections for this apogee and impact (model §10).
     pub coriolis: CoriolisCorrections,
+    /// The on-line Coriolis correction of the impact point, integrated along this flight with
+    /// drag acting on the perturbation (`physics::coriolis_online`).
+    pub coriolis_online: OnlineCoriolis,
     /// Everything the user should know about the run.
     pub warnings: Vec<String>,
 }

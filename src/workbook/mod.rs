@@ -3,33 +3,83 @@
 //! (`templates/layout.toml`) drives both the reader and the template writer.
 
 pub mod atomic;
+pub mod cell;
 pub mod charts;
 pub mod dispersion;
 pub mod layout;
+pub mod open;
 pub mod range;
 pub mod read;
 pub mod template;
 pub mod write;
 
-use crate::sim::Flight;
+use crate::sim::{AnglesSolution, Flight, WindFlights};
 use crate::Deck;
-use anyhow::Result;
+pub use atomic::WriteError;
 use rust_xlsxwriter::Workbook;
 use std::path::Path;
 
 /// The output workbook of a run: Input (the deck in the template layout, so it runs again to
 /// the same flight), launcher angles, Solution, Critical Events, Phases, Chart Data and Charts;
 /// written atomically and never over one of `inputs`.
-pub fn write_output(output: &Path, inputs: &[&Path], deck: &Deck, flight: &Flight) -> Result<()> {
+pub fn write_output(
+    output: &Path,
+    inputs: &[&Path],
+    deck: &Deck,
+    flight: &Flight,
+) -> Result<(), WriteError> {
     let mut wb = Workbook::new();
-    template::add_input_sheets(&mut wb, deck)?;
-    write::add_flight_sheets(&mut wb, deck, flight)?;
+    let assembled = template::add_input_sheets(&mut wb, deck)
+        .and_then(|()| write::add_flight_sheets(&mut wb, deck, flight));
+    assembled.map_err(|source| sheet_error(output, source))?;
+    atomic::save_workbook(&mut wb, output, inputs)
+}
+
+/// The output workbook of the wind runs (issue 8): as [`write_output`] for the primary run,
+/// with the cross-plane run's Solution beside it when both components were flown, the
+/// predicted impact point on Critical Events, and the ground track and both wind components
+/// on the charts.
+pub fn write_wind_output(
+    output: &Path,
+    inputs: &[&Path],
+    deck: &Deck,
+    winds: &WindFlights,
+) -> Result<(), WriteError> {
+    let mut wb = Workbook::new();
+    let assembled = template::add_input_sheets(&mut wb, deck)
+        .and_then(|()| write::add_wind_flight_sheets(&mut wb, deck, winds));
+    assembled.map_err(|source| sheet_error(output, source))?;
+    atomic::save_workbook(&mut wb, output, inputs)
+}
+
+/// The `skyaero angles` workbook: the deck's Input sheet and the launcher angles sheet as the
+/// procedure flew it (manual Figure 15) with the closed-loop refinement.
+pub fn write_angles_output(
+    output: &Path,
+    inputs: &[&Path],
+    deck: &Deck,
+    solution: &AnglesSolution,
+) -> Result<(), WriteError> {
+    let mut wb = Workbook::new();
+    template::add_angles_sheets(&mut wb, deck, solution)
+        .map_err(|source| sheet_error(output, source))?;
     atomic::save_workbook(&mut wb, output, inputs)
 }
 
 /// A workbook holding only the deck's Input sheets (what `convert --into` writes).
-pub fn write_input_workbook(output: &Path, inputs: &[&Path], deck: &Deck) -> Result<()> {
+pub fn write_input_workbook(
+    output: &Path,
+    inputs: &[&Path],
+    deck: &Deck,
+) -> Result<(), WriteError> {
     let mut wb = Workbook::new();
-    template::add_input_sheets(&mut wb, deck)?;
+    template::add_input_sheets(&mut wb, deck).map_err(|source| sheet_error(output, source))?;
     atomic::save_workbook(&mut wb, output, inputs)
+}
+
+fn sheet_error(output: &Path, source: rust_xlsxwriter::XlsxError) -> WriteError {
+    WriteError::Workbook {
+        path: output.to_path_buf(),
+        source,
+    }
 }
