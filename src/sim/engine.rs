@@ -108,6 +108,9 @@ impl Prepared {
         let coriolis_online = sim.coriolis.impact_correction();
         let mut flight = assemble(self, sim.rec.finish());
         flight.coriolis_online = coriolis_online;
+        flight
+            .warnings
+            .extend(super::checks::flight_warnings(deck, &flight));
         Ok(flight)
     }
 }

@@ -3,6 +3,7 @@
 
 mod angles;
 mod assemble;
+pub mod checks;
 mod derived;
 mod engine;
 mod event;

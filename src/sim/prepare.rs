@@ -84,7 +84,10 @@ impl Prepared {
             weights: weight_summary(&deck),
             table_times: table_times(&deck),
             wind_table: resolved_table(&deck.wind, deck.initial.azimuth_deg),
-            warnings: cached_differences(&deck, &derived),
+            warnings: cached_differences(&deck, &derived)
+                .into_iter()
+                .chain(super::checks::deck_warnings(&deck))
+                .collect(),
             model,
             deck,
         }

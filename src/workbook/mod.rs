@@ -8,6 +8,7 @@ pub mod charts;
 pub mod dispersion;
 pub mod layout;
 pub mod open;
+pub mod print;
 pub mod range;
 pub mod read;
 pub mod template;
