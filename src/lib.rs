@@ -23,9 +23,11 @@
 //! and fly: a [`Prepared`] is `Send + Sync` and [`Prepared::fly`] takes `&self`.
 #![warn(missing_docs)]
 
+pub mod batch;
 pub mod compare;
 pub mod convert;
 pub mod deck;
+pub mod dispersion;
 mod label;
 pub mod outputs;
 pub mod physics;
@@ -43,9 +45,9 @@ pub use sim::checks::{after_flight, before_flight, fit_powered_phase};
 pub use sim::{
     fly_winds, launcher_settings, range_at, run, with_component, AnglesError, AnglesIteration,
     AnglesRequest, AnglesSolution, CoriolisApplied, CoriolisCorrections, CriticalEvent, Derived,
-    Event, EventPoint, Flight, GroundPoint, ImpactPoint, LauncherAngles, LauncherAnglesInput,
-    OnlineCoriolis, PhaseSummary, Prepared, Quantity, ResolvedWind, RunError, SolutionRow,
-    StageDerived, WindFlights, SOLUTION_COLUMNS,
+    Event, EventPoint, FastSteps, Flight, GroundPoint, ImpactPoint, LauncherAngles,
+    LauncherAnglesInput, OnlineCoriolis, PhaseSummary, Prepared, Quantity, ResolvedWind, RunError,
+    SolutionRow, StageDerived, WindFlights, SOLUTION_COLUMNS,
 };
 pub use workbook::read::{read_deck_file as read_deck, ReadError, ReadResult};
 pub use workbook::template::write_template;

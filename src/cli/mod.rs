@@ -2,12 +2,15 @@
 //! report. Every error reaches the user as one clear message and a non-zero exit status.
 
 mod angles;
+mod batch;
 mod compare;
 mod convert;
 mod convert_wind;
 mod deck_file;
+mod dispersion;
 mod errors;
 mod inspect;
+mod progress;
 mod run;
 mod template;
 mod validate;
@@ -39,6 +42,10 @@ enum Command {
     Convert(convert::Command),
     /// Cross-check against a workbook SKYAERO's VBA has already run.
     Compare(compare::Args),
+    /// Fly many workbooks in parallel into one summary (exit 1 if any failed).
+    Batch(batch::Args),
+    /// Monte Carlo impact dispersion over the deck's uncertainties; `merge` combines shards.
+    Dispersion(dispersion::Args),
     /// Launcher QE and azimuth for a desired impact point (the manual's procedure, then refined).
     Angles(angles::Args),
     /// Fly the validation set of real flights and published cases and report the errors.
@@ -55,6 +62,8 @@ pub fn main() -> ExitCode {
         Command::Template(a) => template::run(a),
         Command::Convert(c) => convert::run(c),
         Command::Compare(a) => return compare::run(a),
+        Command::Batch(a) => return batch::run(a),
+        Command::Dispersion(a) => dispersion::run(a),
         Command::Angles(a) => angles::run(a),
         Command::Validate(a) => validate::run(a),
     };

@@ -45,6 +45,8 @@
 //! knots, at the cost of a few multiply-adds. Above 1000 km ln p and ln ρ continue linearly with
 //! their 1000 km slopes; temperature follows the standard's exponential law toward T∞ = 1000 K.
 
+use super::power_table::PowerTable;
+
 /// Standard gravity g_s, ft/s²: converts weight to mass and drives the hydrostatic equation
 /// (model §4, manual Figure 2).
 pub const STANDARD_GRAVITY_FPS2: f64 = 32.174;
@@ -225,6 +227,30 @@ pub struct Atmosphere {
     /// Model temperature minus the standard's temperature above the junction, °R (0 for US76).
     temperature_offset_r: f64,
     upper: UpperAtmosphere,
+    /// The troposphere by table instead of `powf` (the dispersion fast path only).
+    troposphere_table: Option<TabulatedTroposphere>,
+}
+
+/// The troposphere's base state and the table of its powers (see `power_table`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct TabulatedTroposphere {
+    table: &'static PowerTable,
+    inv_base_temperature_r: f64,
+    base_pressure_psf: f64,
+    base_density_slug_ft3: f64,
+    base_speed_of_sound_fps: f64,
+}
+
+/// SKYAERO's troposphere powers x^e, x^(e−1), x^½ (e = −g_s/(R·α)) tabulated once for every
+/// run, for x = T/T0 in [0.5, 1.05]: T0 from 400 to 650 °R covers the tropopause (x ≥ 0.53)
+/// and sites below sea level; outside the table the exact formulas are used.
+fn troposphere_table() -> &'static PowerTable {
+    static TABLE: std::sync::OnceLock<PowerTable> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let g_over_r = STANDARD_GRAVITY_FPS2 / GAS_CONSTANT_FT_LBF_PER_SLUG_R;
+        let e = -g_over_r / LAPSE_RATE_R_PER_FT;
+        PowerTable::new([e, e - 1.0, 0.5], 0.5, 1.05, 2048)
+    })
 }
 
 impl Atmosphere {
@@ -257,7 +283,40 @@ impl Atmosphere {
             layered,
             temperature_offset_r,
             upper: UpperAtmosphere::matched_to(pressure_psf, density_slug_ft3),
+            troposphere_table: None,
         }
+    }
+
+    /// The same atmosphere with the troposphere's power law by table (see `power_table`):
+    /// within 1e-12 relative of [`Atmosphere::at`], without its `powf`. For the dispersion
+    /// fast path; `run` never uses it.
+    pub fn with_tabulated_troposphere(mut self) -> Self {
+        let table = troposphere_table();
+        let l = self.two_layer.layers[0];
+        let tabulable = matches!(
+            l.law,
+            PressureLaw::Power { exponent } if exponent == table.exponents()[0]
+        );
+        self.troposphere_table = tabulable.then(|| {
+            let base = self.gas.state(
+                l.base_temperature_r,
+                l.base_temperature_r,
+                l.base_pressure_psf,
+            );
+            TabulatedTroposphere {
+                table,
+                inv_base_temperature_r: 1.0 / l.base_temperature_r,
+                base_pressure_psf: l.base_pressure_psf,
+                base_density_slug_ft3: base.density_slug_ft3,
+                base_speed_of_sound_fps: base.speed_of_sound_fps,
+            }
+        });
+        self
+    }
+
+    /// True when the troposphere comes from the table ([`Atmosphere::with_tabulated_troposphere`]).
+    pub fn is_tabulated(&self) -> bool {
+        self.troposphere_table.is_some()
     }
 
     /// Air at a geometric altitude, ft MSL (model §4). Hot loop: called 4× per RK4 step.
@@ -320,6 +379,22 @@ impl Atmosphere {
 
     /// SKYAERO's two layers, in geometric altitude with g_s (model §4).
     fn two_layer_state(&self, altitude_ft: f64) -> AirState {
+        if let Some(tab) = &self.troposphere_table {
+            let l = &self.two_layer.layers[0];
+            if altitude_ft < self.two_layer.layers[1].base_ft {
+                let temperature_r =
+                    l.base_temperature_r + l.lapse_r_per_ft * (altitude_ft - l.base_ft);
+                let x = temperature_r * tab.inv_base_temperature_r;
+                if let Some([p, rho, a]) = tab.table.get(x) {
+                    return AirState {
+                        temperature_r,
+                        pressure_psf: tab.base_pressure_psf * p,
+                        density_slug_ft3: tab.base_density_slug_ft3 * rho,
+                        speed_of_sound_fps: tab.base_speed_of_sound_fps * a,
+                    };
+                }
+            }
+        }
         let (temperature_r, pressure_psf) = self.two_layer.temperature_pressure(altitude_ft);
         self.gas.state(temperature_r, temperature_r, pressure_psf)
     }
@@ -725,3 +800,6 @@ fn ft_to_km(ft: f64) -> f64 {
 
 #[cfg(test)]
 mod tests;
+
+#[cfg(test)]
+mod tabulated_tests;

@@ -8,6 +8,7 @@ pub mod coriolis_online;
 pub mod gravity;
 pub mod inertia;
 pub mod launcher_angles;
+pub mod power_table;
 pub mod propulsion;
 pub mod table;
 pub mod wind;

@@ -8,6 +8,7 @@ mod derived;
 mod engine;
 mod event;
 mod events;
+mod fast;
 pub mod flight;
 pub mod model;
 mod plan;
@@ -22,6 +23,7 @@ pub use crate::physics::wind::ResolvedWind;
 pub use angles::{launcher_settings, AnglesError, AnglesIteration, AnglesRequest, AnglesSolution};
 pub use engine::{run, RunError};
 pub use event::Event;
+pub use fast::FastSteps;
 pub use flight::{
     CriticalEvent, Derived, EventPoint, Flight, PhaseSummary, Quantity, SolutionRow, StageDerived,
     SOLUTION_COLUMNS,

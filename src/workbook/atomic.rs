@@ -73,6 +73,47 @@ pub fn save_workbook(wb: &mut Workbook, output: &Path, inputs: &[&Path]) -> Resu
     write_atomically(output, inputs, &bytes)
 }
 
+/// Save a workbook straight to a temporary file beside `output`, then rename it into place: for
+/// workbooks with constant-memory sheets, which are never assembled in memory as a whole.
+pub fn save_workbook_streaming(
+    wb: &mut Workbook,
+    output: &Path,
+    inputs: &[&Path],
+) -> Result<(), WriteError> {
+    write_atomically_with(output, inputs, |temp| {
+        wb.save(temp).map_err(|source| WriteError::Workbook {
+            path: output.to_path_buf(),
+            source,
+        })
+    })
+}
+
+/// Let `write` create and fill a temporary file beside `output` (its path is passed), then
+/// rename it over `output`; for outputs written as they are produced. Refuses to overwrite any
+/// of `inputs`; on error the temporary file is removed. `write`'s own error type is kept, so a
+/// caller that streams rows of its own can report its own failures.
+pub fn write_atomically_with<E: From<WriteError>>(
+    output: &Path,
+    inputs: &[&Path],
+    write: impl FnOnce(&Path) -> Result<(), E>,
+) -> Result<(), E> {
+    refuse_inputs(output, inputs)?;
+    let temp = temp_path(output)?;
+    let result = write(&temp).and_then(|()| {
+        fs::rename(&temp, output).map_err(|source| {
+            E::from(WriteError::Io {
+                action: "move the temporary file into place as",
+                path: output.to_path_buf(),
+                source,
+            })
+        })
+    });
+    if result.is_err() {
+        let _ = fs::remove_file(&temp);
+    }
+    result
+}
+
 /// Write `bytes` to `output` atomically (temporary file in the same directory, then rename), for
 /// the text outputs (JSON, CSV). Refuses to overwrite any of `inputs`; on error the temporary
 /// file is removed and an existing `output` is left as it was.
