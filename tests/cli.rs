@@ -1,24 +1,11 @@
 //! The `skyaero` binary end to end: what a user types, what they get, and what happens when the
 //! input is wrong.
 
+mod common;
+use common::{skyaero, text};
+
 use calamine::{open_workbook_auto, Data, Reader};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn skyaero(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_skyaero"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
 
 fn tmp() -> tempfile::TempDir {
     tempfile::tempdir().unwrap()

@@ -1,14 +1,10 @@
 //! `skyaero convert` on files as they come (issue 11) and on our own template's tables
 //! (issue 10): what a user types, what they get.
 
-use std::process::{Command, Output};
+mod common;
+use common::skyaero;
 
-fn skyaero(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_skyaero"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+use std::process::Output;
 
 fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()

@@ -2,6 +2,9 @@
 //! to the nominal flight when every σ is zero, spread linear in a small σ, and the Dispersion
 //! table of a workbook read as the TOML file says the same.
 
+mod common;
+use common::skyaero;
+
 use skyaero::deck::example::manual_single_stage;
 use skyaero::dispersion::{
     Accumulator, ChuteId, Distribution, Parameter, Study, Uncertainties, Uncertainty,
@@ -145,13 +148,6 @@ fn the_spread_scales_linearly_with_a_small_sigma() {
         (ca / (r * 0.1f64.to_radians()) - 1.0).abs() < 0.25,
         "{ca} vs {r}"
     );
-}
-
-fn skyaero(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_skyaero"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
 }
 
 /// The statistics of a `--json` file without the output paths.

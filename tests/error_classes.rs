@@ -3,28 +3,12 @@
 //! exit status — 2 unusable input or refused output, 1 a run that fails physically, 0 with
 //! warnings for questionable-but-usable input.
 
+mod common;
+use common::{s, skyaero, text};
+
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn skyaero(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_skyaero"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
+use std::process::Output;
 
 /// Run a deck or workbook into a scratch output; return the result.
 fn run(input: &Path) -> Output {

@@ -2,27 +2,11 @@
 //! destroys a user's file; every output's format follows its extension; a command fails whole
 //! (exit 2, nothing written) or succeeds whole.
 
+mod common;
+use common::{s, skyaero, text};
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn skyaero(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_skyaero"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
+use std::process::Output;
 
 fn files(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)
