@@ -1,0 +1,481 @@
+//! Deck assembly: every input of the layout looked up on the label-searchable sheet, parsed,
+//! recorded (deck JSON, origins, the found list) or reported as a problem; then the deck.
+
+use super::super::cell::{classify, number, shown};
+use super::super::layout::{CellRef, Class, Column, Layout, Row, Table};
+use super::error::InputProblem;
+use super::grid::Grid;
+use super::search::{Hit, Sheet, TableHit};
+use super::value::{display, expected, parse_value, set_path, table_value};
+use super::FoundInput;
+use crate::deck::{Deck, PhaseId, PHASE_COUNT};
+use serde_json::{Map, Value as Json};
+use std::collections::{BTreeMap, HashMap};
+
+/// Reads one sheet against the layout.
+pub(super) struct SheetReader<'a> {
+    pub(super) sheet: Sheet<'a>,
+}
+
+/// What one stage block or the whole sheet produced.
+#[derive(Default)]
+pub(super) struct Collected {
+    pub(super) json: Map<String, Json>,
+    pub(super) origins: BTreeMap<String, String>,
+    /// Key → value cell and label text, for problems found after reading.
+    pub(super) cells: HashMap<String, (CellRef, String)>,
+    pub(super) found: Vec<FoundInput>,
+    pub(super) problems: Vec<InputProblem>,
+    pub(super) warnings: Vec<String>,
+}
+
+impl Collected {
+    pub(super) fn absorb(&mut self, other: Collected) {
+        self.origins.extend(other.origins);
+        self.found.extend(other.found);
+        self.problems.extend(other.problems);
+        self.warnings.extend(other.warnings);
+    }
+}
+
+type Output = (Deck, Vec<FoundInput>, Vec<String>);
+
+impl<'a> SheetReader<'a> {
+    pub(super) fn new(layout: &'a Layout, grid: &'a Grid) -> SheetReader<'a> {
+        SheetReader {
+            sheet: Sheet::new(layout, grid),
+        }
+    }
+
+    /// The whole sheet: scalars, cached white cells, phases, wind, stages; then the deck.
+    pub(super) fn read(&self, default_title: &str) -> Result<Output, Vec<InputProblem>> {
+        let mut c = Collected::default();
+        let mut cached = BTreeMap::new();
+        for r in &self.sheet.layout.rows {
+            if r.class == Class::Input {
+                self.read_row(r, &mut c);
+            } else if let Some(name) = r.key.strip_prefix("cached.") {
+                self.read_cached(r, name, &mut c, &mut cached);
+            } else if r.key.starts_with("constant.") {
+                self.check_constant(r, &mut c);
+            }
+        }
+        self.check_triggers(&mut c);
+        let flown = self.read_phases(&mut c);
+        self.read_wind(&mut c);
+        self.read_stages(flown, &mut c);
+        if !c.json.contains_key("title") {
+            c.json.insert("title".into(), Json::from(default_title));
+        }
+        if !c.problems.is_empty() {
+            return Err(c.problems);
+        }
+        let mut deck: Deck = serde_json::from_value(Json::Object(c.json)).map_err(|e| {
+            vec![InputProblem {
+                key: String::new(),
+                sheet: self.sheet.grid.name.clone(),
+                cell: None,
+                label: "the layout".into(),
+                message: format!("the inputs read do not form a deck ({e}); this is a skyaero bug"),
+            }]
+        })?;
+        deck.origins = c.origins;
+        deck.cached = cached;
+        Ok((deck, c.found, c.warnings))
+    }
+
+    /// A deployment trigger at a descent altitude needs its altitude; other triggers ignore one
+    /// (model §7, the skyaero extension rows).
+    fn check_triggers(&self, c: &mut Collected) {
+        for name in ["drogue_trigger", "main_trigger"] {
+            let at_key = format!("chutes.{name}.at");
+            let altitude_key = format!("chutes.{name}.altitude_agl_ft");
+            let Some(Json::Object(t)) = c.json.get_mut("chutes").and_then(|ch| ch.get_mut(name))
+            else {
+                continue;
+            };
+            let at = t
+                .get("at")
+                .and_then(Json::as_str)
+                .unwrap_or("schedule")
+                .to_string();
+            let has_altitude = t.contains_key("altitude_agl_ft");
+            if at == "descent_altitude" && !has_altitude {
+                let (cell, label) = c.cells.get(&at_key).cloned().unwrap_or_default();
+                c.problems.push(
+                    self.problem(
+                        &altitude_key,
+                        Some(cell),
+                        &label,
+                        "descent_altitude needs a trigger altitude (AGL, ft) in its altitude row"
+                            .into(),
+                    ),
+                );
+            } else if at != "descent_altitude" && has_altitude {
+                t.remove("altitude_agl_ft");
+                let (cell, label) = c.cells.get(&altitude_key).cloned().unwrap_or_default();
+                c.warnings.push(format!(
+                    "{} ({label}): a trigger altitude is given but the trigger is {at}; it is \
+                     ignored",
+                    self.sheet.cell_name(cell)
+                ));
+            }
+        }
+    }
+
+    pub(super) fn problem(
+        &self,
+        key: &str,
+        at: Option<CellRef>,
+        label: &str,
+        message: String,
+    ) -> InputProblem {
+        InputProblem {
+            key: key.to_string(),
+            sheet: self.sheet.grid.name.clone(),
+            cell: at.map(|a| a.to_string()),
+            label: label.to_string(),
+            message,
+        }
+    }
+
+    /// One scalar input outside the stage blocks: find its label, then read it.
+    fn read_row(&self, r: &Row, c: &mut Collected) {
+        let hits = self.sheet.find_label(r.labels());
+        self.read_row_at(r, &hits, r.key.clone(), c);
+    }
+
+    /// One scalar input at its label hits: parse, record. `key` is the full deck path.
+    pub(super) fn read_row_at(&self, r: &Row, hits: &[Hit], key: String, c: &mut Collected) {
+        let Some(hit) = hits.first() else {
+            if r.is_required_input() {
+                c.problems
+                    .push(self.problem(&key, None, &searched(r), self.missing(r)));
+            }
+            return;
+        };
+        if hits.len() > 1 {
+            let all: Vec<String> = hits.iter().map(|h| h.at.to_string()).collect();
+            c.warnings.push(format!(
+                "{}: the label {:?} appears in {}; {} is used",
+                self.sheet.grid.name,
+                hit.text,
+                all.join(", "),
+                hit.at
+            ));
+        }
+        let at = self.sheet.value_cell(hit.at, &r.units);
+        match parse_value(r, &classify(self.sheet.grid.get(at)), &mut c.warnings) {
+            Ok(v) => self.record(r, &key, hit, at, v, c),
+            Err(m) => c.problems.push(self.problem(&key, Some(at), hit.text, m)),
+        }
+    }
+
+    fn missing(&self, r: &Row) -> String {
+        format!(
+            "not found: expected {} in the cell right of it (or under the block's \"Value\" \
+             header)",
+            expected(r)
+        )
+    }
+
+    /// A value read: into the JSON (at the row key, relative to a stage object), origins, found.
+    fn record(
+        &self,
+        r: &Row,
+        key: &str,
+        hit: &Hit,
+        at: CellRef,
+        v: Option<Json>,
+        c: &mut Collected,
+    ) {
+        c.origins.insert(
+            key.to_string(),
+            format!("{} ({})", self.sheet.cell_name(at), hit.text),
+        );
+        c.cells.insert(key.to_string(), (at, hit.text.to_string()));
+        c.found.push(FoundInput {
+            key: key.to_string(),
+            label: hit.text.to_string(),
+            cell: self.sheet.cell_name(at),
+            value: display(v.as_ref()),
+        });
+        if let Some(v) = v {
+            set_path(&mut c.json, &r.key, v);
+        }
+    }
+
+    /// A white cell the workbook carries: into `cached` when it holds a number.
+    fn read_cached(
+        &self,
+        r: &Row,
+        name: &str,
+        c: &mut Collected,
+        cached: &mut BTreeMap<String, f64>,
+    ) {
+        let Some(hit) = self.sheet.find_label(r.labels()).first().copied() else {
+            return;
+        };
+        let at = self.sheet.value_cell(hit.at, &r.units);
+        let cell = classify(self.sheet.grid.get(at));
+        match number(&cell, "a number") {
+            Ok(None) => {}
+            Ok(Some(v)) => {
+                cached.insert(name.to_string(), v);
+                let key = format!("cached.{name}");
+                c.origins.insert(
+                    key.clone(),
+                    format!("{} ({})", self.sheet.cell_name(at), hit.text),
+                );
+                c.found.push(FoundInput {
+                    key,
+                    label: hit.text.to_string(),
+                    cell: self.sheet.cell_name(at),
+                    value: v.to_string(),
+                });
+            }
+            Err(_) => c.warnings.push(format!(
+                "{} ({}): the computed cell shows {}; not cross-checked",
+                self.sheet.cell_name(at),
+                hit.text,
+                shown(&cell)
+            )),
+        }
+    }
+
+    /// A physical constant (magenta, manual Figure 2) that a workbook carries with another value
+    /// is not applied — the physics uses the model's constants — so say so.
+    fn check_constant(&self, r: &Row, c: &mut Collected) {
+        let Some(ours) = r.value else {
+            return;
+        };
+        let Some(hit) = self.sheet.find_label(r.labels()).first().copied() else {
+            return;
+        };
+        let at = self.sheet.value_cell(hit.at, &r.units);
+        if let Ok(Some(theirs)) = number(&classify(self.sheet.grid.get(at)), "a number") {
+            if (theirs - ours).abs() > 1e-6 * ours.abs().max(1e-12) {
+                c.warnings.push(format!(
+                    "{} ({}): the workbook's constant is {theirs} but skyaero's physics uses \
+                     {ours}; an edited constant is not applied",
+                    self.sheet.cell_name(at),
+                    hit.text
+                ));
+            }
+        }
+    }
+
+    /// The phase table (manual Figure 6): 13 rows under its header. Returns which stages fly.
+    fn read_phases(&self, c: &mut Collected) -> [bool; 3] {
+        let t = &self.sheet.layout.phases;
+        let mut flown = [false; 3];
+        let Some(hit) = self.sheet.find_tables(t).into_iter().next() else {
+            c.problems
+                .push(self.problem("phases", None, &table_searched(t), table_missing(t)));
+            return flown;
+        };
+        self.check_phase_numbers(t, &hit, c);
+        let rows = self.read_table_rows(t, &hit, "phases", "the phase table", c);
+        self.record_table(t, &hit, "phases", rows.len(), c);
+        if rows.len() != PHASE_COUNT {
+            return flown;
+        }
+        for (id, row) in PhaseId::all().zip(&rows) {
+            let enabled = row.get("enabled").and_then(Json::as_bool).unwrap_or(false);
+            if let (true, Some(n)) = (enabled, id.stage()) {
+                flown[n - 1] = true;
+            }
+        }
+        c.json.insert(
+            "phases".into(),
+            Json::Array(rows.into_iter().map(Json::Object).collect()),
+        );
+        flown
+    }
+
+    /// A phase row whose name starts with a number must be that phase ("3 - First Stage ..."):
+    /// a deleted or moved row would otherwise shift every phase after it.
+    fn check_phase_numbers(&self, t: &Table, hit: &TableHit, c: &mut Collected) {
+        let label_col = t
+            .columns
+            .iter()
+            .find(|col| col.class == Class::Label)
+            .and_then(|col| hit.columns.get(&col.id));
+        let Some(&k) = label_col else {
+            return;
+        };
+        for (i, id) in (0u32..).zip(PhaseId::all()) {
+            let at = CellRef::new(hit.anchor.row, k).down(1 + i);
+            let Some(text) = self.sheet.grid.text(at) else {
+                continue;
+            };
+            let digits: String = text.chars().take_while(char::is_ascii_digit).collect();
+            if digits.parse::<u8>().is_ok_and(|n| n != id.0) {
+                c.problems.push(self.problem(
+                    &format!("phases[{}]", id.index()),
+                    Some(at),
+                    text,
+                    format!("row {} of the phase table must be phase {id}", id.0),
+                ));
+            }
+        }
+    }
+
+    /// The wind input table (manual Figure 3b); absent means no profile.
+    fn read_wind(&self, c: &mut Collected) {
+        let t = &self.sheet.layout.wind;
+        let Some(hit) = self.sheet.find_tables(t).into_iter().next() else {
+            return;
+        };
+        let rows = self.read_table_rows(t, &hit, "wind.profile", "the wind table", c);
+        self.record_table(t, &hit, "wind.profile", rows.len(), c);
+        let profile = Json::Array(rows.into_iter().map(Json::Object).collect());
+        set_path(&mut c.json, "wind.profile", profile);
+    }
+
+    /// A table read: its origin (the header cell) and a found entry with its row count.
+    pub(super) fn record_table(
+        &self,
+        t: &Table,
+        hit: &TableHit,
+        key: &str,
+        rows: usize,
+        c: &mut Collected,
+    ) {
+        let label = self.sheet.grid.text(hit.anchor).unwrap_or(&t.anchor);
+        let cell = self.sheet.cell_name(hit.anchor);
+        c.origins
+            .insert(key.to_string(), format!("{cell} ({label})"));
+        c.found.push(FoundInput {
+            key: key.to_string(),
+            label: label.to_string(),
+            cell,
+            value: format!("{rows} rows"),
+        });
+    }
+
+    /// The data rows under a table's header: until the first empty row, or the fixed count.
+    pub(super) fn read_table_rows(
+        &self,
+        t: &Table,
+        hit: &TableHit,
+        key: &str,
+        what: &str,
+        c: &mut Collected,
+    ) -> Vec<Map<String, Json>> {
+        let mut inputs = Vec::new();
+        for col in t.input_columns() {
+            match hit.columns.get(&col.id) {
+                Some(&k) => inputs.push((col, k)),
+                None => c.problems.push(self.problem(
+                    key,
+                    Some(hit.anchor),
+                    &format!("header row of {what}"),
+                    format!("no column headed {:?} in this header row", col.header),
+                )),
+            }
+        }
+        if inputs.len() != t.input_columns().count() {
+            return Vec::new();
+        }
+        let label_col = t
+            .columns
+            .iter()
+            .find(|col| col.class == Class::Label && !col.is_spacer())
+            .and_then(|col| hit.columns.get(&col.id).copied());
+        let mut rows = Vec::new();
+        for row in hit.anchor.row.saturating_add(1)..=self.sheet.grid.last_row {
+            if t.rows.is_some_and(|n| rows.len() >= n) {
+                break;
+            }
+            let mut cols = inputs.iter().map(|(_, k)| *k).chain(label_col);
+            if cols.all(|k| self.sheet.grid.is_blank(CellRef::new(row, k))) {
+                break;
+            }
+            let index = rows.len();
+            rows.push(self.read_table_row(&inputs, row, index, (key, what), c));
+        }
+        if let Some(n) = t.rows.filter(|n| rows.len() < *n) {
+            c.problems.push(self.problem(
+                key,
+                Some(hit.anchor),
+                &format!("header row of {what}"),
+                format!("expected {n} rows under it, found {}", rows.len()),
+            ));
+        }
+        rows
+    }
+
+    /// One data row; problems name the cell, the column and the row.
+    fn read_table_row(
+        &self,
+        inputs: &[(&Column, u16)],
+        row: u32,
+        index: usize,
+        (key, what): (&str, &str),
+        c: &mut Collected,
+    ) -> Map<String, Json> {
+        let mut out = Map::new();
+        let row_key = format!("{key}[{index}]");
+        let first = inputs.iter().map(|(_, k)| *k).min().unwrap_or(0);
+        let last = inputs.iter().map(|(_, k)| *k).max().unwrap_or(0);
+        let span = if first == last {
+            self.sheet.cell_name(CellRef::new(row, first))
+        } else {
+            format!(
+                "{}:{}",
+                self.sheet.cell_name(CellRef::new(row, first)),
+                CellRef::new(row, last)
+            )
+        };
+        c.origins.insert(
+            row_key.clone(),
+            format!("{span} ({what}, row {})", index + 1),
+        );
+        for (col, k) in inputs {
+            let at = CellRef::new(row, *k);
+            let cell = classify(self.sheet.grid.get(at));
+            let label = format!("{} of {what}, row {}", col.header, index + 1);
+            let field_key = format!("{row_key}.{}", col.field.as_deref().unwrap_or(""));
+            match table_value(col, &cell) {
+                Ok(v) => {
+                    c.origins
+                        .insert(field_key, format!("{} ({label})", self.sheet.cell_name(at)));
+                    if let Some(f) = &col.field {
+                        out.insert(f.clone(), v);
+                    }
+                }
+                Err(m) => c
+                    .problems
+                    .push(self.problem(&field_key, Some(at), &label, m)),
+            }
+        }
+        out
+    }
+}
+
+/// "label \"W_p\" (or \"Propellant Weight\")": what was searched for.
+fn searched(r: &Row) -> String {
+    let mut s = format!("label {:?}", r.label);
+    if !r.alternatives.is_empty() {
+        let alts: Vec<String> = r.alternatives.iter().map(|a| format!("{a:?}")).collect();
+        s.push_str(&format!(" (or {})", alts.join(", ")));
+    }
+    s
+}
+
+/// The header row searched for.
+pub(super) fn table_searched(t: &Table) -> String {
+    let headers: Vec<&str> = t
+        .columns
+        .iter()
+        .filter(|c| !c.is_spacer())
+        .map(|c| c.header.as_str())
+        .collect();
+    format!("table with the header row \"{}\"", headers.join(" | "))
+}
+
+pub(super) fn table_missing(t: &Table) -> String {
+    let anchor = t.anchor_column().map_or("", |(_, c)| c.header.as_str());
+    format!("not found: no cell reads {anchor:?} (or an alternative)")
+}

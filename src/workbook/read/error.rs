@@ -1,0 +1,93 @@
+//! What the reader reports when no deck can be read: the file-level errors and the per-input
+//! problems, each naming its sheet, cell and label.
+
+use super::super::open::OpenError;
+use crate::deck::DeckError;
+use std::fmt;
+use std::sync::Arc;
+
+/// One missing or mistyped input.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputProblem {
+    /// Deck field path.
+    pub key: String,
+    /// Sheet name.
+    pub sheet: String,
+    /// The cell, when the label was found.
+    pub cell: Option<String>,
+    /// The label found, or the labels searched for.
+    pub label: String,
+    /// What was found and what was expected.
+    pub message: String,
+}
+
+impl fmt::Display for InputProblem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match &self.cell {
+            Some(cell) => write!(
+                f,
+                "{}!{} ({}): {}",
+                self.sheet, cell, self.label, self.message
+            ),
+            None => write!(f, "{}: {}: {}", self.sheet, self.label, self.message),
+        }
+    }
+}
+
+/// Why no deck could be read. Every variant names the file; the sources are kept.
+#[derive(Debug, Clone, thiserror::Error)]
+#[non_exhaustive]
+pub enum ReadError {
+    /// The extension names no format the reader knows.
+    #[error(
+        "{path}: unknown file type: expected a workbook (.xlsx, .xlsm, .xls, .ods) or a deck \
+         (.json, .toml)"
+    )]
+    UnknownFileType {
+        /// The file.
+        path: String,
+    },
+    /// The workbook could not be opened or its sheets loaded.
+    #[error(transparent)]
+    Workbook(#[from] OpenError),
+    /// A JSON or TOML deck file could not be read or parsed.
+    #[error("{path}: cannot read it as a deck")]
+    DeckFile {
+        /// The file.
+        path: String,
+        /// The I/O or syntax error.
+        #[source]
+        source: Arc<dyn std::error::Error + Send + Sync>,
+    },
+    /// No sheet looks like SKYAERO's input sheet.
+    #[error(
+        "{path}: no input sheet: no sheet is named \"Input\" and none carries SKYAERO's input \
+         labels (sheets: {sheets})"
+    )]
+    NoInputSheet {
+        /// The file.
+        path: String,
+        /// The sheets it has.
+        sheets: String,
+    },
+    /// Inputs are missing or mistyped.
+    #[error("{path}: {} input problem(s):{}", .problems.len(), render(.problems))]
+    Inputs {
+        /// The file.
+        path: String,
+        /// Every problem found.
+        problems: Vec<InputProblem>,
+    },
+    /// The deck was read but is invalid; the issues name their cells.
+    #[error("{path}: {source}")]
+    Invalid {
+        /// The file.
+        path: String,
+        /// The validation issues.
+        source: DeckError,
+    },
+}
+
+fn render(problems: &[InputProblem]) -> String {
+    problems.iter().map(|p| format!("\n  {p}")).collect()
+}

@@ -1,0 +1,125 @@
+//! The reader: a deck from a SKYAERO workbook (.xlsx, .xlsm, .xls, .ods, read with calamine) or a
+//! deck file (.json, .toml). Workbooks differ by SKYAERO version and by hand edits (model §12),
+//! so every input is found by its label (`templates/layout.toml`), never by a fixed cell:
+//!
+//! * the input sheet is the one named "Input" (any case or spacing), else the sheet carrying
+//!   the most known labels;
+//! * a label matches when it normalises equal to the manual's text or an alternative (case,
+//!   spacing, punctuation, unit suffixes, subscripts and Greek letters do not matter, see
+//!   [`super::layout::Normalise::label`]);
+//! * a value is the cell under the "Value" header of the label's block, or else the first
+//!   non-empty cell right of the label (a units text there means the value is blank);
+//! * a table is found by its header row and read down to the first empty row; stage blocks are
+//!   told apart by the nearest "Stage N" heading above and left of a label or table;
+//! * numbers may be stored as text ("12.5", " 12 "); text with a comma ("1,898") is rejected as
+//!   ambiguous (thousands separator or decimal comma); booleans are Excel booleans or
+//!   TRUE/FALSE text in any case, or 1/0 as .xls files and LibreOffice's .xlsx store TRUE() and
+//!   FALSE(); FALSE (or a blank, or 0 as in VBA) means "not given" for deployment times.
+//!
+//! Every value found records its cell in `deck.origins`, every computed (white) cell the
+//! workbook carries goes to `deck.cached` for the engine to cross-check, every missing or
+//! mistyped input is reported (all of them, with sheet, cell, label, what was found and what was
+//! expected), and then the deck is validated. No file makes the reader panic.
+
+mod assemble;
+mod error;
+mod grid;
+mod search;
+mod stages;
+mod value;
+
+pub use error::{InputProblem, ReadError};
+
+use super::layout::layout;
+use super::open::guarded;
+use crate::deck::Deck;
+use std::path::Path;
+use std::sync::Arc;
+
+/// One input found in a workbook, for the user to check what was read.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FoundInput {
+    /// Deck field path, e.g. `initial.altitude_ft`, `stages[0].thrust`, `cached.<name>`.
+    pub key: String,
+    /// The label as the workbook spells it.
+    pub label: String,
+    /// Where the value is, e.g. `Input!C12`.
+    pub cell: String,
+    /// The value as read.
+    pub value: String,
+}
+
+/// A deck and how it was found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReadResult {
+    /// The validated deck, with origins and cached white cells.
+    pub deck: Deck,
+    /// Every input found (empty for JSON and TOML decks).
+    pub found: Vec<FoundInput>,
+    /// What the user should know: repeated labels, ignored stage blocks, unreadable white cells.
+    pub warnings: Vec<String>,
+}
+
+/// Read a deck from a workbook (.xlsx, .xlsm, .xls, .ods) or a deck file (.json, .toml).
+pub fn read_deck_file(path: &Path) -> Result<ReadResult, ReadError> {
+    let shown = path.display().to_string();
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default();
+    match ext.as_str() {
+        "xlsx" | "xlsm" | "xls" | "ods" => read_workbook_file(path, &shown),
+        "json" | "toml" => read_deck_text(path, &shown, &ext),
+        _ => Err(ReadError::UnknownFileType { path: shown }),
+    }
+}
+
+/// A JSON or TOML deck, validated.
+fn read_deck_text(path: &Path, shown: &str, ext: &str) -> Result<ReadResult, ReadError> {
+    let unreadable = |source: Arc<dyn std::error::Error + Send + Sync>| ReadError::DeckFile {
+        path: shown.to_string(),
+        source,
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| unreadable(Arc::new(e)))?;
+    let deck = if ext == "json" {
+        Deck::from_json(&text).map_err(|e| unreadable(Arc::new(e)))?
+    } else {
+        Deck::from_toml(&text).map_err(|e| unreadable(Arc::new(e)))?
+    };
+    validated(shown, deck, Vec::new(), Vec::new())
+}
+
+fn validated(
+    path: &str,
+    deck: Deck,
+    found: Vec<FoundInput>,
+    warnings: Vec<String>,
+) -> Result<ReadResult, ReadError> {
+    deck.validate().map_err(|source| ReadError::Invalid {
+        path: path.to_string(),
+        source,
+    })?;
+    Ok(ReadResult {
+        deck,
+        found,
+        warnings,
+    })
+}
+
+/// A workbook: find the input sheet, read it, validate.
+fn read_workbook_file(path: &Path, shown: &str) -> Result<ReadResult, ReadError> {
+    // calamine parses untrusted bytes; should it ever panic on a corrupted file, the user still
+    // gets an error naming the file rather than a crash.
+    let grid = guarded(path, || grid::input_sheet(path, shown))?;
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let sheet = assemble::SheetReader::new(layout(), &grid);
+    let (deck, found, warnings) = sheet.read(&stem).map_err(|problems| ReadError::Inputs {
+        path: shown.to_string(),
+        problems,
+    })?;
+    validated(shown, deck, found, warnings)
+}

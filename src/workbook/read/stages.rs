@@ -1,0 +1,140 @@
+//! The stage blocks (manual Figures 9–10): each label and table given to the stage of the
+//! nearest "Stage N" heading, stage 1 always read, the others when filled in.
+
+use super::super::layout::{CellRef, Class};
+use super::assemble::{table_missing, table_searched, Collected, SheetReader};
+use super::search::{Hit, TableHit};
+use serde_json::Value as Json;
+use std::collections::HashMap;
+
+/// The stage blocks' labels and tables, each given to its stage.
+#[derive(Default)]
+struct StageHits<'g> {
+    /// (stage 1..=3, row key) → label hits.
+    rows: HashMap<(usize, String), Vec<Hit<'g>>>,
+    /// (stage, table key) → header rows.
+    tables: HashMap<(usize, String), Vec<CellRef>>,
+}
+
+impl<'a> SheetReader<'a> {
+    /// Stage blocks 1–3 (manual Figures 9–10): stage 1 always, the others when filled in. A
+    /// block that is incomplete but flies no phase is ignored with a warning, as are the blocks
+    /// after an empty one.
+    pub(super) fn read_stages(&self, flown: [bool; 3], c: &mut Collected) {
+        let hits = self.stage_hits();
+        let mut stages = Vec::new();
+        for n in 1..=3 {
+            if n > 1 && !self.stage_present(&hits, n) {
+                if n < 3 && (n + 1..=3).any(|m| self.stage_present(&hits, m)) {
+                    c.warnings.push(format!(
+                        "{}: stage {} is filled in but stage {n} is empty; stages from {n} on \
+                         are ignored",
+                        self.sheet.grid.name,
+                        n + 1
+                    ));
+                }
+                break;
+            }
+            let mut sc = Collected::default();
+            self.read_stage(&hits, n, &mut sc);
+            if !sc.problems.is_empty() && !flown[n - 1] && n > 1 {
+                c.warnings.push(format!(
+                    "{}: stage {n} is incomplete and no phase of it is enabled, so it is \
+                     ignored ({} problem(s), first: {})",
+                    self.sheet.grid.name,
+                    sc.problems.len(),
+                    sc.problems[0]
+                ));
+                break;
+            }
+            stages.push(Json::Object(std::mem::take(&mut sc.json)));
+            c.absorb(sc);
+        }
+        c.json.insert("stages".into(), Json::Array(stages));
+    }
+
+    /// Labels and tables of the stage blocks, each given to its stage.
+    fn stage_hits(&self) -> StageHits<'a> {
+        let s = &self.sheet.layout.stages;
+        let mut out = StageHits::default();
+        for r in &s.rows {
+            for (n, hit) in self
+                .sheet
+                .assign(self.sheet.find_label(r.labels()), |h| h.at)
+            {
+                out.rows.entry((n, r.key.clone())).or_default().push(hit);
+            }
+        }
+        for t in &s.tables {
+            let anchors: Vec<CellRef> = self
+                .sheet
+                .find_tables(t)
+                .into_iter()
+                .map(|h| h.anchor)
+                .collect();
+            for (n, at) in self.sheet.assign(anchors, |a| *a) {
+                out.tables.entry((n, t.key.clone())).or_default().push(at);
+            }
+        }
+        out
+    }
+
+    /// A stage block is filled in when an input of it holds a value or a table of it has rows.
+    fn stage_present(&self, hits: &StageHits, n: usize) -> bool {
+        let s = &self.sheet.layout.stages;
+        let scalar = s.rows.iter().filter(|r| r.class == Class::Input).any(|r| {
+            hits.rows.get(&(n, r.key.clone())).is_some_and(|hs| {
+                hs.iter().any(|h| {
+                    !self
+                        .sheet
+                        .grid
+                        .is_blank(self.sheet.value_cell(h.at, &r.units))
+                })
+            })
+        });
+        let table = s.tables.iter().any(|t| {
+            hits.tables
+                .get(&(n, t.key.clone()))
+                .is_some_and(|anchors| anchors.iter().any(|a| !self.sheet.grid.is_blank(a.down(1))))
+        });
+        scalar || table
+    }
+
+    /// One stage block into `sc.json` (a stage object).
+    fn read_stage(&self, hits: &StageHits, n: usize, sc: &mut Collected) {
+        let s = &self.sheet.layout.stages;
+        let i = n - 1;
+        for r in s.rows.iter().filter(|r| r.class == Class::Input) {
+            let found = hits
+                .rows
+                .get(&(n, r.key.clone()))
+                .map_or(&[][..], Vec::as_slice);
+            let before = sc.problems.len();
+            self.read_row_at(r, found, format!("stages[{i}].{}", r.key), sc);
+            for p in &mut sc.problems[before..] {
+                p.label = format!("stage {n} {}", p.label);
+            }
+        }
+        for t in &s.tables {
+            let key = format!("stages[{i}].{}", t.key);
+            let what = format!("the stage {n} {} table", t.key);
+            let anchors = hits.tables.get(&(n, t.key.clone()));
+            let Some(&anchor) = anchors.and_then(|a| a.first()) else {
+                let label = format!("stage {n} {}", table_searched(t));
+                sc.problems
+                    .push(self.problem(&key, None, &label, table_missing(t)));
+                continue;
+            };
+            let hit = TableHit {
+                anchor,
+                columns: self.sheet.table_columns(t, anchor),
+            };
+            let rows = self.read_table_rows(t, &hit, &key, &what, sc);
+            self.record_table(t, &hit, &key, rows.len(), sc);
+            sc.json.insert(
+                t.key.clone(),
+                Json::Array(rows.into_iter().map(Json::Object).collect()),
+            );
+        }
+    }
+}
