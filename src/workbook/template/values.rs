@@ -1,0 +1,233 @@
+//! What each cell of the Input sheet holds: the deck's inputs as their row kinds write them,
+//! and the prepared run's computed (white) cells — the engine's values, never recomputed here.
+
+use super::super::layout::{Kind, Layout, Row, Table};
+use super::cells::CellValue;
+use crate::deck::{Deck, PhaseId, Stage};
+use crate::sim::{Prepared, ResolvedWind};
+use rust_xlsxwriter::XlsxError;
+use serde_json::Value as Json;
+
+/// The deck (as JSON, laid out like the layout's keys) and its prepared run.
+pub(super) struct Values<'a> {
+    layout: &'a Layout,
+    prepared: &'a Prepared,
+    deck: &'a Deck,
+    json: Json,
+}
+
+impl<'a> Values<'a> {
+    pub(super) fn new(layout: &'a Layout, prepared: &'a Prepared) -> Result<Values<'a>, XlsxError> {
+        let deck = prepared.deck();
+        let json = serde_json::to_value(deck)
+            .map_err(|e| XlsxError::ParameterError(format!("the deck does not serialise: {e}")))?;
+        Ok(Values {
+            layout,
+            prepared,
+            deck,
+            json,
+        })
+    }
+
+    /// The deck's value of an input row, as its kind writes it.
+    pub(super) fn input_value(&self, r: &Row, stage: Option<usize>) -> CellValue {
+        let node = match stage {
+            Some(i) => self.json.get("stages").and_then(|s| s.get(i)),
+            None => Some(&self.json),
+        };
+        let Some(node) = node else {
+            return CellValue::Blank;
+        };
+        let v = json_path(node, &r.key);
+        match (r.kind, v) {
+            (Kind::NumberOrFalse, None | Some(Json::Null)) => CellValue::Bool(false),
+            (Kind::WindSelector, Some(Json::String(s))) => match s.as_str() {
+                "in_plane" => CellValue::Bool(true),
+                "cross_plane" => CellValue::Bool(false),
+                "both" => CellValue::Text("both".into()),
+                _ => CellValue::Text("none".into()),
+            },
+            (_, Some(v)) => json_cell(v),
+            (_, None) => CellValue::Blank,
+        }
+    }
+
+    /// The deck's rows of a table (JSON objects), empty for a stage the deck does not have.
+    pub(super) fn table_rows(&self, t: &Table, stage: Option<usize>) -> Vec<Json> {
+        let node = match stage {
+            Some(i) => self.json.get("stages").and_then(|s| s.get(i)),
+            None => Some(&self.json),
+        };
+        node.and_then(|n| json_path(n, &t.key))
+            .and_then(Json::as_array)
+            .cloned()
+            .unwrap_or_default()
+    }
+
+    /// The engine's value of a computed scalar (model §3–§8).
+    pub(super) fn computed_scalar(&self, key: &str, stage: Option<usize>) -> CellValue {
+        match stage {
+            Some(i) => match self.deck.stages.get(i) {
+                Some(s) => self.stage_value(key, i, s),
+                None => CellValue::Blank,
+            },
+            None => self.global_value(key),
+        }
+    }
+
+    /// The engine's value of a computed table cell.
+    pub(super) fn computed_table_cell(
+        &self,
+        table: &str,
+        column: &str,
+        stage: Option<usize>,
+        row: usize,
+    ) -> CellValue {
+        let number = |v: Option<f64>| v.map_or(CellValue::Blank, CellValue::Number);
+        match (table, stage) {
+            ("phases", _) => {
+                let e = self.prepared.phase_table_times().get(row);
+                number(e.map(|e| if column == "start" { e.0 } else { e.1 }))
+            }
+            ("display.weights", _) => self.weight_cell(column, row),
+            ("wind.profile", _) => number(
+                self.prepared
+                    .wind_table()
+                    .get(row)
+                    .and_then(|w| wind_cell(w, column)),
+            ),
+            (key, Some(i)) => match self.deck.stages.get(i) {
+                Some(s) => number(self.stage_table_cell(key, column, i, s, row)),
+                None => CellValue::Blank,
+            },
+            _ => CellValue::Blank,
+        }
+    }
+
+    /// A global computed cell: a constant, or one of the prepared run's computed cells.
+    fn global_value(&self, key: &str) -> CellValue {
+        let v = match key {
+            "constant.pi" => std::f64::consts::PI,
+            "constant.deg_to_rad" => std::f64::consts::PI / 180.0,
+            _ => {
+                let Some(key) = key.strip_prefix("cached.") else {
+                    return CellValue::Blank;
+                };
+                match self.prepared.computed_cells().find(|c| c.0 == key) {
+                    Some((_, v)) => v,
+                    None => return CellValue::Blank,
+                }
+            }
+        };
+        CellValue::Number(v)
+    }
+
+    /// Figure 9's white cells and the thrust table's sums (manual §2.6, model §5).
+    fn stage_value(&self, key: &str, i: usize, s: &Stage) -> CellValue {
+        let flown = |n: u8| self.deck.phase(PhaseId(n)).enabled;
+        let duration = |n: u8| {
+            let p = self.deck.phase(PhaseId(n));
+            if p.enabled {
+                p.duration_s
+            } else {
+                0.0
+            }
+        };
+        let times = self.prepared.phase_table_times();
+        let end = |n: u8| times.get(usize::from(n) - 1).map_or(0.0, |e| e.1);
+        let impulse = self
+            .prepared
+            .stages()
+            .get(i)
+            .map_or(0.0, |f| f.total_impulse_lbf_s);
+        let v = match (key, i) {
+            ("display.burn_time_s", _) => {
+                let roles = &self.layout.stages.phase_roles;
+                roles.phase("powered", i).map_or(0.0, duration)
+            }
+            ("display.delay_s", 0) => duration(1) + duration(2),
+            ("display.delay_s", 1) => duration(6),
+            ("display.delay_s", _) => duration(9),
+            ("display.separation_s", 0) if (6..=8).any(flown) => end(5),
+            ("display.separation_s", 1) if (9..=11).any(flown) => end(8),
+            ("display.separation_s", _) => return CellValue::Bool(false),
+            ("display.total_impulse_lbf_s", _) => impulse,
+            ("display.vacuum_isp_s", _) if s.propellant_weight_lb > 0.0 => {
+                impulse / s.propellant_weight_lb
+            }
+            ("display.vacuum_isp_s", _) => 0.0,
+            _ => return CellValue::Blank,
+        };
+        CellValue::Number(v)
+    }
+
+    /// Time+ignition, vacuum thrust and power-off Cd (manual Figure 10, model §5–§6).
+    fn stage_table_cell(
+        &self,
+        key: &str,
+        column: &str,
+        i: usize,
+        s: &Stage,
+        row: usize,
+    ) -> Option<f64> {
+        match (key, column) {
+            ("thrust", "time_plus_ignition") => {
+                let powered = self.layout.stages.phase_roles.phase("powered", i)?;
+                let start = self
+                    .prepared
+                    .phase_table_times()
+                    .get(usize::from(powered) - 1)?
+                    .0;
+                Some(s.thrust.get(row)?.time_s + start)
+            }
+            ("thrust", "vacuum") => self.prepared.vacuum_thrust_lbf(i, row),
+            ("drag", "cd_power_off") => self.prepared.power_off_cd(i, row),
+            _ => None,
+        }
+    }
+
+    /// A Figure 12 cell: #N/A for a phase that is not flown.
+    fn weight_cell(&self, column: &str, row: usize) -> CellValue {
+        let Some(w) = self.prepared.weights().get(row) else {
+            return CellValue::Blank;
+        };
+        let v = match column {
+            "initial_weight" => w.initial_weight_lb,
+            "initial_mass" => w.initial_mass_slug,
+            "final_weight" => w.final_weight_lb,
+            _ => return CellValue::Blank,
+        };
+        v.map_or(CellValue::NotAvailable, CellValue::Number)
+    }
+}
+
+/// Resolved wind cells (manual Figure 3a).
+fn wind_cell(w: &ResolvedWind, column: &str) -> Option<f64> {
+    match column {
+        "resolved_altitude" => Some(w.altitude_agl_ft),
+        "in_plane" => Some(w.in_plane_fps),
+        "cross_plane" => Some(w.cross_plane_fps),
+        "gradient" => Some(w.gradient_per_s),
+        _ => None,
+    }
+}
+
+/// "3 - First Stage Powered Flight on launcher": the label of phase row `index` (Figure 12).
+pub(super) fn row_label(index: usize) -> String {
+    u8::try_from(index + 1).map_or_else(|_| String::new(), |n| PhaseId(n).to_string())
+}
+
+/// A JSON node by a dotted path.
+fn json_path<'j>(node: &'j Json, path: &str) -> Option<&'j Json> {
+    path.split('.').try_fold(node, |n, part| n.get(part))
+}
+
+/// A JSON leaf as a cell.
+pub(super) fn json_cell(v: &Json) -> CellValue {
+    match v {
+        Json::Number(n) => n.as_f64().map_or(CellValue::Blank, CellValue::Number),
+        Json::Bool(b) => CellValue::Bool(*b),
+        Json::String(s) => CellValue::Text(s.clone()),
+        _ => CellValue::Blank,
+    }
+}
