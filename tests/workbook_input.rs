@@ -581,6 +581,53 @@ fn a_thousands_comma_is_refused_as_ambiguous() {
 }
 
 #[test]
+fn input_problems_say_what_was_found_and_what_was_expected() {
+    let dir = tempfile::tempdir().unwrap();
+    let altitude = value_cell("initial.altitude_ft");
+    let latitude = layout().row("site.latitude_deg").unwrap().at;
+    let phases = layout().phases.at;
+    // The label of phase 5's row, edited to name phase 4 (as when a row is moved).
+    let phase5 = CellRef::new(phases.row + 5, phases.col);
+    let path = rewrite(&manual_single_stage(), dir.path(), "fields", |sheets| {
+        let s = input(sheets);
+        set(s, altitude, Data::String("1,898".into()));
+        remove(s, latitude);
+        set(s, phase5, Data::String("4 - moved here".into()));
+    });
+    let problems = match read_deck_file(&path) {
+        Err(ReadError::Inputs { problems, .. }) => problems,
+        other => panic!("expected input problems, got {other:?}"),
+    };
+    let by_key = |k: &str| {
+        problems
+            .iter()
+            .find(|p| p.key == k)
+            .unwrap_or_else(|| panic!("no problem for {k} in {problems:?}"))
+    };
+    let comma = by_key("initial.altitude_ft");
+    assert_eq!(comma.cell.as_deref(), Some(altitude.to_string().as_str()));
+    assert_eq!(comma.found.as_deref(), Some("the text \"1,898\""));
+    assert_eq!(comma.expected, "a number (ft)");
+    assert!(comma
+        .fix
+        .as_deref()
+        .is_some_and(|f| f.contains("with a decimal point")));
+    let missing = by_key("site.latitude_deg");
+    assert_eq!(
+        (missing.cell.as_deref(), missing.found.as_deref()),
+        (None, None)
+    );
+    assert!(missing.expected.starts_with("a number (deg)"), "{missing}");
+    assert!(missing
+        .to_string()
+        .contains("not found: expected a number (deg)"));
+    let moved = by_key("phases[4]");
+    assert_eq!(moved.found.as_deref(), Some("phase 4"));
+    assert!(moved.expected.starts_with("phase 5"), "{moved}");
+    assert!(moved.fix.is_some(), "{moved}");
+}
+
+#[test]
 fn files_that_are_not_workbooks_give_errors() {
     let dir = tempfile::tempdir().unwrap();
     let junk = dir.path().join("junk.xlsx");

@@ -4,6 +4,7 @@
 
 use crate::label::squash;
 use calamine::Data;
+use std::fmt;
 
 /// A cell's content as the reader sees it.
 #[derive(Debug, Clone, PartialEq)]
@@ -51,51 +52,89 @@ pub fn shown(cell: &Cell) -> String {
     }
 }
 
+/// A cell that does not hold what belongs there: what it shows, what was expected and, where
+/// there is more to say, how to put it right.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CellProblem {
+    /// What the cell shows ("the text \"abc\"", "a blank cell").
+    pub found: String,
+    /// What belongs there ("a number (ft)", "TRUE or FALSE").
+    pub expected: String,
+    /// How to put it right, when `expected` does not say it all.
+    pub fix: Option<String>,
+}
+
+impl CellProblem {
+    /// A cell showing `cell` where `expected` belongs.
+    pub fn new(cell: &Cell, expected: impl Into<String>) -> CellProblem {
+        CellProblem {
+            found: shown(cell),
+            expected: expected.into(),
+            fix: None,
+        }
+    }
+}
+
+impl fmt::Display for CellProblem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "found {}, expected {}", self.found, self.expected)?;
+        match &self.fix {
+            Some(fix) => write!(f, ": {fix}"),
+            None => Ok(()),
+        }
+    }
+}
+
 /// A number from a number cell or a number stored as text; `None` for a blank.
-pub fn number(cell: &Cell, expected: &str) -> Result<Option<f64>, String> {
+pub fn number(cell: &Cell, expected: &str) -> Result<Option<f64>, CellProblem> {
     match cell {
         Cell::Blank => Ok(None),
         Cell::Number(v) if v.is_finite() => Ok(Some(*v)),
         Cell::Text(t) => number_text(t, expected).map(Some),
-        other => Err(format!("found {}, expected {expected}", shown(other))),
+        other => Err(CellProblem::new(other, expected)),
     }
 }
 
 /// "12.5", " 12 ", "-1e3": a decimal number typed as text. A comma is refused: "1,898" is a
 /// thousands separator in one locale and a decimal comma in another.
-pub fn number_text(t: &str, expected: &str) -> Result<f64, String> {
+pub fn number_text(t: &str, expected: &str) -> Result<f64, CellProblem> {
     let s = t.trim();
+    let problem = CellProblem::new(&Cell::Text(s), expected);
     if s.contains(',') {
-        return Err(format!(
-            "found the text {s:?}, expected {expected}: a comma is ambiguous (thousands \
-             separator or decimal comma); type the number without it, with a decimal point"
-        ));
+        return Err(CellProblem {
+            fix: Some(
+                "a comma is ambiguous (thousands separator or decimal comma); type the number \
+                 without it, with a decimal point"
+                    .into(),
+            ),
+            ..problem
+        });
     }
     match s.parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(v),
-        _ => Err(format!("found the text {s:?}, expected {expected}")),
+        _ => Err(problem),
     }
 }
 
 /// TRUE/FALSE from an Excel boolean, the text in any case, or the numbers 1 and 0: BIFF .xls
 /// files from LibreOffice and old Excel, and LibreOffice's .xlsx, store TRUE()/FALSE() results
 /// as 1/0 (issue 9); `None` for a blank.
-pub fn boolean(cell: &Cell) -> Result<Option<bool>, String> {
+pub fn boolean(cell: &Cell) -> Result<Option<bool>, CellProblem> {
     match cell {
         Cell::Blank => Ok(None),
         Cell::Bool(b) => Ok(Some(*b)),
         Cell::Number(v) if *v == 1.0 => Ok(Some(true)),
         Cell::Number(v) if *v == 0.0 => Ok(Some(false)),
-        Cell::Number(_) => Err(format!(
-            "found {}, expected TRUE or FALSE (or 1 for TRUE, 0 for FALSE)",
-            shown(cell)
+        Cell::Number(_) => Err(CellProblem::new(
+            cell,
+            "TRUE or FALSE (or 1 for TRUE, 0 for FALSE)",
         )),
         Cell::Text(t) => match squash(t).as_str() {
             "true" => Ok(Some(true)),
             "false" => Ok(Some(false)),
-            _ => Err(format!("found {}, expected TRUE or FALSE", shown(cell))),
+            _ => Err(CellProblem::new(cell, "TRUE or FALSE")),
         },
-        other => Err(format!("found {}, expected TRUE or FALSE", shown(other))),
+        other => Err(CellProblem::new(other, "TRUE or FALSE")),
     }
 }
 
@@ -112,12 +151,16 @@ mod tests {
     fn numbers_stored_as_text() {
         assert_eq!(number(&Cell::Text(" 12.5 "), "x"), Ok(Some(12.5)));
         assert_eq!(number(&Cell::Text("-1e3"), "x"), Ok(Some(-1000.0)));
-        assert!(number(&Cell::Text("1,898"), "x")
-            .unwrap_err()
-            .contains("comma"));
-        assert!(number(&Cell::Text("abc"), "x")
-            .unwrap_err()
-            .contains("\"abc\""));
+        let comma = number(&Cell::Text(" 1,898 "), "a number (ft)").unwrap_err();
+        assert_eq!(comma.found, "the text \"1,898\"");
+        assert_eq!(comma.expected, "a number (ft)");
+        assert!(comma.fix.as_deref().is_some_and(|f| f.contains("comma")));
+        assert!(comma
+            .to_string()
+            .starts_with("found the text \"1,898\", expected a number (ft): a comma"));
+        let word = number(&Cell::Text("abc"), "x").unwrap_err();
+        assert_eq!(word.to_string(), "found the text \"abc\", expected x");
+        assert_eq!(word.fix, None);
         assert!(number(&Cell::Text("NaN"), "x").is_err());
         assert!(number(&Cell::Bool(true), "x").is_err());
         assert_eq!(number(&Cell::Blank, "x"), Ok(None));
@@ -128,12 +171,16 @@ mod tests {
         assert_eq!(boolean(&Cell::Text("true")), Ok(Some(true)));
         assert_eq!(boolean(&Cell::Text(" FALSE ")), Ok(Some(false)));
         assert_eq!(boolean(&Cell::Bool(true)), Ok(Some(true)));
-        assert!(boolean(&Cell::Text("yes")).unwrap_err().contains("\"yes\""));
+        assert_eq!(
+            boolean(&Cell::Text("yes")).unwrap_err().found,
+            "the text \"yes\""
+        );
         // .xls and LibreOffice's .xlsx keep TRUE()/FALSE() as 1/0; other numbers stay errors.
         assert_eq!(boolean(&Cell::Number(1.0)), Ok(Some(true)));
         assert_eq!(boolean(&Cell::Number(0.0)), Ok(Some(false)));
         assert!(boolean(&Cell::Number(2.0))
             .unwrap_err()
+            .expected
             .contains("1 for TRUE"));
         assert!(boolean(&Cell::Number(0.5)).is_err());
     }

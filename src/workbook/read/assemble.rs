@@ -1,7 +1,7 @@
 //! Deck assembly: every input of the layout looked up on the label-searchable sheet, parsed,
 //! recorded (deck JSON, origins, the found list) or reported as a problem; then the deck.
 
-use super::super::cell::{classify, number, shown};
+use super::super::cell::{classify, number, shown, CellProblem};
 use super::super::layout::{CellRef, Class, Column, Layout, Row, Table};
 use super::error::InputProblem;
 use super::grid::Grid;
@@ -76,7 +76,9 @@ impl<'a> SheetReader<'a> {
                 sheet: self.sheet.grid.name.clone(),
                 cell: None,
                 label: "the layout".into(),
-                message: format!("the inputs read do not form a deck ({e}); this is a skyaero bug"),
+                found: Some(format!("inputs that do not form a deck ({e})")),
+                expected: "a deck".into(),
+                fix: Some("this is a skyaero bug; please report it with the workbook".into()),
             }]
         })?;
         deck.origins = c.origins;
@@ -102,15 +104,13 @@ impl<'a> SheetReader<'a> {
             let has_altitude = t.contains_key("altitude_agl_ft");
             if at == "descent_altitude" && !has_altitude {
                 let (cell, label) = c.cells.get(&at_key).cloned().unwrap_or_default();
-                c.problems.push(
-                    self.problem(
-                        &altitude_key,
-                        Some(cell),
-                        &label,
-                        "descent_altitude needs a trigger altitude (AGL, ft) in its altitude row"
-                            .into(),
-                    ),
-                );
+                c.problems.push(self.absent(
+                    &altitude_key,
+                    Some(cell),
+                    &label,
+                    "a trigger altitude (AGL, ft) in the trigger's altitude row".into(),
+                    Some("a descent_altitude trigger deploys at that altitude; give it, or pick another trigger"),
+                ));
             } else if at != "descent_altitude" && has_altitude {
                 t.remove("altitude_agl_ft");
                 let (cell, label) = c.cells.get(&altitude_key).cloned().unwrap_or_default();
@@ -123,19 +123,42 @@ impl<'a> SheetReader<'a> {
         }
     }
 
+    /// A cell that does not hold what belongs there.
     pub(super) fn problem(
         &self,
         key: &str,
         at: Option<CellRef>,
         label: &str,
-        message: String,
+        p: CellProblem,
     ) -> InputProblem {
         InputProblem {
             key: key.to_string(),
             sheet: self.sheet.grid.name.clone(),
             cell: at.map(|a| a.to_string()),
             label: label.to_string(),
-            message,
+            found: Some(p.found),
+            expected: p.expected,
+            fix: p.fix,
+        }
+    }
+
+    /// Something not found: a label, a table, a column or a value.
+    pub(super) fn absent(
+        &self,
+        key: &str,
+        at: Option<CellRef>,
+        label: &str,
+        expected: String,
+        fix: Option<&str>,
+    ) -> InputProblem {
+        InputProblem {
+            key: key.to_string(),
+            sheet: self.sheet.grid.name.clone(),
+            cell: at.map(|a| a.to_string()),
+            label: label.to_string(),
+            found: None,
+            expected,
+            fix: fix.map(str::to_string),
         }
     }
 
@@ -150,7 +173,7 @@ impl<'a> SheetReader<'a> {
         let Some(hit) = hits.first() else {
             if r.is_required_input() {
                 c.problems
-                    .push(self.problem(&key, None, &searched(r), self.missing(r)));
+                    .push(self.absent(&key, None, &searched(r), self.missing(r), None));
             }
             return;
         };
@@ -171,10 +194,10 @@ impl<'a> SheetReader<'a> {
         }
     }
 
+    /// What a missing label's row expects, and where.
     fn missing(&self, r: &Row) -> String {
         format!(
-            "not found: expected {} in the cell right of it (or under the block's \"Value\" \
-             header)",
+            "{} in the cell right of it (or under the block's \"Value\" header)",
             expected(r)
         )
     }
@@ -270,8 +293,13 @@ impl<'a> SheetReader<'a> {
         let t = &self.sheet.layout.phases;
         let mut flown = [false; 3];
         let Some(hit) = self.sheet.find_tables(t).into_iter().next() else {
-            c.problems
-                .push(self.problem("phases", None, &table_searched(t), table_missing(t)));
+            c.problems.push(self.absent(
+                "phases",
+                None,
+                &table_searched(t),
+                table_missing(t),
+                None,
+            ));
             return flown;
         };
         self.check_phase_numbers(t, &hit, c);
@@ -311,12 +339,22 @@ impl<'a> SheetReader<'a> {
             };
             let digits: String = text.chars().take_while(char::is_ascii_digit).collect();
             if digits.parse::<u8>().is_ok_and(|n| n != id.0) {
-                c.problems.push(self.problem(
-                    &format!("phases[{}]", id.index()),
-                    Some(at),
-                    text,
-                    format!("row {} of the phase table must be phase {id}", id.0),
-                ));
+                c.problems.push(
+                    self.problem(
+                        &format!("phases[{}]", id.index()),
+                        Some(at),
+                        text,
+                        CellProblem {
+                            found: format!("phase {digits}"),
+                            expected: format!("phase {id} in row {} of the phase table", id.0),
+                            fix: Some(
+                                "a deleted or moved row shifts every phase after it; put the 13 \
+                             phase rows back in order"
+                                    .into(),
+                            ),
+                        },
+                    ),
+                );
             }
         }
     }
@@ -367,11 +405,12 @@ impl<'a> SheetReader<'a> {
         for col in t.input_columns() {
             match hit.columns.get(&col.id) {
                 Some(&k) => inputs.push((col, k)),
-                None => c.problems.push(self.problem(
+                None => c.problems.push(self.absent(
                     key,
                     Some(hit.anchor),
                     &format!("header row of {what}"),
-                    format!("no column headed {:?} in this header row", col.header),
+                    format!("a column headed {:?} in this header row", col.header),
+                    None,
                 )),
             }
         }
@@ -400,7 +439,11 @@ impl<'a> SheetReader<'a> {
                 key,
                 Some(hit.anchor),
                 &format!("header row of {what}"),
-                format!("expected {n} rows under it, found {}", rows.len()),
+                CellProblem {
+                    found: format!("{} rows under it", rows.len()),
+                    expected: format!("{n}, one per row of the table"),
+                    fix: None,
+                },
             ));
         }
         rows
@@ -475,7 +518,8 @@ pub(super) fn table_searched(t: &Table) -> String {
     format!("table with the header row \"{}\"", headers.join(" | "))
 }
 
+/// What a missing table expects: its anchor header.
 pub(super) fn table_missing(t: &Table) -> String {
     let anchor = t.anchor_column().map_or("", |(_, c)| c.header.as_str());
-    format!("not found: no cell reads {anchor:?} (or an alternative)")
+    format!("a cell reading {anchor:?} (or an alternative) over the table")
 }

@@ -17,19 +17,28 @@ pub struct InputProblem {
     pub cell: Option<String>,
     /// The label found, or the labels searched for.
     pub label: String,
-    /// What was found and what was expected.
-    pub message: String,
+    /// What the cell shows ("the text \"about 1900\"", "a blank cell", "12 rows under it");
+    /// `None` when nothing was found: the label, table or column is missing.
+    pub found: Option<String>,
+    /// What belongs there ("a number (ft)", "TRUE or FALSE", "a column headed \"Time\"").
+    pub expected: String,
+    /// How to put it right, when `expected` does not say it all.
+    pub fix: Option<String>,
 }
 
 impl fmt::Display for InputProblem {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match &self.cell {
-            Some(cell) => write!(
-                f,
-                "{}!{} ({}): {}",
-                self.sheet, cell, self.label, self.message
-            ),
-            None => write!(f, "{}: {}: {}", self.sheet, self.label, self.message),
+            Some(cell) => write!(f, "{}!{} ({}): ", self.sheet, cell, self.label)?,
+            None => write!(f, "{}: {}: ", self.sheet, self.label)?,
+        }
+        match &self.found {
+            Some(found) => write!(f, "found {found}, expected {}", self.expected)?,
+            None => write!(f, "not found: expected {}", self.expected)?,
+        }
+        match &self.fix {
+            Some(fix) => write!(f, ": {fix}"),
+            None => Ok(()),
         }
     }
 }

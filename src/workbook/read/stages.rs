@@ -122,7 +122,7 @@ impl<'a> SheetReader<'a> {
             let Some(&anchor) = anchors.and_then(|a| a.first()) else {
                 let label = format!("stage {n} {}", table_searched(t));
                 sc.problems
-                    .push(self.problem(&key, None, &label, table_missing(t)));
+                    .push(self.absent(&key, None, &label, table_missing(t), None));
                 continue;
             };
             let hit = TableHit {

@@ -1,7 +1,7 @@
 //! Cells as deck values: a scalar input by its row's kind, a table cell by its column's, and the
 //! dotted deck paths the values go to.
 
-use super::super::cell::{boolean, number, shown, Cell};
+use super::super::cell::{boolean, number, Cell, CellProblem};
 use super::super::layout::{Column, Kind, Row};
 use crate::label::squash;
 use serde_json::{Map, Value as Json};
@@ -28,16 +28,16 @@ pub(super) fn parse_value(
     r: &Row,
     cell: &Cell,
     warnings: &mut Vec<String>,
-) -> Result<Option<Json>, String> {
+) -> Result<Option<Json>, CellProblem> {
     let want = expected(r);
     match r.kind {
         Kind::Number => match number(cell, &want)? {
             Some(v) => Ok(Some(Json::from(v))),
-            None => Err(format!("found a blank cell, expected {want}")),
+            None => Err(CellProblem::new(&Cell::Blank, want)),
         },
         Kind::Bool => match boolean(cell)? {
             Some(b) => Ok(Some(Json::Bool(b))),
-            None => Err(format!("found a blank cell, expected {want}")),
+            None => Err(CellProblem::new(&Cell::Blank, want)),
         },
         // 0 is FALSE too: .xls files keep FALSE() as 0, and SKYAERO's VBA, comparing the cell
         // with False (= 0 in VBA), reads a 0 there as "not given" as well (issue 9).
@@ -52,7 +52,7 @@ pub(super) fn parse_value(
             Cell::Number(v) => v.to_string(),
             Cell::Bool(b) => if *b { "TRUE" } else { "FALSE" }.to_string(),
             Cell::Text(t) => t.to_string(),
-            Cell::Error(e) => return Err(format!("found the Excel error {e}, expected text")),
+            Cell::Error(_) => return Err(CellProblem::new(cell, "text")),
         }))),
         Kind::WindSelector => wind_selector(cell, warnings).map(|s| Some(Json::from(s))),
         Kind::Choice => choice(r, cell).map(|s| Some(Json::from(s))),
@@ -60,7 +60,8 @@ pub(super) fn parse_value(
 }
 
 /// TRUE: in-plane, FALSE: cross-wind, none: no wind (manual Figure 3a).
-fn wind_selector(cell: &Cell, warnings: &mut Vec<String>) -> Result<&'static str, String> {
+fn wind_selector(cell: &Cell, warnings: &mut Vec<String>) -> Result<&'static str, CellProblem> {
+    const WANT: &str = "TRUE (in-plane), FALSE (cross-wind), none or both";
     let word = match cell {
         Cell::Bool(true) => "true".to_string(),
         Cell::Bool(false) => "false".to_string(),
@@ -72,36 +73,28 @@ fn wind_selector(cell: &Cell, warnings: &mut Vec<String>) -> Result<&'static str
             warnings.push("the wind selector is blank: read as none (no wind)".into());
             return Ok("none");
         }
-        other => {
-            return Err(format!(
-                "found {}, expected TRUE (in-plane), FALSE (cross-wind), none or both",
-                shown(other)
-            ))
-        }
+        other => return Err(CellProblem::new(other, WANT)),
     };
     match word.as_str() {
         "true" | "inplane" => Ok("in_plane"),
         "false" | "crosswind" | "crossplane" => Ok("cross_plane"),
         "none" | "nowind" => Ok("none"),
         "both" | "inplaneandcross" => Ok("both"),
-        _ => Err(format!(
-            "found {}, expected TRUE (in-plane), FALSE (cross-wind), none or both",
-            shown(cell)
-        )),
+        _ => Err(CellProblem::new(cell, WANT)),
     }
 }
 
 /// One of a row's choices, compared like labels ("Two-Layer" = "two_layer").
-fn choice(r: &Row, cell: &Cell) -> Result<String, String> {
+fn choice(r: &Row, cell: &Cell) -> Result<String, CellProblem> {
     let word = match cell {
         Cell::Text(t) => squash(t),
-        other => return Err(format!("found {}, expected {}", shown(other), expected(r))),
+        other => return Err(CellProblem::new(other, expected(r))),
     };
     r.choices
         .iter()
         .find(|c| squash(c) == word)
         .cloned()
-        .ok_or_else(|| format!("found {}, expected {}", shown(cell), expected(r)))
+        .ok_or_else(|| CellProblem::new(cell, expected(r)))
 }
 
 /// Insert `v` at a dotted path, creating objects on the way.
@@ -137,7 +130,7 @@ pub(super) fn display(v: Option<&Json>) -> String {
 }
 
 /// A table cell as deck JSON: a blank takes the column default or is an error.
-pub(super) fn table_value(col: &Column, cell: &Cell) -> Result<Json, String> {
+pub(super) fn table_value(col: &Column, cell: &Cell) -> Result<Json, CellProblem> {
     let want = match col.kind {
         Kind::Bool => "TRUE or FALSE",
         _ => "a number",
@@ -148,7 +141,7 @@ pub(super) fn table_value(col: &Column, cell: &Cell) -> Result<Json, String> {
     };
     parsed
         .or_else(|| col.default.map(Json::from))
-        .ok_or_else(|| format!("found a blank cell, expected {want}"))
+        .ok_or_else(|| CellProblem::new(&Cell::Blank, want))
 }
 
 #[cfg(test)]
