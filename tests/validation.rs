@@ -678,6 +678,12 @@ fn a_workbook_without_a_validation_sheet_is_refused_by_name() {
             .contains("no \"Validation\" sheet: not a validation workbook"),
         "{e}"
     );
+    // A typed error that keeps calamine's error as its source.
+    assert!(
+        matches!(e, skyaero::validation::ValidationError::NoCaseSheet { .. }),
+        "{e:?}"
+    );
+    assert!(std::error::Error::source(&e).is_some(), "{e:?}");
     // A flight case must state its measured apogee.
     let mut wb = input_workbook(&rx450()).unwrap();
     let mut case = rx450_case().1;
@@ -689,4 +695,11 @@ fn a_workbook_without_a_validation_sheet_is_refused_by_name() {
     wb.save(&path).unwrap();
     let e = skyaero::validation::read_case(&path).unwrap_err();
     assert!(e.to_string().contains("a flight case needs"), "{e}");
+    assert!(
+        matches!(
+            e,
+            skyaero::validation::ValidationError::CaseIncomplete { .. }
+        ),
+        "{e:?}"
+    );
 }

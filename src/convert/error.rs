@@ -7,6 +7,7 @@
 /// form is `file:line: message` (or `file: message` when no single line is to blame), the form
 /// compilers and editors understand.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ConvertError {
     /// The file could not be read at all.
     #[error("{file}: cannot read the file")]

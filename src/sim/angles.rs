@@ -80,6 +80,7 @@ impl AnglesSolution {
 
 /// Why the procedure found no setting.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum AnglesError {
     /// A run failed.
     #[error(transparent)]

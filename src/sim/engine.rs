@@ -15,6 +15,7 @@ use crate::physics::coriolis_online::{CoriolisPerturbation, NominalSample};
 
 /// Why a run could not produce a flight.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum RunError {
     /// The deck failed validation.
     #[error(transparent)]

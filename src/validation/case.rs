@@ -1,6 +1,6 @@
 //! One validation case and its `Validation` sheet.
 
-use anyhow::{bail, Context, Result};
+use super::ValidationError;
 use calamine::{open_workbook_auto, Data, Reader};
 use rust_xlsxwriter::{Format, FormatAlign, Workbook, XlsxError};
 use std::path::Path;
@@ -134,15 +134,17 @@ pub fn add_case_sheet(wb: &mut Workbook, case: &Case) -> Result<(), XlsxError> {
 }
 
 /// Reads the `Validation` sheet of a workbook; an error names the file and what is missing.
-pub fn read_case(path: &Path) -> Result<Case> {
-    let mut wb =
-        open_workbook_auto(path).with_context(|| format!("cannot open {}", path.display()))?;
-    let range = wb.worksheet_range(CASE_SHEET).with_context(|| {
-        format!(
-            "{}: no {CASE_SHEET:?} sheet: not a validation workbook",
-            path.display()
-        )
+pub fn read_case(path: &Path) -> Result<Case, ValidationError> {
+    let mut wb = open_workbook_auto(path).map_err(|source| ValidationError::Open {
+        path: path.to_path_buf(),
+        source,
     })?;
+    let range = wb
+        .worksheet_range(CASE_SHEET)
+        .map_err(|source| ValidationError::NoCaseSheet {
+            path: path.to_path_buf(),
+            source,
+        })?;
     // Absolute positions (A1 is (0, 0)), whatever cell the used range starts at.
     let cell = |r: usize, c: u32| u32::try_from(r).ok().and_then(|r| range.get_value((r, c)));
     let text = |d: Option<&Data>| match d {
@@ -150,17 +152,20 @@ pub fn read_case(path: &Path) -> Result<Case> {
         Some(Data::Empty) | None => String::new(),
         Some(other) => other.to_string(),
     };
-    let number = |d: Option<&Data>, label: &str, r: usize| -> Result<Option<f64>> {
-        match d {
-            Some(Data::Float(v)) => Ok(Some(*v)),
-            Some(Data::Int(v)) => Ok(Some(*v as f64)),
-            Some(Data::Empty) | None => Ok(None),
-            Some(other) => bail!(
-                "{}: {CASE_SHEET}!B{}: {label} should be a number, found {other:?}",
-                path.display(),
-                r + 1
-            ),
+    let wrong = |column: char, r: usize, label: &str, expected: &str, found: String| {
+        ValidationError::CaseCell {
+            path: path.to_path_buf(),
+            cell: format!("{column}{}", r + 1),
+            label: label.to_string(),
+            expected: expected.to_string(),
+            found,
         }
+    };
+    let number = |d: Option<&Data>, column: char, label: &str, r: usize| match d {
+        Some(Data::Float(v)) => Ok(Some(*v)),
+        Some(Data::Int(v)) => Ok(Some(*v as f64)),
+        Some(Data::Empty) | None => Ok(None),
+        Some(other) => Err(wrong(column, r, label, "a number", format!("{other:?}"))),
     };
     let mut case = Case {
         name: String::new(),
@@ -185,25 +190,26 @@ pub fn read_case(path: &Path) -> Result<Case> {
                 case.kind = match text(value).as_str() {
                     "flight" => CaseKind::Flight,
                     "published" => CaseKind::Published,
-                    other => bail!(
-                        "{}: {CASE_SHEET}!B{}: kind should be \"flight\" or \"published\", found {other:?}",
-                        path.display(),
-                        r + 1
-                    ),
+                    other => {
+                        let found = format!("{other:?}");
+                        return Err(wrong('B', r, "kind", "\"flight\" or \"published\"", found));
+                    }
                 }
             }
             SOURCE => case.source = text(value),
             REFERENCE => case.reference = text(value),
-            MEASURED => case.measured_apogee_agl_m = number(value, label.as_str(), r)?,
-            ROCKETPY => case.rocketpy_apogee_agl_m = number(value, label.as_str(), r)?,
-            REFERENCE_APOGEE => case.reference_apogee_agl_m = number(value, label.as_str(), r)?,
+            MEASURED => case.measured_apogee_agl_m = number(value, 'B', label.as_str(), r)?,
+            ROCKETPY => case.rocketpy_apogee_agl_m = number(value, 'B', label.as_str(), r)?,
+            REFERENCE_APOGEE => {
+                case.reference_apogee_agl_m = number(value, 'B', label.as_str(), r)?
+            }
             _ if in_notes && !text(value).is_empty() => case.notes.push(text(value)),
             _ => {}
         }
         if r > 0 {
             if let (Some(t), Some(h)) = (
-                number(cell(r, 3), LOG_TIME, r)?,
-                number(cell(r, 4), LOG_ALTITUDE, r)?,
+                number(cell(r, 3), 'D', LOG_TIME, r)?,
+                number(cell(r, 4), 'E', LOG_ALTITUDE, r)?,
             ) {
                 case.log.push(LogPoint {
                     time_s: t,
@@ -212,17 +218,19 @@ pub fn read_case(path: &Path) -> Result<Case> {
             }
         }
     }
+    let incomplete = |missing: String| ValidationError::CaseIncomplete {
+        path: path.to_path_buf(),
+        missing,
+    };
     if case.name.is_empty() {
-        bail!(
-            "{}: {CASE_SHEET}!A1: expected the row \"{NAME}\" naming the case",
-            path.display()
-        );
+        return Err(incomplete(format!(
+            "expected the row \"{NAME}\" naming the case (cell A1)"
+        )));
     }
     if case.kind == CaseKind::Flight && case.measured_apogee_agl_m.is_none() {
-        bail!(
-            "{}: {CASE_SHEET}: a flight case needs \"{MEASURED}\"",
-            path.display()
-        );
+        return Err(incomplete(format!(
+            "a flight case needs \"{MEASURED}\": its error is measured against it"
+        )));
     }
     Ok(case)
 }

@@ -9,10 +9,12 @@
 //! judgement its inputs needed travel with its inputs.
 
 mod case;
+mod error;
 mod plot;
 mod report;
 
 pub use case::{add_case_sheet, read_case, Case, CaseKind, LogPoint, CASE_SHEET};
+pub use error::ValidationError;
 pub use plot::write_altitude_png;
 pub use report::{
     markdown, mean_absolute_errors, validate, write_report_workbook, CaseResult, HOT_DAY_DELTA_F,

@@ -1,11 +1,10 @@
 //! The altitude histories as a PNG for the documentation (docs/validation.png), drawn with
 //! plotters: one panel per logged flight, the flight log against skyaero's standard-day run.
 
-use anyhow::{anyhow, Result};
+use super::report::CaseResult;
+use super::ValidationError;
 use plotters::prelude::*;
 use std::path::Path;
-
-use super::report::CaseResult;
 
 /// DejaVu Sans Mono (free licence, assets/fonts/DejaVu-LICENSE.txt), embedded so that the plot
 /// renders the same on every machine without system fonts.
@@ -21,32 +20,39 @@ pub fn write_altitude_png(
     results: &[CaseResult],
     width: u32,
     height: u32,
-) -> Result<()> {
+) -> Result<(), ValidationError> {
     // Registering the same family twice is harmless; an unreadable font is a build defect.
     plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
-        .map_err(|_| anyhow!("the embedded plot font cannot be read"))?;
+        .map_err(|_| ValidationError::PlotFont)?;
     let logged: Vec<&CaseResult> = results.iter().filter(|r| !r.case.log.is_empty()).collect();
     if logged.is_empty() {
-        anyhow::bail!("no validation case has a flight log to plot");
+        return Err(ValidationError::NothingToPlot);
     }
     let temp = output.with_extension("tmp.png");
-    draw(&temp, &logged, width, height)?;
-    std::fs::rename(&temp, output).map_err(|e| {
+    draw(&temp, &logged, width, height).map_err(|source| ValidationError::Plot {
+        path: output.to_path_buf(),
+        source,
+    })?;
+    std::fs::rename(&temp, output).map_err(|source| {
         let _ = std::fs::remove_file(&temp);
-        anyhow!("could not move {} into place: {e}", output.display())
+        ValidationError::Move {
+            path: output.to_path_buf(),
+            source,
+        }
     })
 }
 
-fn draw(path: &Path, logged: &[&CaseResult], width: u32, height: u32) -> Result<()> {
+/// plotters' errors, boxed: their type depends on the backend.
+type PlotError = Box<dyn std::error::Error + Send + Sync>;
+
+fn draw(path: &Path, logged: &[&CaseResult], width: u32, height: u32) -> Result<(), PlotError> {
     let root = BitMapBackend::new(path, (width, height)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
+    root.fill(&WHITE)?;
     let (title, body) = root.split_vertically(40);
-    title
-        .titled(
-            "Altitude above the pad: flight log (red) and skyaero, standard day, no wind (blue)",
-            ("sans-serif", 18),
-        )
-        .map_err(|e| anyhow!("{e}"))?;
+    title.titled(
+        "Altitude above the pad: flight log (red) and skyaero, standard day, no wind (blue)",
+        ("sans-serif", 18),
+    )?;
     let rows = logged.len().div_ceil(COLUMNS);
     let panels = body.split_evenly((rows, COLUMNS));
     for (panel, r) in panels.iter().zip(logged) {
@@ -74,28 +80,22 @@ fn draw(path: &Path, logged: &[&CaseResult], width: u32, height: u32) -> Result<
             .margin(8)
             .x_label_area_size(32)
             .y_label_area_size(70)
-            .build_cartesian_2d(0.0..t_max, 0.0..h_max)
-            .map_err(|e| anyhow!("{e}"))?;
+            .build_cartesian_2d(0.0..t_max, 0.0..h_max)?;
         chart
             .configure_mesh()
             .x_desc("time after lift-off, s")
             .y_desc("altitude AGL, m")
             .label_style(("sans-serif", 12))
-            .draw()
-            .map_err(|e| anyhow!("{e}"))?;
-        chart
-            .draw_series(LineSeries::new(
-                r.case.log.iter().map(|p| (p.time_s, p.altitude_agl_m)),
-                RED.stroke_width(2),
-            ))
-            .map_err(|e| anyhow!("{e}"))?;
-        chart
-            .draw_series(LineSeries::new(
-                r.history.iter().map(|p| (p.time_s, p.altitude_agl_m)),
-                BLUE.stroke_width(2),
-            ))
-            .map_err(|e| anyhow!("{e}"))?;
+            .draw()?;
+        chart.draw_series(LineSeries::new(
+            r.case.log.iter().map(|p| (p.time_s, p.altitude_agl_m)),
+            RED.stroke_width(2),
+        ))?;
+        chart.draw_series(LineSeries::new(
+            r.history.iter().map(|p| (p.time_s, p.altitude_agl_m)),
+            BLUE.stroke_width(2),
+        ))?;
     }
-    root.present().map_err(|e| anyhow!("{e}"))?;
+    root.present()?;
     Ok(())
 }

@@ -2,15 +2,15 @@
 //! apogee, RocketPy's published error, time to apogee), the simulated altitude history beside
 //! the measured one, a report workbook with one chart per logged flight, and a Markdown table.
 
-use anyhow::{Context, Result};
 use rust_xlsxwriter::{
     Chart, ChartFont, ChartLegendPosition, ChartType, Format, Workbook, XlsxError,
 };
 use std::path::{Path, PathBuf};
 
 use super::case::{read_case, Case, CaseKind, LogPoint};
+use super::ValidationError;
 use crate::workbook::read::read_deck_file;
-use crate::Deck;
+use crate::{Deck, WriteError};
 
 /// Metres in one foot (exact): the flights are reported in metres, the engine flies feet.
 pub const METRES_PER_FOOT: f64 = 0.3048;
@@ -56,9 +56,12 @@ pub struct CaseResult {
 
 /// Runs every validation workbook (`*.xlsx` with a `Validation` sheet) in `dir`, in file-name
 /// order. A workbook that cannot be read or flown is an error naming it.
-pub fn validate(dir: &Path) -> Result<Vec<CaseResult>> {
+pub fn validate(dir: &Path) -> Result<Vec<CaseResult>, ValidationError> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .with_context(|| format!("cannot list {}", dir.display()))?
+        .map_err(|source| ValidationError::List {
+            path: dir.to_path_buf(),
+            source,
+        })?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| {
             p.extension()
@@ -67,28 +70,38 @@ pub fn validate(dir: &Path) -> Result<Vec<CaseResult>> {
         .collect();
     files.sort();
     if files.is_empty() {
-        anyhow::bail!("{}: no validation workbooks (*.xlsx) found", dir.display());
+        return Err(ValidationError::NoCases {
+            path: dir.to_path_buf(),
+        });
     }
     files.iter().map(|f| run_case(f)).collect()
 }
 
-fn run_case(file: &Path) -> Result<CaseResult> {
+fn run_case(file: &Path) -> Result<CaseResult, ValidationError> {
+    let fly = |deck: &Deck, variant: &'static str| {
+        crate::run(deck).map_err(|source| ValidationError::Run {
+            path: file.to_path_buf(),
+            variant,
+            source,
+        })
+    };
     let case = read_case(file)?;
     let deck = read_deck_file(file)
-        .with_context(|| format!("cannot read {}", file.display()))?
+        .map_err(|source| ValidationError::Read {
+            path: file.to_path_buf(),
+            source,
+        })?
         .deck;
-    let flight = crate::run(&deck).with_context(|| format!("{} does not fly", file.display()))?;
+    let flight = fly(&deck, "")?;
     let pad_ft = deck.initial.altitude_ft;
     let agl_m = |ft: f64| (ft - pad_ft) * METRES_PER_FOOT;
     let simulated_apogee_agl_m = agl_m(flight.apogee.altitude_ft);
     let mut hot: Deck = deck.clone();
     hot.site.launch_temperature_f += HOT_DAY_DELTA_F;
-    let hot_flight =
-        crate::run(&hot).with_context(|| format!("{} (warm day) does not fly", file.display()))?;
+    let hot_flight = fly(&hot, " (warm day)")?;
     let hot_day_change_pct =
         100.0 * (agl_m(hot_flight.apogee.altitude_ft) / simulated_apogee_agl_m - 1.0);
-    let bare = crate::run(&without_pressure_term(&deck))
-        .with_context(|| format!("{} (no pressure term) does not fly", file.display()))?;
+    let bare = fly(&without_pressure_term(&deck), " (no pressure term)")?;
     let no_pressure_term_change_pct =
         100.0 * (agl_m(bare.apogee.altitude_ft) / simulated_apogee_agl_m - 1.0);
     let log_end = case.log.last().map_or(f64::INFINITY, |p| p.time_s);
@@ -242,13 +255,15 @@ pub fn write_report_workbook(
     output: &Path,
     inputs: &[&Path],
     results: &[CaseResult],
-) -> Result<()> {
-    let mut wb = report_workbook(results)?;
+) -> Result<(), WriteError> {
+    let mut wb = report_workbook(results).map_err(|source| WriteError::Workbook {
+        path: output.to_path_buf(),
+        source,
+    })?;
     wb.set_properties(&crate::workbook::mark::result_properties(
         crate::workbook::mark::ResultKind::Validation,
     ));
-    crate::workbook::atomic::save_workbook(&mut wb, output, inputs)?;
-    Ok(())
+    crate::workbook::atomic::save_workbook(&mut wb, output, inputs)
 }
 
 fn report_workbook(results: &[CaseResult]) -> Result<Workbook, XlsxError> {
