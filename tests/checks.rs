@@ -7,14 +7,9 @@ use skyaero::deck::{DeployTrigger, ThrustPoint, WindComponent, WindPoint};
 use skyaero::workbook::read::read_deck_file;
 use skyaero::{after_flight, before_flight};
 use std::path::Path;
-use std::process::Command;
 
-fn skyaero(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_skyaero"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+mod common;
+use common::skyaero;
 
 fn has(warnings: &[String], all: &[&str]) -> bool {
     warnings.iter().any(|w| all.iter().all(|s| w.contains(s)))

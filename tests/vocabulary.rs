@@ -3,14 +3,9 @@
 
 use calamine::{open_workbook, Data, Reader, Xlsx};
 use skyaero::deck::example::two_stage_dart;
-use std::process::Command;
 
-fn skyaero(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_skyaero"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+mod common;
+use common::skyaero;
 
 #[test]
 fn inspect_json_values_are_numbers_booleans_and_text_as_typed() {
