@@ -6,7 +6,9 @@ use skyaero::compare::workbook::compare_workbook;
 use skyaero::deck::example::manual_single_stage;
 use skyaero::deck::EventMode;
 use std::path::Path;
-use std::process::Command;
+
+mod common;
+use common::skyaero;
 
 const HEADERS: [&str; 17] = [
     "TALO (sec)",
@@ -102,10 +104,7 @@ fn an_unperturbed_vba_run_passes() {
     assert!(c.ok, "{}", c.render());
     assert!(c.columns.len() >= 15, "{}", c.render());
     assert_eq!(c.events.len(), 4, "{}", c.render());
-    let o = Command::new(env!("CARGO_BIN_EXE_skyaero"))
-        .args(["compare", p.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let o = skyaero(&["compare", p.to_str().unwrap()]);
     assert_eq!(
         o.status.code(),
         Some(0),
@@ -144,10 +143,7 @@ fn a_planted_difference_is_found_at_its_talo_and_column() {
         c.render()
     );
     let out = dir.path().join("cmp.xlsx");
-    let o = Command::new(env!("CARGO_BIN_EXE_skyaero"))
-        .args(["compare", p.to_str().unwrap(), "-o", out.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let o = skyaero(&["compare", p.to_str().unwrap(), "-o", out.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stdout).contains("OUTSIDE TOLERANCE"));
     assert!(out.exists());
@@ -158,10 +154,7 @@ fn unreadable_input_exits_2() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("junk.xlsx");
     std::fs::write(&p, b"not a workbook").unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_skyaero"))
-        .args(["compare", p.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let o = skyaero(&["compare", p.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
 }
 

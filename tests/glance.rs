@@ -8,6 +8,9 @@ use skyaero::{Deck, Flight};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
+mod common;
+use common::skyaero;
+
 /// A deck flown and written by `skyaero run` (every Chart Data table it writes).
 fn written(deck: &Deck) -> (tempfile::TempDir, PathBuf, Flight) {
     let flight = skyaero::run(deck).expect("the deck flies");
@@ -15,10 +18,7 @@ fn written(deck: &Deck) -> (tempfile::TempDir, PathBuf, Flight) {
     let input = dir.path().join("deck.json");
     std::fs::write(&input, deck.to_json()).unwrap();
     let path = dir.path().join("out.xlsx");
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_skyaero"))
-        .args(["run", input.to_str().unwrap(), "-o", path.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let o = skyaero(&["run", input.to_str().unwrap(), "-o", path.to_str().unwrap()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     (dir, path, flight)
 }
