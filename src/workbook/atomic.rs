@@ -118,20 +118,7 @@ pub fn write_atomically_with<E: From<WriteError>>(
 /// the text outputs (JSON, CSV). Refuses to overwrite any of `inputs`; on error the temporary
 /// file is removed and an existing `output` is left as it was.
 pub fn write_atomically(output: &Path, inputs: &[&Path], bytes: &[u8]) -> Result<(), WriteError> {
-    refuse_inputs(output, inputs)?;
-    let temp = temp_path(output)?;
-    let result = write_and_sync(&temp, bytes).and_then(|()| {
-        fs::rename(&temp, output).map_err(|source| WriteError::Io {
-            action: "move the temporary file into place as",
-            path: output.to_path_buf(),
-            source,
-        })
-    });
-    if result.is_err() {
-        // Best effort: the temporary file may not even exist if creating it failed.
-        let _ = fs::remove_file(&temp);
-    }
-    result
+    write_atomically_with(output, inputs, |temp| write_and_sync(temp, bytes))
 }
 
 /// Error if `output` names the same file as one of `inputs`.
