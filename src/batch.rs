@@ -2,6 +2,7 @@
 //! file, and the summary tables. Flying a file never panics and never stops the batch: a file
 //! that cannot be read or flown becomes a row with its error message.
 
+use crate::workbook::mark::{result_properties, ResultKind};
 use crate::workbook::read::read_deck_file;
 use crate::{Deck, Flight};
 use rust_xlsxwriter::{Format, Workbook, XlsxError};
@@ -135,9 +136,12 @@ pub fn fly_file(path: &Path, after: impl FnOnce(&Deck, &Flight) -> Result<(), St
     }
 }
 
-/// The summary as CSV, one row per file.
+/// The summary as CSV, one row per file, under [`SUMMARY_COLUMNS`].
 pub fn summary_csv(rows: &[BatchRow]) -> Result<String, csv::Error> {
-    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(Vec::new());
+    w.write_record(SUMMARY_COLUMNS)?;
     for r in rows {
         w.serialize(r)?;
     }
@@ -147,8 +151,9 @@ pub fn summary_csv(rows: &[BatchRow]) -> Result<String, csv::Error> {
     Ok(String::from_utf8_lossy(&bytes).into_owned())
 }
 
-/// Column headers of the summary sheet, with units.
-const HEADERS: [&str; 9] = [
+/// Columns of the summary (sheet, CSV and the keys of each JSON row), with units; the output
+/// policy recognises our summaries by them.
+pub const SUMMARY_COLUMNS: [&str; 9] = [
     "file",
     "status",
     "apogee_ft",
@@ -160,14 +165,15 @@ const HEADERS: [&str; 9] = [
     "error",
 ];
 
-/// The summary as a `Batch` sheet.
+/// The summary as a `Batch` sheet, marked as a result so a re-run replaces it.
 pub fn summary_workbook(rows: &[BatchRow]) -> Result<Workbook, XlsxError> {
     let mut wb = Workbook::new();
+    wb.set_properties(&result_properties(ResultKind::Batch));
     let ws = wb.add_worksheet();
     ws.set_name("Batch")?;
     let bold = Format::new().set_bold();
     let number = Format::new().set_num_format("#,##0.000");
-    for (c, h) in HEADERS.iter().enumerate() {
+    for (c, h) in SUMMARY_COLUMNS.iter().enumerate() {
         ws.write_string_with_format(0, c as u16, *h, &bold)?;
     }
     for (i, r) in rows.iter().enumerate() {

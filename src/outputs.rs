@@ -286,7 +286,7 @@ fn what(format: Format) -> &'static str {
     match format {
         Format::Xlsx => "(its document properties carry no skyaero mark)",
         Format::Json => "(not a skyaero JSON summary)",
-        Format::Csv => "(not a skyaero Solution or events table)",
+        Format::Csv => "(not a skyaero Solution, events, batch summary or dispersion runs table)",
         Format::Toml => "(skyaero writes no TOML results)",
         Format::Markdown => "(not a skyaero validation table)",
         Format::Png => "(a PNG carries no skyaero mark)",
@@ -304,23 +304,32 @@ pub fn is_skyaero_result(path: &Path, format: Format) -> bool {
     }
 }
 
+/// A first line longer than this is no header of ours (a runs file's study line, the longest,
+/// is a few kB even with every uncertainty).
+const HEADER_LIMIT: u64 = 1 << 20;
+
+/// The first line of a file, without its line ending; `None` when it cannot be read.
+fn first_line(path: &Path) -> Option<String> {
+    let file = std::fs::File::open(path).ok()?;
+    let mut line = String::new();
+    std::io::BufReader::new(file.take(HEADER_LIMIT))
+        .read_line(&mut line)
+        .ok()?;
+    Some(line.trim_end().to_string())
+}
+
 /// The first line of `validate --markdown`'s table ([`crate::validation::markdown`]).
 fn is_validation_markdown(path: &Path) -> bool {
-    let Ok(file) = std::fs::File::open(path) else {
-        return false;
-    };
-    let mut header = String::new();
-    std::io::BufReader::new(file.take(4096))
-        .read_line(&mut header)
-        .is_ok_and(|_| header.starts_with(crate::validation::MARKDOWN_HEADER))
+    first_line(path).is_some_and(|h| h.starts_with(crate::validation::MARKDOWN_HEADER))
 }
 
 /// A summary is far smaller than this; a larger JSON file is not one.
 const SUMMARY_LIMIT: u64 = 64 << 20;
 
-/// The top-level keys of [`crate::report::Summary`] and of the `angles --json` document (tests
-/// keep them in step).
-const SUMMARY_KEYS: [&[&str]; 2] = [
+/// The top-level keys of [`crate::report::Summary`], of the `angles --json` document and of the
+/// `dispersion --json` report (tests keep them in step by re-running each command onto its own
+/// output).
+const SUMMARY_KEYS: [&[&str]; 3] = [
     &["derived", "phases", "events", "apogee", "impact"],
     &[
         "d_c_ft",
@@ -328,8 +337,19 @@ const SUMMARY_KEYS: [&[&str]; 2] = [
         "in_plane_wind_sweep",
         "t_t_deg",
     ],
+    &[
+        "study",
+        "runs",
+        "mean_impact",
+        "ellipses",
+        "apogee_percentiles",
+        "workbook",
+        "runs_csv",
+    ],
 ];
 
+/// One of our JSON documents: a summary or report object with all of one set of
+/// [`SUMMARY_KEYS`], or `batch --json`'s array of rows, each with every summary column.
 fn is_summary_json(path: &Path) -> bool {
     let Ok(file) = std::fs::File::open(path) else {
         return false;
@@ -338,32 +358,38 @@ fn is_summary_json(path: &Path) -> bool {
     else {
         return false;
     };
-    value.as_object().is_some_and(|o| {
-        SUMMARY_KEYS
-            .iter()
-            .any(|keys| keys.iter().all(|k| o.contains_key(*k)))
-    })
+    let has_all = |o: &serde_json::Map<String, serde_json::Value>, keys: &[&str]| {
+        keys.iter().all(|k| o.contains_key(*k))
+    };
+    match value {
+        serde_json::Value::Object(o) => SUMMARY_KEYS.iter().any(|keys| has_all(&o, keys)),
+        serde_json::Value::Array(rows) => {
+            !rows.is_empty()
+                && rows.iter().all(|r| {
+                    r.as_object()
+                        .is_some_and(|o| has_all(o, &crate::batch::SUMMARY_COLUMNS))
+                })
+        }
+        _ => false,
+    }
 }
 
-/// The first column of `run --csv`'s solution.csv and the first two of events.csv.
+/// Our tables, by their first line: `run --csv`'s solution.csv (first column `talo_s`) and
+/// events.csv (`event,time_s,…`), all snake_case; the batch summary (exactly its columns); a
+/// dispersion runs file (its `# skyaero-dispersion {…}` study line, which must parse).
 fn is_result_csv(path: &Path) -> bool {
-    let Ok(file) = std::fs::File::open(path) else {
+    let Some(header) = first_line(path) else {
         return false;
     };
-    let mut header = String::new();
-    if std::io::BufReader::new(file.take(4096))
-        .read_line(&mut header)
-        .is_err()
-    {
-        return false;
-    }
-    let header = header.trim_end();
     let snake = header.split(',').all(|c| {
         !c.is_empty()
             && c.bytes()
                 .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'_')
     });
-    snake && (header.starts_with("talo_s,") || header.starts_with("event,time_s,"))
+    let run_table = snake && (header.starts_with("talo_s,") || header.starts_with("event,time_s,"));
+    run_table
+        || header == crate::batch::SUMMARY_COLUMNS.join(",")
+        || crate::dispersion::StudyHeader::from_line(&header).is_some_and(|h| h.is_ok())
 }
 
 fn format_error(path: &Path, accepts: &[Format]) -> OutputError {

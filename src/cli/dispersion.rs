@@ -7,6 +7,7 @@ use skyaero::dispersion::{
     order_statistics, percentile_ranks, read_dispersion_table, shard_range, Accumulator, RunRecord,
     RunsReader, RunsWriter, Statistics, Study, StudyHeader, Uncertainties, PERCENTILES,
 };
+use skyaero::outputs::{Format, Kind, OutputPlan};
 use skyaero::workbook::atomic::{save_workbook_streaming, write_atomically, write_atomically_with};
 use skyaero::workbook::dispersion::DispersionWorkbook;
 use skyaero::workbook::read::read_deck_file;
@@ -66,6 +67,9 @@ struct StudyArgs {
     /// it to 1e-6 relative on apogee and 1 ft on impact.
     #[arg(long)]
     exact: bool,
+    /// Replace existing output files even when they are not skyaero results.
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Debug, clap::Args)]
@@ -79,6 +83,9 @@ struct MergeArgs {
     /// Also write the statistics as JSON to FILE, or to standard output with "-".
     #[arg(long, value_name = "FILE|-")]
     json: Option<PathBuf>,
+    /// Replace existing output files even when they are not skyaero results.
+    #[arg(long)]
+    force: bool,
 }
 
 /// The `--json` document.
@@ -113,16 +120,14 @@ fn runs_path(output: &Path) -> PathBuf {
     output.with_extension("runs.csv")
 }
 
-fn check_xlsx(output: &Path) -> Result<()> {
-    let ext = output
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    if ext.as_deref() != Some("xlsx") {
-        bail!(
-            "the output workbook must be an .xlsx file, got {}",
-            output.display()
-        );
+/// Every output of a study or merge — the workbook, its runs CSV, the JSON report — checked
+/// before any run is flown or read (issue 9), so the command fails whole or succeeds whole.
+fn plan_outputs(inputs: &[&Path], output: &Path, json: Option<&Path>, force: bool) -> Result<()> {
+    let mut plan = OutputPlan::new(inputs, force);
+    plan.file(output, Kind::Result, &[Format::Xlsx])?;
+    plan.file(&runs_path(output), Kind::Result, &[Format::Csv])?;
+    if let Some(json) = json.filter(|j| *j != Path::new("-")) {
+        plan.file(json, Kind::Result, &[Format::Json])?;
     }
     Ok(())
 }
@@ -151,6 +156,8 @@ fn study(a: StudyArgs) -> Result<()> {
         .map(parse_shard)
         .transpose()?
         .unwrap_or((0, 1));
+    // A missing input is named as such, before its default output's directory is looked at.
+    std::fs::metadata(&input).with_context(|| format!("cannot read {}", input.display()))?;
     let output = a.output.clone().unwrap_or_else(|| {
         let stem = input
             .file_stem()
@@ -162,7 +169,9 @@ fn study(a: StudyArgs) -> Result<()> {
         };
         input.with_file_name(name)
     });
-    check_xlsx(&output)?;
+    let mut inputs = vec![input.as_path()];
+    inputs.extend(a.uncertainties.as_deref());
+    plan_outputs(&inputs, &output, a.json.as_deref(), a.force)?;
     let deck = read_deck_file(&input)
         .with_context(|| format!("cannot read {}", input.display()))?
         .deck;
@@ -204,7 +213,6 @@ fn study(a: StudyArgs) -> Result<()> {
     };
     let range = shard_range(runs, shard, shards);
     let progress = bar(range.end - range.start, "runs");
-    let inputs = [input.as_path()];
     let stats = pool(a.jobs)?.install(|| {
         write_outputs(&output, &inputs, &header, |sink| {
             study.fly_range(range.clone(), |r| {
@@ -368,7 +376,6 @@ fn finish(
 
 fn merge(m: MergeArgs) -> Result<()> {
     let started = Instant::now();
-    check_xlsx(&m.output)?;
     let files: Vec<PathBuf> = m
         .shards
         .iter()
@@ -383,6 +390,9 @@ fn merge(m: MergeArgs) -> Result<()> {
             }
         })
         .collect();
+    let mut inputs: Vec<&Path> = m.shards.iter().map(PathBuf::as_path).collect();
+    inputs.extend(files.iter().map(PathBuf::as_path));
+    plan_outputs(&inputs, &m.output, m.json.as_deref(), m.force)?;
     let mut readers = Vec::new();
     for f in &files {
         let file =
@@ -429,7 +439,6 @@ fn merge(m: MergeArgs) -> Result<()> {
         shards: 1,
         ..first.clone()
     };
-    let inputs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
     let stats = write_outputs(&m.output, &inputs, &header, |sink| {
         let mut next = 0u64;
         for (reader, f) in readers.into_iter().zip(&files) {

@@ -47,6 +47,14 @@ pub struct StudyHeader {
 }
 
 impl StudyHeader {
+    /// The study a runs file's first line names, or `None` when the line is no study line
+    /// (shared by the reader and the output policy, which recognises our runs files by it).
+    pub fn from_line(line: &str) -> Option<serde_json::Result<StudyHeader>> {
+        line.trim_end()
+            .strip_prefix(MARKER)
+            .map(serde_json::from_str)
+    }
+
     /// True when `other` is another part of the same study.
     pub fn same_study(&self, other: &StudyHeader) -> bool {
         self.deck_hash == other.deck_hash
@@ -144,11 +152,11 @@ impl<R: Read> RunsReader<R> {
         let mut first = String::new();
         buf.read_line(&mut first)
             .map_err(|e| format!("{shown}: {e}"))?;
-        let json = first.trim_end().strip_prefix(MARKER).ok_or_else(|| {
-            format!("{shown}: not a skyaero dispersion runs file (no \"{MARKER}\" first line)")
-        })?;
-        let header: StudyHeader =
-            serde_json::from_str(json).map_err(|e| format!("{shown}: study line: {e}"))?;
+        let header = StudyHeader::from_line(&first)
+            .ok_or_else(|| {
+                format!("{shown}: not a skyaero dispersion runs file (no \"{MARKER}\" first line)")
+            })?
+            .map_err(|e| format!("{shown}: study line: {e}"))?;
         let mut csv = csv::ReaderBuilder::new().from_reader(buf);
         let draws = header.uncertainties.uncertainty.len();
         let columns = csv.headers().map_err(|e| format!("{shown}: {e}"))?.len();

@@ -39,6 +39,9 @@ impl DispersionWorkbook {
     /// Start the workbook of a study (or shard, or merge).
     pub fn new(header: &StudyHeader) -> Result<DispersionWorkbook, XlsxError> {
         let mut wb = Workbook::new();
+        wb.set_properties(&super::mark::result_properties(
+            super::mark::ResultKind::Dispersion,
+        ));
         wb.add_worksheet().set_name("Dispersion")?;
         let runs = wb.add_worksheet_with_constant_memory();
         runs.set_name("Runs")?;

@@ -1,8 +1,9 @@
 //! The mark that makes a workbook recognisable as a skyaero result: a custom document property
-//! (`docProps/custom.xml`) on the workbooks `run` and `compare` write. The output policy
-//! (issue 9, [`crate::outputs`]) lets a result replace a file only when that file carries it, so
-//! re-running a deck replaces its last result but never a workbook a user made. Templates and
-//! `convert --into` workbooks are deliberately left unmarked: they are the user's once written.
+//! (`docProps/custom.xml`) on every result workbook (`run`, `compare`, `angles`, `validate`,
+//! `dispersion`, `batch --summary`). The output policy (issue 9, [`crate::outputs`]) lets a
+//! result replace a file only when that file carries it, so re-running a deck replaces its last
+//! result but never a workbook a user made. Templates and `convert --into` workbooks are
+//! deliberately left unmarked: they are the user's once written.
 
 use rust_xlsxwriter::DocProperties;
 use std::io::Read;
@@ -22,6 +23,10 @@ pub enum ResultKind {
     Angles,
     /// `skyaero validate -o`'s report workbook.
     Validation,
+    /// `skyaero dispersion`'s (or `dispersion merge`'s) workbook.
+    Dispersion,
+    /// `skyaero batch --summary`'s workbook.
+    Batch,
 }
 
 impl ResultKind {
@@ -31,6 +36,8 @@ impl ResultKind {
             ResultKind::Comparison => "comparison",
             ResultKind::Angles => "angles",
             ResultKind::Validation => "validation",
+            ResultKind::Dispersion => "dispersion",
+            ResultKind::Batch => "batch",
         }
     }
 }
