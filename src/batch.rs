@@ -76,8 +76,9 @@ impl BatchRow {
 }
 
 /// The input files of a batch: files as given, directories walked recursively for workbooks and
-/// decks (skyaero's own outputs and Office lock files skipped), sorted so the summary's order
-/// does not depend on the file system. A path that does not exist is kept: flying it reports it.
+/// decks (skyaero's own outputs, by name or by their result mark, and Office lock files
+/// skipped), sorted so the summary's order does not depend on the file system. A path that does
+/// not exist is kept: flying it reports it.
 pub fn collect_inputs(paths: &[PathBuf]) -> Vec<PathBuf> {
     let mut out = Vec::new();
     for p in paths {
@@ -116,7 +117,16 @@ fn is_input(path: &Path) -> bool {
         .extension()
         .and_then(|e| e.to_str())
         .is_some_and(|e| INPUT_EXTENSIONS.contains(&e.to_ascii_lowercase().as_str()));
-    ext_ok && !name.starts_with("~$") && !OUTPUT_SUFFIXES.iter().any(|s| name.ends_with(s))
+    ext_ok
+        && !name.starts_with("~$")
+        && !OUTPUT_SUFFIXES.iter().any(|s| name.ends_with(s))
+        && !is_our_result(path)
+}
+
+/// A result skyaero wrote under a name of the user's choosing (a summary saved into the folder
+/// being batched, `run -o`, a shard): a batch never flies it, and a re-run may replace it.
+fn is_our_result(path: &Path) -> bool {
+    crate::outputs::Format::of(path).is_some_and(|f| crate::outputs::is_skyaero_result(path, f))
 }
 
 /// Read and fly one file; `after` sees the deck and flight of a file that flew (to write its
@@ -230,6 +240,38 @@ mod tests {
             .map(|p| p.strip_prefix(d).unwrap().display().to_string())
             .collect();
         assert_eq!(names, ["a.xlsx", "b.JSON", "sub/c.ods"]);
+    }
+
+    #[test]
+    fn walking_skips_our_results_under_any_name_but_keeps_the_users_files() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let rows = vec![fly_file(&d.join("missing.json"), |_, _| Ok(()))];
+        summary_workbook(&rows)
+            .unwrap()
+            .save(d.join("my-summary.xlsx"))
+            .unwrap();
+        std::fs::write(d.join("rows.json"), serde_json::to_vec(&rows).unwrap()).unwrap();
+        let deck = crate::deck::example::manual_single_stage();
+        std::fs::write(d.join("deck.json"), deck.to_json()).unwrap();
+        let mut plain = Workbook::new();
+        plain.add_worksheet();
+        plain.save(d.join("plain.xlsx")).unwrap();
+        let found = collect_inputs(&[d.to_path_buf()]);
+        assert_eq!(found, [d.join("deck.json"), d.join("plain.xlsx")]);
+    }
+
+    #[test]
+    fn the_summary_csv_has_its_columns_even_without_rows() {
+        let text = summary_csv(&[]).unwrap();
+        assert_eq!(text.trim_end(), SUMMARY_COLUMNS.join(","));
+        let row = fly_file(Path::new("missing.json"), |_, _| Ok(()));
+        let text = summary_csv(&[row]).unwrap();
+        assert_eq!(
+            text.lines().next(),
+            Some(SUMMARY_COLUMNS.join(",").as_str())
+        );
+        assert_eq!(text.lines().count(), 2);
     }
 
     #[test]

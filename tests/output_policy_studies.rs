@@ -226,3 +226,116 @@ fn merge_onto_a_shard_or_into_a_missing_directory_is_refused() {
     refused(&o, &["does not exist"]);
     assert_eq!(snapshot(dir.path()), before);
 }
+
+/// A folder of two of the user's decks to batch: `a.xlsx` and `b.json`.
+fn batch_folder() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        "samples/manual-single-stage.xlsx",
+        dir.path().join("a.xlsx"),
+    )
+    .unwrap();
+    let deck = skyaero::deck::example::manual_single_stage();
+    std::fs::write(dir.path().join("b.json"), deck.to_json()).unwrap();
+    dir
+}
+
+fn batch(dir: &Path, extra: &[&str]) -> Output {
+    let mut args = vec!["batch", s(dir), "-j", "1"];
+    args.extend_from_slice(extra);
+    skyaero(&args)
+}
+
+#[test]
+fn batch_refuses_a_users_file_at_each_output_and_force_replaces_it() {
+    for name in ["sum.xlsx", "sum.csv", "rows.json", "a.skyaero.xlsx"] {
+        let dir = batch_folder();
+        let out = tempfile::tempdir().unwrap();
+        let (d, o_dir) = (dir.path(), out.path());
+        let summary = o_dir.join(if name == "sum.csv" { name } else { "sum.xlsx" });
+        let json = o_dir.join("rows.json");
+        let args = ["--summary", s(&summary), "--json", s(&json), "--outputs"];
+        // --outputs writes each input's workbook beside it; the rest go to their own folder.
+        let target = if name == "a.skyaero.xlsx" {
+            d.join(name)
+        } else {
+            o_dir.join(name)
+        };
+        users_file(&target);
+        let users = std::fs::read(&target).unwrap();
+        let before = (snapshot(d), snapshot(o_dir));
+        let o = batch(d, &args);
+        refused(&o, &[name, "--force"]);
+        assert_eq!(
+            (snapshot(d), snapshot(o_dir)),
+            before,
+            "{name}: nothing written"
+        );
+
+        let mut forced = args.to_vec();
+        forced.push("--force");
+        ok(&batch(d, &forced));
+        assert_ne!(std::fs::read(&target).unwrap(), users, "{name}");
+        ok(&batch(d, &args));
+    }
+}
+
+#[test]
+fn batch_replaces_its_own_results_in_the_folder_it_walks_without_flying_them() {
+    let dir = batch_folder();
+    let d = dir.path();
+    let json = d.join("rows.json");
+    for summary in ["sum.xlsx", "sum.csv"] {
+        let summary = d.join(summary);
+        let args = ["--summary", s(&summary), "--json", s(&json), "--outputs"];
+        for _ in 0..2 {
+            let o = batch(d, &args);
+            ok(&o);
+            assert!(text(&o).contains("2 files: 2 flew"), "{}", text(&o));
+        }
+    }
+    let rows: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.join("rows.json")).unwrap()).unwrap();
+    assert_eq!(rows.as_array().unwrap().len(), 2);
+}
+
+#[test]
+fn batch_output_naming_an_input_is_refused_even_with_force() {
+    let dir = batch_folder();
+    let d = dir.path();
+    let before = snapshot(d);
+    let a = d.join("a.xlsx");
+    let b = d.join("b.json");
+    for args in [
+        vec!["--summary", s(&a), "--force"],
+        vec!["--json", s(&b), "--force"],
+    ] {
+        refused(&batch(d, &args), &["it is the input"]);
+    }
+    // A user's workbook inside the folder being batched is one of its inputs.
+    std::fs::copy("samples/rockoon.xlsx", d.join("sum.xlsx")).unwrap();
+    let o = batch(d, &["--summary", s(&d.join("sum.xlsx")), "--force"]);
+    refused(&o, &["it is the input"]);
+    std::fs::remove_file(d.join("sum.xlsx")).unwrap();
+    // Two inputs whose workbooks would be one file.
+    std::fs::copy(&a, d.join("b.xlsx")).unwrap();
+    let o = skyaero(&["batch", s(&b), s(&d.join("b.xlsx")), "--outputs", "--force"]);
+    refused(&o, &["b.skyaero.xlsx", "two outputs"]);
+    std::fs::remove_file(d.join("b.xlsx")).unwrap();
+    assert_eq!(snapshot(d), before);
+}
+
+#[test]
+fn batch_into_a_missing_directory_is_refused_before_flying() {
+    let dir = batch_folder();
+    let d = dir.path();
+    let before = snapshot(d);
+    let missing = d.join("none");
+    for args in [
+        vec!["--summary", s(&missing.join("s.xlsx"))],
+        vec!["--json", s(&missing.join("s.json")), "--outputs"],
+    ] {
+        refused(&batch(d, &args), &["does not exist"]);
+    }
+    assert_eq!(snapshot(d), before);
+}

@@ -5,6 +5,7 @@ use super::progress::{bar, pool};
 use anyhow::{bail, Result};
 use rayon::prelude::*;
 use skyaero::batch::{collect_inputs, fly_file, summary_csv, summary_workbook, BatchRow};
+use skyaero::outputs::{Format, Kind, OutputPlan};
 use skyaero::workbook::atomic::{save_workbook, write_atomically};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -30,40 +31,65 @@ pub struct Args {
     /// Also write each file's output workbook (<stem>.skyaero.xlsx beside it), as `run` does.
     #[arg(long)]
     outputs: bool,
+    /// Replace existing output files even when they are not skyaero results.
+    #[arg(long)]
+    force: bool,
 }
 
 /// Run the subcommand: 0 when every file flew, 1 when any failed, 2 when the batch itself could
-/// not run (bad arguments, unwritable summary).
+/// not run (bad arguments, a refused or unwritable output).
 pub fn run(args: Args) -> ExitCode {
     match batch(&args) {
         Ok(rows) if rows.iter().all(BatchRow::ok) => ExitCode::SUCCESS,
         Ok(_) => ExitCode::from(1),
         Err(e) => {
-            eprintln!("error: {e:#}");
-            ExitCode::from(2)
+            eprintln!("error: {}", super::errors::render(&e));
+            ExitCode::from(super::errors::UNUSABLE)
         }
     }
 }
 
 fn batch(args: &Args) -> Result<Vec<BatchRow>> {
-    let summary_kind = args.summary.as_deref().map(summary_kind).transpose()?;
     let files = collect_inputs(&args.inputs);
     if files.is_empty() {
         bail!("no workbooks or decks found in the given directories");
     }
+    // Every output — the summary, the JSON, each file's workbook — is declared before the first
+    // flight (issue 9), so the batch fails whole (nothing written) or succeeds whole.
+    let mut plan = OutputPlan::new(&files, args.force);
+    let summary = match &args.summary {
+        Some(path) => Some((
+            path,
+            plan.file(path, Kind::Result, &[Format::Xlsx, Format::Csv])?,
+        )),
+        None => None,
+    };
+    let to_stdout = args.json.as_deref() == Some(Path::new("-"));
+    if let (Some(json), false) = (&args.json, to_stdout) {
+        plan.file(json, Kind::Result, &[Format::Json])?;
+    }
+    // A file that does not exist gets no workbook: flying it reports it.
+    let outputs = files
+        .iter()
+        .map(|f| {
+            if !(args.outputs && f.is_file()) {
+                return Ok(None);
+            }
+            let out = super::run::default_output(f);
+            plan.file(&out, Kind::Result, &[Format::Xlsx])?;
+            Ok(Some(out))
+        })
+        .collect::<Result<Vec<Option<PathBuf>>>>()?;
     let progress = bar(files.len() as u64, "flights");
-    let write_outputs = args.outputs;
     let rows: Vec<BatchRow> = pool(args.jobs)?.install(|| {
         files
             .par_iter()
-            .map(|f| {
-                let row = fly_file(f, |deck, flight| {
-                    if !write_outputs {
-                        return Ok(());
-                    }
-                    let out = super::run::default_output(f);
-                    skyaero::workbook::write_output(&out, &[f.as_path()], deck, flight)
-                        .map_err(|e| format!("cannot write {}: {e:#}", out.display()))
+            .zip(&outputs)
+            .map(|(f, out)| {
+                let row = fly_file(f, |deck, flight| match out {
+                    Some(out) => skyaero::workbook::write_output(out, &[f.as_path()], deck, flight)
+                        .map_err(|e| format!("cannot write {}: {e:#}", out.display())),
+                    None => Ok(()),
                 });
                 progress.inc(1);
                 row
@@ -72,13 +98,13 @@ fn batch(args: &Args) -> Result<Vec<BatchRow>> {
     });
     progress.finish_and_clear();
     let inputs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
-    if let (Some(path), Some(kind)) = (&args.summary, summary_kind) {
-        match kind {
-            SummaryKind::Xlsx => save_workbook(&mut summary_workbook(&rows)?, path, &inputs)?,
-            SummaryKind::Csv => write_atomically(path, &inputs, summary_csv(&rows)?.as_bytes())?,
+    match summary {
+        Some((path, Format::Csv)) => {
+            write_atomically(path, &inputs, summary_csv(&rows)?.as_bytes())?
         }
+        Some((path, _)) => save_workbook(&mut summary_workbook(&rows)?, path, &inputs)?,
+        None => {}
     }
-    let to_stdout = args.json.as_deref() == Some(Path::new("-"));
     if let Some(json) = &args.json {
         let text = serde_json::to_string_pretty(&rows)?;
         if to_stdout {
@@ -110,26 +136,4 @@ fn report(rows: &[BatchRow], to_stderr: bool) -> Result<()> {
         failed.len()
     )?;
     Ok(())
-}
-
-#[derive(Debug, Clone, Copy)]
-enum SummaryKind {
-    Xlsx,
-    Csv,
-}
-
-fn summary_kind(path: &Path) -> Result<SummaryKind> {
-    match path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-    {
-        Some("xlsx") => Ok(SummaryKind::Xlsx),
-        Some("csv") => Ok(SummaryKind::Csv),
-        _ => bail!(
-            "the summary must be an .xlsx or .csv file, got {}",
-            path.display()
-        ),
-    }
 }

@@ -119,3 +119,70 @@ fn a_validation_table_is_recognised_and_other_markdown_and_pngs_are_not() {
     assert_eq!(Format::of(Path::new("a.MD")), Some(Format::Markdown));
     assert_eq!(Format::of(Path::new("a.png")), Some(Format::Png));
 }
+
+#[test]
+fn our_batch_summaries_and_runs_files_are_recognised_and_lookalikes_are_not() {
+    use crate::dispersion::{RunsWriter, StudyHeader, Uncertainties};
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, bytes: &[u8]| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, bytes).unwrap();
+        p
+    };
+    let rows = vec![crate::batch::fly_file(
+        &dir.path().join("missing.xlsx"),
+        |_, _| Ok(()),
+    )];
+    let csv = write(
+        "sum.csv",
+        crate::batch::summary_csv(&rows).unwrap().as_bytes(),
+    );
+    let json = write("rows.json", &serde_json::to_vec_pretty(&rows).unwrap());
+    let header = StudyHeader {
+        title: "t".into(),
+        deck_hash: "0123456789abcdef".into(),
+        seed: 1,
+        runs: 0,
+        shard: 0,
+        shards: 1,
+        exact: false,
+        uncertainties: Uncertainties::default(),
+    };
+    let runs = write(
+        "r.runs.csv",
+        &RunsWriter::new(Vec::new(), &header)
+            .unwrap()
+            .finish()
+            .unwrap(),
+    );
+    assert!(is_skyaero_result(&csv, Format::Csv));
+    assert!(is_skyaero_result(&json, Format::Json));
+    assert!(is_skyaero_result(&runs, Format::Csv));
+
+    // A user's tables and lists that look a little like ours.
+    for (name, text) in [
+        ("apogee.csv", "run,apogee_ft\n1,17000\n"),
+        ("more.csv", "file,status,apogee_ft,notes\na,ok,1,\n"),
+        ("fake.csv", "# skyaero-dispersion not json\nrun\n"),
+        (
+            "comment.csv",
+            "# skyaero-dispersion {\"title\": \"t\"}\nrun\n",
+        ),
+    ] {
+        assert!(
+            !is_skyaero_result(&write(name, text.as_bytes()), Format::Csv),
+            "{name}"
+        );
+    }
+    for (name, text) in [
+        ("empty.json", "[]"),
+        ("list.json", "[{\"file\": \"a\", \"apogee_ft\": 1}]"),
+        ("numbers.json", "[1, 2]"),
+        ("report.json", "{\"study\": 1, \"runs\": 2}"),
+    ] {
+        assert!(
+            !is_skyaero_result(&write(name, text.as_bytes()), Format::Json),
+            "{name}"
+        );
+    }
+}
