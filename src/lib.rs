@@ -43,11 +43,11 @@ pub use report::{
 };
 pub use sim::checks::{after_flight, before_flight, fit_powered_phase};
 pub use sim::{
-    fly_winds, launcher_settings, range_at, run, with_component, AnglesError, AnglesIteration,
-    AnglesRequest, AnglesSolution, CoriolisApplied, CoriolisCorrections, CriticalEvent, Derived,
-    Event, EventPoint, FastSteps, Flight, GroundPoint, ImpactPoint, LauncherAngles,
-    LauncherAnglesInput, OnlineCoriolis, PhaseSummary, Prepared, Quantity, ResolvedWind, RunError,
-    SolutionRow, StageDerived, WindFlights, SOLUTION_COLUMNS,
+    flights_per_impact, fly_winds, fly_winds_fast, launcher_settings, range_at, run,
+    with_component, AnglesError, AnglesIteration, AnglesRequest, AnglesSolution, CoriolisApplied,
+    CoriolisCorrections, CriticalEvent, Derived, Event, EventPoint, FastSteps, Flight, GroundPoint,
+    ImpactPoint, LauncherAngles, LauncherAnglesInput, OnlineCoriolis, PhaseSummary, Prepared,
+    Quantity, ResolvedWind, RunError, SolutionRow, StageDerived, WindFlights, SOLUTION_COLUMNS,
 };
 pub use workbook::read::{read_deck_file as read_deck, ReadError, ReadResult};
 pub use workbook::template::write_template;

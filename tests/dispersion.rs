@@ -60,10 +60,19 @@ fn windy_manual() -> skyaero::Deck {
     deck
 }
 
+/// The windy manual rocket flying both wind components (three runs per impact).
+fn both_winds_manual() -> skyaero::Deck {
+    let mut deck = windy_manual();
+    deck.wind.component = skyaero::deck::WindComponent::Both;
+    deck
+}
+
 #[test]
 fn with_every_sigma_zero_every_run_is_the_nominal_flight() {
-    for deck in [windy_manual(), manual_single_stage()] {
-        let nominal = skyaero::run(&deck).unwrap();
+    for deck in [both_winds_manual(), windy_manual(), manual_single_stage()] {
+        // What `run` predicts for the deck's wind selector: the combined impact point.
+        let nominal = skyaero::fly_winds(&deck).unwrap();
+        let (apogee, impact) = (nominal.primary.apogee, nominal.impact);
         for exact in [true, false] {
             let study = Study {
                 nominal: deck.clone(),
@@ -76,31 +85,121 @@ fn with_every_sigma_zero_every_run_is_the_nominal_flight() {
                 .fly_range(0..8, |r| -> Result<(), ()> {
                     let o = r.outcome.unwrap();
                     assert!(r.deltas.iter().all(|&d| d == 0.0));
-                    assert_eq!(o.crossrange_ft, 0.0);
+                    let what = format!("{:?} exact={exact}", deck.wind.component);
                     if exact {
                         // `--exact` flies `run` itself: bit for bit.
-                        assert_eq!(o.apogee_ft.to_bits(), nominal.apogee.altitude_ft.to_bits());
-                        assert_eq!(o.apogee_time_s.to_bits(), nominal.apogee.time_s.to_bits());
-                        assert_eq!(o.downrange_ft.to_bits(), nominal.impact.range_ft.to_bits());
-                        assert_eq!(o.impact_time_s.to_bits(), nominal.impact.time_s.to_bits());
+                        assert_eq!(
+                            o.apogee_ft.to_bits(),
+                            apogee.altitude_ft.to_bits(),
+                            "{what}"
+                        );
+                        assert_eq!(o.apogee_time_s.to_bits(), apogee.time_s.to_bits());
+                        assert_eq!(
+                            o.downrange_ft.to_bits(),
+                            impact.point.downrange_ft.to_bits(),
+                            "{what}"
+                        );
+                        assert_eq!(o.crossrange_ft, impact.point.crossrange_ft, "{what}");
+                        assert_eq!(o.impact_time_s.to_bits(), impact.predicted_time_s.to_bits());
                     } else {
                         // The fast path: 1e-6 relative on apogee, 1 ft on impact (src/sim/fast.rs).
-                        let a = nominal.apogee.altitude_ft;
-                        assert!(((o.apogee_ft - a) / a).abs() < 1e-6);
-                        assert!((o.downrange_ft - nominal.impact.range_ft).abs() < 1.0);
-                        assert!((o.impact_time_s - nominal.impact.time_s).abs() < 0.05);
+                        let a = apogee.altitude_ft;
+                        assert!(((o.apogee_ft - a) / a).abs() < 1e-6, "{what}");
+                        let d = o.downrange_ft - impact.point.downrange_ft;
+                        let c = o.crossrange_ft - impact.point.crossrange_ft;
+                        assert!(d.abs() < 1.0 && c.abs() < 1.0, "{what}: {d} {c}");
+                        assert!((o.impact_time_s - impact.predicted_time_s).abs() < 0.05);
                     }
                     Ok(())
                 })
                 .unwrap();
         }
+        assert_eq!(
+            Study {
+                nominal: deck.clone(),
+                uncertainties: all_uncertainties(),
+                seed: 1,
+                runs: 1,
+                exact: false
+            }
+            .flights_per_run(),
+            skyaero::flights_per_impact(deck.wind.component)
+        );
     }
 }
 
-/// Standard deviations of (downrange, crossrange, apogee) over `runs` runs.
+#[test]
+fn a_study_with_every_sigma_zero_predicts_the_impact_of_run_wind_both() {
+    let dir = tempfile::tempdir().unwrap();
+    let zero = dir.path().join("zero.toml");
+    std::fs::write(
+        &zero,
+        toml::to_string(&all_uncertainties().scaled(0.0)).unwrap(),
+    )
+    .unwrap();
+    // The manual rocket under a measured wind that blows it 4,000 ft sideways.
+    let deck = concat!(env!("CARGO_MANIFEST_DIR"), "/samples/manual-wind.xlsx");
+    let run = skyaero(&[
+        "run",
+        deck,
+        "--wind",
+        "both",
+        "-o",
+        dir.path().join("run.xlsx").to_str().unwrap(),
+        "--json",
+        "-",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let run: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    let study = skyaero(&[
+        "dispersion",
+        deck,
+        "--uncertainties",
+        zero.to_str().unwrap(),
+        "--runs",
+        "4",
+        "--wind",
+        "both",
+        "-o",
+        dir.path().join("d.xlsx").to_str().unwrap(),
+        "--json",
+        "-",
+    ]);
+    assert!(
+        study.status.success(),
+        "{}",
+        String::from_utf8_lossy(&study.stderr)
+    );
+    let stderr = String::from_utf8_lossy(&study.stderr);
+    assert!(stderr.contains("flights/s (3 per run"), "{stderr}");
+    let study: serde_json::Value = serde_json::from_slice(&study.stdout).unwrap();
+    assert_eq!(study["study"]["wind"], "both");
+    let f = |v: &serde_json::Value| v.as_f64().unwrap();
+    let (d, c) = (
+        f(&run["impact"]["downrange_ft"]),
+        f(&run["impact"]["crossrange_ft"]),
+    );
+    assert!(c.abs() > 1000.0, "the cross wind moves the impact: {c}");
+    // The fast path's bound: 1 ft on impact.
+    assert!((f(&study["mean_impact"]["downrange_ft"]) - d).abs() < 1.0);
+    assert!((f(&study["mean_impact"]["crossrange_ft"]) - c).abs() < 1.0);
+    assert!((f(&study["farthest_impact"]["distance_ft"]) - d.hypot(c)).abs() < 1.0);
+}
+
+/// Standard deviations of (downrange, crossrange, apogee) over `runs` runs of the in-plane
+/// windy deck.
 fn spread(uncertainties: Uncertainties, runs: u64) -> (f64, f64, f64) {
+    spread_of(windy_manual(), uncertainties, runs)
+}
+
+/// Standard deviations of (downrange, crossrange, apogee) over `runs` runs of `deck`.
+fn spread_of(deck: skyaero::Deck, uncertainties: Uncertainties, runs: u64) -> (f64, f64, f64) {
     let study = Study {
-        nominal: windy_manual(),
+        nominal: deck,
         uncertainties,
         seed: 5,
         runs,
@@ -148,6 +247,14 @@ fn the_spread_scales_linearly_with_a_small_sigma() {
         (ca / (r * 0.1f64.to_radians()) - 1.0).abs() < 0.25,
         "{ca} vs {r}"
     );
+    // Wind direction with both components flown: turning the (mostly northerly, downrange)
+    // wind gives it a cross component, which moves the impact sideways linearly in δ.
+    let (_, wa, _) = spread_of(both_winds_manual(), one(Parameter::WindDirection, 1.0), 40);
+    let (_, wb, _) = spread_of(both_winds_manual(), one(Parameter::WindDirection, 2.0), 40);
+    assert!((wb / wa - 2.0).abs() < 0.02, "crossrange {wa} → {wb}");
+    // The in-plane run alone sees none of that sideways drift.
+    let (_, wi, _) = spread(one(Parameter::WindDirection, 1.0), 40);
+    assert!(wa > 3.0 * wi, "both {wa} vs in-plane {wi}");
 }
 
 /// The statistics of a `--json` file without the output paths.

@@ -7,7 +7,7 @@ use skyaero::dispersion::{
     order_statistics, percentile_ranks, read_dispersion_table, shard_range, Accumulator, RunRecord,
     RunsReader, RunsWriter, Statistics, Study, StudyHeader, Uncertainties, PERCENTILES,
 };
-use skyaero::workbook::atomic::{save_workbook_streaming, write_atomically, write_atomically_with};
+use skyaero::workbook::atomic::{write_atomically, write_atomically_with};
 use skyaero::workbook::dispersion::DispersionWorkbook;
 use skyaero::workbook::read::read_deck_file;
 use std::fs::File;
@@ -66,6 +66,11 @@ struct StudyArgs {
     /// it to 1e-6 relative on apogee and 1 ft on impact.
     #[arg(long)]
     exact: bool,
+    /// Which wind runs each run flies [default: the workbook's wind selector]: both (in-plane
+    /// and cross-plane runs and a no-wind reference, combined into one impact point as `run`
+    /// does), in-plane, cross or none.
+    #[arg(long, value_name = "WIND")]
+    wind: Option<super::run::WindArg>,
 }
 
 #[derive(Debug, clap::Args)]
@@ -98,6 +103,7 @@ struct StudyInfo<'a> {
     runs: u64,
     shard: u64,
     shards: u64,
+    wind: skyaero::deck::WindComponent,
 }
 
 /// Run the subcommand.
@@ -163,9 +169,12 @@ fn study(a: StudyArgs) -> Result<()> {
         input.with_file_name(name)
     });
     check_xlsx(&output)?;
-    let deck = read_deck_file(&input)
+    let mut deck = read_deck_file(&input)
         .with_context(|| format!("cannot read {}", input.display()))?
         .deck;
+    if let Some(w) = a.wind {
+        deck.wind.component = w.into();
+    }
     let uncertainties = match &a.uncertainties {
         Some(path) => {
             let text = std::fs::read_to_string(path)
@@ -183,7 +192,7 @@ fn study(a: StudyArgs) -> Result<()> {
     };
     uncertainties.check(deck.stages.len())?;
     // The nominal flight must fly: a study of a deck that cannot is all failures.
-    skyaero::run(&deck)
+    skyaero::fly_winds(&deck)
         .with_context(|| format!("the nominal deck {} does not fly", input.display()))?;
     let header = StudyHeader {
         title: deck.title.clone(),
@@ -193,6 +202,7 @@ fn study(a: StudyArgs) -> Result<()> {
         shard,
         shards,
         exact: a.exact,
+        wind: deck.wind.component,
         uncertainties: uncertainties.clone(),
     };
     let study = Study {
@@ -216,6 +226,7 @@ fn study(a: StudyArgs) -> Result<()> {
     progress.finish_and_clear();
     finish(
         &header,
+        Some(study.flights_per_run()),
         &stats,
         &output,
         a.json.as_deref(),
@@ -224,8 +235,9 @@ fn study(a: StudyArgs) -> Result<()> {
     )
 }
 
-/// Stream the records `fly` produces into the runs CSV, the workbook and the statistics, then
-/// find the apogee percentiles from the runs file and save the workbook.
+/// Stream the records `fly` produces into the runs CSV and the statistics, then find the apogee
+/// percentiles from the runs file and save the workbook with its Runs sheet streamed from the
+/// runs file: nothing per run is held in memory.
 fn write_outputs(
     output: &Path,
     inputs: &[&Path],
@@ -234,7 +246,7 @@ fn write_outputs(
 ) -> Result<Statistics> {
     let csv_path = runs_path(output);
     let mut acc = Accumulator::default();
-    let mut book = DispersionWorkbook::new(header)?;
+    let book = DispersionWorkbook::new(header)?;
     let mut stats = None;
     write_atomically_with(&csv_path, inputs, |temp| {
         let file =
@@ -242,7 +254,6 @@ fn write_outputs(
         let mut runs = RunsWriter::new(BufWriter::new(file), header)?;
         fly(&mut |r: RunRecord| {
             runs.push(&r)?;
-            book.push(&r)?;
             acc.push(r.run, &r.outcome);
             Ok(())
         })?;
@@ -259,20 +270,23 @@ fn write_outputs(
         Ok::<(), anyhow::Error>(())
     })?;
     let stats = stats.context("no statistics")?;
-    let mut wb = book.finish(&stats)?;
-    save_workbook_streaming(&mut wb, output, inputs)?;
+    book.save(&stats, open_runs(&csv_path)?, output, inputs)
+        .with_context(|| format!("cannot write {}", output.display()))?;
     Ok(stats)
 }
 
-/// The apogee order statistics of a runs file (exact; a few passes over the file).
+/// The runs file at `path`, read back.
+fn open_runs(path: &Path) -> Result<RunsReader<BufReader<File>>> {
+    let file = File::open(path).with_context(|| format!("cannot reopen {}", path.display()))?;
+    RunsReader::new(BufReader::new(file), &path.display().to_string()).map_err(anyhow::Error::msg)
+}
+
+/// The apogee order statistics of a runs file: exact, in fixed memory, by four passes over the
+/// file (see `order_statistics`).
 fn apogees(path: &Path, ranks: &[u64]) -> Result<Vec<f64>> {
     order_statistics(
         |f: &mut dyn FnMut(f64)| -> Result<()> {
-            let file =
-                File::open(path).with_context(|| format!("cannot reopen {}", path.display()))?;
-            for r in RunsReader::new(BufReader::new(file), &path.display().to_string())
-                .map_err(anyhow::Error::msg)?
-            {
+            for r in open_runs(path)? {
                 if let Ok(o) = r.map_err(anyhow::Error::msg)?.outcome {
                     f(o.apogee_ft);
                 }
@@ -283,8 +297,11 @@ fn apogees(path: &Path, ranks: &[u64]) -> Result<Vec<f64>> {
     )
 }
 
+/// Write the JSON and print the summary; `flights_per_run` is given when the runs were flown
+/// (not merged), for the flights/s figure.
 fn finish(
     header: &StudyHeader,
+    flights_per_run: Option<u64>,
     stats: &Statistics,
     output: &Path,
     json: Option<&Path>,
@@ -300,6 +317,7 @@ fn finish(
                 runs: header.runs,
                 shard: header.shard,
                 shards: header.shards,
+                wind: header.wind,
             },
             statistics: stats,
             workbook: output.display().to_string(),
@@ -319,20 +337,24 @@ fn finish(
     };
     let secs = started.elapsed().as_secs_f64();
     let s = stats;
+    let rate = s.runs.total as f64 / secs;
+    let flights = flights_per_run.map_or(String::new(), |k| {
+        format!(
+            ", {:.0} flights/s ({k} per run: {} wind)",
+            rate * k as f64,
+            super::run::wind_name(header.wind)
+        )
+    });
     writeln!(
         out,
-        "{}: {} runs ({} flew, {} failed) in {:.2} s, {:.0} runs/s",
-        header.title,
-        s.runs.total,
-        s.runs.ok,
-        s.runs.failed,
-        secs,
-        s.runs.total as f64 / secs
+        "{}: {} runs ({} flew, {} failed) in {:.2} s, {rate:.0} runs/s{flights}",
+        header.title, s.runs.total, s.runs.ok, s.runs.failed, secs,
     )?;
     writeln!(
         out,
-        "  mean impact {:.1} ft downrange, {:.1} ft crossrange",
-        s.mean_impact.downrange_ft, s.mean_impact.crossrange_ft
+        "  mean impact {} ft downrange, {} ft crossrange",
+        tenths(s.mean_impact.downrange_ft),
+        tenths(s.mean_impact.crossrange_ft)
     )?;
     for e in &s.ellipses {
         writeln!(
@@ -364,6 +386,16 @@ fn finish(
         runs_path(output).display()
     )?;
     Ok(())
+}
+
+/// `v` to 0.1, with a value that rounds to zero shown as 0.0, never -0.0.
+fn tenths(v: f64) -> String {
+    let s = format!("{v:.1}");
+    if s == "-0.0" {
+        "0.0".into()
+    } else {
+        s
+    }
 }
 
 fn merge(m: MergeArgs) -> Result<()> {
@@ -453,6 +485,7 @@ fn merge(m: MergeArgs) -> Result<()> {
     })?;
     finish(
         &header,
+        None,
         &stats,
         &m.output,
         m.json.as_deref(),

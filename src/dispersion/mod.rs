@@ -10,7 +10,7 @@ mod stats;
 mod uncertainty;
 
 pub use runs_file::{RunsReader, RunsWriter, StudyHeader};
-pub use sample::{apply, azimuth_error_deg, draw};
+pub use sample::{apply, draw};
 pub use sheet::read_dispersion_table;
 pub use stats::{
     order_statistics, percentile_ranks, Accumulator, ApogeePercentiles, Covariance, Ellipse,
@@ -20,7 +20,7 @@ pub use uncertainty::{
     ChuteId, Distribution, Parameter, Uncertainties, Uncertainty, UncertaintyError,
 };
 
-use crate::{Deck, Flight};
+use crate::{Deck, WindFlights};
 use rayon::prelude::*;
 use std::ops::Range;
 
@@ -58,42 +58,39 @@ pub struct RunRecord {
     pub outcome: Result<RunOutcome, String>,
 }
 
-/// The impact of one flight in the launcher frame: the single-plane run's range measured from
-/// the launch point, turned by the run's azimuth error. This is the one place a flight becomes
-/// an impact point; when the engine flies both wind components (issue 8) this is where its
-/// two-component impact point comes in.
-pub fn impact_point(deck: &Deck, flight: &Flight, azimuth_error_deg: f64) -> ImpactPoint {
-    let r = flight.impact.range_ft - deck.initial.range_ft;
-    let (s, c) = azimuth_error_deg.to_radians().sin_cos();
+/// The impact of one run in the nominal launcher frame: the combined impact point of the runs
+/// its wind selector asks for (Coriolis applied, `sim::wind_runs`), which is in the frame of the
+/// run's own azimuth, turned by that azimuth's error from the nominal. With no azimuth error the
+/// point is the runs' own, bit for bit.
+pub fn impact_point(nominal: &Deck, winds: &WindFlights) -> ImpactPoint {
+    let p = winds.impact.point;
+    let error_deg = winds.impact.azimuth_deg - nominal.initial.azimuth_deg;
+    let (s, c) = error_deg.to_radians().sin_cos();
     ImpactPoint {
-        downrange_ft: r * c,
-        crossrange_ft: r * s,
+        downrange_ft: p.downrange_ft * c - p.crossrange_ft * s,
+        crossrange_ft: p.downrange_ft * s + p.crossrange_ft * c,
     }
 }
 
 impl Study {
-    /// Fly run `index` (a pure function of the study and the index).
+    /// Fly run `index` (a pure function of the study and the index): every run the deck's wind
+    /// selector asks for, combined into one impact point as `run` combines them.
     pub fn fly(&self, index: u64) -> RunRecord {
         let deltas = draw(&self.uncertainties, self.seed, index);
         let outcome = apply(&self.nominal, &self.uncertainties, &deltas).and_then(|deck| {
-            let prepared = crate::Prepared::new(deck).map_err(|e| e.to_string())?;
-            let flight = if self.exact {
-                prepared.fly()
+            let winds = if self.exact {
+                crate::fly_winds(&deck)
             } else {
-                prepared.fly_fast()
+                crate::fly_winds_fast(&deck)
             }
             .map_err(|e| e.to_string())?;
-            let impact = impact_point(
-                &self.nominal,
-                &flight,
-                azimuth_error_deg(&self.uncertainties, &deltas),
-            );
+            let impact = impact_point(&self.nominal, &winds);
             Ok(RunOutcome {
-                apogee_ft: flight.apogee.altitude_ft,
-                apogee_time_s: flight.apogee.time_s,
+                apogee_ft: winds.primary.apogee.altitude_ft,
+                apogee_time_s: winds.primary.apogee.time_s,
                 downrange_ft: impact.downrange_ft,
                 crossrange_ft: impact.crossrange_ft,
-                impact_time_s: flight.impact.time_s,
+                impact_time_s: winds.impact.predicted_time_s,
             })
         });
         RunRecord {
@@ -101,6 +98,11 @@ impl Study {
             deltas,
             outcome,
         }
+    }
+
+    /// Flights per run: the runs the nominal deck's wind selector asks for.
+    pub fn flights_per_run(&self) -> u64 {
+        crate::flights_per_impact(self.nominal.wind.component)
     }
 
     /// Fly the runs of `range` on the current rayon pool, handing each record to `sink` in index

@@ -7,6 +7,7 @@
 use super::stats::RunOutcome;
 use super::uncertainty::Uncertainties;
 use super::RunRecord;
+use crate::deck::WindComponent;
 use serde::{Deserialize, Serialize};
 use std::io::{BufRead, BufReader, Read, Write};
 
@@ -42,6 +43,9 @@ pub struct StudyHeader {
     /// Flown with `run` itself rather than the fast path.
     #[serde(default)]
     pub exact: bool,
+    /// The wind runs each run flew (the deck's selector or `--wind`).
+    #[serde(default)]
+    pub wind: WindComponent,
     /// The uncertainty model.
     pub uncertainties: Uncertainties,
 }
@@ -54,6 +58,7 @@ impl StudyHeader {
             && self.runs == other.runs
             && self.shards == other.shards
             && self.exact == other.exact
+            && self.wind == other.wind
             && self.uncertainties == other.uncertainties
     }
 }
@@ -230,6 +235,7 @@ mod tests {
             shard: 0,
             shards: 1,
             exact: false,
+            wind: WindComponent::Both,
             uncertainties: Uncertainties {
                 uncertainty: vec![Uncertainty {
                     parameter: Parameter::Azimuth,

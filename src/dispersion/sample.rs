@@ -43,17 +43,6 @@ pub fn apply(nominal: &Deck, model: &Uncertainties, deltas: &[f64]) -> Result<De
     Ok(deck)
 }
 
-/// The azimuth error of a run, deg (it turns the impact point about the launcher).
-pub fn azimuth_error_deg(model: &Uncertainties, deltas: &[f64]) -> f64 {
-    model
-        .uncertainty
-        .iter()
-        .zip(deltas)
-        .filter(|(u, _)| u.parameter == Parameter::Azimuth)
-        .map(|(_, d)| d)
-        .sum()
-}
-
 fn apply_one(deck: &mut Deck, u: &Uncertainty, d: f64) -> Result<(), String> {
     let stages: Vec<usize> = match u.stage {
         Some(n) => vec![n - 1],

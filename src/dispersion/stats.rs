@@ -110,9 +110,19 @@ impl Accumulator {
                 ok: self.ok,
                 failed: self.failed,
             },
+            // + 0.0 turns a negative zero (a mean of zeros and negative zeros) into 0.0, so
+            // no output shows "-0".
             mean_impact: ImpactPoint {
-                downrange_ft: if self.ok > 0 { self.mean[0] } else { f64::NAN },
-                crossrange_ft: if self.ok > 0 { self.mean[1] } else { f64::NAN },
+                downrange_ft: if self.ok > 0 {
+                    self.mean[0] + 0.0
+                } else {
+                    f64::NAN
+                },
+                crossrange_ft: if self.ok > 0 {
+                    self.mean[1] + 0.0
+                } else {
+                    f64::NAN
+                },
             },
             covariance_ft2: Covariance {
                 downrange_downrange: covariance[0],

@@ -19,6 +19,8 @@ use super::engine::RunError;
 use super::flight::Flight;
 use super::model::{Config, Model, State};
 use super::prepare::Prepared;
+use super::wind_runs::{fly_winds_with, WindFlights};
+use crate::deck::Deck;
 
 /// How the engine flies: everything (`run`) or the fast path.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -107,4 +109,11 @@ impl Prepared {
         model.atmosphere = model.atmosphere.clone().with_tabulated_troposphere();
         self.fly_in(&model, &FAST)
     }
+}
+
+/// [`super::wind_runs::fly_winds`] on the fast path: the runs the deck's wind selector asks for,
+/// each flown by [`Prepared::fly_fast`], combined exactly as `fly_winds` combines them. Each
+/// run is within the fast path's bounds of `run`'s (tested: the combined impact within 1 ft).
+pub fn fly_winds_fast(deck: &Deck) -> Result<WindFlights, RunError> {
+    fly_winds_with(deck, |d| Ok(Prepared::new(d.clone())?.fly_fast()?))
 }

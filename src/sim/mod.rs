@@ -23,12 +23,13 @@ pub use crate::physics::wind::ResolvedWind;
 pub use angles::{launcher_settings, AnglesError, AnglesIteration, AnglesRequest, AnglesSolution};
 pub use engine::{run, RunError};
 pub use event::Event;
-pub use fast::FastSteps;
+pub use fast::{fly_winds_fast, FastSteps};
 pub use flight::{
     CriticalEvent, Derived, EventPoint, Flight, PhaseSummary, Quantity, SolutionRow, StageDerived,
     SOLUTION_COLUMNS,
 };
 pub use prepare::Prepared;
 pub use wind_runs::{
-    fly_winds, range_at, with_component, CoriolisApplied, GroundPoint, ImpactPoint, WindFlights,
+    flights_per_impact, fly_winds, range_at, with_component, CoriolisApplied, GroundPoint,
+    ImpactPoint, WindFlights,
 };

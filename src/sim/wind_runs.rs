@@ -112,10 +112,29 @@ pub fn with_component(deck: &Deck, component: WindComponent) -> Deck {
     d
 }
 
+/// How many flights the selector's impact point takes: the in-plane and cross-plane runs and
+/// the no-wind reference for `Both`, the cross-plane run and the reference for `CrossPlane`.
+pub fn flights_per_impact(mode: WindComponent) -> u64 {
+    match mode {
+        WindComponent::None | WindComponent::InPlane => 1,
+        WindComponent::CrossPlane => 2,
+        WindComponent::Both => 3,
+    }
+}
+
 /// Fly the runs the deck's wind selector asks for and combine them.
 pub fn fly_winds(deck: &Deck) -> Result<WindFlights, RunError> {
+    fly_winds_with(deck, run)
+}
+
+/// [`fly_winds`] with each run flown by `fly` (`run`, or the dispersion fast path
+/// [`super::fast::fly_winds_fast`]): the same runs, combined the same way.
+pub(crate) fn fly_winds_with(
+    deck: &Deck,
+    fly: impl Fn(&Deck) -> Result<Flight, RunError>,
+) -> Result<WindFlights, RunError> {
     let mode = deck.wind.component;
-    let fly = |c: WindComponent| run(&with_component(deck, c));
+    let fly = |c: WindComponent| fly(&with_component(deck, c));
     let (primary, cross, reference) = match mode {
         WindComponent::None => (fly(WindComponent::None)?, None, None),
         WindComponent::InPlane => (fly(WindComponent::InPlane)?, None, None),

@@ -73,21 +73,6 @@ pub fn save_workbook(wb: &mut Workbook, output: &Path, inputs: &[&Path]) -> Resu
     write_atomically(output, inputs, &bytes)
 }
 
-/// Save a workbook straight to a temporary file beside `output`, then rename it into place: for
-/// workbooks with constant-memory sheets, which are never assembled in memory as a whole.
-pub fn save_workbook_streaming(
-    wb: &mut Workbook,
-    output: &Path,
-    inputs: &[&Path],
-) -> Result<(), WriteError> {
-    write_atomically_with(output, inputs, |temp| {
-        wb.save(temp).map_err(|source| WriteError::Workbook {
-            path: output.to_path_buf(),
-            source,
-        })
-    })
-}
-
 /// Let `write` create and fill a temporary file beside `output` (its path is passed), then
 /// rename it over `output`; for outputs written as they are produced. Refuses to overwrite any
 /// of `inputs`; on error the temporary file is removed. `write`'s own error type is kept, so a

@@ -1,16 +1,24 @@
 //! The dispersion workbook: a `Dispersion` sheet with the study, the statistics, the
 //! uncertainties and a scatter chart of the impacts with the 1σ/2σ/3σ ellipses, and a `Runs`
-//! sheet with every run. `Runs` is a constant-memory sheet written as the runs arrive, so the
-//! workbook costs the same memory for any number of runs.
+//! sheet with every run. The workbook never holds the runs: `Runs` is saved with its header
+//! only and its rows are streamed from the runs file into the package
+//! ([`super::streamed_sheet`]), so the workbook costs the same memory for any number of runs.
 
+use super::atomic::write_atomically_with;
+use super::streamed_sheet::{splice_rows, RowWriter, SpliceError};
+use crate::deck::WindComponent;
 use crate::dispersion::{RunRecord, Statistics, StudyHeader};
 use rust_xlsxwriter::{
     Chart, ChartFormat, ChartLine, ChartMarker, ChartMarkerType, ChartSolidFill, ChartType, Format,
     Workbook, Worksheet, XlsxError,
 };
+use std::path::Path;
 
 /// Excel's last row: runs beyond it are only in the runs CSV.
 const MAX_SHEET_RUNS: u32 = 1_048_575;
+
+/// The `Runs` sheet's part in the package (the second worksheet).
+const RUNS_PART: &str = "xl/worksheets/sheet2.xml";
 
 /// Columns of the `Runs` sheet before the draws.
 const RUN_COLUMNS: [&str; 7] = [
@@ -23,6 +31,9 @@ const RUN_COLUMNS: [&str; 7] = [
     "impact_time_s",
 ];
 
+/// The outcome columns (apogee to impact time), shown to 0.001.
+const OUTCOME_COLUMNS: std::ops::RangeInclusive<u16> = 2..=6;
+
 /// Points per ellipse outline.
 const OUTLINE_POINTS: usize = 72;
 
@@ -30,9 +41,7 @@ const OUTLINE_POINTS: usize = 72;
 pub struct DispersionWorkbook {
     wb: Workbook,
     header: StudyHeader,
-    rows: u32,
-    runs: u64,
-    number: Format,
+    columns: u16,
 }
 
 impl DispersionWorkbook {
@@ -40,83 +49,108 @@ impl DispersionWorkbook {
     pub fn new(header: &StudyHeader) -> Result<DispersionWorkbook, XlsxError> {
         let mut wb = Workbook::new();
         wb.add_worksheet().set_name("Dispersion")?;
-        let runs = wb.add_worksheet_with_constant_memory();
+        let runs = wb.add_worksheet();
         runs.set_name("Runs")?;
         let bold = Format::new().set_bold();
-        let columns = RUN_COLUMNS
+        let number = Format::new().set_num_format("0.000");
+        let columns: Vec<String> = RUN_COLUMNS
             .iter()
             .map(|s| s.to_string())
             .chain(header.uncertainties.uncertainty.iter().map(|u| u.column()))
-            .chain(["error".to_string()]);
-        for (c, h) in columns.enumerate() {
-            runs.write_string_with_format(0, c as u16, h, &bold)?;
-            runs.set_column_width(c as u16, 18)?;
+            .chain(["error".to_string()])
+            .collect();
+        for (c, h) in columns.iter().enumerate() {
+            let c = c as u16;
+            runs.write_string_with_format(0, c, h, &bold)?;
+            runs.set_column_width(c, 18)?;
+            if OUTCOME_COLUMNS.contains(&c) {
+                // The streamed cells take their format from here (see `streamed_sheet`).
+                runs.set_column_format(c, &number)?;
+            }
         }
         runs.set_freeze_panes(1, 0)?;
         Ok(DispersionWorkbook {
             wb,
             header: header.clone(),
-            rows: 0,
-            runs: 0,
-            number: Format::new().set_num_format("0.000"),
+            columns: columns.len() as u16,
         })
     }
 
-    /// One run's row (runs in index order).
-    pub fn push(&mut self, r: &RunRecord) -> Result<(), XlsxError> {
-        self.runs += 1;
-        if self.rows >= MAX_SHEET_RUNS {
-            return Ok(());
-        }
-        self.rows += 1;
-        let row = self.rows;
-        let n = &self.number;
-        let ws = self.wb.worksheet_from_index(1)?;
-        ws.write_number(row, 0, r.run as f64)?;
-        let draws = 7u16;
+    /// Fill in the statistics and the chart, and save the workbook atomically to `output`
+    /// (never over one of `inputs`) with the `Runs` rows streamed from `runs` (the runs file
+    /// read back, in index order; `stats.runs.total` of them).
+    pub fn save<I>(
+        mut self,
+        stats: &Statistics,
+        runs: I,
+        output: &Path,
+        inputs: &[&Path],
+    ) -> Result<(), SpliceError>
+    where
+        I: IntoIterator<Item = Result<RunRecord, String>>,
+    {
+        let total = stats.runs.total;
+        let rows = u32::try_from(total).unwrap_or(u32::MAX).min(MAX_SHEET_RUNS);
+        let header = self.header.clone();
+        let ws = self.wb.worksheet_from_index(0)?;
+        let outline_col = write_summary(ws, &header, stats, total, rows)?;
+        let chart = impact_chart(stats, rows, outline_col);
+        let ws = self.wb.worksheet_from_index(0)?;
+        ws.insert_chart(1, 5, &chart)?;
+        let package = self.wb.save_to_buffer()?;
+        let dimension = format!(
+            "A1:{}{}",
+            super::layout::column_name(self.columns - 1),
+            rows + 1
+        );
+        write_atomically_with(output, inputs, |temp| {
+            let written = splice_rows(&package, RUNS_PART, &dimension, temp, |w| {
+                write_runs(w, runs.into_iter().take(rows as usize))
+            })?;
+            if written != rows {
+                return Err(SpliceError::Rows(format!(
+                    "the runs file holds {written} runs where the statistics counted {rows}"
+                )));
+            }
+            Ok(())
+        })
+    }
+}
+
+/// One `Runs` row per run, from row 1 (under the header).
+fn write_runs(
+    w: &mut RowWriter,
+    runs: impl Iterator<Item = Result<RunRecord, String>>,
+) -> Result<(), String> {
+    let io = |e: std::io::Error| e.to_string();
+    for (i, r) in runs.enumerate() {
+        let r = r?;
+        w.row(1 + i as u32).map_err(io)?;
+        w.number(0, r.run as f64).map_err(io)?;
         match &r.outcome {
             Ok(o) => {
-                ws.write_string(row, 1, "ok")?;
-                for (k, v) in [
+                w.text(1, "ok").map_err(io)?;
+                for (c, v) in OUTCOME_COLUMNS.zip([
                     o.apogee_ft,
                     o.apogee_time_s,
                     o.downrange_ft,
                     o.crossrange_ft,
                     o.impact_time_s,
-                ]
-                .into_iter()
-                .enumerate()
-                {
-                    if v.is_finite() {
-                        ws.write_number_with_format(row, 2 + k as u16, v, n)?;
-                    }
+                ]) {
+                    w.number(c, v).map_err(io)?;
                 }
             }
-            Err(_) => {
-                ws.write_string(row, 1, "failed")?;
-            }
+            Err(_) => w.text(1, "failed").map_err(io)?,
         }
+        let draws = RUN_COLUMNS.len() as u16;
         for (j, d) in r.deltas.iter().enumerate() {
-            ws.write_number(row, draws + j as u16, *d)?;
+            w.number(draws + j as u16, *d).map_err(io)?;
         }
         if let Err(e) = &r.outcome {
-            ws.write_string(row, draws + r.deltas.len() as u16, e)?;
+            w.text(draws + r.deltas.len() as u16, e).map_err(io)?;
         }
-        Ok(())
     }
-
-    /// Fill in the statistics and the chart; the workbook is then ready to save.
-    pub fn finish(mut self, stats: &Statistics) -> Result<Workbook, XlsxError> {
-        let rows = self.rows;
-        let runs = self.runs;
-        let header = self.header.clone();
-        let ws = self.wb.worksheet_from_index(0)?;
-        let outline_col = write_summary(ws, &header, stats, runs, rows)?;
-        let chart = impact_chart(stats, rows, outline_col);
-        let ws = self.wb.worksheet_from_index(0)?;
-        ws.insert_chart(1, 5, &chart)?;
-        Ok(self.wb)
-    }
+    Ok(())
 }
 
 /// The statistics and uncertainties at A1, the ellipse outlines in columns from `R`; returns
@@ -136,7 +170,9 @@ fn write_summary(
     ws.set_column_width(2, 14)?;
     ws.set_column_width(3, 14)?;
     ws.write_string_with_format(0, 0, format!("Impact dispersion: {}", h.title), &title)?;
-    let mut r = 2u32;
+    ws.write_string(2, 0, "wind runs per run")?;
+    ws.write_string(2, 1, wind_runs(h.wind))?;
+    let mut r = 3u32;
     let mut line = |ws: &mut Worksheet, label: &str, v: f64| -> Result<(), XlsxError> {
         ws.write_string(r, 0, label)?;
         if v.is_finite() {
@@ -286,6 +322,16 @@ fn write_summary(
         }
     }
     Ok(c0)
+}
+
+/// What the wind selector flies, as the sheet says it.
+fn wind_runs(w: WindComponent) -> &'static str {
+    match w {
+        WindComponent::Both => "both: in-plane, cross-plane and no-wind, combined",
+        WindComponent::InPlane => "in-plane",
+        WindComponent::CrossPlane => "cross-plane and no-wind, combined",
+        WindComponent::None => "no wind",
+    }
 }
 
 /// Impacts as markers (crossrange across, downrange up, as seen from above looking down the
