@@ -146,6 +146,7 @@ fn our_batch_summaries_and_runs_files_are_recognised_and_lookalikes_are_not() {
         shard: 0,
         shards: 1,
         exact: false,
+        wind: crate::deck::WindComponent::InPlane,
         uncertainties: Uncertainties::default(),
     };
     let runs = write(
