@@ -2,8 +2,8 @@
 //! steps, whole flight. Target (issue 2): median under 2 ms.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use skyaero::deck::example::manual_single_stage;
-use skyaero::deck::EventMode;
+use skyaero::example::manual_single_stage;
+use skyaero::EventMode;
 
 fn flights(c: &mut Criterion) {
     let deck = manual_single_stage();

@@ -8,7 +8,7 @@ use std::path::Path;
 
 fn sample_flights(c: &mut Criterion) {
     let mut g = c.benchmark_group("flight");
-    for (name, deck) in skyaero::deck::example::samples() {
+    for (name, deck) in skyaero::example::samples() {
         g.bench_function(name, |b| {
             b.iter(|| skyaero::run(std::hint::black_box(&deck)).expect("samples fly"))
         });

@@ -26,17 +26,23 @@
 pub mod batch;
 pub mod compare;
 pub mod convert;
-pub mod deck;
+mod deck;
 pub mod dispersion;
 mod label;
 pub mod outputs;
-pub mod physics;
+mod physics;
 mod report;
 mod sim;
 pub mod validation;
 pub mod workbook;
 
-pub use deck::{Deck, DeckError};
+pub use deck::example;
+pub use deck::{
+    AtmosphereModel, Chute, Deck, DeckError, DeployTrigger, DragPoint, EventMode,
+    InitialConditions, Issue, Options, Parachutes, PhaseId, PhaseKind, PhaseSetting, Site, Stage,
+    StepKind, ThrustPoint, TimeSteps, Wind, WindComponent, WindPoint, PHASE_COUNT, PHASE_NAMES,
+};
+pub use physics::boundary_layer::PowerLawProfile;
 pub use report::{
     angles_json, angles_summary, events_csv, solution_csv, summary, summary_json, winds_summary,
     winds_summary_json, AnglesSummary, ImpactSummary, Summary, SweepPoint,

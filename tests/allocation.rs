@@ -2,7 +2,7 @@
 //! flying a prepared run does not grow with the number of integration steps (only amortised row
 //! storage grows).
 
-use skyaero::deck::example::manual_single_stage;
+use skyaero::example::manual_single_stage;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 

@@ -14,10 +14,10 @@ fn a_batch_of_100_with_3_broken_reports_them_and_fails() {
     // Three ways to be broken: not a workbook, a deck that fails validation, one that never
     // leaves the launcher (weight far above thrust).
     std::fs::write(d.join("broken-zip.xlsx"), b"this is not a zip file").unwrap();
-    let mut deck = skyaero::deck::example::manual_single_stage();
+    let mut deck = skyaero::example::manual_single_stage();
     deck.initial.yaw_wavelength_ft = -1.0;
     std::fs::write(d.join("broken-invalid.json"), deck.to_json()).unwrap();
-    let mut heavy = skyaero::deck::example::manual_single_stage();
+    let mut heavy = skyaero::example::manual_single_stage();
     heavy.stages[0].structure_weight_lb = 5_000.0;
     std::fs::write(d.join("broken-heavy.json"), heavy.to_json()).unwrap();
 

@@ -2,10 +2,10 @@
 //! cells involved and what to change. Each case is one a new user met.
 
 use calamine::{open_workbook, Data, Reader, Xlsx};
-use skyaero::deck::example::{manual_single_stage, rockoon};
-use skyaero::deck::{DeployTrigger, ThrustPoint, WindComponent, WindPoint};
+use skyaero::example::{manual_single_stage, rockoon};
 use skyaero::workbook::read::read_deck_file;
 use skyaero::{after_flight, before_flight};
+use skyaero::{DeployTrigger, ThrustPoint, WindComponent, WindPoint};
 use std::path::Path;
 
 mod common;
@@ -329,7 +329,7 @@ fn a_descent_under_a_chute_faster_than_the_ascent_is_warned_about() {
 
 #[test]
 fn findings_name_cells_and_the_samples_raise_none_but_the_known_motor_weight() {
-    for (stem, deck) in skyaero::deck::example::samples() {
+    for (stem, deck) in skyaero::example::samples() {
         let path = format!("samples/{stem}.xlsx");
         let read = read_deck_file(Path::new(&path)).unwrap().deck;
         let f = skyaero::run(&read).unwrap();

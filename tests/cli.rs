@@ -92,7 +92,7 @@ fn the_output_input_sheet_runs_again_to_the_same_events() {
 fn json_to_stdout_and_the_default_output_beside_the_input() {
     let dir = tmp();
     let input = dir.path().join("rocket.json");
-    let deck = skyaero::deck::example::manual_single_stage();
+    let deck = skyaero::example::manual_single_stage();
     std::fs::write(&input, deck.to_json()).unwrap();
     let o = skyaero(&["run", path_str(&input), "--json", "-"]);
     assert!(o.status.success(), "{}", text(&o));
@@ -130,7 +130,7 @@ fn bad_inputs_fail_clearly_without_panicking() {
     assert!(!o.status.success());
     assert!(!text(&o).contains("panicked"), "{}", text(&o));
     let bad = dir.path().join("bad.json");
-    let mut deck = skyaero::deck::example::manual_single_stage();
+    let mut deck = skyaero::example::manual_single_stage();
     deck.initial.quadrant_elevation_deg = 120.0;
     std::fs::write(&bad, deck.to_json()).unwrap();
     let o = skyaero(&["run", path_str(&bad)]);
@@ -151,7 +151,7 @@ fn inspect_lists_inputs_with_cells_and_prints_a_runnable_deck() {
     let o = skyaero(&["inspect", "samples/manual-single-stage.xlsx", "--deck"]);
     assert!(o.status.success());
     let deck = skyaero::Deck::from_json(&String::from_utf8_lossy(&o.stdout)).unwrap();
-    let mut expected = skyaero::deck::example::manual_single_stage();
+    let mut expected = skyaero::example::manual_single_stage();
     expected.origins = deck.origins.clone();
     expected.cached = deck.cached.clone();
     assert_eq!(deck, expected);
@@ -187,7 +187,7 @@ fn convert_thrust_prints_the_table_and_fills_a_stage() {
     assert_eq!(read.deck.stages[0].thrust, k[0].points);
     // The motor name and the powered phase follow the new motor (its burn ends at its last
     // point, 2.5 s); everything else is preserved.
-    let mut expected = skyaero::deck::example::manual_single_stage();
+    let mut expected = skyaero::example::manual_single_stage();
     expected.stages[0].thrust = k[0].points.clone();
     expected.stages[0].motor_name = k[0].motor_name.clone();
     expected.phases[3].duration_s = k[0].points.last().unwrap().time_s;

@@ -2,9 +2,9 @@
 //! sheet with its own title and header row and the critical-event values at the far right.
 
 use rust_xlsxwriter::Workbook;
-use skyaero::compare::workbook::compare_workbook;
-use skyaero::deck::example::manual_single_stage;
-use skyaero::deck::EventMode;
+use skyaero::compare::compare_workbook;
+use skyaero::example::manual_single_stage;
+use skyaero::EventMode;
 use std::path::Path;
 
 mod common;

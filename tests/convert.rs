@@ -2,7 +2,7 @@
 //! example's embedded M1939 table is exactly what the RASP file converts to.
 
 use skyaero::convert::{read_drag_file, read_thrust_file, DragOptions, ThrustUnits};
-use skyaero::deck::example::m1939_thrust;
+use skyaero::example::m1939_thrust;
 use std::path::Path;
 
 #[test]

@@ -186,7 +186,7 @@ fn our_own_template_tables_round_trip_with_from() {
         "Input!Q21:S48",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let want = skyaero::deck::example::m1939_thrust();
+    let want = skyaero::example::m1939_thrust();
     let got = rows(&o);
     assert_eq!(got.len(), want.len());
     for (g, w) in got.iter().zip(&want) {
@@ -200,7 +200,7 @@ fn our_own_template_tables_round_trip_with_from() {
         "Input!V21:Y41",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let want = skyaero::deck::example::calisto_drag();
+    let want = skyaero::example::calisto_drag();
     let got = rows(&o);
     assert_eq!(got.len(), want.len());
     for (g, w) in got.iter().zip(&want) {

@@ -128,7 +128,7 @@ fn the_command_prints_the_table_and_fills_a_workbook() {
         String::from_utf8_lossy(&out.stderr)
     );
     let deck = skyaero::workbook::read::read_deck_file(&wb).unwrap().deck;
-    assert_eq!(deck.wind.component, skyaero::deck::WindComponent::Both);
+    assert_eq!(deck.wind.component, skyaero::WindComponent::Both);
     // 12 mph = 17.6 ft/s at 10 m, from the west.
     let p = &deck.wind.profile;
     let at_ref = 17.6 * ((p[5].altitude_agl_ft * 0.3048) / 10.0).powf(1.0 / 7.0);

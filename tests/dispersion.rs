@@ -5,10 +5,10 @@
 mod common;
 use common::skyaero;
 
-use skyaero::deck::example::manual_single_stage;
 use skyaero::dispersion::{
     Accumulator, ChuteId, Distribution, Parameter, Study, Uncertainties, Uncertainty,
 };
+use skyaero::example::manual_single_stage;
 use std::path::Path;
 use std::process::Command;
 
@@ -49,9 +49,9 @@ fn all_uncertainties() -> Uncertainties {
 
 fn windy_manual() -> skyaero::Deck {
     let mut deck = manual_single_stage();
-    deck.wind.component = skyaero::deck::WindComponent::InPlane;
+    deck.wind.component = skyaero::WindComponent::InPlane;
     for (h, n) in [(0.0, 8.0), (2_000.0, 15.0), (20_000.0, 30.0)] {
-        deck.wind.profile.push(skyaero::deck::WindPoint {
+        deck.wind.profile.push(skyaero::WindPoint {
             altitude_agl_ft: h,
             north_fps: n,
             east_fps: 3.0,
@@ -63,7 +63,7 @@ fn windy_manual() -> skyaero::Deck {
 /// The windy manual rocket flying both wind components (three runs per impact).
 fn both_winds_manual() -> skyaero::Deck {
     let mut deck = windy_manual();
-    deck.wind.component = skyaero::deck::WindComponent::Both;
+    deck.wind.component = skyaero::WindComponent::Both;
     deck
 }
 

@@ -58,7 +58,7 @@ fn expect(o: &Output, code: i32, needles: &[&str]) {
 type Case = (&'static str, fn(&mut skyaero::Deck));
 
 fn deck_file(dir: &Path, name: &str, edit: impl FnOnce(&mut skyaero::Deck)) -> PathBuf {
-    let mut d = skyaero::deck::example::manual_single_stage();
+    let mut d = skyaero::example::manual_single_stage();
     edit(&mut d);
     let p = dir.join(format!("{name}.json"));
     std::fs::write(&p, d.to_json()).unwrap();
@@ -247,7 +247,7 @@ fn phases_that_cannot_follow_each_other() {
     // A launcher phase after an air launch's coast overlaps it: the launcher is on the ground.
     let dir = tempfile::tempdir().unwrap();
     let p = deck_file(dir.path(), "overlap", |d| {
-        *d = skyaero::deck::example::air_launch();
+        *d = skyaero::example::air_launch();
         d.phases[2].enabled = true;
     });
     expect(&run(&p), 2, &["phase 3", "set phase 3 FALSE"]);

@@ -3,8 +3,8 @@
 //! and 0.05 s (time); the events it keeps are the same ones, and it carries the on-line Coriolis
 //! perturbation (issue 8) to the same impact correction within 1 ft + 1 %.
 
-use skyaero::deck::example::samples;
-use skyaero::deck::{EventMode, WindComponent, WindPoint};
+use skyaero::example::samples;
+use skyaero::{EventMode, WindComponent, WindPoint};
 
 fn check(name: &str, deck: &skyaero::Deck) {
     let exact = skyaero::run(deck).unwrap();

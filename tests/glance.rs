@@ -3,7 +3,7 @@
 //! the altitude and velocity charts mark the critical events with labelled markers.
 
 use calamine::{open_workbook, Data, Reader, Xlsx};
-use skyaero::deck::example::{manual_single_stage, rockoon, rx450};
+use skyaero::example::{manual_single_stage, rockoon, rx450};
 use skyaero::{Deck, Flight};
 use std::io::Read;
 use std::path::{Path, PathBuf};

@@ -5,7 +5,7 @@
 //! cached result. Each reads to the manual's example deck and flies it.
 
 use serde_json::Value;
-use skyaero::deck::example::manual_single_stage;
+use skyaero::example::manual_single_stage;
 use skyaero::workbook::read::read_deck_file;
 use skyaero::Deck;
 use std::path::{Path, PathBuf};

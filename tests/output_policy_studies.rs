@@ -235,7 +235,7 @@ fn batch_folder() -> tempfile::TempDir {
         dir.path().join("a.xlsx"),
     )
     .unwrap();
-    let deck = skyaero::deck::example::manual_single_stage();
+    let deck = skyaero::example::manual_single_stage();
     std::fs::write(dir.path().join("b.json"), deck.to_json()).unwrap();
     dir
 }

@@ -1,10 +1,10 @@
 //! The prepared run: what a run decides before flight is decided once, flying it is repeatable
 //! and shareable, and every consumer (flight, Input sheet) shows the same prepared values.
 
-use skyaero::deck::example::{manual_single_stage, samples};
-use skyaero::deck::EventMode;
+use skyaero::example::{manual_single_stage, samples};
 use skyaero::workbook::read::read_deck_file;
 use skyaero::workbook::template::input_workbook;
+use skyaero::EventMode;
 use skyaero::Prepared;
 
 #[test]

@@ -3,7 +3,7 @@
 //! portrait on at most three pages; long texts are wrapped across their sheet. The pages
 //! themselves are looked at with `scripts/render.sh` (LibreOffice).
 
-use skyaero::deck::example::manual_single_stage;
+use skyaero::example::manual_single_stage;
 use skyaero::workbook::layout::layout;
 use std::io::Read;
 use std::path::Path;
@@ -156,7 +156,7 @@ fn the_launcher_angles_guidance_is_wrapped_across_the_sheet() {
     // Sheet 2: the guidance paragraph (row 2) was cut off at column A's edge.
     let xml = part(&path, "xl/worksheets/sheet2.xml");
     let widths = &layout().launcher_angles.widths;
-    let last = skyaero::compare::sheet::column_letters(widths.len() - 1);
+    let last = rust_xlsxwriter::utility::column_number_to_name(widths.len() as u16 - 1);
     assert!(
         xml.contains(&format!("<mergeCell ref=\"A2:{last}2\"/>")),
         "{xml}"

@@ -5,9 +5,9 @@
 //! (model §3: g(h) = g₀ (R/(R+h))²) to the integrator's tolerance.
 
 use proptest::prelude::*;
-use skyaero::deck::example::{air_launch, manual_single_stage, rockoon, rx450, two_stage_dart};
-use skyaero::deck::{EventMode, WindComponent, WindPoint};
+use skyaero::example::{air_launch, manual_single_stage, rockoon, rx450, two_stage_dart};
 use skyaero::{Deck, Flight, RunError};
+use skyaero::{EventMode, WindComponent, WindPoint};
 
 /// The knobs a user turns, in plausible ranges.
 #[derive(Debug, Clone)]

@@ -117,7 +117,7 @@ fn the_workbook_reader_never_panics_on_mutated_workbooks() {
 
 #[test]
 fn the_engine_never_panics_on_extreme_decks() {
-    let base = skyaero::deck::example::manual_single_stage();
+    let base = skyaero::example::manual_single_stage();
     let mut rng = Lcg(3);
     let extremes = [0.0, -1.0, 1e-9, 1e9, f64::NAN, f64::INFINITY, -1e300, 0.5];
     for case in 0..400 {

@@ -2,7 +2,7 @@
 //! (`SKYAERO_BLESS=1 cargo test --test samples` regenerates them), each reads back to its deck,
 //! and each flies.
 
-use skyaero::deck::example::samples;
+use skyaero::example::samples;
 use skyaero::workbook::read::read_deck_file;
 use skyaero::workbook::template::input_workbook;
 use std::path::PathBuf;

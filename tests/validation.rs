@@ -14,15 +14,15 @@ use skyaero::convert::{
     combine_power_on_off, parse_drag_csv, read_drag_file, read_thrust_file, DragCurve, DragOptions,
     ThrustCurve, ThrustUnits, KILOGRAMS_PER_LB, NEWTONS_PER_LBF,
 };
-use skyaero::deck::example::{phase_table, rx450};
-use skyaero::deck::{
-    Chute, Deck, DeployTrigger, InitialConditions, Options, Parachutes, Site, Stage, ThrustPoint,
-    TimeSteps, Wind,
-};
+use skyaero::example::{phase_table, rx450};
 use skyaero::validation::{
     add_case_sheet, mean_absolute_errors, validate, Case, CaseKind, LogPoint, METRES_PER_FOOT,
 };
 use skyaero::workbook::template::input_workbook;
+use skyaero::{
+    Chute, Deck, DeployTrigger, InitialConditions, Options, Parachutes, Site, Stage, ThrustPoint,
+    TimeSteps, Wind,
+};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -593,10 +593,7 @@ fn the_validation_set_meets_the_acceptance_bounds() {
     let deck = skyaero::workbook::read::read_deck_file(&rx.file)
         .unwrap()
         .deck;
-    assert_eq!(
-        deck.options.atmosphere,
-        skyaero::physics::atmosphere::AtmosphereModel::Extended
-    );
+    assert_eq!(deck.options.atmosphere, skyaero::AtmosphereModel::Extended);
     let pad_m = deck.initial.altitude_ft * METRES_PER_FOOT;
     assert!(rx
         .history

@@ -2,7 +2,7 @@
 //! totals that say which thrust they integrate; `inspect --json` values typed.
 
 use calamine::{open_workbook, Data, Reader, Xlsx};
-use skyaero::deck::example::two_stage_dart;
+use skyaero::example::two_stage_dart;
 
 mod common;
 use common::skyaero;
@@ -82,7 +82,7 @@ fn event_names_are_the_same_in_json_sheets_and_compare() {
     sheet_names.sort();
     assert_eq!(sheet_names, json_names);
     // compare of our output with itself: the same names.
-    let c = skyaero::compare::workbook::compare_workbook(&out, Some(&out), 1e-9).unwrap();
+    let c = skyaero::compare::compare_workbook(&out, Some(&out), 1e-9).unwrap();
     let mut compared: Vec<String> = c.events.iter().map(|e| e.event.clone()).collect();
     compared.sort();
     for name in [

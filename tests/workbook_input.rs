@@ -11,15 +11,15 @@
 use calamine::{open_workbook_auto, Data, Reader};
 use rust_xlsxwriter::Workbook;
 use serde_json::Value as Json;
-use skyaero::deck::example::{manual_single_stage, phase_table};
-use skyaero::deck::{
-    Deck, DeployTrigger, DragPoint, EventMode, Stage, ThrustPoint, TimeSteps, WindComponent,
-    WindPoint,
-};
-use skyaero::physics::atmosphere::AtmosphereModel;
+use skyaero::example::{manual_single_stage, phase_table};
 use skyaero::workbook::layout::{layout, CellRef};
 use skyaero::workbook::read::{read_deck_file, ReadError, ReadResult};
 use skyaero::workbook::template::{add_input_sheets, template_workbook, write_template};
+use skyaero::AtmosphereModel;
+use skyaero::{
+    Deck, DeployTrigger, DragPoint, EventMode, Stage, ThrustPoint, TimeSteps, WindComponent,
+    WindPoint,
+};
 use std::path::{Path, PathBuf};
 
 const TEMPLATE: &str = "templates/skyaero-template.xlsx";

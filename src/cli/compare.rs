@@ -1,6 +1,6 @@
 //! `skyaero compare`: exit 0 within tolerance, 1 outside, 2 on unreadable input (issue 4).
 
-use skyaero::compare::workbook::compare_workbook;
+use skyaero::compare::compare_workbook;
 use skyaero::outputs::{Format, Kind, OutputPlan};
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -341,7 +341,7 @@ fn plan_output(files: &[&Path], t: &Target) -> Result<Option<(usize, PathBuf, Fo
     Ok(Some((usize::from(stage), output.clone(), format)))
 }
 
-fn stage_mut(deck: &mut skyaero::Deck, n: usize) -> Result<&mut skyaero::deck::Stage> {
+fn stage_mut(deck: &mut skyaero::Deck, n: usize) -> Result<&mut skyaero::Stage> {
     let have = deck.stages.len();
     if n > have + 1 {
         bail!(

@@ -7,10 +7,10 @@ use skyaero::convert::{
     is_sounding, parse_sounding, parse_wind_csv, wind_table_csv, AltitudeDatum, AltitudeUnit,
     SpeedUnit, WindCsvOptions, WindTable,
 };
-use skyaero::deck::WindComponent;
 use skyaero::outputs::{Format, Kind, OutputPlan};
-use skyaero::physics::boundary_layer::PowerLawProfile;
 use skyaero::workbook::read::read_deck_file;
+use skyaero::PowerLawProfile;
+use skyaero::WindComponent;
 use std::io::Write;
 use std::path::PathBuf;
 

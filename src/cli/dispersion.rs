@@ -110,7 +110,7 @@ struct StudyInfo<'a> {
     runs: u64,
     shard: u64,
     shards: u64,
-    wind: skyaero::deck::WindComponent,
+    wind: skyaero::WindComponent,
 }
 
 /// Run the subcommand.

@@ -1,10 +1,10 @@
 //! `skyaero run`: read a deck, fly it, write the output workbook (and JSON / CSV on request).
 
 use anyhow::{Context, Result};
-use skyaero::deck::{EventMode, WindComponent};
 use skyaero::outputs::{Format, Kind, OutputPlan};
 use skyaero::workbook::atomic::write_atomically;
 use skyaero::workbook::read::read_deck_file;
+use skyaero::{EventMode, WindComponent};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 

@@ -32,7 +32,7 @@ pub fn run(args: Args) -> Result<()> {
         &args.output,
         format,
         &[],
-        &skyaero::deck::example::manual_single_stage(),
+        &skyaero::example::manual_single_stage(),
     )?;
     println!("wrote {}", args.output.display());
     Ok(())

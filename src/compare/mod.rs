@@ -3,14 +3,15 @@
 //! relative differences and where they occur, per event the differences in time, altitude and
 //! range, and the derived constants side by side.
 
-pub mod history;
+mod history;
 mod output;
-pub mod sheet;
-pub mod workbook;
+mod sheet;
+mod workbook;
 
-use history::{Column, EventValues, History};
+pub use history::{Column, EventValues, History, SheetCells};
 pub use output::{add_comparison_sheet, write_comparison};
 use serde::Serialize;
+pub use workbook::{compare_workbook, CompareError};
 
 /// The largest difference in one column.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -17,7 +17,7 @@ use std::collections::BTreeMap;
 /// A deck is plain data: vary a copy and prepare it again.
 ///
 /// ```
-/// let mut deck = skyaero::deck::example::manual_single_stage();
+/// let mut deck = skyaero::example::manual_single_stage();
 /// deck.initial.quadrant_elevation_deg = 80.0;
 /// let prepared = deck.prepare().expect("a valid deck");
 /// assert_eq!(prepared.deck().initial.quadrant_elevation_deg, 80.0);

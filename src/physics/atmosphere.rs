@@ -314,6 +314,7 @@ impl Atmosphere {
         self
     }
 
+    #[cfg(test)]
     /// True when the troposphere comes from the table ([`Atmosphere::with_tabulated_troposphere`]).
     pub fn is_tabulated(&self) -> bool {
         self.troposphere_table.is_some()
@@ -342,6 +343,7 @@ impl Atmosphere {
         }
     }
 
+    #[cfg(test)]
     /// The model this atmosphere evaluates.
     pub fn model(&self) -> AtmosphereModel {
         self.model

@@ -74,6 +74,7 @@ impl PowerTable {
         Some(out)
     }
 
+    #[cfg(test)]
     /// The node spacing.
     pub fn step(&self) -> f64 {
         self.step

@@ -118,8 +118,9 @@ pub fn lerp(x0: f64, y0: f64, x1: f64, y1: f64, x: f64) -> f64 {
     }
 }
 
-/// Index of the segment containing `x` for callers that need more than the value (the motor's
-/// impulse integral); `None` outside `[xs[0], xs[last]]` or for fewer than two points.
+#[cfg(test)]
+/// Index of the segment containing `x` by bisection, the reference [`segment_within_indexed`] is
+/// tested against; `None` outside `[xs[0], xs[last]]` or for fewer than two points.
 pub fn segment_within(xs: &[f64], x: f64) -> Option<usize> {
     let n = xs.len();
     if n < 2 || !(x >= xs[0] && x <= xs[n - 1]) {

@@ -293,7 +293,7 @@ pub struct EventPoint {
 ///
 /// ```
 /// use skyaero::Event;
-/// let deck = skyaero::deck::example::manual_single_stage();
+/// let deck = skyaero::example::manual_single_stage();
 /// let flight = deck.prepare().unwrap().fly().unwrap();
 /// let burnout = flight.find(Event::Burnout(1)).expect("the motor burns out");
 /// assert_eq!(burnout.event.name(), "burnout_1");

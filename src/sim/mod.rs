@@ -33,3 +33,6 @@ pub use wind_runs::{
     flights_per_impact, fly_winds, range_at, with_component, CoriolisApplied, GroundPoint,
     ImpactPoint, WindFlights,
 };
+
+#[cfg(test)]
+mod tests;

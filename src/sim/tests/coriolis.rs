@@ -10,14 +10,14 @@
 //! (atmosphere, gravity, motor, drag tables: each tested on its own); its equations of motion,
 //! rail, chute schedule, stepping and impact location are its own.
 
-use skyaero::deck::example::{manual_single_stage, phase_table};
-use skyaero::deck::Deck;
-use skyaero::physics::aero::{inflation_fraction, DragModel};
-use skyaero::physics::atmosphere::{Atmosphere, AtmosphereSite, STANDARD_GRAVITY_FPS2};
-use skyaero::physics::coriolis::{corrections, EARTH_ROTATION_RAD_PER_S};
-use skyaero::physics::gravity::Gravity;
-use skyaero::physics::inertia::simulation_launcher_length_ft;
-use skyaero::physics::propulsion::Motor;
+use crate::example::{manual_single_stage, phase_table};
+use crate::physics::aero::{inflation_fraction, DragModel};
+use crate::physics::atmosphere::{Atmosphere, AtmosphereSite, STANDARD_GRAVITY_FPS2};
+use crate::physics::coriolis::{corrections, EARTH_ROTATION_RAD_PER_S};
+use crate::physics::gravity::Gravity;
+use crate::physics::inertia::simulation_launcher_length_ft;
+use crate::physics::propulsion::Motor;
+use crate::Deck;
 
 type V3 = [f64; 3];
 
@@ -66,7 +66,7 @@ fn parabola_deflection(h: f64, r: f64, az_deg: f64, lat_deg: f64, g: f64) -> (f6
 fn off_line_corrections_match_an_integration_along_the_parabola() {
     let (h, r) = (25_000.0, 8_000.0);
     for lat in [30.0, 60.0] {
-        let g = skyaero::physics::gravity::sea_level_gravity_fps2(lat);
+        let g = crate::physics::gravity::sea_level_gravity_fps2(lat);
         for az in [0.0, 90.0, 270.0] {
             let c = corrections(h, r, az, lat, g);
             let (dn, de) = parabola_deflection(h, r, az, lat, g);
@@ -219,7 +219,7 @@ fn the_applied_correction_matches_a_3d_integration() {
             let (n1, e1) = fly_3d(&deck, true, chutes);
             let (n0, e0) = fly_3d(&deck, false, chutes);
             let (dn, de) = (n1 - n0, e1 - e0);
-            let f = skyaero::run(&deck).unwrap();
+            let f = crate::run(&deck).unwrap();
             let c = f.coriolis_online;
             eprintln!(
                 "az {az} chutes {chutes}: 3-D ΔN {dn:.2} ΔE {de:.2}; applied ΔN {:.2} ΔE {:.2}; parabola ΔN {:.2} ΔE {:.2}",

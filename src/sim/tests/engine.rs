@@ -1,11 +1,11 @@
 //! Engine acceptance tests: closed-form solutions, the model document's check values, mass
 //! bookkeeping, event timing in both modes, and bounded failure on impossible decks.
 
-use skyaero::deck::example::{manual_single_stage, phase_table};
-use skyaero::deck::{DragPoint, EventMode, Stage, ThrustPoint};
-use skyaero::physics::atmosphere::{Atmosphere, AtmosphereSite, STANDARD_GRAVITY_FPS2};
-use skyaero::physics::gravity::Gravity;
-use skyaero::{run, Deck, RunError};
+use crate::example::{manual_single_stage, phase_table};
+use crate::physics::atmosphere::{Atmosphere, AtmosphereSite, STANDARD_GRAVITY_FPS2};
+use crate::physics::gravity::Gravity;
+use crate::{run, Deck, RunError};
+use crate::{DragPoint, EventMode, Stage, ThrustPoint};
 
 /// A stage with no drag at any Mach.
 fn dragless_stage(structure_lb: f64, propellant_lb: f64, thrust: Vec<ThrustPoint>) -> Stage {
@@ -370,8 +370,8 @@ fn runs_are_deterministic_and_parallel_safe() {
 
 #[test]
 fn ascent_flies_the_finite_inertia_wind_and_descent_the_physical_wind() {
-    use skyaero::deck::{Wind, WindComponent, WindPoint};
-    use skyaero::physics::inertia::wind_factor;
+    use crate::physics::inertia::wind_factor;
+    use crate::{Wind, WindComponent, WindPoint};
     let mut d = manual_single_stage();
     d.wind = Wind {
         component: WindComponent::InPlane,
@@ -417,7 +417,7 @@ fn ascent_flies_the_finite_inertia_wind_and_descent_the_physical_wind() {
 
 #[test]
 fn every_event_has_a_solution_row() {
-    for (name, deck) in skyaero::deck::example::samples() {
+    for (name, deck) in crate::example::samples() {
         let f = run(&deck).unwrap();
         assert!(
             f.rows.windows(2).all(|w| w[0].talo_s <= w[1].talo_s),
@@ -504,7 +504,7 @@ fn three_stages_fly_all_thirteen_phases() {
 
 #[test]
 fn decks_round_trip_through_json_and_toml() {
-    for (name, deck) in skyaero::deck::example::samples() {
+    for (name, deck) in crate::example::samples() {
         let json = Deck::from_json(&deck.to_json()).unwrap();
         assert_eq!(json, deck, "{name} via JSON");
         let toml = Deck::from_toml(&deck.to_toml().unwrap()).unwrap();

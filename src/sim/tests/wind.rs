@@ -3,10 +3,10 @@
 //! drift, the combined impact point against direct checks, and `skyaero angles` closing on its
 //! targets.
 
-use skyaero::deck::example::{dart_off_north_with_wind, manual_single_stage, manual_with_wind};
-use skyaero::deck::{Deck, WindComponent, WindPoint};
-use skyaero::physics::wind::resolve;
-use skyaero::{fly_winds, launcher_settings, AnglesError, AnglesRequest};
+use crate::example::{dart_off_north_with_wind, manual_single_stage, manual_with_wind};
+use crate::physics::wind::resolve;
+use crate::{fly_winds, launcher_settings, AnglesError, AnglesRequest};
+use crate::{Deck, WindComponent, WindPoint};
 
 /// A steady wind of `north`, `east` ft/s at every altitude.
 fn steady(deck: &mut Deck, north: f64, east: f64, component: WindComponent) {
@@ -59,11 +59,11 @@ fn resolution_at_four_azimuths() {
 
 #[test]
 fn zero_wind_is_no_wind_exactly() {
-    let none = skyaero::run(&manual_single_stage()).unwrap();
+    let none = crate::run(&manual_single_stage()).unwrap();
     for component in [WindComponent::InPlane, WindComponent::CrossPlane] {
         let mut d = manual_single_stage();
         steady(&mut d, 0.0, 0.0, component);
-        let f = skyaero::run(&d).unwrap();
+        let f = crate::run(&d).unwrap();
         assert_eq!(f.rows, none.rows);
         assert_eq!(f.impact, none.impact);
     }
@@ -73,7 +73,7 @@ fn zero_wind_is_no_wind_exactly() {
 fn the_wind_factor_is_one_on_descent() {
     let mut d = manual_single_stage();
     steady(&mut d, 20.0, 0.0, WindComponent::InPlane);
-    let f = skyaero::run(&d).unwrap();
+    let f = crate::run(&d).unwrap();
     let descending: Vec<_> = f.rows.iter().filter(|r| r.vz_fps < 0.0).collect();
     assert!(descending.len() > 100);
     assert!(descending
@@ -92,13 +92,13 @@ fn tail_and_head_winds() {
     for qe in [90.0, 85.0] {
         let mut base = manual_single_stage();
         base.initial.quadrant_elevation_deg = qe;
-        let r0 = skyaero::run(&base).unwrap().impact.range_ft;
+        let r0 = crate::run(&base).unwrap().impact.range_ft;
         let mut tail = base.clone();
         steady(&mut tail, 15.0, 0.0, WindComponent::InPlane);
         let mut head = base.clone();
         steady(&mut head, -15.0, 0.0, WindComponent::InPlane);
-        let rt = skyaero::run(&tail).unwrap().impact.range_ft;
-        let rh = skyaero::run(&head).unwrap().impact.range_ft;
+        let rt = crate::run(&tail).unwrap().impact.range_ft;
+        let rh = crate::run(&head).unwrap().impact.range_ft;
         eprintln!("QE {qe}: head {rh:.1}, none {r0:.1}, tail {rt:.1}");
         assert!(rt > r0 + 10.0 && rh < r0 - 10.0, "QE {qe}: {rh} {r0} {rt}");
         if qe == 90.0 {
@@ -113,7 +113,7 @@ fn a_slow_rocket_weathercocks_into_the_wind_and_drifts_downwind() {
     let mut d = manual_single_stage();
     d.initial.quadrant_elevation_deg = 90.0;
     steady(&mut d, 20.0, 0.0, WindComponent::InPlane);
-    let f = skyaero::run(&d).unwrap();
+    let f = crate::run(&d).unwrap();
     // Into the wind on the way up: apogee up-range of the launcher.
     assert!(f.apogee.range_ft < -100.0, "{:?}", f.apogee);
     // The velocity turned into the relative wind: negative Vx during the ascent.
