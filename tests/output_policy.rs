@@ -290,3 +290,106 @@ fn an_output_that_is_a_directory_is_refused() {
     let o = skyaero(&["run", s(&input), "-o", s(&d)]);
     refused(&o, "is a directory");
 }
+
+#[test]
+fn validate_replaces_its_report_saved_into_the_set_and_does_not_fly_it() {
+    let dir = tempfile::tempdir().unwrap();
+    for case in ["andromeda.xlsx", "published_rx450.xlsx"] {
+        std::fs::copy(
+            Path::new("samples/validation").join(case),
+            dir.path().join(case),
+        )
+        .unwrap();
+    }
+    // A user's file beside the plot where a temporary file was once put.
+    let keep = dir.path().join("p.tmp.png");
+    std::fs::write(&keep, b"mine").unwrap();
+    let report = dir.path().join("report.xlsx");
+    let table = dir.path().join("t.md");
+    let plot = dir.path().join("p.png");
+    for force in [false, true] {
+        let mut args = vec![
+            "validate",
+            s(dir.path()),
+            "-o",
+            s(&report),
+            "--markdown",
+            s(&table),
+            "--plot",
+            s(&plot),
+        ];
+        // The PNG carries no mark: the second run replaces it only with --force.
+        if force {
+            args.push("--force");
+        }
+        let o = skyaero(&args);
+        assert!(o.status.success(), "{}", text(&o));
+        assert!(
+            text(&o).contains("2 cases"),
+            "the report is no case: {}",
+            text(&o)
+        );
+    }
+    assert_eq!(std::fs::read(&keep).unwrap(), b"mine");
+    assert_eq!(
+        files(dir.path()),
+        vec![
+            "andromeda.xlsx",
+            "p.png",
+            "p.tmp.png",
+            "published_rx450.xlsx",
+            "report.xlsx",
+            "t.md"
+        ]
+    );
+    // A case of the set is still an input.
+    let o = skyaero(&[
+        "validate",
+        s(dir.path()),
+        "-o",
+        s(&dir.path().join("andromeda.xlsx")),
+        "--force",
+    ]);
+    refused(&o, "it is the input");
+}
+
+#[test]
+fn convert_output_without_into_is_an_error_not_ignored() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("new.xlsx");
+    for args in [
+        vec![
+            "convert",
+            "thrust",
+            "tests/data/AeroTech_K1000T.eng",
+            "-o",
+            s(&out),
+        ],
+        vec![
+            "convert",
+            "drag",
+            "tests/data/calisto_powerOnDragCurve.csv",
+            "--cp-base",
+            "0.15",
+            "-o",
+            s(&out),
+        ],
+        vec![
+            "convert",
+            "wind",
+            "--power-law",
+            "--speed",
+            "10",
+            "--from-deg",
+            "270",
+            "-o",
+            s(&out),
+        ],
+    ] {
+        let o = skyaero(&args);
+        assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+        assert!(text(&o).contains("--into"), "{}", text(&o));
+        assert!(o.stdout.is_empty(), "no table printed: {}", text(&o));
+    }
+    assert!(files(dir.path()).is_empty());
+}

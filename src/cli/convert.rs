@@ -45,7 +45,8 @@ pub struct Target {
     #[arg(long, value_parser = clap::value_parser!(u8).range(1..=3))]
     stage: Option<u8>,
     /// The new workbook (.xlsx) or deck (.json, .toml) for --into; never the --into file itself.
-    #[arg(short, long)]
+    /// Without --into the table is printed, so -o alone is an error rather than ignored.
+    #[arg(short, long, requires = "into")]
     output: Option<PathBuf>,
     /// Replace an existing -o file (it is never replaced without this).
     #[arg(long)]

@@ -61,7 +61,8 @@ pub struct WindArgs {
     #[arg(long, requires = "output")]
     into: Option<PathBuf>,
     /// The new workbook (.xlsx) or deck (.json, .toml) for --into; never the --into file itself.
-    #[arg(short, long)]
+    /// Without --into the table is printed, so -o alone is an error rather than ignored.
+    #[arg(short, long, requires = "into")]
     output: Option<PathBuf>,
     /// Replace an existing -o file (it is never replaced without this).
     #[arg(long)]

@@ -4,9 +4,9 @@
 use anyhow::{Context, Result};
 use skyaero::outputs::{Format, Kind, OutputPlan};
 use skyaero::validation::{
-    markdown, mean_absolute_errors, validate, write_altitude_png, write_report_workbook,
+    case_files, markdown, mean_absolute_errors, validate, write_altitude_png, write_report_workbook,
 };
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Arguments of `validate`.
 #[derive(Debug, clap::Args)]
@@ -33,7 +33,7 @@ pub struct Args {
 /// Run the validation set and report.
 pub fn run(a: Args) -> Result<()> {
     // Every output is checked before any work (issue 9); the inputs are the set's workbooks.
-    let workbooks = workbooks_in(&a.dir)?;
+    let workbooks = case_files(&a.dir)?;
     let mut plan = OutputPlan::new(&workbooks, a.force);
     if let Some(out) = &a.output {
         plan.file(out, Kind::Result, &[Format::Xlsx])?;
@@ -69,20 +69,4 @@ pub fn run(a: Args) -> Result<()> {
         eprintln!("wrote {}", png.display());
     }
     Ok(())
-}
-
-/// The files of the validation folder, every one an input the outputs may not name.
-fn workbooks_in(dir: &Path) -> Result<Vec<PathBuf>> {
-    let entries =
-        std::fs::read_dir(dir).with_context(|| format!("cannot read {}", dir.display()))?;
-    let mut files = Vec::new();
-    for entry in entries {
-        let path = entry
-            .with_context(|| format!("cannot read {}", dir.display()))?
-            .path();
-        if path.is_file() {
-            files.push(path);
-        }
-    }
-    Ok(files)
 }

@@ -15,6 +15,6 @@ mod report;
 pub use case::{add_case_sheet, read_case, Case, CaseKind, LogPoint, CASE_SHEET};
 pub use plot::write_altitude_png;
 pub use report::{
-    markdown, mean_absolute_errors, validate, write_report_workbook, CaseResult, HOT_DAY_DELTA_F,
-    MARKDOWN_HEADER, METRES_PER_FOOT,
+    case_files, markdown, mean_absolute_errors, validate, write_report_workbook, CaseResult,
+    HOT_DAY_DELTA_F, MARKDOWN_HEADER, METRES_PER_FOOT,
 };

@@ -29,7 +29,12 @@ pub fn write_altitude_png(
     if logged.is_empty() {
         anyhow::bail!("no validation case has a flight log to plot");
     }
-    let temp = output.with_extension("tmp.png");
+    // A hidden name of this process (ending in .png, which the backend needs), never a file a
+    // user might keep beside the plot (the old `plot.tmp.png` was one).
+    let name = output
+        .file_name()
+        .map_or_else(|| "plot".into(), |n| n.to_string_lossy().into_owned());
+    let temp = output.with_file_name(format!(".{name}.tmp-{}.png", std::process::id()));
     draw(&temp, &logged, width, height)?;
     std::fs::rename(&temp, output).map_err(|e| {
         let _ = std::fs::remove_file(&temp);

@@ -54,22 +54,29 @@ pub struct CaseResult {
     pub warnings: Vec<String>,
 }
 
-/// Runs every validation workbook (`*.xlsx` with a `Validation` sheet) in `dir`, in file-name
-/// order. A workbook that cannot be read or flown is an error naming it.
+/// Runs every validation workbook of `dir` ([`case_files`]), in file-name order. A workbook
+/// that cannot be read or flown is an error naming it.
 pub fn validate(dir: &Path) -> Result<Vec<CaseResult>> {
+    case_files(dir)?.iter().map(|f| run_case(f)).collect()
+}
+
+/// The validation workbooks of `dir`, sorted: every `*.xlsx` except skyaero's own results (a
+/// report saved into the folder is neither a case nor an input, and a re-run replaces it).
+pub fn case_files(dir: &Path) -> Result<Vec<PathBuf>> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
         .with_context(|| format!("cannot list {}", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| {
             p.extension()
                 .is_some_and(|e| e.eq_ignore_ascii_case("xlsx"))
+                && !crate::workbook::mark::is_marked_result(p)
         })
         .collect();
     files.sort();
     if files.is_empty() {
         anyhow::bail!("{}: no validation workbooks (*.xlsx) found", dir.display());
     }
-    files.iter().map(|f| run_case(f)).collect()
+    Ok(files)
 }
 
 fn run_case(file: &Path) -> Result<CaseResult> {
