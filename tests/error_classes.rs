@@ -336,6 +336,21 @@ fn an_output_format_skyaero_cannot_write() {
     expect(&o, 2, &["r.ods", ".xlsx"]);
 }
 
+#[test]
+fn two_outputs_naming_one_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let json = deck_file(dir.path(), "rocket", |_| {});
+    let xlsx = dir.path().join("rocket.xlsx");
+    std::fs::copy("samples/manual-single-stage.xlsx", &xlsx).unwrap();
+    // Both inputs' workbooks would be rocket.skyaero.xlsx.
+    let o = skyaero(&["batch", s(&json), s(&xlsx), "--outputs"]);
+    expect(
+        &o,
+        2,
+        &["rocket.skyaero.xlsx", "two outputs", "its own file"],
+    );
+}
+
 // ---- physical failures: exit 1 ----
 
 #[test]
