@@ -6,7 +6,7 @@ use rust_xlsxwriter::Workbook;
 use skyaero::workbook::atomic::save_workbook;
 use skyaero::workbook::write::{add_flight_sheets, CHART_DATA_MAX_ROWS};
 use skyaero::SOLUTION_COLUMNS;
-use skyaero::{deck::example::manual_single_stage, Flight};
+use skyaero::{example::manual_single_stage, Flight};
 use std::path::{Path, PathBuf};
 
 /// The manual deck's flight, written with a placeholder Input sheet first, as the CLI does.
