@@ -5,6 +5,7 @@
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use skyaero::dispersion::{Study, Uncertainties};
 use std::path::Path;
+use std::time::Duration;
 
 fn sample_flights(c: &mut Criterion) {
     let mut g = c.benchmark_group("flight");
@@ -38,41 +39,60 @@ fn workbook(c: &mut Criterion) {
     });
 }
 
-fn dispersion(c: &mut Criterion) {
+/// A study of `input` under the sample uncertainties (fast path, as `skyaero dispersion` flies).
+fn study(input: &str) -> Study {
     let text = std::fs::read_to_string("samples/manual-uncertainties.toml").expect("the file");
-    let study = Study {
-        nominal: skyaero::workbook::read::read_deck_file(Path::new(
-            "samples/manual-single-stage.xlsx",
-        ))
-        .expect("reads")
-        .deck,
+    Study {
+        nominal: skyaero::workbook::read::read_deck_file(Path::new(input))
+            .expect("reads")
+            .deck,
         uncertainties: Uncertainties::parse(&text, "manual-uncertainties.toml").expect("parses"),
         seed: 1,
         runs: 1_000_000,
         exact: false,
-    };
+    }
+}
+
+fn dispersion(c: &mut Criterion) {
     let n = 512;
     let mut g = c.benchmark_group("dispersion");
-    g.throughput(Throughput::Elements(n));
     g.sample_size(10);
-    g.bench_function("manual rocket, every uncertainty, all cores", |b| {
-        b.iter(|| {
-            let mut apogee = 0.0;
-            study
-                .fly_range(0..n, |r| -> Result<(), ()> {
-                    apogee += r.outcome.map_or(0.0, |o| o.apogee_ft);
-                    Ok(())
-                })
-                .expect("flies");
-            apogee
-        })
-    });
+    for (name, input) in [
+        (
+            "manual rocket, no wind (1 flight per run), every uncertainty, all cores",
+            "samples/manual-single-stage.xlsx",
+        ),
+        (
+            "manual rocket, both wind components (3 flights per run), every uncertainty, all cores",
+            "samples/manual-wind.xlsx",
+        ),
+    ] {
+        let study = study(input);
+        // Elements are runs: criterion's "elem/s" is runs/s (× flights per run for flights/s).
+        g.throughput(Throughput::Elements(n));
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let mut apogee = 0.0;
+                study
+                    .fly_range(0..n, |r| -> Result<(), ()> {
+                        apogee += r.outcome.map_or(0.0, |o| o.apogee_ft);
+                        Ok(())
+                    })
+                    .expect("flies");
+                apogee
+            })
+        });
+    }
     g.finish();
 }
 
 criterion_group! {
     name = benches;
-    config = Criterion::default().sample_size(20);
+    // Short enough for `cargo bench` to finish in a few minutes on 2 cores.
+    config = Criterion::default()
+        .sample_size(20)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3));
     targets = sample_flights, workbook, dispersion
 }
 criterion_main!(benches);

@@ -340,9 +340,9 @@ fn finish(
     let rate = s.runs.total as f64 / secs;
     let flights = flights_per_run.map_or(String::new(), |k| {
         format!(
-            ", {:.0} flights/s ({k} per run: {} wind)",
+            ", {:.0} flights/s ({k} per run: {})",
             rate * k as f64,
-            super::run::wind_name(header.wind)
+            skyaero::workbook::dispersion::wind_runs(header.wind)
         )
     });
     writeln!(

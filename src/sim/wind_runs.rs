@@ -9,8 +9,9 @@
 //! count as crossrange (at QE = 90° the reference lands at the launcher and this is SKYAERO's
 //! D_c, Figure 15). The in-plane run gives the downrange and carries the Coriolis correction.
 
-use super::engine::{run, RunError};
+use super::engine::RunError;
 use super::flight::{Flight, SolutionRow};
+use super::prepare::Prepared;
 use crate::deck::{Deck, WindComponent};
 use crate::physics::coriolis_online::OnlineCoriolis;
 use serde::Serialize;
@@ -124,17 +125,17 @@ pub fn flights_per_impact(mode: WindComponent) -> u64 {
 
 /// Fly the runs the deck's wind selector asks for and combine them.
 pub fn fly_winds(deck: &Deck) -> Result<WindFlights, RunError> {
-    fly_winds_with(deck, run)
+    fly_winds_with(deck, |d| Prepared::new(d)?.fly())
 }
 
 /// [`fly_winds`] with each run flown by `fly` (`run`, or the dispersion fast path
 /// [`super::fast::fly_winds_fast`]): the same runs, combined the same way.
 pub(crate) fn fly_winds_with(
     deck: &Deck,
-    fly: impl Fn(&Deck) -> Result<Flight, RunError>,
+    fly: impl Fn(Deck) -> Result<Flight, RunError>,
 ) -> Result<WindFlights, RunError> {
     let mode = deck.wind.component;
-    let fly = |c: WindComponent| fly(&with_component(deck, c));
+    let fly = |c: WindComponent| fly(with_component(deck, c));
     let (primary, cross, reference) = match mode {
         WindComponent::None => (fly(WindComponent::None)?, None, None),
         WindComponent::InPlane => (fly(WindComponent::InPlane)?, None, None),

@@ -103,8 +103,10 @@ impl DispersionWorkbook {
             super::layout::column_name(self.columns - 1),
             rows + 1
         );
+        // A number cell is at most ~70 bytes of XML; an error message a few hundred.
+        let size_bound = u64::from(rows) * (70 * u64::from(self.columns) + 1024);
         write_atomically_with(output, inputs, |temp| {
-            let written = splice_rows(&package, RUNS_PART, &dimension, temp, |w| {
+            let written = splice_rows(&package, RUNS_PART, &dimension, size_bound, temp, |w| {
                 write_runs(w, runs.into_iter().take(rows as usize))
             })?;
             if written != rows {
@@ -170,7 +172,7 @@ fn write_summary(
     ws.set_column_width(2, 14)?;
     ws.set_column_width(3, 14)?;
     ws.write_string_with_format(0, 0, format!("Impact dispersion: {}", h.title), &title)?;
-    ws.write_string(2, 0, "wind runs per run")?;
+    ws.write_string(2, 0, "flown per run")?;
     ws.write_string(2, 1, wind_runs(h.wind))?;
     let mut r = 3u32;
     let mut line = |ws: &mut Worksheet, label: &str, v: f64| -> Result<(), XlsxError> {
@@ -324,13 +326,13 @@ fn write_summary(
     Ok(c0)
 }
 
-/// What the wind selector flies, as the sheet says it.
-fn wind_runs(w: WindComponent) -> &'static str {
+/// The runs each study run flies for wind selector `w`, as the sheet and the terminal say it.
+pub fn wind_runs(w: WindComponent) -> &'static str {
     match w {
-        WindComponent::Both => "both: in-plane, cross-plane and no-wind, combined",
-        WindComponent::InPlane => "in-plane",
-        WindComponent::CrossPlane => "cross-plane and no-wind, combined",
-        WindComponent::None => "no wind",
+        WindComponent::Both => "in-plane, cross-plane and no-wind runs, combined",
+        WindComponent::InPlane => "the in-plane wind run",
+        WindComponent::CrossPlane => "cross-plane and no-wind runs, combined",
+        WindComponent::None => "the no-wind run",
     }
 }
 

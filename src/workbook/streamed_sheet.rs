@@ -140,11 +140,13 @@ fn column_styles(sheet: &str) -> Vec<(u16, u16, u32)> {
 
 /// Copy the saved `package` into `dest`, with `write_rows` adding its rows to the end of the
 /// sheet `part` (e.g. `xl/worksheets/sheet2.xml`) after the rows already there, and the sheet's
-/// dimension set to `dimension` (e.g. `A1:U20001`). Returns how many rows `write_rows` wrote.
+/// dimension set to `dimension` (e.g. `A1:U20001`). `size_bound` is an upper bound of the
+/// rows' XML in bytes. Returns how many rows `write_rows` wrote.
 pub fn splice_rows<E: std::fmt::Display>(
     package: &[u8],
     part: &str,
     dimension: &str,
+    size_bound: u64,
     dest: &Path,
     write_rows: impl FnOnce(&mut RowWriter) -> Result<(), E>,
 ) -> Result<u32, SpliceError> {
@@ -171,11 +173,12 @@ pub fn splice_rows<E: std::fmt::Display>(
             continue;
         };
         drop(entry);
-        // Large enough for any sheet Excel can open (1,048,576 rows of a few hundred bytes
-        // may pass 4 GB uncompressed).
+        // ZIP64 only when the sheet may pass 4 GiB: LibreOffice refuses a workbook whose
+        // small parts carry ZIP64 fields. If a sheet outgrows the bound anyway, zip reports
+        // an error rather than writing a broken file.
         let options = SimpleFileOptions::default()
             .compression_method(CompressionMethod::Deflated)
-            .large_file(true);
+            .large_file(size_bound >= u64::from(u32::MAX));
         out.start_file(part, options)?;
         out.write_all(head.as_bytes())?;
         let mut rows = RowWriter {
