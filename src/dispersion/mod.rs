@@ -14,7 +14,8 @@ pub use sample::{apply, draw};
 pub use sheet::read_dispersion_table;
 pub use stats::{
     order_statistics, percentile_ranks, Accumulator, ApogeePercentiles, Covariance, Ellipse,
-    Failure, FarthestImpact, ImpactPoint, RunCounts, RunOutcome, Statistics, PERCENTILES,
+    Failure, FarthestImpact, ImpactExtent, ImpactPoint, RunCounts, RunOutcome, Statistics,
+    PERCENTILES,
 };
 pub use uncertainty::{
     ChuteId, Distribution, Parameter, Uncertainties, Uncertainty, UncertaintyError,

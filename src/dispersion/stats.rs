@@ -34,6 +34,9 @@ pub struct Accumulator {
     /// Σ(dx·dx), Σ(dx·dy), Σ(dy·dy) about the running mean.
     m2: [f64; 3],
     farthest: Option<(u64, f64, f64)>,
+    /// Smallest and largest (downrange, crossrange).
+    low: [f64; 2],
+    high: [f64; 2],
     apogee_mean_ft: f64,
     apogee_min_ft: f64,
     apogee_max_ft: f64,
@@ -67,6 +70,11 @@ impl Accumulator {
         self.m2[0] += dx * (x - self.mean[0]);
         self.m2[1] += dx * (y - self.mean[1]);
         self.m2[2] += dy * (y - self.mean[1]);
+        if self.ok == 1 {
+            (self.low, self.high) = ([x, y], [x, y]);
+        }
+        self.low = [self.low[0].min(x), self.low[1].min(y)];
+        self.high = [self.high[0].max(x), self.high[1].max(y)];
         let r = x.hypot(y);
         if self.farthest.is_none_or(|(_, fx, fy)| r > fx.hypot(fy)) {
             self.farthest = Some((index, x, y));
@@ -130,6 +138,12 @@ impl Accumulator {
                 crossrange_crossrange: covariance[2],
             },
             ellipses: [1.0, 2.0, 3.0].map(|k| ellipse(&covariance, k)).to_vec(),
+            impact_extent: (self.ok > 0).then_some(ImpactExtent {
+                min_downrange_ft: self.low[0],
+                max_downrange_ft: self.high[0],
+                min_crossrange_ft: self.low[1],
+                max_crossrange_ft: self.high[1],
+            }),
             farthest_impact: self.farthest.map(|(run, x, y)| FarthestImpact {
                 run,
                 downrange_ft: x,
@@ -340,6 +354,19 @@ impl Ellipse {
     }
 }
 
+/// The smallest box holding every impact point, ft.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ImpactExtent {
+    /// Least downrange.
+    pub min_downrange_ft: f64,
+    /// Greatest downrange.
+    pub max_downrange_ft: f64,
+    /// Least crossrange.
+    pub min_crossrange_ft: f64,
+    /// Greatest crossrange.
+    pub max_crossrange_ft: f64,
+}
+
 /// The farthest impact from the launch point.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct FarthestImpact {
@@ -396,6 +423,8 @@ pub struct Statistics {
     pub covariance_ft2: Covariance,
     /// The 1σ, 2σ and 3σ ellipses.
     pub ellipses: Vec<Ellipse>,
+    /// The box holding every impact.
+    pub impact_extent: Option<ImpactExtent>,
     /// The farthest impact from the launch point.
     pub farthest_impact: Option<FarthestImpact>,
     /// Mean apogee, ft MSL.

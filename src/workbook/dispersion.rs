@@ -9,8 +9,9 @@ use super::streamed_sheet::{splice_rows, RowWriter, SpliceError};
 use crate::deck::WindComponent;
 use crate::dispersion::{RunRecord, Statistics, StudyHeader};
 use rust_xlsxwriter::{
-    Chart, ChartFormat, ChartLine, ChartMarker, ChartMarkerType, ChartSolidFill, ChartType, Format,
-    Workbook, Worksheet, XlsxError,
+    Chart, ChartAxisCrossing, ChartAxisLabelPosition, ChartFormat, ChartLegendPosition, ChartLine,
+    ChartMarker, ChartMarkerType, ChartSolidFill, ChartType, Format, Workbook, Worksheet,
+    XlsxError,
 };
 use std::path::Path;
 
@@ -37,6 +38,12 @@ const OUTCOME_COLUMNS: std::ops::RangeInclusive<u16> = 2..=6;
 /// Points per ellipse outline.
 const OUTLINE_POINTS: usize = 72;
 
+/// The chart's top-left column (F) and the rows it covers (at the default row height).
+const CHART_COL: u16 = 5;
+const CHART_ROWS: u32 = 34;
+/// The chart's size, px: square, so that with equal axis spans a circle looks round.
+const CHART_PX: u32 = 640;
+
 /// A dispersion workbook being written.
 pub struct DispersionWorkbook {
     wb: Workbook,
@@ -53,6 +60,7 @@ impl DispersionWorkbook {
         runs.set_name("Runs")?;
         let bold = Format::new().set_bold();
         let number = Format::new().set_num_format("0.000");
+        let draw = Format::new().set_num_format("0.0000");
         let columns: Vec<String> = RUN_COLUMNS
             .iter()
             .map(|s| s.to_string())
@@ -63,9 +71,11 @@ impl DispersionWorkbook {
             let c = c as u16;
             runs.write_string_with_format(0, c, h, &bold)?;
             runs.set_column_width(c, 18)?;
+            // The streamed cells take their format from their column (see `streamed_sheet`).
             if OUTCOME_COLUMNS.contains(&c) {
-                // The streamed cells take their format from here (see `streamed_sheet`).
                 runs.set_column_format(c, &number)?;
+            } else if c >= RUN_COLUMNS.len() as u16 && (c as usize) < columns.len() - 1 {
+                runs.set_column_format(c, &draw)?;
             }
         }
         runs.set_freeze_panes(1, 0)?;
@@ -93,10 +103,17 @@ impl DispersionWorkbook {
         let rows = u32::try_from(total).unwrap_or(u32::MAX).min(MAX_SHEET_RUNS);
         let header = self.header.clone();
         let ws = self.wb.worksheet_from_index(0)?;
-        let outline_col = write_summary(ws, &header, stats, total, rows)?;
+        let (summary_rows, outline_col) = write_summary(ws, &header, stats, total, rows)?;
         let chart = impact_chart(stats, rows, outline_col);
         let ws = self.wb.worksheet_from_index(0)?;
-        ws.insert_chart(1, 5, &chart)?;
+        ws.insert_chart(1, CHART_COL, &chart)?;
+        // The statistics and the chart on one landscape page; the outline data to the right
+        // of the chart stay on screen.
+        ws.set_print_area(0, 0, summary_rows.max(CHART_ROWS), outline_col - 1)?;
+        super::print::whole_sheet(ws, true, None)?;
+        ws.set_print_fit_to_pages(1, 1);
+        let runs_ws = self.wb.worksheet_from_index(1)?;
+        super::print::whole_sheet(runs_ws, true, Some((0, 0)))?;
         let package = self.wb.save_to_buffer()?;
         let dimension = format!(
             "A1:{}{}",
@@ -156,14 +173,14 @@ fn write_runs(
 }
 
 /// The statistics and uncertainties at A1, the ellipse outlines in columns from `R`; returns
-/// the first outline column.
+/// the last row written in the first columns and the first outline column.
 fn write_summary(
     ws: &mut Worksheet,
     h: &StudyHeader,
     s: &Statistics,
     runs: u64,
     rows: u32,
-) -> Result<u16, XlsxError> {
+) -> Result<(u32, u16), XlsxError> {
     let bold = Format::new().set_bold();
     let title = Format::new().set_bold().set_font_size(14);
     let num = Format::new().set_num_format("#,##0.000");
@@ -171,14 +188,22 @@ fn write_summary(
     ws.set_column_width(1, 18)?;
     ws.set_column_width(2, 14)?;
     ws.set_column_width(3, 14)?;
+    ws.set_column_width(4, 16)?;
     ws.write_string_with_format(0, 0, format!("Impact dispersion: {}", h.title), &title)?;
     ws.write_string(2, 0, "flown per run")?;
     ws.write_string(2, 1, wind_runs(h.wind))?;
     let mut r = 3u32;
+    let count = Format::new().set_num_format("#,##0");
+    // A line whose label carries no unit is a count (seed, runs, a run number).
     let mut line = |ws: &mut Worksheet, label: &str, v: f64| -> Result<(), XlsxError> {
         ws.write_string(r, 0, label)?;
+        let f = if label.ends_with("_ft") || label.ends_with("_ft2") {
+            &num
+        } else {
+            &count
+        };
         if v.is_finite() {
-            ws.write_number_with_format(r, 1, v, &num)?;
+            ws.write_number_with_format(r, 1, v, f)?;
         } else {
             ws.write_string(r, 1, "#N/A")?;
         }
@@ -300,6 +325,7 @@ fn write_summary(
             ws.write_string(r, 1, &fl.error)?;
         }
     }
+    let last_row = r;
     // Ellipse outlines and the mean, for the chart.
     let c0: u16 = 17;
     ws.write_string_with_format(0, c0, "mean downrange_ft", &bold)?;
@@ -323,7 +349,7 @@ fn write_summary(
             }
         }
     }
-    Ok(c0)
+    Ok((last_row, c0))
 }
 
 /// The runs each study run flies for wind selector `w`, as the sheet and the terminal say it.
@@ -336,6 +362,38 @@ pub fn wind_runs(w: WindComponent) -> &'static str {
     }
 }
 
+/// Equal spans for both axes, in whole ticks, holding every impact and the 3σ ellipse, so the
+/// ellipses keep their shape: ((crossrange min, max), (downrange min, max), tick) in ft.
+fn square_axes(s: &Statistics) -> Option<((f64, f64), (f64, f64), f64)> {
+    let e = s.impact_extent?;
+    let (mut x0, mut x1) = (e.min_crossrange_ft, e.max_crossrange_ft);
+    let (mut y0, mut y1) = (e.min_downrange_ft, e.max_downrange_ft);
+    if let Some(outer) = s.ellipses.last().filter(|o| o.semi_major_ft.is_finite()) {
+        for (d, c) in outer.outline(s.mean_impact, OUTLINE_POINTS) {
+            (x0, x1) = (x0.min(c), x1.max(c));
+            (y0, y1) = (y0.min(d), y1.max(d));
+        }
+    }
+    let span = (x1 - x0).max(y1 - y0).max(1.0);
+    // A 1-2-5 tick giving 6 to 12 ticks across.
+    let raw = span / 6.0;
+    let decade = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|k| k * decade)
+        .find(|&t| t >= raw)
+        .unwrap_or(10.0 * decade);
+    let ticks =
+        ((x1 / step).ceil() - (x0 / step).floor()).max((y1 / step).ceil() - (y0 / step).floor());
+    let axis = |lo: f64, hi: f64| {
+        // Centre the data in `ticks` whole ticks.
+        let n = (hi / step).ceil() - (lo / step).floor();
+        let start = ((lo / step).floor() - ((ticks - n) / 2.0).floor()) * step;
+        (start, start + ticks * step)
+    };
+    Some((axis(x0, x1), axis(y0, y1), step))
+}
+
 /// Impacts as markers (crossrange across, downrange up, as seen from above looking down the
 /// azimuth), the ellipses as lines and the mean impact.
 fn impact_chart(s: &Statistics, rows: u32, c0: u16) -> Chart {
@@ -343,9 +401,23 @@ fn impact_chart(s: &Statistics, rows: u32, c0: u16) -> Chart {
     chart
         .title()
         .set_name("Impact points and 1σ/2σ/3σ ellipses");
-    chart.x_axis().set_name("crossrange, ft");
+    chart
+        .x_axis()
+        .set_name("crossrange, ft (right of the azimuth)");
     chart.y_axis().set_name("downrange, ft");
-    chart.set_width(720).set_height(560);
+    // Labels at the plot's edges, not along the zero lines through the cloud.
+    for y in [false, true] {
+        let axis = if y { chart.y_axis() } else { chart.x_axis() };
+        axis.set_label_position(ChartAxisLabelPosition::Low)
+            .set_crossing(ChartAxisCrossing::Min)
+            .set_num_format("#,##0");
+    }
+    if let Some(((x0, x1), (y0, y1), step)) = square_axes(s) {
+        chart.x_axis().set_min(x0).set_max(x1).set_major_unit(step);
+        chart.y_axis().set_min(y0).set_max(y1).set_major_unit(step);
+    }
+    chart.legend().set_position(ChartLegendPosition::Bottom);
+    chart.set_width(CHART_PX).set_height(CHART_PX);
     let last = rows.max(1);
     chart
         .add_series()
@@ -382,7 +454,16 @@ fn impact_chart(s: &Statistics, rows: u32, c0: u16) -> Chart {
         .set_name("mean impact")
         .set_categories(("Dispersion", 1, c0 + 1, 1, c0 + 1))
         .set_values(("Dispersion", 1, c0, 1, c0))
-        .set_marker(ChartMarker::new().set_type(ChartMarkerType::X).set_size(9))
+        .set_marker(
+            ChartMarker::new()
+                .set_type(ChartMarkerType::Diamond)
+                .set_size(10)
+                .set_format(
+                    ChartFormat::new()
+                        .set_solid_fill(ChartSolidFill::new().set_color("#000000"))
+                        .set_border(ChartLine::new().set_color("#FFFFFF")),
+                ),
+        )
         .set_format(ChartFormat::new().set_line(ChartLine::new().set_hidden(true)));
     chart
 }
