@@ -2,6 +2,7 @@
 //! file, and the summary tables. Flying a file never panics and never stops the batch: a file
 //! that cannot be read or flown becomes a row with its error message.
 
+use crate::workbook::mark::{result_properties, ResultKind};
 use crate::workbook::read::read_deck_file;
 use crate::{Deck, Flight};
 use rust_xlsxwriter::{Format, Workbook, XlsxError};
@@ -75,8 +76,9 @@ impl BatchRow {
 }
 
 /// The input files of a batch: files as given, directories walked recursively for workbooks and
-/// decks (skyaero's own outputs and Office lock files skipped), sorted so the summary's order
-/// does not depend on the file system. A path that does not exist is kept: flying it reports it.
+/// decks (skyaero's own outputs, by name or by their result mark, and Office lock files
+/// skipped), sorted so the summary's order does not depend on the file system. A path that does
+/// not exist is kept: flying it reports it.
 pub fn collect_inputs(paths: &[PathBuf]) -> Vec<PathBuf> {
     let mut out = Vec::new();
     for p in paths {
@@ -115,7 +117,16 @@ fn is_input(path: &Path) -> bool {
         .extension()
         .and_then(|e| e.to_str())
         .is_some_and(|e| INPUT_EXTENSIONS.contains(&e.to_ascii_lowercase().as_str()));
-    ext_ok && !name.starts_with("~$") && !OUTPUT_SUFFIXES.iter().any(|s| name.ends_with(s))
+    ext_ok
+        && !name.starts_with("~$")
+        && !OUTPUT_SUFFIXES.iter().any(|s| name.ends_with(s))
+        && !is_our_result(path)
+}
+
+/// A result skyaero wrote under a name of the user's choosing (a summary saved into the folder
+/// being batched, `run -o`, a shard): a batch never flies it, and a re-run may replace it.
+fn is_our_result(path: &Path) -> bool {
+    crate::outputs::Format::of(path).is_some_and(|f| crate::outputs::is_skyaero_result(path, f))
 }
 
 /// Read and fly one file; `after` sees the deck and flight of a file that flew (to write its
@@ -135,9 +146,12 @@ pub fn fly_file(path: &Path, after: impl FnOnce(&Deck, &Flight) -> Result<(), St
     }
 }
 
-/// The summary as CSV, one row per file.
+/// The summary as CSV, one row per file, under [`SUMMARY_COLUMNS`].
 pub fn summary_csv(rows: &[BatchRow]) -> Result<String, csv::Error> {
-    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(Vec::new());
+    w.write_record(SUMMARY_COLUMNS)?;
     for r in rows {
         w.serialize(r)?;
     }
@@ -147,8 +161,9 @@ pub fn summary_csv(rows: &[BatchRow]) -> Result<String, csv::Error> {
     Ok(String::from_utf8_lossy(&bytes).into_owned())
 }
 
-/// Column headers of the summary sheet, with units.
-const HEADERS: [&str; 9] = [
+/// Columns of the summary (sheet, CSV and the keys of each JSON row), with units; the output
+/// policy recognises our summaries by them.
+pub const SUMMARY_COLUMNS: [&str; 9] = [
     "file",
     "status",
     "apogee_ft",
@@ -160,14 +175,15 @@ const HEADERS: [&str; 9] = [
     "error",
 ];
 
-/// The summary as a `Batch` sheet.
+/// The summary as a `Batch` sheet, marked as a result so a re-run replaces it.
 pub fn summary_workbook(rows: &[BatchRow]) -> Result<Workbook, XlsxError> {
     let mut wb = Workbook::new();
+    wb.set_properties(&result_properties(ResultKind::Batch));
     let ws = wb.add_worksheet();
     ws.set_name("Batch")?;
     let bold = Format::new().set_bold();
     let number = Format::new().set_num_format("#,##0.000");
-    for (c, h) in HEADERS.iter().enumerate() {
+    for (c, h) in SUMMARY_COLUMNS.iter().enumerate() {
         ws.write_string_with_format(0, c as u16, *h, &bold)?;
     }
     for (i, r) in rows.iter().enumerate() {
@@ -224,6 +240,38 @@ mod tests {
             .map(|p| p.strip_prefix(d).unwrap().display().to_string())
             .collect();
         assert_eq!(names, ["a.xlsx", "b.JSON", "sub/c.ods"]);
+    }
+
+    #[test]
+    fn walking_skips_our_results_under_any_name_but_keeps_the_users_files() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let rows = vec![fly_file(&d.join("missing.json"), |_, _| Ok(()))];
+        summary_workbook(&rows)
+            .unwrap()
+            .save(d.join("my-summary.xlsx"))
+            .unwrap();
+        std::fs::write(d.join("rows.json"), serde_json::to_vec(&rows).unwrap()).unwrap();
+        let deck = crate::deck::example::manual_single_stage();
+        std::fs::write(d.join("deck.json"), deck.to_json()).unwrap();
+        let mut plain = Workbook::new();
+        plain.add_worksheet();
+        plain.save(d.join("plain.xlsx")).unwrap();
+        let found = collect_inputs(&[d.to_path_buf()]);
+        assert_eq!(found, [d.join("deck.json"), d.join("plain.xlsx")]);
+    }
+
+    #[test]
+    fn the_summary_csv_has_its_columns_even_without_rows() {
+        let text = summary_csv(&[]).unwrap();
+        assert_eq!(text.trim_end(), SUMMARY_COLUMNS.join(","));
+        let row = fly_file(Path::new("missing.json"), |_, _| Ok(()));
+        let text = summary_csv(&[row]).unwrap();
+        assert_eq!(
+            text.lines().next(),
+            Some(SUMMARY_COLUMNS.join(",").as_str())
+        );
+        assert_eq!(text.lines().count(), 2);
     }
 
     #[test]
