@@ -115,5 +115,5 @@ impl Prepared {
 /// each flown by [`Prepared::fly_fast`], combined exactly as `fly_winds` combines them. Each
 /// run is within the fast path's bounds of `run`'s (tested: the combined impact within 1 ft).
 pub fn fly_winds_fast(deck: &Deck) -> Result<WindFlights, RunError> {
-    fly_winds_with(deck, |d| Ok(Prepared::new(d)?.fly_fast()?))
+    fly_winds_with(deck, |d| Prepared::new(d)?.fly_fast())
 }

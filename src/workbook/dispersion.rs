@@ -365,9 +365,16 @@ pub fn wind_runs(w: WindComponent) -> &'static str {
     }
 }
 
+/// The chart's axes: crossrange and downrange (min, max) and the tick, ft.
+struct Axes {
+    crossrange_ft: (f64, f64),
+    downrange_ft: (f64, f64),
+    tick_ft: f64,
+}
+
 /// Equal spans for both axes, in whole ticks, holding every impact and the 3σ ellipse, so the
-/// ellipses keep their shape: ((crossrange min, max), (downrange min, max), tick) in ft.
-fn square_axes(s: &Statistics) -> Option<((f64, f64), (f64, f64), f64)> {
+/// ellipses keep their shape.
+fn square_axes(s: &Statistics) -> Option<Axes> {
     let e = s.impact_extent?;
     let (mut x0, mut x1) = (e.min_crossrange_ft, e.max_crossrange_ft);
     let (mut y0, mut y1) = (e.min_downrange_ft, e.max_downrange_ft);
@@ -394,7 +401,11 @@ fn square_axes(s: &Statistics) -> Option<((f64, f64), (f64, f64), f64)> {
         let start = ((lo / step).floor() - ((ticks - n) / 2.0).floor()) * step;
         (start, start + ticks * step)
     };
-    Some((axis(x0, x1), axis(y0, y1), step))
+    Some(Axes {
+        crossrange_ft: axis(x0, x1),
+        downrange_ft: axis(y0, y1),
+        tick_ft: step,
+    })
 }
 
 /// Impacts as markers (crossrange across, downrange up, as seen from above looking down the
@@ -415,9 +426,19 @@ fn impact_chart(s: &Statistics, rows: u32, c0: u16) -> Chart {
             .set_crossing(ChartAxisCrossing::Min)
             .set_num_format("#,##0");
     }
-    if let Some(((x0, x1), (y0, y1), step)) = square_axes(s) {
-        chart.x_axis().set_min(x0).set_max(x1).set_major_unit(step);
-        chart.y_axis().set_min(y0).set_max(y1).set_major_unit(step);
+    if let Some(a) = square_axes(s) {
+        let (x0, x1) = a.crossrange_ft;
+        let (y0, y1) = a.downrange_ft;
+        chart
+            .x_axis()
+            .set_min(x0)
+            .set_max(x1)
+            .set_major_unit(a.tick_ft);
+        chart
+            .y_axis()
+            .set_min(y0)
+            .set_max(y1)
+            .set_major_unit(a.tick_ft);
     }
     chart.legend().set_position(ChartLegendPosition::Bottom);
     chart.set_width(CHART_PX).set_height(CHART_PX);
