@@ -461,3 +461,45 @@ fn a_dispersion_table_on_the_input_sheet_is_the_uncertainty_model() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("Input!B305"));
 }
+
+#[test]
+fn the_runs_sheet_holds_every_run_of_the_runs_file() {
+    use calamine::{open_workbook, Data, Reader, Xlsx};
+    let s = Setup::new();
+    wait(s.study("w", &["-j", "2"]));
+    let mut wb: Xlsx<_> = open_workbook(s.p("w.xlsx")).unwrap();
+    let runs = wb.worksheet_range("Runs").unwrap();
+    let csv = run_rows(&s.dir.path().join("w.runs.csv"));
+    // The header and one row per run, streamed into the package.
+    assert_eq!(runs.height(), csv.len());
+    assert_eq!(runs.get((0, 0)), Some(&Data::String("run".into())));
+    for (i, line) in csv.iter().enumerate().skip(1) {
+        let fields: Vec<&str> = line.split(',').collect();
+        assert_eq!(
+            runs.get((i, 0)),
+            Some(&Data::Float(fields[0].parse().unwrap()))
+        );
+        assert_eq!(runs.get((i, 1)), Some(&Data::String(fields[1].into())));
+        // Every number exactly as the runs file has it: apogee, impact, the draws.
+        for c in [2, 4, 5, 9] {
+            let want: f64 = fields[c].parse().unwrap();
+            assert_eq!(
+                runs.get((i, c)),
+                Some(&Data::Float(want)),
+                "row {i} col {c}"
+            );
+        }
+    }
+    // The summary sheet reads the same mean impact as the JSON.
+    let json = statistics(&s.dir.path().join("w.json"));
+    let summary = wb.worksheet_range("Dispersion").unwrap();
+    let row = (0..summary.height())
+        .find(|&r| summary.get((r, 0)) == Some(&Data::String("mean impact crossrange_ft".into())))
+        .unwrap();
+    assert_eq!(
+        summary.get((row, 1)),
+        Some(&Data::Float(
+            json["mean_impact"]["crossrange_ft"].as_f64().unwrap()
+        ))
+    );
+}
