@@ -18,6 +18,11 @@ cargo build --release --quiet
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 echo "$(nproc) cores; $(git rev-parse --short HEAD 2>/dev/null || echo '?')"
+# A reference for the machine's state: one `run` of the manual rocket end to end (79 ms median on
+# an idle development machine, README). A VM sharing or throttling its cores shows here first.
+cp samples/manual-single-stage.xlsx "$out/ref.xlsx"
+/usr/bin/time -f '%e' -o "$out/time" ./target/release/skyaero run "$out/ref.xlsx" > /dev/null
+echo "reference: skyaero run samples/manual-single-stage.xlsx took $(cat "$out/time") s"
 printf '%-28s %8s %8s %9s %10s %9s\n' study N wall_s runs/s flights/s peak_MB
 for input in samples/manual-single-stage.xlsx samples/manual-wind.xlsx; do
   for n in "${sizes[@]}"; do
