@@ -211,6 +211,9 @@ pub fn summary_workbook(rows: &[BatchRow]) -> Result<Workbook, XlsxError> {
         ws.set_column_width(c, 16)?;
     }
     ws.set_freeze_panes(1, 0)?;
+    // One page wide, landscape, the header on every page: a summary printed four pages wide
+    // split each file's row from its figures.
+    crate::workbook::print::whole_sheet(ws, true, Some((0, 0)))?;
     Ok(wb)
 }
 

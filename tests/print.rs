@@ -168,3 +168,28 @@ fn the_launcher_angles_guidance_is_wrapped_across_the_sheet() {
         .unwrap();
     assert!(height >= 30.0, "{height}");
 }
+
+#[test]
+fn the_batch_summary_prints_one_page_wide_landscape_with_its_header_repeated() {
+    let dir = tempfile::tempdir().unwrap();
+    let rows = vec![skyaero::batch::fly_file(
+        Path::new("samples/manual-single-stage.xlsx"),
+        |_, _| Ok(()),
+    )];
+    let path = dir.path().join("summary.xlsx");
+    skyaero::batch::summary_workbook(&rows)
+        .unwrap()
+        .save(&path)
+        .unwrap();
+    let xml = part(&path, "xl/worksheets/sheet1.xml");
+    assert_eq!(
+        attribute(&xml, "pageSetUpPr", "fitToPage").as_deref(),
+        Some("1")
+    );
+    assert_eq!(
+        attribute(&xml, "pageSetup", "orientation").as_deref(),
+        Some("landscape")
+    );
+    let workbook = part(&path, "xl/workbook.xml");
+    assert!(workbook.contains("_xlnm.Print_Titles"), "{workbook}");
+}
