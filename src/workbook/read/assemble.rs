@@ -131,15 +131,7 @@ impl<'a> SheetReader<'a> {
         label: &str,
         p: CellProblem,
     ) -> InputProblem {
-        InputProblem {
-            key: key.to_string(),
-            sheet: self.sheet.grid.name.clone(),
-            cell: at.map(|a| a.to_string()),
-            label: label.to_string(),
-            found: Some(p.found),
-            expected: p.expected,
-            fix: p.fix,
-        }
+        self.input_problem(key, at, label, Some(p.found), p.expected, p.fix)
     }
 
     /// Something not found: a label, a table, a column or a value.
@@ -151,14 +143,27 @@ impl<'a> SheetReader<'a> {
         expected: String,
         fix: Option<&str>,
     ) -> InputProblem {
+        self.input_problem(key, at, label, None, expected, fix.map(str::to_string))
+    }
+
+    /// The problem of `key` on this sheet, at `at` when its label was found.
+    fn input_problem(
+        &self,
+        key: &str,
+        at: Option<CellRef>,
+        label: &str,
+        found: Option<String>,
+        expected: String,
+        fix: Option<String>,
+    ) -> InputProblem {
         InputProblem {
             key: key.to_string(),
             sheet: self.sheet.grid.name.clone(),
             cell: at.map(|a| a.to_string()),
             label: label.to_string(),
-            found: None,
+            found,
             expected,
-            fix: fix.map(str::to_string),
+            fix,
         }
     }
 
