@@ -34,7 +34,7 @@ mod physics;
 mod report;
 mod sim;
 pub mod validation;
-pub mod workbook;
+mod workbook;
 
 pub use deck::example;
 pub use deck::{
@@ -55,8 +55,14 @@ pub use sim::{
     ImpactPoint, LauncherAngles, LauncherAnglesInput, OnlineCoriolis, PhaseSummary, Prepared,
     Quantity, ResolvedWind, RunError, SolutionRow, StageDerived, WindFlights, SOLUTION_COLUMNS,
 };
-pub use workbook::read::{read_deck_file as read_deck, ReadError, ReadResult};
-pub use workbook::template::write_template;
+pub use workbook::atomic::{save_workbook, write_atomically, write_atomically_with};
+pub use workbook::guard::install_quiet_hook;
+pub use workbook::open::OpenError;
+pub use workbook::range::{read_range, RangeError};
+pub use workbook::read::{
+    read_deck_file as read_deck, FoundInput, InputProblem, ReadError, ReadResult,
+};
+pub use workbook::template::{input_workbook, write_template};
 pub use workbook::{
     write_angles_output, write_input_workbook, write_output, write_wind_output, WriteError,
 };

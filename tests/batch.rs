@@ -55,7 +55,7 @@ fn a_batch_of_100_with_3_broken_reports_them_and_fails() {
         .all(|r| !r["error"].as_str().unwrap().is_empty() && r["apogee_ft"].is_null()));
     // Every good copy flies the same deck: one apogee, and the same as `run` gives.
     let nominal = skyaero::run(
-        &skyaero::workbook::read::read_deck_file(std::path::Path::new(
+        &skyaero::read_deck(std::path::Path::new(
             "samples/manual-single-stage.xlsx",
         ))
         .unwrap()

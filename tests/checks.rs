@@ -3,7 +3,7 @@
 
 use calamine::{open_workbook, Data, Reader, Xlsx};
 use skyaero::example::{manual_single_stage, rockoon};
-use skyaero::workbook::read::read_deck_file;
+use skyaero::read_deck;
 use skyaero::{after_flight, before_flight};
 use skyaero::{DeployTrigger, ThrustPoint, WindComponent, WindPoint};
 use std::path::Path;
@@ -110,7 +110,7 @@ fn convert_into_updates_the_motor_name_and_schedule_and_the_run_says_what_still_
     let said = String::from_utf8_lossy(&o.stderr);
     assert!(said.contains("\"AeroTech M1939\" → \"K1000T-P\""), "{said}");
     assert!(said.contains("6.950 s → 2.500 s"), "{said}");
-    let deck = read_deck_file(&k).unwrap().deck;
+    let deck = read_deck(&k).unwrap().deck;
     assert_eq!(deck.stages[0].motor_name, "K1000T-P");
     assert_eq!(deck.phases[3].duration_s, 2.5);
 
@@ -331,7 +331,7 @@ fn a_descent_under_a_chute_faster_than_the_ascent_is_warned_about() {
 fn findings_name_cells_and_the_samples_raise_none_but_the_known_motor_weight() {
     for (stem, deck) in skyaero::example::samples() {
         let path = format!("samples/{stem}.xlsx");
-        let read = read_deck_file(Path::new(&path)).unwrap().deck;
+        let read = read_deck(Path::new(&path)).unwrap().deck;
         let f = skyaero::run(&read).unwrap();
         let found: Vec<_> = before_flight(&read)
             .into_iter()

@@ -178,7 +178,7 @@ fn convert_thrust_prints_the_table_and_fills_a_stage() {
         path_str(&wb),
     ]);
     assert!(o.status.success(), "{}", text(&o));
-    let read = skyaero::workbook::read::read_deck_file(&wb).unwrap();
+    let read = skyaero::read_deck(&wb).unwrap();
     let k = skyaero::convert::read_thrust_file(
         Path::new("samples/motors/AeroTech_K1000T.eng"),
         &skyaero::convert::ThrustUnits::default(),
@@ -289,7 +289,7 @@ fn convert_drag_into_a_stage_round_trips() {
         path_str(&out),
     ]);
     assert!(o.status.success(), "{}", text(&o));
-    let read = skyaero::workbook::read::read_deck_file(&out).unwrap();
+    let read = skyaero::read_deck(&out).unwrap();
     let curve = skyaero::convert::read_drag_file(
         Path::new("samples/drag/calisto_powerOnDragCurve.csv"),
         &skyaero::convert::DragOptions::default(),

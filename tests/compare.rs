@@ -1,7 +1,6 @@
 //! `compare` on workbooks written the way VBA SKYAERO writes them: an Input sheet and a Solution
 //! sheet with its own title and header row and the critical-event values at the far right.
 
-use rust_xlsxwriter::Workbook;
 use skyaero::compare::compare_workbook;
 use skyaero::example::manual_single_stage;
 use skyaero::EventMode;
@@ -37,8 +36,7 @@ fn vba_workbook(path: &Path, perturb: impl Fn(usize, usize, f64) -> f64) {
     deck.options.event_mode = EventMode::VbaCompatible;
     deck.options.print_interval_s = 0.05;
     let f = skyaero::run(&deck).unwrap();
-    let mut wb = Workbook::new();
-    skyaero::workbook::template::add_input_sheets(&mut wb, &manual_single_stage()).unwrap();
+    let mut wb = skyaero::input_workbook(&manual_single_stage()).unwrap();
     let ws = wb.add_worksheet().set_name("Solution").unwrap();
     ws.write_string(0, 0, "SKYAERO 7.6.1 Solution").unwrap();
     for (c, h) in HEADERS.iter().enumerate() {
@@ -167,7 +165,7 @@ fn our_own_vba_compatible_output_compares_within_tolerance() {
     let mut deck = manual_single_stage();
     deck.options.event_mode = EventMode::VbaCompatible;
     let f = skyaero::run(&deck).unwrap();
-    skyaero::workbook::write_output(&out, &[], &deck, &f).unwrap();
+    skyaero::write_output(&out, &[], &deck, &f).unwrap();
     let c = compare_workbook(&out, None, 1e-6).unwrap();
     assert!(c.ok, "{}", c.render());
     assert!(c.events.len() >= 8, "{}", c.render());

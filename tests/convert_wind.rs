@@ -127,7 +127,7 @@ fn the_command_prints_the_table_and_fills_a_workbook() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let deck = skyaero::workbook::read::read_deck_file(&wb).unwrap().deck;
+    let deck = skyaero::read_deck(&wb).unwrap().deck;
     assert_eq!(deck.wind.component, skyaero::WindComponent::Both);
     // 12 mph = 17.6 ft/s at 10 m, from the west.
     let p = &deck.wind.profile;

@@ -410,11 +410,9 @@ fn a_4_shard_study_as_parallel_processes_merges_to_the_single_run() {
 
 #[test]
 fn a_dispersion_table_on_the_input_sheet_is_the_uncertainty_model() {
-    use rust_xlsxwriter::Workbook;
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("rocket.xlsx");
-    let mut wb = Workbook::new();
-    skyaero::workbook::template::add_input_sheets(&mut wb, &manual_single_stage()).unwrap();
+    let mut wb = skyaero::input_workbook(&manual_single_stage()).unwrap();
     let ws = wb.worksheet_from_name("Input").unwrap();
     let (r0, c0) = (300u32, 1u16);
     ws.write_string(r0, c0, "Dispersion").unwrap();

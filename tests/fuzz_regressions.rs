@@ -53,7 +53,7 @@ fn workbook_seeds() {
         let ext = ["xlsx", "xlsm", "xls", "ods"][usize::from(pick) % 4];
         let path = dir.path().join(format!("seed.{ext}"));
         std::fs::write(&path, bytes).unwrap();
-        let _ = skyaero::workbook::read::read_deck_file(&path);
+        let _ = skyaero::read_deck(&path);
     });
 }
 

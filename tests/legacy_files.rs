@@ -6,7 +6,7 @@
 
 use serde_json::Value;
 use skyaero::example::manual_single_stage;
-use skyaero::workbook::read::read_deck_file;
+use skyaero::read_deck;
 use skyaero::Deck;
 use std::path::{Path, PathBuf};
 
@@ -60,7 +60,7 @@ fn reads_to_the_manual_deck(name: &str) {
     let want = bare(manual_single_stage());
     for ext in FORMATS {
         let path = fixture(name, ext);
-        let read = read_deck_file(&path).unwrap_or_else(|e| panic!("{name}.{ext}: {e}"));
+        let read = read_deck(&path).unwrap_or_else(|e| panic!("{name}.{ext}: {e}"));
         close(
             &bare(read.deck.clone()),
             &want,
@@ -93,7 +93,7 @@ fn hand_edits_saved_by_libreoffice_read_as_the_user_meant() {
 #[test]
 fn hand_edited_cells_are_found_where_the_user_typed_them() {
     for ext in FORMATS {
-        let read = read_deck_file(&fixture("hand-edits", ext)).unwrap();
+        let read = read_deck(&fixture("hand-edits", ext)).unwrap();
         let cell = |key: &str| {
             read.found
                 .iter()

@@ -2,8 +2,8 @@
 //! and shareable, and every consumer (flight, Input sheet) shows the same prepared values.
 
 use skyaero::example::{manual_single_stage, samples};
-use skyaero::workbook::read::read_deck_file;
-use skyaero::workbook::template::input_workbook;
+use skyaero::read_deck;
+use skyaero::input_workbook;
 use skyaero::EventMode;
 use skyaero::Prepared;
 
@@ -56,7 +56,7 @@ fn the_input_sheet_shows_the_launcher_length_that_flies() {
     let path = dir.path().join("vba.xlsx");
     let bytes = input_workbook(&deck).unwrap().save_to_buffer().unwrap();
     std::fs::write(&path, bytes).unwrap();
-    let read = read_deck_file(&path).unwrap().deck;
+    let read = read_deck(&path).unwrap().deck;
     assert_eq!(read.cached["simulation_launcher_length_ft"], flown);
     // In precise mode the exact Φ(λL)/λ flies and is shown, whatever the workbook carried.
     deck.options.event_mode = EventMode::Precise;

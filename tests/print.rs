@@ -1,10 +1,10 @@
 //! Print setup (issue 10): every sheet of the output workbook prints one page wide with its
 //! sheet name and page in the margins; the Input sheet's label, value and unit columns print
 //! portrait on at most three pages; long texts are wrapped across their sheet. The pages
-//! themselves are looked at with `scripts/render.sh` (LibreOffice).
+//! themselves are looked at with `scripts/render.sh` (LibreOffice). The checks against the Input
+//! sheet's layout (print area, launcher angles columns) are in `src/workbook/print/tests.rs`.
 
 use skyaero::example::manual_single_stage;
-use skyaero::workbook::layout::layout;
 use std::io::Read;
 use std::path::Path;
 
@@ -29,7 +29,7 @@ fn written() -> (tempfile::TempDir, std::path::PathBuf, skyaero::Flight) {
     let flight = skyaero::run(&deck).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("out.xlsx");
-    skyaero::workbook::write_output(&path, &[], &deck, &flight).unwrap();
+    skyaero::write_output(&path, &[], &deck, &flight).unwrap();
     (dir, path, flight)
 }
 
@@ -65,35 +65,6 @@ fn every_sheet_prints_one_page_wide_with_its_name_and_page() {
 }
 
 #[test]
-fn the_input_sheet_prints_label_value_and_unit_on_at_most_three_portrait_pages() {
-    let (_d, path, _) = written();
-    let workbook = part(&path, "xl/workbook.xml");
-    let l = layout();
-    // The main block ends with Figure 12, 13 rows under its header.
-    let last = l.weights.at.row + 13 + 1;
-    assert!(
-        workbook.contains(&format!("Input!$B$1:$D${last}</definedName>")),
-        "{workbook}"
-    );
-    let xml = part(&path, "xl/worksheets/sheet1.xml");
-    assert_eq!(
-        attribute(&xml, "pageSetup", "orientation").as_deref(),
-        Some("portrait")
-    );
-    assert_eq!(
-        attribute(&xml, "pageSetup", "fitToHeight").as_deref(),
-        Some("3")
-    );
-    // Labels in B, values in C, units in D: every scalar row's three cells are in the area.
-    for r in &l.rows {
-        let v = r.value_at();
-        if v.col == 2 {
-            assert!(v.row < last, "{}", r.key);
-        }
-    }
-}
-
-#[test]
 fn long_texts_are_wrapped_across_their_sheet() {
     let mut deck = manual_single_stage();
     deck.chutes.drogue.deploy_time_s = Some(5.0);
@@ -104,7 +75,7 @@ fn long_texts_are_wrapped_across_their_sheet() {
     );
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("out.xlsx");
-    skyaero::workbook::write_output(&path, &[], &deck, &flight).unwrap();
+    skyaero::write_output(&path, &[], &deck, &flight).unwrap();
     // Critical Events (sheet 4): each warning sits in a merged A:J row whose height fits it.
     let xml = part(&path, "xl/worksheets/sheet4.xml");
     let styles = part(&path, "xl/styles.xml");
@@ -148,25 +119,6 @@ fn long_texts_are_wrapped_across_their_sheet() {
         long > 0 && tall >= long,
         "{tall} tall merged rows for {long} long warnings"
     );
-}
-
-#[test]
-fn the_launcher_angles_guidance_is_wrapped_across_the_sheet() {
-    let (_d, path, _) = written();
-    // Sheet 2: the guidance paragraph (row 2) was cut off at column A's edge.
-    let xml = part(&path, "xl/worksheets/sheet2.xml");
-    let widths = &layout().launcher_angles.widths;
-    let last = rust_xlsxwriter::utility::column_number_to_name(widths.len() as u16 - 1);
-    assert!(
-        xml.contains(&format!("<mergeCell ref=\"A2:{last}2\"/>")),
-        "{xml}"
-    );
-    let row = xml.split("<row r=\"2\"").nth(1).unwrap();
-    let height: f64 = attribute(&format!("<row {row}"), "row", "ht")
-        .unwrap()
-        .parse()
-        .unwrap();
-    assert!(height >= 30.0, "{height}");
 }
 
 #[test]

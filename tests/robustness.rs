@@ -107,7 +107,7 @@ fn the_workbook_reader_never_panics_on_mutated_workbooks() {
         let path = dir.path().join(format!("m{case}.xlsx"));
         std::fs::write(&path, mutate(&base, &mut rng)).unwrap();
         no_panic("xlsx", case, || {
-            if let Ok(read) = skyaero::workbook::read::read_deck_file(&path) {
+            if let Ok(read) = skyaero::read_deck(&path) {
                 // Whatever reads must also fly or fail cleanly.
                 drop(skyaero::run(&read.deck));
             }

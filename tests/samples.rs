@@ -3,8 +3,8 @@
 //! and each flies.
 
 use skyaero::example::samples;
-use skyaero::workbook::read::read_deck_file;
-use skyaero::workbook::template::input_workbook;
+use skyaero::read_deck;
+use skyaero::input_workbook;
 use std::path::PathBuf;
 
 #[test]
@@ -22,7 +22,7 @@ fn committed_samples_are_what_the_code_writes_and_they_fly() {
             "{} is stale: run SKYAERO_BLESS=1 cargo test --test samples",
             path.display()
         );
-        let mut read = read_deck_file(&path).unwrap().deck;
+        let mut read = read_deck(&path).unwrap().deck;
         read.origins.clear();
         read.cached.clear();
         assert_eq!(read, deck, "{stem} does not read back to its deck");

@@ -18,7 +18,7 @@ use skyaero::example::{phase_table, rx450};
 use skyaero::validation::{
     add_case_sheet, mean_absolute_errors, validate, Case, CaseKind, LogPoint, METRES_PER_FOOT,
 };
-use skyaero::workbook::template::input_workbook;
+use skyaero::input_workbook;
 use skyaero::{
     Chute, Deck, DeployTrigger, InitialConditions, Options, Parachutes, Site, Stage, ThrustPoint,
     TimeSteps, Wind,
@@ -520,7 +520,7 @@ fn validation_workbooks_are_what_the_builder_writes() {
             path.display()
         );
         // Each reads back to its deck and its case.
-        let mut read = skyaero::workbook::read::read_deck_file(&path).unwrap().deck;
+        let mut read = skyaero::read_deck(&path).unwrap().deck;
         read.origins.clear();
         read.cached.clear();
         assert_eq!(read, deck, "{stem}");
@@ -590,7 +590,7 @@ fn the_validation_set_meets_the_acceptance_bounds() {
         "{}",
         rx.simulated_apogee_msl_m
     );
-    let deck = skyaero::workbook::read::read_deck_file(&rx.file)
+    let deck = skyaero::read_deck(&rx.file)
         .unwrap()
         .deck;
     assert_eq!(deck.options.atmosphere, skyaero::AtmosphereModel::Extended);

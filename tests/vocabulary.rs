@@ -12,7 +12,7 @@ fn inspect_json_values_are_numbers_booleans_and_text_as_typed() {
     let o = skyaero(&["inspect", "samples/manual-single-stage.xlsx", "--json"]);
     assert!(o.status.success());
     let doc: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    let deck = skyaero::workbook::read::read_deck_file("samples/manual-single-stage.xlsx".as_ref())
+    let deck = skyaero::read_deck("samples/manual-single-stage.xlsx".as_ref())
         .unwrap()
         .deck;
     let value = |key: &str| {

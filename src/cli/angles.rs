@@ -4,8 +4,8 @@
 
 use anyhow::{Context, Result};
 use skyaero::outputs::{Format, Kind, OutputPlan};
-use skyaero::workbook::atomic::write_atomically;
-use skyaero::workbook::read::read_deck_file;
+use skyaero::write_atomically;
+use skyaero::read_deck;
 use skyaero::{launcher_settings, AnglesRequest};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -58,7 +58,7 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(json) = args.json.as_deref().filter(|j| *j != Path::new("-")) {
         plan.file(json, Kind::Result, &[Format::Json])?;
     }
-    let deck = read_deck_file(&args.input)
+    let deck = read_deck(&args.input)
         .with_context(|| format!("cannot read {}", args.input.display()))?
         .deck;
     if deck.wind.profile.is_empty() {
@@ -74,7 +74,7 @@ pub fn run(args: Args) -> Result<()> {
     let s = launcher_settings(&deck, &request)
         .with_context(|| format!("no launcher setting for {}", args.input.display()))?;
     if let Some(out) = &args.output {
-        skyaero::workbook::write_angles_output(out, &[&args.input], &deck, &s)?;
+        skyaero::write_angles_output(out, &[&args.input], &deck, &s)?;
     }
     let to_stdout = args.json.as_deref() == Some(Path::new("-"));
     if let Some(json) = &args.json {

@@ -6,7 +6,7 @@ use anyhow::{bail, Result};
 use rayon::prelude::*;
 use skyaero::batch::{collect_inputs, fly_file, summary_csv, summary_workbook, BatchRow};
 use skyaero::outputs::{Format, Kind, OutputPlan};
-use skyaero::workbook::atomic::{save_workbook, write_atomically};
+use skyaero::{save_workbook, write_atomically};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -87,7 +87,7 @@ fn batch(args: &Args) -> Result<Vec<BatchRow>> {
             .zip(&outputs)
             .map(|(f, out)| {
                 let row = fly_file(f, |deck, flight| match out {
-                    Some(out) => skyaero::workbook::write_output(out, &[f.as_path()], deck, flight)
+                    Some(out) => skyaero::write_output(out, &[f.as_path()], deck, flight)
                         .map_err(|e| format!("cannot write {}: {e:#}", out.display())),
                     None => Ok(()),
                 });

@@ -8,7 +8,7 @@ use skyaero::convert::{
     ForceUnit, ThrustCurve, ThrustUnits, TimeUnit,
 };
 use skyaero::outputs::{Format, Kind, OutputPlan};
-use skyaero::workbook::read::read_deck_file;
+use skyaero::read_deck;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -140,7 +140,7 @@ fn thrust(a: ThrustArgs) -> Result<()> {
     let Some((stage, output, format)) = planned else {
         bail!("--into needs --stage N and -o OUTPUT");
     };
-    let mut deck = read_deck_file(into)
+    let mut deck = read_deck(into)
         .with_context(|| format!("cannot read {}", into.display()))?
         .deck;
     let s = stage_mut(&mut deck, stage)?;
@@ -211,7 +211,7 @@ fn drag(a: DragArgs) -> Result<()> {
     };
     let deck = match &a.target.into {
         Some(into) => Some(
-            read_deck_file(into)
+            read_deck(into)
                 .with_context(|| format!("cannot read {}", into.display()))?
                 .deck,
         ),
@@ -383,7 +383,7 @@ fn source(file: &Path, spec: &str) -> String {
 
 /// A workbook range as CSV text, so the file parsers read it with their own header logic.
 fn range_csv(file: &Path, spec: &str) -> Result<String> {
-    let rows = skyaero::workbook::range::read_range(file, spec)?;
+    let rows = skyaero::read_range(file, spec)?;
     let mut w = csv::Writer::from_writer(Vec::new());
     for row in rows {
         w.write_record(&row)?;

@@ -8,7 +8,7 @@ use skyaero::convert::{
     SpeedUnit, WindCsvOptions, WindTable,
 };
 use skyaero::outputs::{Format, Kind, OutputPlan};
-use skyaero::workbook::read::read_deck_file;
+use skyaero::read_deck;
 use skyaero::PowerLawProfile;
 use skyaero::WindComponent;
 use std::io::Write;
@@ -120,7 +120,7 @@ pub fn run(a: WindArgs) -> Result<()> {
         return Ok(());
     };
     let output = a.output.as_ref().context("--into needs -o OUTPUT.xlsx")?;
-    let mut deck = read_deck_file(into)
+    let mut deck = read_deck(into)
         .with_context(|| format!("cannot read {}", into.display()))?
         .deck;
     deck.wind.profile = table.points;

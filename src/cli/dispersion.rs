@@ -8,9 +8,9 @@ use skyaero::dispersion::{
     RunsReader, RunsWriter, Statistics, Study, StudyHeader, Uncertainties, PERCENTILES,
 };
 use skyaero::outputs::{Format, Kind, OutputPlan};
-use skyaero::workbook::atomic::{write_atomically, write_atomically_with};
-use skyaero::workbook::dispersion::DispersionWorkbook;
-use skyaero::workbook::read::read_deck_file;
+use skyaero::{write_atomically, write_atomically_with};
+use skyaero::dispersion::DispersionWorkbook;
+use skyaero::read_deck;
 use std::fs::File;
 use std::io::{BufReader, BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -178,7 +178,7 @@ fn study(a: StudyArgs) -> Result<()> {
     let mut inputs = vec![input.as_path()];
     inputs.extend(a.uncertainties.as_deref());
     plan_outputs(&inputs, &output, a.json.as_deref(), a.force)?;
-    let mut deck = read_deck_file(&input)
+    let mut deck = read_deck(&input)
         .with_context(|| format!("cannot read {}", input.display()))?
         .deck;
     if let Some(w) = a.wind {
@@ -350,7 +350,7 @@ fn finish(
         format!(
             ", {:.0} flights/s ({k} per run: {})",
             rate * k as f64,
-            skyaero::workbook::dispersion::wind_runs(header.wind)
+            skyaero::dispersion::wind_runs(header.wind)
         )
     });
     writeln!(

@@ -39,7 +39,7 @@ fn password_protected(e: &anyhow::Error) -> bool {
 
 /// Whether calamine could not open the file at all (damaged, or not a workbook).
 fn not_opened(e: &anyhow::Error) -> bool {
-    use skyaero::workbook::open::OpenError;
+    use skyaero::OpenError;
     e.chain().any(|c| {
         let open = c
             .downcast_ref::<OpenError>()

@@ -2,7 +2,7 @@
 //! warnings — or the deck itself as JSON, which `run` accepts.
 
 use anyhow::{Context, Result};
-use skyaero::workbook::read::read_deck_file;
+use skyaero::read_deck;
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -25,7 +25,7 @@ pub struct Args {
 
 /// Run the subcommand.
 pub fn run(args: Args) -> Result<()> {
-    let read = read_deck_file(&args.input)
+    let read = read_deck(&args.input)
         .with_context(|| format!("cannot read {}", args.input.display()))?;
     let mut out = std::io::stdout().lock();
     if args.deck {

@@ -54,7 +54,7 @@ enum Command {
 
 /// Parse the command line and run it.
 pub fn main() -> ExitCode {
-    skyaero::workbook::guard::install_quiet_hook();
+    skyaero::install_quiet_hook();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(a) => run::run(a),

@@ -2,8 +2,8 @@
 
 use anyhow::{Context, Result};
 use skyaero::outputs::{Format, Kind, OutputPlan};
-use skyaero::workbook::atomic::write_atomically;
-use skyaero::workbook::read::read_deck_file;
+use skyaero::write_atomically;
+use skyaero::read_deck;
 use skyaero::{EventMode, WindComponent};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -102,7 +102,7 @@ pub fn run(args: Args) -> Result<()> {
         Some(dir) => Some(plan.directory(dir, &["solution.csv", "events.csv"], Kind::Result)?),
         None => None,
     };
-    let read = read_deck_file(&args.input)
+    let read = read_deck(&args.input)
         .with_context(|| format!("cannot read {}", args.input.display()))?;
     let mut deck = read.deck;
     if args.vba_compatible {
@@ -117,7 +117,7 @@ pub fn run(args: Args) -> Result<()> {
     // Text outputs are assembled before the first file is written.
     let solution = skyaero::solution_csv(flight)?;
     let events = skyaero::events_csv(flight)?;
-    skyaero::workbook::write_wind_output(&output, &[&args.input], &deck, &winds)?;
+    skyaero::write_wind_output(&output, &[&args.input], &deck, &winds)?;
     if let Some(json) = &args.json {
         let text = skyaero::winds_summary_json(&winds);
         if to_stdout {

@@ -20,6 +20,9 @@ pub use stats::{
 pub use uncertainty::{
     ChuteId, Distribution, Parameter, Uncertainties, Uncertainty, UncertaintyError,
 };
+// The study's workbook is written by the workbook layer; it is part of this feature's API.
+pub use crate::workbook::dispersion::{wind_runs, DispersionWorkbook};
+pub use crate::workbook::streamed_sheet::SpliceError;
 
 use crate::{Deck, WindFlights};
 use rayon::prelude::*;

@@ -261,14 +261,10 @@ const CELL_HEIGHT: u32 = 20;
 const PER_ROW: usize = 2;
 const ROWS_PER_PAGE: usize = 2;
 
-/// Add the `Charts` sheet with one chart per `PLOTS` entry, each reading `Chart Data`.
-pub fn add_charts_sheet(wb: &mut Workbook, data: &ChartData) -> Result<(), XlsxError> {
-    add_charts_sheet_with(wb, data, Vec::new())
-}
-
-/// [`add_charts_sheet`] with further charts after the standard ones, in the same grid and at
-/// the same size (the wind runs' ground track and wind components, issue 8).
-pub fn add_charts_sheet_with(
+/// Add the `Charts` sheet with one chart per `PLOTS` entry, each reading `Chart Data`, and then
+/// `extra` charts in the same grid and at the same size (the wind runs' ground track and wind
+/// components, issue 8).
+pub fn add_charts_sheet(
     wb: &mut Workbook,
     data: &ChartData,
     extra: Vec<Chart>,
@@ -558,7 +554,7 @@ mod tests {
             q_beyond_ascent: false,
             markers: Vec::new(),
         };
-        add_charts_sheet(&mut wb, &data).unwrap();
+        add_charts_sheet(&mut wb, &data, Vec::new()).unwrap();
         assert!(wb.save_to_buffer().is_ok());
     }
 }

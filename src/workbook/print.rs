@@ -77,22 +77,4 @@ pub fn whole_sheet(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::workbook::layout::layout;
-
-    #[test]
-    fn the_input_print_area_ends_with_figure_12() {
-        let l = layout();
-        let last = input_last_row(l);
-        // Every global row in the main block lies inside the print area.
-        for r in &l.rows {
-            let at = r.value_at();
-            if (INPUT_FIRST_COL..=INPUT_LAST_COL).contains(&at.col) {
-                assert!(at.row <= last, "{} at row {}", r.key, at.row);
-            }
-        }
-        // Figure 12 is the block's last table: its 13 phase rows end the area.
-        assert_eq!(last, l.weights.at.row + 13);
-    }
-}
+mod tests;

@@ -143,7 +143,7 @@ fn add_sheets(
         Some(w) => wind::write_chart_columns(ws, deck, w, &kept, &styles)?,
         None => Vec::new(),
     };
-    charts::add_charts_sheet_with(wb, &chart_data(flight, &kept), extra)
+    charts::add_charts_sheet(wb, &chart_data(flight, &kept), extra)
 }
 
 /// The few cell styles of the output sheets, built once: SKYAERO's green headers and orange
@@ -875,88 +875,4 @@ fn chart_data(flight: &Flight, kept: &[usize]) -> ChartData {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn row(t: f64) -> SolutionRow {
-        SolutionRow {
-            talo_s: t,
-            phase: 4,
-            vz_fps: 0.0,
-            vx_fps: 0.0,
-            vxr_fps: 0.0,
-            range_ft: 0.0,
-            mass_slug: 1.0,
-            altitude_ft: 0.0,
-            wind_physical_fps: 0.0,
-            wind_factor: 1.0,
-            wind_simulated_fps: 0.0,
-            flight_path_deg: 90.0,
-            acceleration_fps2: 0.0,
-            thrust_lbf: 0.0,
-            drag_lbf: 0.0,
-            velocity_fps: 0.0,
-            mach: 0.0,
-            dynamic_pressure_psf: 0.0,
-        }
-    }
-
-    fn event(t: f64) -> CriticalEvent {
-        CriticalEvent {
-            event: Event::MaxQ,
-            time_s: t,
-            altitude_ft: 0.0,
-            range_ft: 0.0,
-            velocity_fps: 0.0,
-            mach: 0.0,
-            flight_path_deg: 0.0,
-            dynamic_pressure_psf: 0.0,
-            phase: 4,
-        }
-    }
-
-    #[test]
-    fn short_flights_keep_every_row() {
-        let rows: Vec<_> = (0..10).map(|k| row(k as f64)).collect();
-        assert_eq!(chart_rows(&rows, &[], 2000), (0..10).collect::<Vec<_>>());
-    }
-
-    #[test]
-    fn thinning_keeps_ends_events_and_duplicated_boundaries() {
-        let mut rows: Vec<_> = (0..1000).map(|k| row(k as f64 * 0.1)).collect();
-        rows.insert(500, row(rows[500].talo_s)); // a phase boundary: two rows at one TALO
-        let events = [event(50.0), event(33.349), event(f64::NAN)];
-        let kept = chart_rows(&rows, &events, 100);
-        assert!(kept.len() <= 100 + 3, "{}", kept.len());
-        assert_eq!(kept.first(), Some(&0));
-        assert_eq!(kept.last(), Some(&(rows.len() - 1)));
-        assert!(kept.windows(2).all(|w| w[0] < w[1]));
-        assert!(kept.contains(&500) && kept.contains(&501));
-        assert!(kept.iter().any(|&i| (rows[i].talo_s - 33.3).abs() < 1e-9));
-    }
-
-    #[test]
-    fn events_are_described_for_every_stage() {
-        assert_eq!(describe_event(Event::Ignition(2)), "Stage 2 ignition");
-        assert!(describe_event(Event::Apogee).starts_with("Apogee"));
-    }
-
-    #[test]
-    fn non_finite_values_become_empty_cells() {
-        let mut wb = Workbook::new();
-        let ws = wb.add_worksheet();
-        put(ws, 0, 0, f64::NAN).unwrap();
-        put(ws, 0, 1, f64::INFINITY).unwrap();
-        put_fmt(ws, 0, 2, f64::NEG_INFINITY, &num("0.00")).unwrap();
-        put_or_na(ws, 0, 3, Some(f64::NAN), &num("0.00")).unwrap();
-        assert!(wb.save_to_buffer().is_ok());
-    }
-
-    #[test]
-    fn every_white_cell_has_a_label() {
-        let f = crate::run(&crate::deck::example::manual_single_stage()).unwrap();
-        for (key, _) in f.derived.entries() {
-            assert!(!derived_label(key).0.is_empty(), "{key} has no label");
-        }
-    }
-}
+mod tests;

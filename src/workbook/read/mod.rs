@@ -26,6 +26,8 @@ mod error;
 mod grid;
 mod search;
 mod stages;
+#[cfg(test)]
+mod tests;
 mod value;
 
 pub use error::{InputProblem, ReadError};

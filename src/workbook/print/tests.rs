@@ -1,0 +1,97 @@
+//! Print setup: the Input sheet's print area against the layout, and the written output
+//! workbook's print settings where they follow the layout (the rest is in tests/print.rs).
+
+use super::*;
+use crate::deck::example::manual_single_stage;
+use crate::workbook::layout::layout;
+use std::io::Read;
+use std::path::Path;
+
+/// The XML of a package part.
+fn part(path: &Path, name: &str) -> String {
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(path).unwrap()).unwrap();
+    let mut xml = String::new();
+    zip.by_name(name).unwrap().read_to_string(&mut xml).unwrap();
+    xml
+}
+
+/// The attribute `name` of the first `<tag …>` in `xml`.
+fn attribute(xml: &str, tag: &str, name: &str) -> Option<String> {
+    let start = xml.find(&format!("<{tag} "))?;
+    let element = &xml[start..start + xml[start..].find('>')?];
+    let at = element.find(&format!(" {name}=\""))? + name.len() + 3;
+    Some(element[at..at + element[at..].find('"')?].to_string())
+}
+
+/// The manual deck's output workbook, written as `skyaero run` writes it.
+fn written() -> (tempfile::TempDir, std::path::PathBuf, crate::Flight) {
+    let deck = manual_single_stage();
+    let flight = crate::run(&deck).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("out.xlsx");
+    crate::write_output(&path, &[], &deck, &flight).unwrap();
+    (dir, path, flight)
+}
+
+#[test]
+fn the_input_print_area_ends_with_figure_12() {
+    let l = layout();
+    let last = input_last_row(l);
+    // Every global row in the main block lies inside the print area.
+    for r in &l.rows {
+        let at = r.value_at();
+        if (INPUT_FIRST_COL..=INPUT_LAST_COL).contains(&at.col) {
+            assert!(at.row <= last, "{} at row {}", r.key, at.row);
+        }
+    }
+    // Figure 12 is the block's last table: its 13 phase rows end the area.
+    assert_eq!(last, l.weights.at.row + 13);
+}
+
+#[test]
+fn the_input_sheet_prints_label_value_and_unit_on_at_most_three_portrait_pages() {
+    let (_d, path, _) = written();
+    let workbook = part(&path, "xl/workbook.xml");
+    let l = layout();
+    // The main block ends with Figure 12, 13 rows under its header.
+    let last = l.weights.at.row + 13 + 1;
+    assert!(
+        workbook.contains(&format!("Input!$B$1:$D${last}</definedName>")),
+        "{workbook}"
+    );
+    let xml = part(&path, "xl/worksheets/sheet1.xml");
+    assert_eq!(
+        attribute(&xml, "pageSetup", "orientation").as_deref(),
+        Some("portrait")
+    );
+    assert_eq!(
+        attribute(&xml, "pageSetup", "fitToHeight").as_deref(),
+        Some("3")
+    );
+    // Labels in B, values in C, units in D: every scalar row's three cells are in the area.
+    for r in &l.rows {
+        let v = r.value_at();
+        if v.col == 2 {
+            assert!(v.row < last, "{}", r.key);
+        }
+    }
+}
+
+#[test]
+fn the_launcher_angles_guidance_is_wrapped_across_the_sheet() {
+    let (_d, path, _) = written();
+    // Sheet 2: the guidance paragraph (row 2) was cut off at column A's edge.
+    let xml = part(&path, "xl/worksheets/sheet2.xml");
+    let widths = &layout().launcher_angles.widths;
+    let last = rust_xlsxwriter::utility::column_number_to_name(widths.len() as u16 - 1);
+    assert!(
+        xml.contains(&format!("<mergeCell ref=\"A2:{last}2\"/>")),
+        "{xml}"
+    );
+    let row = xml.split("<row r=\"2\"").nth(1).unwrap();
+    let height: f64 = attribute(&format!("<row {row}"), "row", "ht")
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(height >= 30.0, "{height}");
+}
