@@ -47,7 +47,7 @@ pub use report::{
     angles_json, angles_summary, events_csv, solution_csv, summary, summary_json, winds_summary,
     winds_summary_json, AnglesSummary, ImpactSummary, Summary, SweepPoint,
 };
-pub use sim::checks::{after_flight, before_flight, fit_powered_phase};
+pub use sim::checks::{after_flight, before_flight, fit_powered_phase, Finding};
 pub use sim::{
     flights_per_impact, fly_winds, fly_winds_fast, launcher_settings, range_at, run,
     with_component, AnglesError, AnglesIteration, AnglesRequest, AnglesSolution, CoriolisApplied,
@@ -57,6 +57,7 @@ pub use sim::{
 };
 pub use workbook::atomic::{save_workbook, write_atomically, write_atomically_with};
 pub use workbook::guard::install_quiet_hook;
+pub use workbook::limits::LimitError;
 pub use workbook::open::OpenError;
 pub use workbook::range::{read_range, RangeError};
 pub use workbook::read::{

@@ -193,6 +193,7 @@ pub struct Uncertainties {
 
 /// Why an uncertainty model cannot be used.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum UncertaintyError {
     /// A file that is not valid TOML/JSON for the model.
     #[error("{path}: {message}")]
