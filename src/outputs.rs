@@ -11,12 +11,13 @@
 //! * its directory exists and can be written to;
 //! * an existing file is replaced only with `--force`, or when the new file is a
 //!   [`Kind::Result`] and the existing one is a skyaero result of the same format — a marked
-//!   workbook ([`crate::workbook::mark`]), our JSON summary, our Solution or events CSV. A
+//!   workbook (skyaero's mark in its document properties), our JSON summary, our Solution or
+//!   events CSV. A
 //!   [`Kind::UserFile`] (a template, a deck) is the user's the moment it is written: it never
 //!   replaces anything without `--force`.
 //!
-//! The writers themselves stay atomic and refuse inputs again
-//! ([`crate::workbook::atomic`]); the plan only decides, up front, what may be written.
+//! The writers themselves stay atomic and refuse inputs again ([`crate::write_atomically`],
+//! [`crate::save_workbook`]); the plan only decides, up front, what may be written.
 //!
 //! A new command calls it like this, before reading its inputs:
 //!

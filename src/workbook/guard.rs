@@ -1,6 +1,6 @@
 //! The guard around calamine (issue 9): calamine parses untrusted bytes and can panic on a
-//! corrupted file; [`catch`] turns such a panic into `None`, which the reader reports as an error the reader reports with the file's
-//! name. A panic hook prints its message before anything catches it, so a caught panic would
+//! corrupted file; [`catch`] turns such a panic into `None`, which the reader reports as an
+//! error with the file's name. A panic hook prints its message before anything catches it, so a caught panic would
 //! still look like a crash ("thread 'main' panicked at …") above the clean error;
 //! [`install_quiet_hook`] keeps the hook silent for panics inside [`catch`] only — any other
 //! panic, a bug of ours, is still reported by the hook that was installed before.
@@ -20,8 +20,11 @@ pub fn catch<T>(f: impl FnOnce() -> T) -> Option<T> {
     result.ok()
 }
 
-/// Wrap the current panic hook so that it stays silent for panics that [`catch`] will catch.
-/// The CLI installs it once at start; a library user may too.
+/// Wrap the current panic hook so that it stays silent for the panics the reader catches: calamine
+/// can panic on a corrupted file, and the reader turns that into an error naming the file
+/// ([`crate::OpenError::Crashed`]), so the hook's "thread panicked" message would only look like a crash
+/// above the clean error. Any other panic still reaches the hook installed before. The CLI
+/// installs it once at start; a library user may too.
 pub fn install_quiet_hook() {
     let previous = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
