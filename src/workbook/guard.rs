@@ -1,9 +1,9 @@
 //! The guard around calamine (issue 9): calamine parses untrusted bytes and can panic on a
 //! corrupted file; [`catch`] turns such a panic into `None`, which the reader reports as an
-//! error with the file's name. A panic hook prints its message before anything catches it, so a caught panic would
-//! still look like a crash ("thread 'main' panicked at …") above the clean error;
-//! [`install_quiet_hook`] keeps the hook silent for panics inside [`catch`] only — any other
-//! panic, a bug of ours, is still reported by the hook that was installed before.
+//! error with the file's name. A panic hook prints its message before anything catches it, so a
+//! caught panic would still look like a crash ("thread 'main' panicked at …") above the clean
+//! error; [`install_quiet_hook`] keeps the hook silent for panics inside [`catch`] only — any
+//! other panic, a bug of ours, is still reported by the hook that was installed before.
 
 use std::cell::Cell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
