@@ -21,18 +21,14 @@ fn workbook(c: &mut Criterion) {
     let input = Path::new("samples/manual-single-stage.xlsx");
     let dir = tempfile::tempdir().expect("a scratch directory");
     let out = dir.path().join("out.xlsx");
-    let deck = skyaero::read_deck(input)
-        .expect("the sample reads")
-        .deck;
+    let deck = skyaero::read_deck(input).expect("the sample reads").deck;
     let flight = skyaero::run(&deck).expect("the sample flies");
     c.bench_function("xlsx write of the manual flight's output workbook", |b| {
         b.iter(|| skyaero::write_output(&out, &[input], &deck, &flight).expect("writes"))
     });
     c.bench_function("run end to end (read, fly, write)", |b| {
         b.iter(|| {
-            let deck = skyaero::read_deck(input)
-                .expect("reads")
-                .deck;
+            let deck = skyaero::read_deck(input).expect("reads").deck;
             let flight = skyaero::run(&deck).expect("flies");
             skyaero::write_output(&out, &[input], &deck, &flight).expect("writes")
         })
@@ -43,9 +39,7 @@ fn workbook(c: &mut Criterion) {
 fn study(input: &str) -> Study {
     let text = std::fs::read_to_string("samples/manual-uncertainties.toml").expect("the file");
     Study {
-        nominal: skyaero::read_deck(Path::new(input))
-            .expect("reads")
-            .deck,
+        nominal: skyaero::read_deck(Path::new(input)).expect("reads").deck,
         uncertainties: Uncertainties::parse(&text, "manual-uncertainties.toml").expect("parses"),
         seed: 1,
         runs: 1_000_000,

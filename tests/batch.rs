@@ -55,11 +55,9 @@ fn a_batch_of_100_with_3_broken_reports_them_and_fails() {
         .all(|r| !r["error"].as_str().unwrap().is_empty() && r["apogee_ft"].is_null()));
     // Every good copy flies the same deck: one apogee, and the same as `run` gives.
     let nominal = skyaero::run(
-        &skyaero::read_deck(std::path::Path::new(
-            "samples/manual-single-stage.xlsx",
-        ))
-        .unwrap()
-        .deck,
+        &skyaero::read_deck(std::path::Path::new("samples/manual-single-stage.xlsx"))
+            .unwrap()
+            .deck,
     )
     .unwrap();
     for r in rows.iter().filter(|r| r["status"] == "ok") {

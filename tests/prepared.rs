@@ -2,8 +2,8 @@
 //! and shareable, and every consumer (flight, Input sheet) shows the same prepared values.
 
 use skyaero::example::{manual_single_stage, samples};
-use skyaero::read_deck;
 use skyaero::input_workbook;
+use skyaero::read_deck;
 use skyaero::EventMode;
 use skyaero::Prepared;
 

@@ -3,8 +3,8 @@
 //! and each flies.
 
 use skyaero::example::samples;
-use skyaero::read_deck;
 use skyaero::input_workbook;
+use skyaero::read_deck;
 use std::path::PathBuf;
 
 #[test]

@@ -15,10 +15,10 @@ use skyaero::convert::{
     ThrustCurve, ThrustUnits, KILOGRAMS_PER_LB, NEWTONS_PER_LBF,
 };
 use skyaero::example::{phase_table, rx450};
+use skyaero::input_workbook;
 use skyaero::validation::{
     add_case_sheet, mean_absolute_errors, validate, Case, CaseKind, LogPoint, METRES_PER_FOOT,
 };
-use skyaero::input_workbook;
 use skyaero::{
     Chute, Deck, DeployTrigger, InitialConditions, Options, Parachutes, Site, Stage, ThrustPoint,
     TimeSteps, Wind,
@@ -590,9 +590,7 @@ fn the_validation_set_meets_the_acceptance_bounds() {
         "{}",
         rx.simulated_apogee_msl_m
     );
-    let deck = skyaero::read_deck(&rx.file)
-        .unwrap()
-        .deck;
+    let deck = skyaero::read_deck(&rx.file).unwrap().deck;
     assert_eq!(deck.options.atmosphere, skyaero::AtmosphereModel::Extended);
     let pad_m = deck.initial.altitude_ft * METRES_PER_FOOT;
     assert!(rx

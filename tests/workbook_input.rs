@@ -151,10 +151,7 @@ fn files_that_are_not_workbooks_give_errors() {
     std::fs::write(&txt, "hello").unwrap();
     assert!(read_err(&txt).contains("unknown file type"));
     let missing = dir.path().join("absent.ods");
-    assert!(matches!(
-        read_deck(&missing),
-        Err(ReadError::Workbook(_))
-    ));
+    assert!(matches!(read_deck(&missing), Err(ReadError::Workbook(_))));
 }
 
 /// Two JSON values equal, numbers to a relative tolerance.

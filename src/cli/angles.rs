@@ -4,8 +4,8 @@
 
 use anyhow::{Context, Result};
 use skyaero::outputs::{Format, Kind, OutputPlan};
-use skyaero::write_atomically;
 use skyaero::read_deck;
+use skyaero::write_atomically;
 use skyaero::{launcher_settings, AnglesRequest};
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -3,14 +3,14 @@
 
 use super::progress::{bar, pool};
 use anyhow::{bail, Context, Result};
+use skyaero::dispersion::DispersionWorkbook;
 use skyaero::dispersion::{
     order_statistics, percentile_ranks, read_dispersion_table, shard_range, Accumulator, RunRecord,
     RunsReader, RunsWriter, Statistics, Study, StudyHeader, Uncertainties, PERCENTILES,
 };
 use skyaero::outputs::{Format, Kind, OutputPlan};
-use skyaero::{write_atomically, write_atomically_with};
-use skyaero::dispersion::DispersionWorkbook;
 use skyaero::read_deck;
+use skyaero::{write_atomically, write_atomically_with};
 use std::fs::File;
 use std::io::{BufReader, BufWriter, Write};
 use std::path::{Path, PathBuf};

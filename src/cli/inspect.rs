@@ -25,8 +25,8 @@ pub struct Args {
 
 /// Run the subcommand.
 pub fn run(args: Args) -> Result<()> {
-    let read = read_deck(&args.input)
-        .with_context(|| format!("cannot read {}", args.input.display()))?;
+    let read =
+        read_deck(&args.input).with_context(|| format!("cannot read {}", args.input.display()))?;
     let mut out = std::io::stdout().lock();
     if args.deck {
         writeln!(out, "{}", read.deck.to_json())?;

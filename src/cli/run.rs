@@ -2,8 +2,8 @@
 
 use anyhow::{Context, Result};
 use skyaero::outputs::{Format, Kind, OutputPlan};
-use skyaero::write_atomically;
 use skyaero::read_deck;
+use skyaero::write_atomically;
 use skyaero::{EventMode, WindComponent};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -102,8 +102,8 @@ pub fn run(args: Args) -> Result<()> {
         Some(dir) => Some(plan.directory(dir, &["solution.csv", "events.csv"], Kind::Result)?),
         None => None,
     };
-    let read = read_deck(&args.input)
-        .with_context(|| format!("cannot read {}", args.input.display()))?;
+    let read =
+        read_deck(&args.input).with_context(|| format!("cannot read {}", args.input.display()))?;
     let mut deck = read.deck;
     if args.vba_compatible {
         deck.options.event_mode = EventMode::VbaCompatible;

@@ -91,7 +91,6 @@ fn every_white_cell_has_a_label() {
     }
 }
 
-
 /// The manual deck's flight, written with a placeholder Input sheet first, as the CLI does.
 fn written() -> (tempfile::TempDir, PathBuf, Flight) {
     let deck = manual_single_stage();
