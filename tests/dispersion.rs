@@ -490,6 +490,30 @@ fn the_runs_sheet_holds_every_run_of_the_runs_file() {
             );
         }
     }
+    // The chart plots every run: crossrange across, downrange up, from the Runs columns so
+    // named, over all the rows (no cache of one point per run is built or kept).
+    let column = |name: &str| {
+        let c = (0..runs.width())
+            .find(|&c| runs.get((0, c)) == Some(&Data::String(name.into())))
+            .unwrap();
+        char::from(b'A' + c as u8)
+    };
+    let mut package = zip::ZipArchive::new(std::fs::File::open(s.p("w.xlsx")).unwrap()).unwrap();
+    let mut chart = String::new();
+    std::io::Read::read_to_string(
+        &mut package.by_name("xl/charts/chart1.xml").unwrap(),
+        &mut chart,
+    )
+    .unwrap();
+    let last = csv.len();
+    for (axis, name) in [
+        ("xVal", "impact_crossrange_ft"),
+        ("yVal", "impact_downrange_ft"),
+    ] {
+        let c = column(name);
+        let want = format!("<c:{axis}><c:numRef><c:f>Runs!${c}$2:${c}${last}</c:f></c:numRef>");
+        assert!(chart.contains(&want), "{want} in {chart}");
+    }
     // The summary sheet reads the same mean impact as the JSON.
     let json = statistics(&s.dir.path().join("w.json"));
     let summary = wb.worksheet_range("Dispersion").unwrap();

@@ -287,10 +287,10 @@ impl Atmosphere {
         }
     }
 
-    /// The same atmosphere with the troposphere's power law by table (see `power_table`):
-    /// within 1e-12 relative of [`Atmosphere::at`], without its `powf`. For the dispersion
-    /// fast path; `run` never uses it.
-    pub fn with_tabulated_troposphere(mut self) -> Self {
+    /// Take the troposphere's power law from a table (see `power_table`): within 1e-12
+    /// relative of [`Atmosphere::at`], without its `powf`. For the dispersion fast path; `run`
+    /// never uses it.
+    pub fn tabulate_troposphere(&mut self) {
         let table = troposphere_table();
         let l = self.two_layer.layers[0];
         let tabulable = matches!(
@@ -311,11 +311,10 @@ impl Atmosphere {
                 base_speed_of_sound_fps: base.speed_of_sound_fps,
             }
         });
-        self
     }
 
     #[cfg(test)]
-    /// True when the troposphere comes from the table ([`Atmosphere::with_tabulated_troposphere`]).
+    /// True when the troposphere comes from the table ([`Atmosphere::tabulate_troposphere`]).
     pub fn is_tabulated(&self) -> bool {
         self.troposphere_table.is_some()
     }

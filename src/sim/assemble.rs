@@ -7,11 +7,14 @@ use super::flight::{CriticalEvent, EventPoint, Flight};
 use super::prepare::Prepared;
 use crate::physics::coriolis::corrections;
 
-/// The flight of `prepared` from its record.
-pub fn assemble(prepared: &Prepared, record: Record) -> Flight {
+/// The flight of `prepared` from its record, with the prepared run's warnings when
+/// `with_warnings` (the dispersion fast path goes without: `sim::fast`).
+pub fn assemble(prepared: &Prepared, record: Record, with_warnings: bool) -> Flight {
     let deck = prepared.deck();
     let mut warnings = record.warnings;
-    warnings.extend(prepared.warnings().iter().cloned());
+    if with_warnings {
+        warnings.extend(prepared.warnings().iter().cloned());
+    }
     if record.apogee.is_none() {
         warnings.push("no apogee: the vertical velocity never changed sign in free flight".into());
     }

@@ -107,11 +107,13 @@ impl Prepared {
         };
         sim.fly()?;
         let coriolis_online = sim.coriolis.impact_correction();
-        let mut flight = assemble(self, sim.rec.finish());
+        let mut flight = assemble(self, sim.rec.finish(), mode.warnings);
         flight.coriolis_online = coriolis_online;
-        flight
-            .warnings
-            .extend(super::checks::flight_warnings(deck, &flight));
+        if mode.warnings {
+            flight
+                .warnings
+                .extend(super::checks::flight_warnings(deck, &flight));
+        }
         Ok(flight)
     }
 }

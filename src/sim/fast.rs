@@ -2,6 +2,8 @@
 //! Carlo impact study does not need and paid for at every step —
 //!
 //! * no Solution rows (events, apogee, impact and the maxima are still recorded);
+//! * no warnings: the before- and after-flight checks and the cached-cell comparison only
+//!   word what a report shows (the study reports the nominal deck's once);
 //! * the troposphere's power law from a table (within 1e-12 relative, `physics::power_table`);
 //! * under a parachute, steps sized by the dynamics instead of SKYAERO's fixed chute and
 //!   general steps (4,300 of the manual flight's 4,900 steps are its descent): each step keeps
@@ -29,12 +31,15 @@ pub(crate) struct FlyMode {
     pub record_rows: bool,
     /// Under a chute and coasting, step by the dynamics.
     pub steps: Option<FastSteps>,
+    /// Word the warnings: the prepared run's and the after-flight checks'.
+    pub warnings: bool,
 }
 
 /// `run`'s mode.
 pub(crate) const FULL: FlyMode = FlyMode {
     record_rows: true,
     steps: None,
+    warnings: true,
 };
 
 /// Step control under a parachute (fast path).
@@ -98,16 +103,23 @@ impl FastSteps {
 const FAST: FlyMode = FlyMode {
     record_rows: false,
     steps: Some(FastSteps::DISPERSION),
+    warnings: false,
 };
 
 impl Prepared {
     /// Fly for apogee and impact only, fast (see the module documentation): a `Flight` with
-    /// no Solution rows whose apogee and impact agree with [`Prepared::fly`]'s to 1e-6
-    /// relative and 1 ft.
+    /// no Solution rows and no warnings whose apogee and impact agree with
+    /// [`Prepared::fly`]'s to 1e-6 relative and 1 ft.
     pub fn fly_fast(&self) -> Result<Flight, RunError> {
         let mut model = self.model().clone();
-        model.atmosphere = model.atmosphere.clone().with_tabulated_troposphere();
+        model.atmosphere.tabulate_troposphere();
         self.fly_in(&model, &FAST)
+    }
+
+    /// [`Prepared::fly_fast`] of a run flown once: its own model takes the table, uncloned.
+    fn fly_fast_once(mut self) -> Result<Flight, RunError> {
+        self.model_mut().atmosphere.tabulate_troposphere();
+        self.fly_in(self.model(), &FAST)
     }
 }
 
@@ -115,5 +127,5 @@ impl Prepared {
 /// each flown by [`Prepared::fly_fast`], combined exactly as `fly_winds` combines them. Each
 /// run is within the fast path's bounds of `run`'s (tested: the combined impact within 1 ft).
 pub fn fly_winds_fast(deck: &Deck) -> Result<WindFlights, RunError> {
-    fly_winds_with(deck, |d| Prepared::new(d)?.fly_fast())
+    fly_winds_with(deck, |d| Prepared::new(d)?.fly_fast_once())
 }

@@ -196,7 +196,7 @@ pub struct PhaseSummary {
     /// Phase number 1..=13.
     pub number: u8,
     /// Phase name (Figure 12).
-    pub name: String,
+    pub name: &'static str,
     /// Whether the phase table enables it.
     pub enabled: bool,
     /// Actual TALO at which the phase started; `None` if it was not flown.

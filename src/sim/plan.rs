@@ -33,7 +33,7 @@ pub fn weight_summary(deck: &Deck) -> Vec<PhaseSummary> {
         let setting = deck.phase(id);
         let mut row = PhaseSummary {
             number: id.0,
-            name: id.name().to_string(),
+            name: id.name(),
             enabled: setting.enabled,
             start_s: None,
             end_s: None,

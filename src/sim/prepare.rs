@@ -15,6 +15,7 @@ use crate::physics::aero::power_off_cd;
 use crate::physics::launcher_angles::{launcher_angles, LauncherAngles, LauncherAnglesInput};
 use crate::physics::propulsion::vacuum_thrust_lbf;
 use crate::physics::wind::{resolved_table, ResolvedWind};
+use std::sync::OnceLock;
 
 /// A deck ready to fly (see the module documentation). Build it with [`Deck::prepare`], fly it
 /// with [`Prepared::fly`](Prepared::fly).
@@ -30,7 +31,10 @@ pub struct Prepared {
     weights: Vec<PhaseSummary>,
     table_times: [(f64, f64); PHASE_COUNT],
     wind_table: Vec<ResolvedWind>,
-    warnings: Vec<String>,
+    /// Worked out on first use: only a report shows them, and a dispersion run, which reports
+    /// apogee and impact alone, should not pay for their texts (or the motor catalogue lookup
+    /// of the before-flight checks) thousands of times a second.
+    warnings: OnceLock<Vec<String>>,
 }
 
 impl Deck {
@@ -84,10 +88,7 @@ impl Prepared {
             weights: weight_summary(&deck),
             table_times: table_times(&deck),
             wind_table: resolved_table(&deck.wind, deck.initial.azimuth_deg),
-            warnings: cached_differences(&deck, &derived)
-                .into_iter()
-                .chain(super::checks::deck_warnings(&deck))
-                .collect(),
+            warnings: OnceLock::new(),
             model,
             deck,
         }
@@ -111,6 +112,11 @@ impl Prepared {
     /// The environment and vehicle tables the equations of motion use.
     pub(crate) fn model(&self) -> &Model {
         &self.model
+    }
+
+    /// The model, to change in place (the fast path's tabulated troposphere, `sim::fast`).
+    pub(super) fn model_mut(&mut self) -> &mut Model {
+        &mut self.model
     }
 
     /// The white cells (model §3, §4, §8), keyed by [`Derived::entries`].
@@ -165,9 +171,15 @@ impl Prepared {
         &self.wind_table
     }
 
-    /// Carried computed cells that differ from ours (model §12), one message each.
+    /// Carried computed cells that differ from ours (model §12) and the before-flight checks'
+    /// findings, one message each.
     pub fn warnings(&self) -> &[String] {
-        &self.warnings
+        self.warnings.get_or_init(|| {
+            cached_differences(&self.deck, &self.derived)
+                .into_iter()
+                .chain(super::checks::deck_warnings(&self.deck))
+                .collect()
+        })
     }
 
     /// Vacuum thrust of row `row` of stage `stage_index`'s thrust table, lbf (model §5).

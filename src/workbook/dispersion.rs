@@ -5,7 +5,7 @@
 //! ([`super::streamed_sheet`]), so the workbook costs the same memory for any number of runs.
 
 use super::atomic::write_atomically_with;
-use super::streamed_sheet::{splice_rows, RowWriter, SpliceError};
+use super::streamed_sheet::{splice_rows, PartEdit, RowWriter, SpliceError};
 use crate::deck::WindComponent;
 use crate::dispersion::{RunRecord, Statistics, StudyHeader};
 use rust_xlsxwriter::{
@@ -20,6 +20,13 @@ const MAX_SHEET_RUNS: u32 = 1_048_575;
 
 /// The `Runs` sheet's part in the package (the second worksheet).
 const RUNS_PART: &str = "xl/worksheets/sheet2.xml";
+
+/// The impact chart's part (the workbook's only chart).
+const CHART_PART: &str = "xl/charts/chart1.xml";
+
+/// The `Runs` columns the impact chart plots: crossrange across, downrange up.
+const CHART_X_COL: u16 = 5;
+const CHART_Y_COL: u16 = 4;
 
 /// Columns of the `Runs` sheet before the draws.
 const RUN_COLUMNS: [&str; 7] = [
@@ -107,7 +114,7 @@ impl DispersionWorkbook {
         let header = self.header.clone();
         let ws = self.wb.worksheet_from_index(0)?;
         let (summary_rows, outline_col) = write_summary(ws, &header, stats, total, rows)?;
-        let chart = impact_chart(stats, rows, outline_col);
+        let chart = impact_chart(stats, outline_col);
         let ws = self.wb.worksheet_from_index(0)?;
         ws.insert_chart(1, CHART_COL, &chart)?;
         // The statistics and the chart on one landscape page; the outline data to the right
@@ -125,10 +132,22 @@ impl DispersionWorkbook {
         );
         // A number cell is at most ~70 bytes of XML; an error message a few hundred.
         let size_bound = u64::from(rows) * (70 * u64::from(self.columns) + 1024);
+        let last = rows.max(1);
+        let widen = |xml: &str| widen_impact_series(xml, last);
+        let edits = [PartEdit {
+            part: CHART_PART,
+            edit: &widen,
+        }];
         write_atomically_with(output, inputs, |temp| {
-            let written = splice_rows(&package, RUNS_PART, &dimension, size_bound, temp, |w| {
-                write_runs(w, runs.into_iter().take(rows as usize))
-            })?;
+            let written = splice_rows(
+                &package,
+                RUNS_PART,
+                &dimension,
+                size_bound,
+                &edits,
+                temp,
+                |w| write_runs(w, runs.into_iter().take(rows as usize)),
+            )?;
             if written != rows {
                 return Err(SpliceError::Rows(format!(
                     "the runs file holds {written} runs where the statistics counted {rows}"
@@ -408,9 +427,41 @@ fn square_axes(s: &Statistics) -> Option<Axes> {
     })
 }
 
+/// An impact series' reference over runs 1..=`last`, `Runs!$F$2:$F$20001`.
+fn runs_ref(col: u16, last: u32) -> String {
+    let c = super::layout::column_name(col);
+    format!("Runs!${c}$2:${c}${}", last + 1)
+}
+
+/// The saved chart's XML with the impact series widened from the first run to runs 1..=`last`
+/// (sheet rows 2..=last+1). rust_xlsxwriter builds a cache entry for every row of a series'
+/// range from the sheet it holds, and its `Runs` holds only the header, so the chart is saved
+/// over one row and widened here; the series' (empty) cache is dropped, which the schema
+/// allows, and Excel and LibreOffice read the points from the sheet. `None` unless both
+/// series are found exactly once.
+fn widen_impact_series(xml: &str, last: u32) -> Option<String> {
+    let mut out = xml.to_string();
+    for col in [CHART_X_COL, CHART_Y_COL] {
+        // rust_xlsxwriter writes a one-cell range as the cell.
+        let c = super::layout::column_name(col);
+        let one = format!("<c:f>Runs!${c}$2</c:f>");
+        if out.matches(&one).count() != 1 {
+            return None;
+        }
+        let at = out.find(&one)?;
+        let mut end = at + one.len();
+        if out[end..].starts_with("<c:numCache>") {
+            end += out[end..].find("</c:numCache>")? + "</c:numCache>".len();
+        }
+        out.replace_range(at..end, &format!("<c:f>{}</c:f>", runs_ref(col, last)));
+    }
+    Some(out)
+}
+
 /// Impacts as markers (crossrange across, downrange up, as seen from above looking down the
-/// azimuth), the ellipses as lines and the mean impact.
-fn impact_chart(s: &Statistics, rows: u32, c0: u16) -> Chart {
+/// azimuth), the ellipses as lines and the mean impact. The impact series cover the first run;
+/// [`widen_impact_series`] gives them every run when the package is assembled.
+fn impact_chart(s: &Statistics, c0: u16) -> Chart {
     let mut chart = Chart::new(ChartType::Scatter);
     chart
         .title()
@@ -442,12 +493,11 @@ fn impact_chart(s: &Statistics, rows: u32, c0: u16) -> Chart {
     }
     chart.legend().set_position(ChartLegendPosition::Bottom);
     chart.set_width(CHART_PX).set_height(CHART_PX);
-    let last = rows.max(1);
     chart
         .add_series()
         .set_name("impacts")
-        .set_categories(("Runs", 1, 5, last, 5))
-        .set_values(("Runs", 1, 4, last, 4))
+        .set_categories(("Runs", 1, CHART_X_COL, 1, CHART_X_COL))
+        .set_values(("Runs", 1, CHART_Y_COL, 1, CHART_Y_COL))
         .set_marker(
             ChartMarker::new()
                 .set_type(ChartMarkerType::Circle)
@@ -490,4 +540,39 @@ fn impact_chart(s: &Statistics, rows: u32, c0: u16) -> Chart {
         )
         .set_format(ChartFormat::new().set_line(ChartLine::new().set_hidden(true)));
     chart
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn series(col: &str) -> String {
+        format!(
+            "<c:numRef><c:f>Runs!${col}$2</c:f><c:numCache><c:formatCode>General\
+             </c:formatCode><c:ptCount val=\"1\"/></c:numCache></c:numRef>"
+        )
+    }
+
+    #[test]
+    fn the_impact_series_are_widened_to_every_run() {
+        let xml = format!(
+            "<c:xVal>{}</c:xVal><c:yVal>{}</c:yVal>",
+            series("F"),
+            series("E")
+        );
+        let wide = widen_impact_series(&xml, 100_000).unwrap();
+        assert_eq!(
+            wide,
+            "<c:xVal><c:numRef><c:f>Runs!$F$2:$F$100001</c:f></c:numRef></c:xVal>\
+             <c:yVal><c:numRef><c:f>Runs!$E$2:$E$100001</c:f></c:numRef></c:yVal>"
+        );
+    }
+
+    #[test]
+    fn a_chart_not_as_expected_is_refused() {
+        // A series missing, or found twice, is an error rather than a chart of one run.
+        assert_eq!(widen_impact_series(&series("F"), 10), None);
+        let twice = format!("{}{}{}", series("F"), series("F"), series("E"));
+        assert_eq!(widen_impact_series(&twice, 10), None);
+    }
 }

@@ -32,6 +32,9 @@ pub enum SpliceError {
     /// The package has no such sheet part, or it lacks its `sheetData`.
     #[error("the workbook package has no sheet data in {0}")]
     NoSheet(String),
+    /// A part to rewrite is missing or not as its edit expects.
+    #[error("the workbook package's {0} is not as expected")]
+    Edit(String),
     /// The rows could not be produced (their source failed).
     #[error("{0}")]
     Rows(String),
@@ -138,19 +141,34 @@ fn column_styles(sheet: &str) -> Vec<(u16, u16, u32)> {
         .collect()
 }
 
+/// A small part of the package rewritten on its way into the output: e.g. a chart whose
+/// series cover the streamed rows, saved by rust_xlsxwriter over one row because it would
+/// otherwise build a cache entry for every row of the range (memory growing with the rows).
+pub struct PartEdit<'a> {
+    /// The part, e.g. `xl/charts/chart1.xml`.
+    pub part: &'a str,
+    /// Its new text from its old, or `None` when the old is not as expected.
+    pub edit: &'a dyn Fn(&str) -> Option<String>,
+}
+
 /// Copy the saved `package` into `dest`, with `write_rows` adding its rows to the end of the
-/// sheet `part` (e.g. `xl/worksheets/sheet2.xml`) after the rows already there, and the sheet's
-/// dimension set to `dimension` (e.g. `A1:U20001`). `size_bound` is an upper bound of the
-/// rows' XML in bytes. Returns how many rows `write_rows` wrote.
+/// sheet `part` (e.g. `xl/worksheets/sheet2.xml`) after the rows already there, the sheet's
+/// dimension set to `dimension` (e.g. `A1:U20001`), and every part of `edits` rewritten (each
+/// must be in the package). `size_bound` is an upper bound of the rows' XML in bytes. Returns
+/// how many rows `write_rows` wrote.
 pub fn splice_rows<E: std::fmt::Display>(
     package: &[u8],
     part: &str,
     dimension: &str,
     size_bound: u64,
+    edits: &[PartEdit],
     dest: &Path,
     write_rows: impl FnOnce(&mut RowWriter) -> Result<(), E>,
 ) -> Result<u32, SpliceError> {
     let mut zip = ZipArchive::new(std::io::Cursor::new(package))?;
+    if let Some(missing) = edits.iter().find(|e| zip.index_for_name(e.part).is_none()) {
+        return Err(SpliceError::Edit(missing.part.into()));
+    }
     let mut sheet = String::new();
     zip.by_name(part)?.read_to_string(&mut sheet)?;
     let end = sheet
@@ -164,6 +182,17 @@ pub fn splice_rows<E: std::fmt::Display>(
     let mut write_rows = Some(write_rows);
     for i in 0..zip.len() {
         let entry = zip.by_index_raw(i)?;
+        if let Some(e) = edits.iter().find(|e| e.part == entry.name()) {
+            drop(entry);
+            let mut old = String::new();
+            zip.by_index(i)?.read_to_string(&mut old)?;
+            let new = (e.edit)(&old).ok_or_else(|| SpliceError::Edit(e.part.into()))?;
+            let options =
+                SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
+            out.start_file(e.part, options)?;
+            out.write_all(new.as_bytes())?;
+            continue;
+        }
         if entry.name() != part {
             out.raw_copy_file(entry)?;
             continue;

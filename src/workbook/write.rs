@@ -738,7 +738,7 @@ fn write_phases(
     for (k, p) in phases.iter().enumerate() {
         let r = PHASES_HEADER_ROW + 1 + k as RowNum;
         ws.write_number_with_format(r, 0, f64::from(p.number), &whole)?;
-        ws.write_string(r, 1, &p.name)?;
+        ws.write_string(r, 1, p.name)?;
         ws.write_boolean_with_format(r, 2, p.enabled, &centred)?;
         put_or_na(ws, r, 3, p.initial_weight_lb, &weight)?;
         put_or_na(ws, r, 4, p.initial_mass_slug, &mass)?;

@@ -12,7 +12,8 @@ fn the_tabulated_troposphere_is_within_1e12_of_the_exact_one() {
         };
         for model in [AtmosphereModel::Extended, AtmosphereModel::TwoLayer] {
             let exact = Atmosphere::new(model, site);
-            let fast = exact.clone().with_tabulated_troposphere();
+            let mut fast = exact.clone();
+            fast.tabulate_troposphere();
             assert!(fast.is_tabulated());
             for k in 0..20_000 {
                 let h = -1_500.0 + k as f64 * 5.0;
@@ -39,8 +40,7 @@ fn the_tabulated_troposphere_is_within_1e12_of_the_exact_one() {
             latitude_deg: 45.0,
         },
     );
-    assert_eq!(
-        us.clone().with_tabulated_troposphere().at(10_000.0),
-        us.at(10_000.0)
-    );
+    let mut tabulated = us.clone();
+    tabulated.tabulate_troposphere();
+    assert_eq!(tabulated.at(10_000.0), us.at(10_000.0));
 }
