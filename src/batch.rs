@@ -161,19 +161,9 @@ pub fn summary_csv(rows: &[BatchRow]) -> Result<String, csv::Error> {
     Ok(String::from_utf8_lossy(&bytes).into_owned())
 }
 
-/// Columns of the summary (sheet, CSV and the keys of each JSON row), with units; the output
-/// policy recognises our summaries by them.
-pub const SUMMARY_COLUMNS: [&str; 9] = [
-    "file",
-    "status",
-    "apogee_ft",
-    "apogee_time_s",
-    "impact_range_ft",
-    "impact_time_s",
-    "max_mach",
-    "max_q_psf",
-    "error",
-];
+/// Columns of the summary (sheet, CSV and the keys of each JSON row), with units; kept with
+/// the other report vocabularies so the output policy can recognise a summary without this module.
+pub use crate::report::BATCH_SUMMARY_COLUMNS as SUMMARY_COLUMNS;
 
 /// The summary as a `Batch` sheet, marked as a result so a re-run replaces it.
 pub fn summary_workbook(rows: &[BatchRow]) -> Result<Workbook, XlsxError> {

@@ -29,6 +29,7 @@ pub mod convert;
 mod deck;
 pub mod dispersion;
 mod label;
+mod layout;
 pub mod outputs;
 mod physics;
 mod report;
@@ -36,13 +37,13 @@ mod sim;
 pub mod validation;
 mod workbook;
 
+pub use deck::boundary_layer::PowerLawProfile;
 pub use deck::example;
 pub use deck::{
     AtmosphereModel, Chute, Deck, DeckError, DeployTrigger, DragPoint, EventMode,
     InitialConditions, Issue, Options, Parachutes, PhaseId, PhaseKind, PhaseSetting, Site, Stage,
     StepKind, ThrustPoint, TimeSteps, Wind, WindComponent, WindPoint, PHASE_COUNT, PHASE_NAMES,
 };
-pub use physics::boundary_layer::PowerLawProfile;
 pub use report::{
     angles_json, angles_summary, events_csv, solution_csv, summary, summary_json, winds_summary,
     winds_summary_json, AnglesSummary, ImpactSummary, Summary, SweepPoint,

@@ -183,6 +183,20 @@ fn to_csv<T: Serialize>(rows: &[T]) -> Result<String, csv::Error> {
     Ok(String::from_utf8_lossy(&bytes).into_owned())
 }
 
+/// Columns of the batch summary (sheet, CSV and the keys of each JSON row), with units (`skyaero batch`,
+/// `batch::SUMMARY_COLUMNS`); the output policy recognises our summaries by them.
+pub const BATCH_SUMMARY_COLUMNS: [&str; 9] = [
+    "file",
+    "status",
+    "apogee_ft",
+    "apogee_time_s",
+    "impact_range_ft",
+    "impact_time_s",
+    "max_mach",
+    "max_q_psf",
+    "error",
+];
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -22,7 +22,7 @@ fn text(cell: Option<&Data>) -> Option<String> {
 
 /// Excel column letters for a 0-based index (the layout's own naming).
 pub fn column_letters(col: usize) -> String {
-    crate::workbook::layout::column_name(u16::try_from(col).unwrap_or(u16::MAX))
+    crate::layout::column_name(u16::try_from(col).unwrap_or(u16::MAX))
 }
 
 /// The cell at a position relative to the range's start.

@@ -4,7 +4,7 @@
 //! `thrust_lbf`), the computed columns (`Time+ignition`, `Vacuum Thrust, lbs`, `Power-off Cd`)
 //! are skipped.
 
-use crate::workbook::layout::layout;
+use crate::layout::layout;
 
 /// What a header cell of one of the template's stage tables is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

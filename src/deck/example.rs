@@ -352,7 +352,7 @@ pub fn dart_off_north_with_wind() -> Deck {
     d.title = "Two-stage dart launched at azimuth 65° in a 1/7 power-law wind".into();
     d.initial.azimuth_deg = 65.0;
     d.initial.quadrant_elevation_deg = 86.0;
-    let layer = crate::physics::boundary_layer::PowerLawProfile {
+    let layer = super::boundary_layer::PowerLawProfile {
         reference_speed_fps: 12.0 * 5280.0 / 3600.0,
         reference_height_ft: 10.0 / 0.3048,
         from_deg: 200.0,

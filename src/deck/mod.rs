@@ -3,6 +3,7 @@
 //! (de)serialises to JSON and TOML. Every value may remember the workbook cell it came from
 //! (`origins`), so validation errors can point the user at `Input!C12`.
 
+pub mod boundary_layer;
 mod phase;
 mod validate;
 

@@ -8,6 +8,7 @@ mod sample;
 mod sheet;
 mod stats;
 mod uncertainty;
+mod workbook;
 
 pub use runs_file::{RunsReader, RunsWriter, StudyHeader};
 pub use sample::{apply, draw};
@@ -20,9 +21,9 @@ pub use stats::{
 pub use uncertainty::{
     ChuteId, Distribution, Parameter, Uncertainties, Uncertainty, UncertaintyError,
 };
-// The study's workbook is written by the workbook layer; it is part of this feature's API.
-pub use crate::workbook::dispersion::{wind_runs, DispersionWorkbook};
+// The study workbook streams its Runs sheet into the package (workbook::streamed_sheet).
 pub use crate::workbook::streamed_sheet::SpliceError;
+pub use workbook::{wind_runs, DispersionWorkbook};
 
 use crate::{Deck, WindFlights};
 use rayon::prelude::*;

@@ -11,7 +11,7 @@
 //! are optional. Every problem names its cell.
 
 use super::uncertainty::{ChuteId, Distribution, Parameter, Uncertainties, Uncertainty};
-use crate::workbook::layout::column_name;
+use crate::layout::column_name;
 use calamine::{open_workbook_auto, Data, Reader, Sheets};
 use std::collections::HashMap;
 use std::path::Path;

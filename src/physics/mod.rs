@@ -2,7 +2,6 @@
 
 pub mod aero;
 pub mod atmosphere;
-pub mod boundary_layer;
 pub mod coriolis;
 pub mod coriolis_online;
 pub mod gravity;

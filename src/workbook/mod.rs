@@ -5,9 +5,7 @@
 pub mod atomic;
 pub mod cell;
 pub mod charts;
-pub mod dispersion;
 pub mod guard;
-pub mod layout;
 pub mod limits;
 pub mod mark;
 pub mod open;

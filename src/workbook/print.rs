@@ -7,7 +7,7 @@
 //! its value and unit. The notes column and the wind and stage blocks to the right stay on
 //! screen; the Output workbook's other sheets print the flight.
 
-use super::layout::Layout;
+use crate::layout::Layout;
 use rust_xlsxwriter::{ColNum, RowNum, Worksheet, XlsxError};
 
 /// Most pages the Input sheet's main block prints on.

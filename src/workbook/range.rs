@@ -48,7 +48,7 @@ pub enum RangeError {
 
 /// Parse "A1" (any case, `$` anchors allowed) into 0-based (row, column).
 fn cell_ref(a1: &str) -> Option<(u32, u32)> {
-    let c = super::layout::CellRef::parse(&a1.trim().replace('$', "").to_ascii_uppercase())?;
+    let c = crate::layout::CellRef::parse(&a1.trim().replace('$', "").to_ascii_uppercase())?;
     Some((c.row, u32::from(c.col)))
 }
 

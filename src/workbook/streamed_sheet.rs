@@ -69,7 +69,7 @@ impl RowWriter<'_> {
     fn cell_ref(&self, col: u16) -> String {
         format!(
             "{}{}",
-            super::layout::column_name(col),
+            crate::layout::column_name(col),
             self.row.unwrap_or(0) + 1
         )
     }

@@ -3,7 +3,7 @@
 
 use super::*;
 use crate::deck::example::manual_single_stage;
-use crate::workbook::layout::layout;
+use crate::layout::layout;
 use std::io::Read;
 use std::path::Path;
 

@@ -2,13 +2,13 @@
 //! recorded (deck JSON, origins, the found list) or reported as a problem; then the deck.
 
 use super::super::cell::{classify, number, shown, CellProblem};
-use super::super::layout::{CellRef, Class, Column, Layout, Row, Table};
 use super::error::InputProblem;
 use super::grid::Grid;
 use super::search::{Hit, Sheet, TableHit};
 use super::value::{display, expected, parse_value, set_path, table_value};
 use super::FoundInput;
 use crate::deck::{Deck, PhaseId, PHASE_COUNT};
+use crate::layout::{CellRef, Class, Column, Layout, Row, Table};
 use serde_json::{Map, Value as Json};
 use std::collections::{BTreeMap, HashMap};
 

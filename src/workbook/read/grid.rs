@@ -3,10 +3,10 @@
 //! input sheet among a workbook's sheets.
 
 use super::super::cell::{classify, Cell};
-use super::super::layout::{layout, CellRef, Layout};
 use super::super::limits::MAX_CELLS;
 use super::super::open::{find_sheet, open_workbook, OpenError};
 use super::error::ReadError;
+use crate::layout::{layout, CellRef, Layout};
 use calamine::{Data, Range, Reader, Sheets, Xlsx, XlsxError};
 use std::collections::{BTreeMap, HashSet};
 use std::io::{Read, Seek};

@@ -6,7 +6,7 @@
 //!   the most known labels;
 //! * a label matches when it normalises equal to the manual's text or an alternative (case,
 //!   spacing, punctuation, unit suffixes, subscripts and Greek letters do not matter, see
-//!   [`super::layout::Normalise::label`]);
+//!   [`crate::layout::Normalise::label`]);
 //! * a value is the cell under the "Value" header of the label's block, or else the first
 //!   non-empty cell right of the label (a units text there means the value is blank);
 //! * a table is found by its header row and read down to the first empty row; stage blocks are
@@ -32,9 +32,9 @@ mod value;
 
 pub use error::{InputProblem, ReadError};
 
-use super::layout::layout;
 use super::open::guarded;
 use crate::deck::Deck;
+use crate::layout::layout;
 use std::path::Path;
 use std::sync::Arc;
 

@@ -3,9 +3,9 @@
 //! belongs to. It knows the layout's search rules but no deck field.
 
 use super::super::cell::{classify, number_text, Cell};
-use super::super::layout::{CellRef, Layout, Table};
 use super::grid::{known_labels, Grid};
 use crate::label::squash;
+use crate::layout::{CellRef, Layout, Table};
 use calamine::Data;
 use std::collections::{HashMap, HashSet};
 

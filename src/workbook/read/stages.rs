@@ -1,9 +1,9 @@
 //! The stage blocks (manual Figures 9–10): each label and table given to the stage of the
 //! nearest "Stage N" heading, stage 1 always read, the others when filled in.
 
-use super::super::layout::{CellRef, Class};
 use super::assemble::{table_missing, table_searched, Collected, SheetReader};
 use super::search::{Hit, TableHit};
+use crate::layout::{CellRef, Class};
 use serde_json::Value as Json;
 use std::collections::HashMap;
 

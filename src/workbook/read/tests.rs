@@ -10,7 +10,7 @@ use crate::deck::{
     AtmosphereModel, Deck, DeployTrigger, DragPoint, EventMode, Stage, ThrustPoint, TimeSteps,
     WindComponent, WindPoint,
 };
-use crate::workbook::layout::{layout, CellRef};
+use crate::layout::{layout, CellRef};
 use crate::workbook::template::add_input_sheets;
 use calamine::{open_workbook_auto, Data, Reader};
 use rust_xlsxwriter::Workbook;

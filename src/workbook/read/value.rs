@@ -2,8 +2,8 @@
 //! dotted deck paths the values go to.
 
 use super::super::cell::{boolean, number, Cell, CellProblem};
-use super::super::layout::{Column, Kind, Row};
 use crate::label::squash;
+use crate::layout::{Column, Kind, Row};
 use serde_json::{Map, Value as Json};
 
 /// What a row's value should be, for messages.

@@ -1,8 +1,8 @@
 //! The "launcher angles" sheet (manual Figure 15, model §11) and `skyaero angles`' closed-loop
 //! refinement below it.
 
-use super::super::layout::{CellRef, Class, Layout};
 use super::cells::{class_format, value_format, CellValue};
+use crate::layout::{CellRef, Class, Layout};
 use crate::sim::{AnglesSolution, LauncherAnglesInput, Prepared};
 use rust_xlsxwriter::{Format, Formula, Worksheet, XlsxError};
 

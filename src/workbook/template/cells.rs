@@ -1,7 +1,7 @@
 //! Writing one cell of the Input or launcher angles sheet: the class colours and number
 //! formats, a plain value, a formula with its cached result.
 
-use super::super::layout::{CellRef, Class, Layout};
+use crate::layout::{CellRef, Class, Layout};
 use rust_xlsxwriter::{Color, Format, FormatBorder, Formula, Worksheet, XlsxError};
 
 /// A cell's content before it is written.

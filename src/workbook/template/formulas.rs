@@ -4,8 +4,8 @@
 //! `{phase.N.id}` / `{phase.role.id}` a cell of the phase table. A placeholder that points at no
 //! cell makes the whole formula `None`, and the writer writes the value instead.
 
-use super::super::layout::{CellRef, Layout, Table};
 use super::values::Values;
+use crate::layout::{CellRef, Layout, Table};
 use std::collections::HashMap;
 
 /// Where a formula is evaluated: the stage block and the table row, if any.
@@ -132,9 +132,9 @@ impl<'a> Formulas<'a> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::super::layout::layout;
     use super::*;
     use crate::deck::example::manual_single_stage;
+    use crate::layout::layout;
     use crate::sim::Prepared;
 
     #[test]

@@ -1,10 +1,10 @@
 //! The Input sheet laid out from the layout: texts, scalar rows, tables and stage blocks, each
 //! input with the deck's value and each computed cell with its formula and the engine's value.
 
-use super::super::layout::{CellRef, Class, Column, Layout, Row, Table};
 use super::cells::{class_format, value_format, write_value, CellValue};
 use super::formulas::{Formulas, Scope, TableScope};
 use super::values::{json_cell, row_label, Values};
+use crate::layout::{CellRef, Class, Column, Layout, Row, Table};
 use rust_xlsxwriter::{Format, Formula, Worksheet, XlsxError};
 use serde_json::Value as Json;
 

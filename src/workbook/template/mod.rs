@@ -17,9 +17,9 @@ mod formulas;
 mod input;
 mod values;
 
-use super::layout::layout;
 use crate::deck::example::manual_single_stage;
 use crate::deck::Deck;
+use crate::layout::layout;
 use crate::sim::{AnglesSolution, LauncherAnglesInput, Prepared};
 use rust_xlsxwriter::{DocProperties, ExcelDateTime, Workbook, XlsxError};
 use std::path::Path;

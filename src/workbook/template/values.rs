@@ -1,9 +1,9 @@
 //! What each cell of the Input sheet holds: the deck's inputs as their row kinds write them,
 //! and the prepared run's computed (white) cells — the engine's values, never recomputed here.
 
-use super::super::layout::{Kind, Layout, Row, Table};
 use super::cells::CellValue;
 use crate::deck::{Deck, PhaseId, Stage};
+use crate::layout::{Kind, Layout, Row, Table};
 use crate::sim::{Prepared, ResolvedWind};
 use rust_xlsxwriter::XlsxError;
 use serde_json::Value as Json;

@@ -12,7 +12,7 @@ use std::fmt;
 use std::sync::OnceLock;
 
 /// The layout file, embedded so a binary needs no data files.
-const LAYOUT_TOML: &str = include_str!("../../templates/layout.toml");
+const LAYOUT_TOML: &str = include_str!("../templates/layout.toml");
 
 /// The parsed layout, parsed on first use.
 pub fn layout() -> &'static Layout {

@@ -2,12 +2,12 @@
 //! uncertainties and a scatter chart of the impacts with the 1σ/2σ/3σ ellipses, and a `Runs`
 //! sheet with every run. The workbook never holds the runs: `Runs` is saved with its header
 //! only and its rows are streamed from the runs file into the package
-//! ([`super::streamed_sheet`]), so the workbook costs the same memory for any number of runs.
+//! (`workbook::streamed_sheet`), so the workbook costs the same memory for any number of runs.
 
-use super::atomic::write_atomically_with;
-use super::streamed_sheet::{splice_rows, PartEdit, RowWriter, SpliceError};
+use super::{RunRecord, Statistics, StudyHeader};
 use crate::deck::WindComponent;
-use crate::dispersion::{RunRecord, Statistics, StudyHeader};
+use crate::workbook::atomic::write_atomically_with;
+use crate::workbook::streamed_sheet::{splice_rows, PartEdit, RowWriter, SpliceError};
 use rust_xlsxwriter::{
     Chart, ChartAxisCrossing, ChartAxisLabelPosition, ChartFormat, ChartLegendPosition, ChartLine,
     ChartMarker, ChartMarkerType, ChartSolidFill, ChartType, Format, Workbook, Worksheet,
@@ -62,8 +62,8 @@ impl DispersionWorkbook {
     /// Start the workbook of a study (or shard, or merge).
     pub fn new(header: &StudyHeader) -> Result<DispersionWorkbook, XlsxError> {
         let mut wb = Workbook::new();
-        wb.set_properties(&super::mark::result_properties(
-            super::mark::ResultKind::Dispersion,
+        wb.set_properties(&crate::workbook::mark::result_properties(
+            crate::workbook::mark::ResultKind::Dispersion,
         ));
         wb.add_worksheet().set_name("Dispersion")?;
         let runs = wb.add_worksheet();
@@ -120,14 +120,14 @@ impl DispersionWorkbook {
         // The statistics and the chart on one landscape page; the outline data to the right
         // of the chart stay on screen.
         ws.set_print_area(0, 0, summary_rows.max(CHART_ROWS), outline_col - 1)?;
-        super::print::whole_sheet(ws, true, None)?;
+        crate::workbook::print::whole_sheet(ws, true, None)?;
         ws.set_print_fit_to_pages(1, 1);
         let runs_ws = self.wb.worksheet_from_index(1)?;
-        super::print::whole_sheet(runs_ws, true, Some((0, 0)))?;
+        crate::workbook::print::whole_sheet(runs_ws, true, Some((0, 0)))?;
         let package = self.wb.save_to_buffer()?;
         let dimension = format!(
             "A1:{}{}",
-            super::layout::column_name(self.columns - 1),
+            crate::layout::column_name(self.columns - 1),
             rows + 1
         );
         // A number cell is at most ~70 bytes of XML; an error message a few hundred.
@@ -429,7 +429,7 @@ fn square_axes(s: &Statistics) -> Option<Axes> {
 
 /// An impact series' reference over runs 1..=`last`, `Runs!$F$2:$F$20001`.
 fn runs_ref(col: u16, last: u32) -> String {
-    let c = super::layout::column_name(col);
+    let c = crate::layout::column_name(col);
     format!("Runs!${c}$2:${c}${}", last + 1)
 }
 
@@ -443,7 +443,7 @@ fn widen_impact_series(xml: &str, last: u32) -> Option<String> {
     let mut out = xml.to_string();
     for col in [CHART_X_COL, CHART_Y_COL] {
         // rust_xlsxwriter writes a one-cell range as the cell.
-        let c = super::layout::column_name(col);
+        let c = crate::layout::column_name(col);
         let one = format!("<c:f>Runs!${c}$2</c:f>");
         if out.matches(&one).count() != 1 {
             return None;
