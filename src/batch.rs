@@ -135,14 +135,17 @@ pub fn fly_file(path: &Path, after: impl FnOnce(&Deck, &Flight) -> Result<(), St
     let file = path.display().to_string();
     let read = match read_deck_file(path) {
         Ok(r) => r,
-        Err(e) => return BatchRow::failed(file, e.to_string()),
+        Err(e) => return BatchRow::failed(file, crate::message::with_causes(&e)),
     };
     match crate::run(&read.deck) {
         Ok(flight) => match after(&read.deck, &flight) {
             Ok(()) => BatchRow::flown(file, &flight),
             Err(e) => BatchRow::failed(file, e),
         },
-        Err(e) => BatchRow::failed(file, format!("cannot fly: {e}")),
+        Err(e) => BatchRow::failed(
+            file,
+            format!("cannot fly: {}", crate::message::with_causes(&e)),
+        ),
     }
 }
 

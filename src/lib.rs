@@ -23,6 +23,11 @@
 //! and fly: a [`Prepared`] is `Send + Sync` and [`Prepared::fly`] takes `&self`.
 #![warn(missing_docs)]
 
+// The crate names itself in its tests as the integration tests name it, so the test helpers in
+// `tests/support/` serve both.
+#[cfg(test)]
+extern crate self as skyaero;
+
 pub mod batch;
 pub mod compare;
 pub mod convert;
@@ -30,6 +35,7 @@ mod deck;
 pub mod dispersion;
 mod label;
 mod layout;
+mod message;
 pub mod outputs;
 mod physics;
 mod report;
@@ -44,6 +50,7 @@ pub use deck::{
     InitialConditions, Issue, Options, Parachutes, PhaseId, PhaseKind, PhaseSetting, Site, Stage,
     StepKind, ThrustPoint, TimeSteps, Wind, WindComponent, WindPoint, PHASE_COUNT, PHASE_NAMES,
 };
+pub use message::with_causes as error_with_causes;
 pub use report::{
     angles_json, angles_summary, events_csv, solution_csv, summary, summary_json, winds_summary,
     winds_summary_json, AnglesSummary, ImpactSummary, Summary, SweepPoint,

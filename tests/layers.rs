@@ -7,8 +7,9 @@ use std::fs;
 use std::path::Path;
 
 /// The layers, lowest first (docs/architecture.md "Layers").
-const LAYERS: [&str; 15] = [
+const LAYERS: [&str; 16] = [
     "label",
+    "message",
     "deck",
     "layout",
     "physics",

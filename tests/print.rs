@@ -5,25 +5,12 @@
 //! sheet's layout (print area, launcher angles columns) are in `src/workbook/print/tests.rs`.
 
 use skyaero::example::manual_single_stage;
-use std::io::Read;
+#[path = "support/package.rs"]
+mod package;
+use package::{attribute, part};
 use std::path::Path;
 
 /// The XML of a package part.
-fn part(path: &Path, name: &str) -> String {
-    let mut zip = zip::ZipArchive::new(std::fs::File::open(path).unwrap()).unwrap();
-    let mut xml = String::new();
-    zip.by_name(name).unwrap().read_to_string(&mut xml).unwrap();
-    xml
-}
-
-/// The attribute `name` of the first `<tag …>` in `xml`.
-fn attribute(xml: &str, tag: &str, name: &str) -> Option<String> {
-    let start = xml.find(&format!("<{tag} "))?;
-    let element = &xml[start..start + xml[start..].find('>')?];
-    let at = element.find(&format!(" {name}=\""))? + name.len() + 3;
-    Some(element[at..at + element[at..].find('"')?].to_string())
-}
-
 fn written() -> (tempfile::TempDir, std::path::PathBuf, skyaero::Flight) {
     let deck = manual_single_stage();
     let flight = skyaero::run(&deck).unwrap();

@@ -13,36 +13,14 @@
 use serde_json::Value as Json;
 use skyaero::example::manual_single_stage;
 use skyaero::{read_deck, write_input_workbook, write_template, Deck, ReadError, ReadResult};
-use std::path::{Path, PathBuf};
+#[path = "support/reading.rs"]
+mod reading;
+use reading::{bare, read_err, read_ok, repo};
+use std::path::Path;
 
 const TEMPLATE: &str = "templates/skyaero-template.xlsx";
 
 const FIXTURES: &str = "tests/data/workbooks";
-
-fn repo(path: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
-}
-
-/// A deck without the workbook bookkeeping, for comparisons.
-fn bare(mut d: Deck) -> Deck {
-    d.origins.clear();
-    d.cached.clear();
-    d
-}
-
-fn read_ok(path: &Path) -> ReadResult {
-    match read_deck(path) {
-        Ok(r) => r,
-        Err(e) => panic!("{} should read: {e}", path.display()),
-    }
-}
-
-fn read_err(path: &Path) -> String {
-    match read_deck(path) {
-        Ok(_) => panic!("{} should not read", path.display()),
-        Err(e) => e.to_string(),
-    }
-}
 
 /// A workbook with a deck's Input sheets, saved to `path`.
 fn save_deck(deck: &Deck, path: &Path) {

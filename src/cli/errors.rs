@@ -71,28 +71,10 @@ fn hint(e: &anyhow::Error, message: &str) -> Option<&'static str> {
     None
 }
 
-/// The message: the error and its causes, each said once. A cause already contained in what is
-/// written is dropped, and a cause that starts by naming what the message already names
-/// ("deck.json: …" after "cannot read deck.json") loses that prefix.
+/// The message: the error and its causes, each said once (`skyaero::error_with_causes`), and
+/// what to do where the causes do not say.
 pub fn render(e: &anyhow::Error) -> String {
-    let mut out = String::new();
-    for cause in e.chain() {
-        let text = cause.to_string();
-        if out.contains(&text) {
-            continue;
-        }
-        let text = match text.split_once(": ") {
-            Some((prefix, rest)) if prefix.len() >= 3 && out.contains(prefix) => rest.to_string(),
-            _ => text,
-        };
-        if out.contains(&text) {
-            continue;
-        }
-        if !out.is_empty() {
-            out.push_str(": ");
-        }
-        out.push_str(&text);
-    }
+    let mut out = skyaero::error_with_causes(e.as_ref());
     if let Some(h) = hint(e, &out) {
         out.push_str("\n  what to do: ");
         out.push_str(h);

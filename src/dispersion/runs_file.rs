@@ -14,8 +14,8 @@ use std::io::{BufRead, BufReader, Read, Write};
 /// The first line's marker.
 const MARKER: &str = "# skyaero-dispersion ";
 
-/// The fixed columns before the draws.
-const FIXED: [&str; 7] = [
+/// The fixed columns of a run, before the draws: the runs file's and the `Runs` sheet's.
+pub(super) const FIXED: [&str; 7] = [
     "run",
     "status",
     "apogee_ft",

@@ -4,6 +4,8 @@
 //! only and its rows are streamed from the runs file into the package
 //! (`workbook::streamed_sheet`), so the workbook costs the same memory for any number of runs.
 
+// The `Runs` sheet's columns before the draws are the runs file's.
+use super::runs_file::FIXED as RUN_COLUMNS;
 use super::{RunRecord, Statistics, StudyHeader};
 use crate::deck::WindComponent;
 use crate::workbook::atomic::write_atomically_with;
@@ -27,17 +29,6 @@ const CHART_PART: &str = "xl/charts/chart1.xml";
 /// The `Runs` columns the impact chart plots: crossrange across, downrange up.
 const CHART_X_COL: u16 = 5;
 const CHART_Y_COL: u16 = 4;
-
-/// Columns of the `Runs` sheet before the draws.
-const RUN_COLUMNS: [&str; 7] = [
-    "run",
-    "status",
-    "apogee_ft",
-    "apogee_time_s",
-    "impact_downrange_ft",
-    "impact_crossrange_ft",
-    "impact_time_s",
-];
 
 /// The outcome columns (apogee to impact time), shown to 0.001.
 const OUTCOME_COLUMNS: std::ops::RangeInclusive<u16> = 2..=6;

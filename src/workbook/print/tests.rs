@@ -4,25 +4,11 @@
 use super::*;
 use crate::deck::example::manual_single_stage;
 use crate::layout::layout;
-use std::io::Read;
-use std::path::Path;
+#[path = "../../../tests/support/package.rs"]
+mod package;
+use package::{attribute, part};
 
 /// The XML of a package part.
-fn part(path: &Path, name: &str) -> String {
-    let mut zip = zip::ZipArchive::new(std::fs::File::open(path).unwrap()).unwrap();
-    let mut xml = String::new();
-    zip.by_name(name).unwrap().read_to_string(&mut xml).unwrap();
-    xml
-}
-
-/// The attribute `name` of the first `<tag …>` in `xml`.
-fn attribute(xml: &str, tag: &str, name: &str) -> Option<String> {
-    let start = xml.find(&format!("<{tag} "))?;
-    let element = &xml[start..start + xml[start..].find('>')?];
-    let at = element.find(&format!(" {name}=\""))? + name.len() + 3;
-    Some(element[at..at + element[at..].find('"')?].to_string())
-}
-
 /// The manual deck's output workbook, written as `skyaero run` writes it.
 fn written() -> (tempfile::TempDir, std::path::PathBuf, crate::Flight) {
     let deck = manual_single_stage();

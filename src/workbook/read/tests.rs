@@ -4,7 +4,7 @@
 //! reported with sheet, cell and label. These rewrite the Input sheet cell by cell where the
 //! layout puts things, so they live inside the crate; tests/workbook_input.rs has the rest.
 
-use super::{read_deck_file, ReadError, ReadResult};
+use super::{read_deck_file, ReadError};
 use crate::deck::example::{manual_single_stage, phase_table};
 use crate::deck::{
     AtmosphereModel, Deck, DeployTrigger, DragPoint, EventMode, Stage, ThrustPoint, TimeSteps,
@@ -14,32 +14,10 @@ use crate::layout::{layout, CellRef};
 use crate::workbook::template::add_input_sheets;
 use calamine::{open_workbook_auto, Data, Reader};
 use rust_xlsxwriter::Workbook;
+#[path = "../../../tests/support/reading.rs"]
+mod reading;
+use reading::{bare, read_err, read_ok, repo};
 use std::path::{Path, PathBuf};
-
-fn repo(path: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
-}
-
-/// A deck without the workbook bookkeeping, for comparisons.
-fn bare(mut d: Deck) -> Deck {
-    d.origins.clear();
-    d.cached.clear();
-    d
-}
-
-fn read_ok(path: &Path) -> ReadResult {
-    match read_deck_file(path) {
-        Ok(r) => r,
-        Err(e) => panic!("{} should read: {e}", path.display()),
-    }
-}
-
-fn read_err(path: &Path) -> String {
-    match read_deck_file(path) {
-        Ok(_) => panic!("{} should not read", path.display()),
-        Err(e) => e.to_string(),
-    }
-}
 
 /// Every deck field away from its default: two stages, wind, deployment times and triggers,
 /// engine options, a given simulation launcher length.

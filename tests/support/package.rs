@@ -1,0 +1,22 @@
+//! Reading a written workbook's package: one part's XML and one attribute of it. Shared by the
+//! integration tests (`tests/print.rs`) and the crate's own print tests
+//! (`src/workbook/print/tests.rs`, through `#[path]`), so both read the package the same way.
+
+use std::io::Read;
+use std::path::Path;
+
+/// The text of the part `name` (`xl/worksheets/sheet1.xml`) of the package at `path`.
+pub fn part(path: &Path, name: &str) -> String {
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(path).unwrap()).unwrap();
+    let mut xml = String::new();
+    zip.by_name(name).unwrap().read_to_string(&mut xml).unwrap();
+    xml
+}
+
+/// The attribute `name` of the first `<tag …>` in `xml`.
+pub fn attribute(xml: &str, tag: &str, name: &str) -> Option<String> {
+    let start = xml.find(&format!("<{tag} "))?;
+    let element = &xml[start..start + xml[start..].find('>')?];
+    let at = element.find(&format!(" {name}=\""))? + name.len() + 3;
+    Some(element[at..at + element[at..].find('"')?].to_string())
+}
