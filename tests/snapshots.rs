@@ -80,15 +80,12 @@ fn record(stem: &str, dir: &Path) -> (String, String) {
 fn every_sample_runs_to_its_recorded_results() {
     let bless = std::env::var_os("SKYAERO_BLESS").is_some();
     let dir = tempfile::tempdir().unwrap();
-    let mut stems: Vec<String> = std::fs::read_dir("samples")
-        .unwrap()
-        .filter_map(|e| {
-            let name = e.unwrap().file_name().to_string_lossy().into_owned();
-            name.strip_suffix(".xlsx").map(str::to_string)
-        })
+    // The bundled samples (not whatever else is in samples/: the quick start writes its output
+    // workbook there).
+    let stems: Vec<&str> = skyaero::example::samples()
+        .iter()
+        .map(|(stem, _)| *stem)
         .collect();
-    stems.sort();
-    assert!(stems.len() >= 7, "the samples are missing: {stems:?}");
     let mut stale = Vec::new();
     for stem in &stems {
         let (summary, fingerprints) = record(stem, dir.path());
