@@ -164,8 +164,8 @@ pub fn summary_csv(rows: &[BatchRow]) -> Result<String, csv::Error> {
     Ok(String::from_utf8_lossy(&bytes).into_owned())
 }
 
-/// Columns of the summary (sheet, CSV and the keys of each JSON row), with units; kept with
-/// the other report vocabularies so the output policy can recognise a summary without this module.
+/// Columns of the summary (sheet, CSV and the keys of each JSON row), with units; kept with the
+/// other report vocabularies, so the output policy recognises a summary without this module.
 pub use crate::report::BATCH_SUMMARY_COLUMNS as SUMMARY_COLUMNS;
 
 /// The summary as a `Batch` sheet, marked as a result so a re-run replaces it.

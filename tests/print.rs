@@ -7,19 +7,10 @@
 use skyaero::example::manual_single_stage;
 #[path = "support/package.rs"]
 mod package;
-use package::{attribute, part};
+use package::{attribute, part, written};
 use std::path::Path;
 
 /// The XML of a package part.
-fn written() -> (tempfile::TempDir, std::path::PathBuf, skyaero::Flight) {
-    let deck = manual_single_stage();
-    let flight = skyaero::run(&deck).unwrap();
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("out.xlsx");
-    skyaero::write_output(&path, &[], &deck, &flight).unwrap();
-    (dir, path, flight)
-}
-
 #[test]
 fn every_sheet_prints_one_page_wide_with_its_name_and_page() {
     let (_d, path, _) = written();

@@ -87,8 +87,15 @@ fn batch(args: &Args) -> Result<Vec<BatchRow>> {
             .zip(&outputs)
             .map(|(f, out)| {
                 let row = fly_file(f, |deck, flight| match out {
-                    Some(out) => skyaero::write_output(out, &[f.as_path()], deck, flight)
-                        .map_err(|e| format!("cannot write {}: {e:#}", out.display())),
+                    Some(out) => {
+                        skyaero::write_output(out, &[f.as_path()], deck, flight).map_err(|e| {
+                            format!(
+                                "cannot write {}: {}",
+                                out.display(),
+                                skyaero::error_with_causes(&e)
+                            )
+                        })
+                    }
                     None => Ok(()),
                 });
                 progress.inc(1);

@@ -1,9 +1,20 @@
-//! Reading a written workbook's package: one part's XML and one attribute of it. Shared by the
-//! integration tests (`tests/print.rs`) and the crate's own print tests
+//! The manual rocket's output workbook, and reading its package: one part's XML and one
+//! attribute of it. Shared by the integration tests (`tests/print.rs`) and the crate's own print tests
 //! (`src/workbook/print/tests.rs`, through `#[path]`), so both read the package the same way.
 
 use std::io::Read;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// The manual deck's output workbook, written as `skyaero run` writes it (in a temporary
+/// folder, kept while the first value lives), and its flight.
+pub fn written() -> (tempfile::TempDir, PathBuf, skyaero::Flight) {
+    let deck = skyaero::example::manual_single_stage();
+    let flight = skyaero::run(&deck).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("out.xlsx");
+    skyaero::write_output(&path, &[], &deck, &flight).unwrap();
+    (dir, path, flight)
+}
 
 /// The text of the part `name` (`xl/worksheets/sheet1.xml`) of the package at `path`.
 pub fn part(path: &Path, name: &str) -> String {

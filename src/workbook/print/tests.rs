@@ -2,22 +2,10 @@
 //! workbook's print settings where they follow the layout (the rest is in tests/print.rs).
 
 use super::*;
-use crate::deck::example::manual_single_stage;
 use crate::layout::layout;
 #[path = "../../../tests/support/package.rs"]
 mod package;
-use package::{attribute, part};
-
-/// The XML of a package part.
-/// The manual deck's output workbook, written as `skyaero run` writes it.
-fn written() -> (tempfile::TempDir, std::path::PathBuf, crate::Flight) {
-    let deck = manual_single_stage();
-    let flight = crate::run(&deck).unwrap();
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("out.xlsx");
-    crate::write_output(&path, &[], &deck, &flight).unwrap();
-    (dir, path, flight)
-}
+use package::{attribute, part, written};
 
 #[test]
 fn the_input_print_area_ends_with_figure_12() {
