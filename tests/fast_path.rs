@@ -81,3 +81,37 @@ fn the_fast_path_agrees_with_run_on_every_sample() {
         check(&format!("{name} vba"), &vba);
     }
 }
+
+/// The bound holds for perturbed decks too: every uncertainty of the bundled study on, each run
+/// flown both ways with the same draws.
+#[test]
+fn the_fast_path_agrees_with_run_on_perturbed_runs() {
+    use skyaero::dispersion::{apply, draw, Uncertainties};
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/samples/manual-uncertainties.toml"
+    ))
+    .unwrap();
+    let model = Uncertainties::parse(&text, "manual-uncertainties.toml").unwrap();
+    for (name, nominal) in samples() {
+        if !name.starts_with("manual") {
+            continue;
+        }
+        for index in 0..24 {
+            let deck = apply(&nominal, &model, &draw(&model, 5, index)).unwrap();
+            let exact = skyaero::fly_winds(&deck).unwrap();
+            let fast = skyaero::fly_winds_fast(&deck).unwrap();
+            let (a, b) = (
+                exact.primary.apogee.altitude_ft,
+                fast.primary.apogee.altitude_ft,
+            );
+            assert!(
+                ((a - b) / a).abs() < 1e-6,
+                "{name} run {index}: apogee {a} / {b}"
+            );
+            let (p, q) = (exact.impact.point, fast.impact.point);
+            let miss = (p.downrange_ft - q.downrange_ft).hypot(p.crossrange_ft - q.crossrange_ft);
+            assert!(miss < 1.0, "{name} run {index}: impact {miss} ft apart");
+        }
+    }
+}

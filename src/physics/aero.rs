@@ -46,6 +46,11 @@ impl DragModel {
         }
     }
 
+    /// The Mach numbers of the drag table: where Cd(M) has its kinks.
+    pub fn mach_nodes(&self) -> &[f64] {
+        &self.mach
+    }
+
     /// Body drag coefficient at a Mach number, power on (motor burning) or off.
     pub fn cd(&self, mach: f64, power_on: bool) -> f64 {
         let ys = if power_on {

@@ -229,7 +229,12 @@ pub struct Atmosphere {
     upper: UpperAtmosphere,
     /// The troposphere by table instead of `powf` (the dispersion fast path only).
     troposphere_table: Option<TabulatedTroposphere>,
+    /// Geometric altitudes where the temperature profile has a corner, ascending, and how many.
+    corners: ([f64; MAX_CORNERS], usize),
 }
+
+/// At most: the tropopause, the junction, the standard's bases and 86 km.
+const MAX_CORNERS: usize = MAX_LAYERS + 3;
 
 /// The troposphere's base state and the table of its powers (see `power_table`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -275,6 +280,7 @@ impl Atmosphere {
         let (t_molecular_r, pressure_psf) =
             layered.temperature_pressure(geopotential_from_geometric_ft(UPPER_BASE_FT));
         let density_slug_ft3 = gas.density_slug_ft3(pressure_psf, t_molecular_r);
+        let corners = corners(model, &two_layer, junction_ft, &layered);
         Atmosphere {
             model,
             gas,
@@ -284,7 +290,15 @@ impl Atmosphere {
             temperature_offset_r,
             upper: UpperAtmosphere::matched_to(pressure_psf, density_slug_ft3),
             troposphere_table: None,
+            corners,
         }
+    }
+
+    /// The geometric altitudes, ft, ascending, below and at 86 km where the temperature that
+    /// sets the speed of sound has a corner (its lapse rate changes): the Mach number has a
+    /// kink there, which the dispersion fast path ends its long coast steps on.
+    pub fn corner_altitudes_ft(&self) -> &[f64] {
+        &self.corners.0[..self.corners.1]
     }
 
     /// Take the troposphere's power law from a table (see `power_table`): within 1e-12
@@ -592,6 +606,44 @@ impl LayerStack {
             .saturating_sub(1);
         layers[index].temperature_pressure(altitude_ft)
     }
+}
+
+/// The corners of a model's temperature profile (see [`Atmosphere::corner_altitudes_ft`]): the
+/// tropopause below the junction (two-layer and extended), the junction and the standard's
+/// layer bases above it (extended; every base above the first for US76), and 86 km.
+fn corners(
+    model: AtmosphereModel,
+    two_layer: &LayerStack,
+    junction_ft: f64,
+    layered: &LayerStack,
+) -> ([f64; MAX_CORNERS], usize) {
+    let mut out = ([0.0; MAX_CORNERS], 0);
+    let mut push = |h: f64| {
+        if out.1 < MAX_CORNERS && out.0[..out.1].last().is_none_or(|&l| h > l) {
+            out.0[out.1] = h;
+            out.1 += 1;
+        }
+    };
+    let tropopause_ft = two_layer.layers[1].base_ft;
+    match model {
+        AtmosphereModel::TwoLayer => push(tropopause_ft),
+        AtmosphereModel::Extended | AtmosphereModel::Us76 => {
+            if model == AtmosphereModel::Extended {
+                if tropopause_ft < junction_ft {
+                    push(tropopause_ft);
+                }
+                push(junction_ft);
+            }
+            for layer in &layered.layers[1..layered.len] {
+                let h = geometric_from_geopotential_ft(layer.base_ft);
+                if h < UPPER_BASE_FT {
+                    push(h);
+                }
+            }
+            push(UPPER_BASE_FT);
+        }
+    }
+    out
 }
 
 /// SKYAERO's troposphere through the launch temperature and isothermal stratosphere above the

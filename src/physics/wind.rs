@@ -57,6 +57,11 @@ impl WindProfile {
         }
     }
 
+    /// The altitudes above ground of the profile's rows: where the wind has its kinks.
+    pub fn altitude_nodes_agl_ft(&self) -> &[f64] {
+        &self.altitude_agl_ft
+    }
+
     /// Physical wind of the flown component at an altitude above ground, ft/s; the end values
     /// hold outside the table, and no wind is zero.
     pub fn at(&self, altitude_agl_ft: f64) -> f64 {

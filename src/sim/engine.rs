@@ -104,6 +104,7 @@ impl Prepared {
                 deck.initial.range_ft,
                 deck.initial.vx_fps,
             ],
+            memo: None,
         };
         sim.fly()?;
         let coriolis_online = sim.coriolis.impact_correction();
@@ -159,6 +160,17 @@ struct Sim<'p> {
     coriolis: CoriolisPerturbation,
     t: f64,
     y: State,
+    /// The last evaluation at an accepted state, for the next step to start from.
+    memo: Option<Memo>,
+}
+
+/// An evaluation of the equations of motion and where it was made.
+#[derive(Clone, Copy)]
+struct Memo {
+    cfg: Config,
+    t: f64,
+    y: State,
+    e: super::model::Eval,
 }
 
 impl Sim<'_> {
@@ -421,6 +433,9 @@ impl Sim<'_> {
                 Some(d) if !self.vba && p.is_chute() => {
                     d.segment(self.model, &self.cfg, self.t, &self.y, self.step_of(p), end)
                 }
+                Some(d) if !self.vba && p.kind() == PhaseKind::Coast => {
+                    (d.coast_s.max(self.step_of(p)), end)
+                }
                 _ if self.t < fine_until => (self.step_of(p), fine_until),
                 _ => (self.deck.steps.general_s, end),
             };
@@ -433,7 +448,7 @@ impl Sim<'_> {
             }
             match self.fly_segment(dt, seg_end, triggers)? {
                 StopReason::Time if seg_end >= end => return Ok(PhaseEnd::Scheduled),
-                StopReason::Time | StopReason::Liftoff => {}
+                StopReason::Time | StopReason::Liftoff | StopReason::Kink => {}
                 StopReason::RailExit => {
                     self.rec
                         .event(Event::LauncherExit, self.model, &self.cfg, self.t, &self.y);
@@ -477,6 +492,11 @@ impl Sim<'_> {
         let burn_end = cfg
             .burn
             .and_then(|b| Some(b.ignition_s + model.motor(b)?.burn_time_s()));
+        // Long fast coast steps end at the drag and wind tables' kinks (`fast::first_kink`).
+        let kinks = self.mode.steps.is_some()
+            && !self.vba
+            && cfg.rail.is_none()
+            && cfg.phase.kind() == PhaseKind::Coast;
         let mut n: u64 = 0;
         loop {
             // Time from an integer step count, never by repeated addition (model §2).
@@ -486,15 +506,39 @@ impl Sim<'_> {
             if organic_end && !self.vba {
                 t_next = t_end;
             }
-            let h = t_next - t;
+            let mut h = t_next - t;
             let y0 = self.y;
-            let e0 = model.evaluate(&cfg, t, &y0);
+            let e0 = match self.memo.take() {
+                // The evaluation at the state the last step accepted (pure: bit for bit).
+                Some(m) if m.cfg == cfg && m.t == t && m.y == y0 => m.e,
+                _ => model.evaluate(&cfg, t, &y0),
+            };
             self.coriolis
                 .sample(nominal(t, &y0, &e0, cfg.rail.is_some()));
             if n > 0 {
                 self.rec.row_eval(&cfg, t, &y0, &e0, false);
             }
-            let y1 = rk4_step_from(&f, t, &y0, &e0.deriv, h);
+            let mut y1 = rk4_step_from(&f, t, &y0, &e0.deriv, h);
+            let mut kink = false;
+            if kinks && y1.iter().all(|v| v.is_finite()) {
+                let e1 = model.evaluate(&cfg, t_next, &y1);
+                match super::fast::first_kink(model, &cfg, (&y0, &e0), (&y1, &e1)) {
+                    Some(theta) => {
+                        h *= theta;
+                        t_next = t + h;
+                        y1 = rk4_step_from(&f, t, &y0, &e0.deriv, h);
+                        kink = true;
+                    }
+                    None => {
+                        self.memo = Some(Memo {
+                            cfg,
+                            t: t_next,
+                            y: y1,
+                            e: e1,
+                        })
+                    }
+                }
+            }
             if !y1.iter().all(|v| v.is_finite()) {
                 return Err(RunError::Diverged {
                     time_s: t_next,
@@ -615,9 +659,23 @@ impl Sim<'_> {
                     });
                 }
             }
-            if organic_end {
-                self.rec.row(model, &cfg, t_next, &y1, false);
-                return Ok(StopReason::Time);
+            if organic_end || kink {
+                let e1 = match self.memo.take() {
+                    Some(m) if m.t == t_next && m.y == y1 => m.e,
+                    _ => model.evaluate(&cfg, t_next, &y1),
+                };
+                self.rec.row_eval(&cfg, t_next, &y1, &e1, false);
+                self.memo = Some(Memo {
+                    cfg,
+                    t: t_next,
+                    y: y1,
+                    e: e1,
+                });
+                return Ok(if kink {
+                    StopReason::Kink
+                } else {
+                    StopReason::Time
+                });
             }
             n += 1;
         }

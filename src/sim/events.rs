@@ -25,6 +25,9 @@ pub enum StopReason {
     Trigger(usize),
     /// The altitude returned to the desired impact altitude.
     Impact,
+    /// The fast path ended the step where a table's kink was crossed (`fast::first_kink`);
+    /// the phase goes on.
+    Kink,
 }
 
 /// A state worth remembering, kept as plain numbers so tracking the maxima never allocates.

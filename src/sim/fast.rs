@@ -9,17 +9,26 @@
 //!   general steps (4,300 of the manual flight's 4,900 steps are its descent): each step keeps
 //!   h·λ ≤ `stiffness` where λ = 2D/(m·V) is the drag's velocity relaxation rate, keeps the
 //!   chute area's change within `inflation_change` of full while it inflates, and stays between
-//!   the phase's own step and `max_s`. Powered, launcher and coasting flight are flown exactly
-//!   as `run` flies them: larger coast steps (0.1 s) moved the apogee by up to 6e-7 relative
-//!   across the Mach table's kinks, too close to the bound.
+//!   the phase's own step and `max_s`;
+//! * coasting, 0.2 s steps instead of the 0.05 s general step (about half of the manual
+//!   flight's remaining steps), each ending on the first kink of the right-hand side it would
+//!   cross ([`first_kink`]): a drag-table Mach number, an atmosphere corner, a wind-profile
+//!   altitude. Without that, 0.1 s steps straddling the kinks moved the apogee by up to 6e-7
+//!   relative and 0.2 s steps by 3e-6; with it the 0.2 s steps agree with 0.05 s ones to 5e-8,
+//!   more closely than `run`'s own 0.05 s steps, which straddle the kinks, agree with either.
 //!
-//! The apogee moves by 1e-10 relative (6e-8 when the drogue opens before apogee), the impact
-//! by a few hundredths of a foot (tested on every sample, windy and VBA-compatible variants
+//! Launcher and powered flight are flown exactly as `run` flies them: the thrust's fall to zero
+//! by back-pressure, with Cd jumping from power-on to power-off there, is a step of the
+//! right-hand side that `run` straddles wherever its grid puts it, and moving the grid moved
+//! the apogee by up to 3e-5.
+//!
+//! The apogee moves by up to 2e-7 relative, the impact by a few hundredths of a foot (tested on
+//! every sample, windy and VBA-compatible variants, and perturbed runs of the manual rocket,
 //! against `run`: 1e-6 relative on apogee, 1 ft on impact). `run` itself never takes this path.
 
 use super::engine::RunError;
 use super::flight::Flight;
-use super::model::{Config, Model, State};
+use super::model::{Config, Eval, Model, State, H, VZ};
 use super::prepare::Prepared;
 use super::wind_runs::{fly_winds_with, WindFlights};
 use crate::deck::Deck;
@@ -54,6 +63,9 @@ pub struct FastSteps {
     pub max_s: f64,
     /// Steps flown before the step is sized again.
     pub steps_per_segment: f64,
+    /// The step of coasting flight, s (never finer than the phase's own step). Each step that
+    /// crosses a kink of the drag or wind table ends at the kink (see [`first_kink`]).
+    pub coast_s: f64,
 }
 
 impl FastSteps {
@@ -63,6 +75,7 @@ impl FastSteps {
         inflation_change: 0.05,
         max_s: 2.0,
         steps_per_segment: 16.0,
+        coast_s: COAST_S,
     };
 
     /// The step and the end of the next segment at (t, y) in a chute phase whose own step is
@@ -128,4 +141,82 @@ impl Prepared {
 /// run is within the fast path's bounds of `run`'s (tested: the combined impact within 1 ft).
 pub fn fly_winds_fast(deck: &Deck) -> Result<WindFlights, RunError> {
     fly_winds_with(deck, |d| Prepared::new(d)?.fly_fast_once())
+}
+
+/// The fast path's coast step, s.
+const COAST_S: f64 = 0.2;
+
+/// Steps that cross a kink this close to either end (as a fraction of the step) are kept: a
+/// kink at θ·h costs RK4 an error of order θ² of a straddled one.
+const KINK_MARGIN: f64 = 1e-6;
+
+/// Where in a free-flight step from (y0, e0) to (y1, e1) the first kink of the right-hand side
+/// lies, as a fraction θ of the step, if one lies inside (`KINK_MARGIN`, 1 − `KINK_MARGIN`).
+/// The kinks are the drag table's Mach numbers (Cd is linear between them, model §6), the
+/// atmosphere's corners (where the lapse rate changes, model §4), the wind profile's altitudes
+/// (model §9) and, under a wind, the apogee, where the finite-inertia
+/// factor of the ascending leg stops applying (model §8) and the simulated wind jumps; θ is
+/// interpolated linearly between the step's ends.
+/// RK4 loses its order across a kink (the error of a step that straddles one grows as h², not
+/// h⁵), so the fast path's long coast steps end there and the next step starts on it.
+pub(super) fn first_kink(
+    model: &Model,
+    cfg: &Config,
+    (y0, e0): (&State, &Eval),
+    (y1, e1): (&State, &Eval),
+) -> Option<f64> {
+    let mach = model.drags[cfg.stage_index].mach_nodes();
+    let mut theta = crossing(mach, e0.mach, e1.mach);
+    if let Some(a) = crossing(model.atmosphere.corner_altitudes_ft(), y0[H], y1[H]) {
+        theta = Some(theta.map_or(a, |m| m.min(a)));
+    }
+    if e0.wind_physical_fps != 0.0 || e1.wind_physical_fps != 0.0 {
+        let ground = model.ground_altitude_ft;
+        let nodes = model.wind.altitude_nodes_agl_ft();
+        let apogee = (y0[VZ] > 0.0 && y1[VZ] <= 0.0).then(|| y0[VZ] / (y0[VZ] - y1[VZ]));
+        for w in [crossing(nodes, y0[H] - ground, y1[H] - ground), apogee]
+            .into_iter()
+            .flatten()
+        {
+            theta = Some(theta.map_or(w, |m| m.min(w)));
+        }
+    }
+    theta.filter(|&th| th > KINK_MARGIN && th < 1.0 - KINK_MARGIN)
+}
+
+/// The fraction of the way from `a` to `b` at which the first node of the sorted `nodes`
+/// strictly between them lies.
+fn crossing(nodes: &[f64], a: f64, b: f64) -> Option<f64> {
+    let node = if b > a {
+        let i = nodes.partition_point(|&v| v <= a);
+        nodes.get(i).copied().filter(|&x| x < b)?
+    } else if b < a {
+        let i = nodes.partition_point(|&v| v < a);
+        i.checked_sub(1).map(|i| nodes[i]).filter(|&x| x > b)?
+    } else {
+        return None;
+    };
+    Some((node - a) / (b - a))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::crossing;
+
+    #[test]
+    fn the_first_node_crossed_is_found_either_way() {
+        let nodes = [0.0, 0.5, 0.9, 1.2];
+        // Up from 0.4 to 1.0 crosses 0.5 first, a sixth of the way.
+        assert_eq!(crossing(&nodes, 0.4, 1.0), Some((0.5 - 0.4) / 0.6));
+        // Down from 1.0 to 0.4 crosses 0.9 first.
+        assert_eq!(crossing(&nodes, 1.0, 0.4), Some((0.9 - 1.0) / -0.6));
+        // Starting on a node is not crossing it; ending on one is not either (the next step
+        // starts there).
+        assert_eq!(crossing(&nodes, 0.5, 0.8), None);
+        assert_eq!(crossing(&nodes, 0.8, 0.5), None);
+        assert_eq!(crossing(&nodes, 0.6, 0.6), None);
+        // Outside the table, and an empty table.
+        assert_eq!(crossing(&nodes, 1.3, 2.0), None);
+        assert_eq!(crossing(&[], 0.0, 1.0), None);
+    }
 }

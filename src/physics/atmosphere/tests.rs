@@ -423,3 +423,50 @@ fn density_at_the_manual_site_decreases_with_altitude() {
         previous = rho;
     }
 }
+
+#[test]
+fn the_corners_are_where_the_temperature_profile_bends_and_nowhere_else() {
+    // Found independently: the second difference of a²(h) = γ·R·T on a 10 ft grid up to 86 km
+    // is near zero (the geopotential layers curve by ~1e-8 °R per cell in geometric altitude)
+    // except in the two cells around a corner, where it is γ·R times the lapse change times the
+    // cell (≥ 1e-3 °R). (Between 80 and 86 km the reported kinetic temperature also follows the
+    // standard's tabulated molecular-weight ratio, but the speed of sound uses the molecular
+    // temperature, which is linear there.)
+    let step = 10.0;
+    for atm in all_models() {
+        let corners = atm.corner_altitudes_ft();
+        assert!(corners.windows(2).all(|w| w[0] < w[1]), "{corners:?}");
+        let t = |h: f64| atm.at(h).speed_of_sound_fps.powi(2);
+        let mut found: Vec<f64> = Vec::new();
+        let mut h = step;
+        while h < UPPER_BASE_FT - step {
+            let bend = (t(h + step) - 2.0 * t(h) + t(h - step)).abs();
+            if bend > 1e-2 && found.last().is_none_or(|&f| h - f > 3.0 * step) {
+                found.push(h);
+            }
+            h += step;
+        }
+        let below: Vec<f64> = corners
+            .iter()
+            .copied()
+            .filter(|&c| c < UPPER_BASE_FT - step)
+            .collect();
+        found.truncate(12);
+        assert_eq!(
+            found.len(),
+            below.len(),
+            "{:?}: {found:?} vs {below:?}",
+            atm.model()
+        );
+        for (f, c) in found.iter().zip(&below) {
+            assert!((f - c).abs() <= 2.0 * step, "{:?}: {f} vs {c}", atm.model());
+        }
+        if atm.model() != AtmosphereModel::TwoLayer {
+            // Where the standard's upper atmosphere takes over.
+            assert_eq!(corners.last(), Some(&UPPER_BASE_FT));
+        }
+    }
+    // The two-layer model bends once, at the tropopause (✔ 39,190.868 ft at 34°, model §4).
+    let two = atmosphere(AtmosphereModel::TwoLayer);
+    assert!((two.corner_altitudes_ft()[0] - 39_190.868).abs() < 1e-3);
+}
