@@ -525,3 +525,40 @@ fn the_runs_sheet_holds_every_run_of_the_runs_file() {
         ))
     );
 }
+
+#[test]
+fn a_run_that_fails_validation_names_the_input_cell_like_run() {
+    // A propellant weight σ of 20 lb on the manual rocket's 10 lb makes about a third of the
+    // runs' W_p negative, which validation refuses, citing the cell the value came from.
+    let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("samples/manual-single-stage.xlsx");
+    let deck = skyaero::read_deck(&input).unwrap().deck;
+    let cell = deck.origin_of("stages[0].propellant_weight_lb");
+    assert!(cell.starts_with("Input!R7"), "{cell}");
+    let study = Study {
+        nominal: deck,
+        uncertainties: Uncertainties {
+            uncertainty: vec![u(Parameter::PropellantWeight, 20.0, None)],
+        },
+        seed: 2,
+        runs: 40,
+        exact: false,
+    };
+    let mut failed = 0;
+    let mut flew = 0;
+    study
+        .fly_range(0..40, |r| -> Result<(), ()> {
+            match r.outcome {
+                Ok(_) => flew += 1,
+                Err(e) => {
+                    failed += 1;
+                    assert!(r.deltas[0] < -10.0, "run {}: {e}", r.run);
+                    assert!(e.contains("Input!R7"), "run {}: {e}", r.run);
+                    // The same message as the single run's fly.
+                    assert_eq!(study.fly(r.run).outcome, Err(e));
+                }
+            }
+            Ok(())
+        })
+        .unwrap();
+    assert!(failed > 3 && flew > 3, "{failed} failed, {flew} flew");
+}

@@ -426,6 +426,25 @@ impl Deck {
         2.0 * std::f64::consts::PI / self.initial.yaw_wavelength_ft
     }
 
+    /// The deck without its `origins`: every input a flight uses, none of the provenance that
+    /// only words messages. A Monte Carlo study copies its nominal deck for every run, and the
+    /// hundred-odd origin strings were most of the cost of the copy.
+    pub fn without_origins(&self) -> Deck {
+        Deck {
+            title: self.title.clone(),
+            site: self.site,
+            initial: self.initial,
+            phases: self.phases.clone(),
+            steps: self.steps,
+            chutes: self.chutes,
+            stages: self.stages.clone(),
+            wind: self.wind.clone(),
+            options: self.options,
+            origins: BTreeMap::new(),
+            cached: self.cached.clone(),
+        }
+    }
+
     /// "Input!C12 (label)" for a field, or the field path itself when the deck has no origin.
     pub fn origin_of(&self, field: &str) -> String {
         self.origins

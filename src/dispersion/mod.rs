@@ -11,6 +11,7 @@ mod uncertainty;
 mod workbook;
 
 pub use runs_file::{RunsReader, RunsWriter, StudyHeader};
+use sample::apply_to;
 pub use sample::{apply, draw};
 pub use sheet::read_dispersion_table;
 pub use stats::{
@@ -81,8 +82,28 @@ impl Study {
     /// Fly run `index` (a pure function of the study and the index): every run the deck's wind
     /// selector asks for, combined into one impact point as `run` combines them.
     pub fn fly(&self, index: u64) -> RunRecord {
+        self.fly_from(&self.nominal.without_origins(), index)
+    }
+
+    /// [`Study::fly`] from `base`, the nominal deck without its origins (copied once per
+    /// range, not per run). A run that fails is flown again from the nominal deck itself, so
+    /// that its message names the input cells as `run`'s would; the flight does not depend on
+    /// the origins, so the outcome is the same.
+    fn fly_from(&self, base: &Deck, index: u64) -> RunRecord {
         let deltas = draw(&self.uncertainties, self.seed, index);
-        let outcome = apply(&self.nominal, &self.uncertainties, &deltas).and_then(|deck| {
+        let outcome = self
+            .outcome(base.clone(), &deltas)
+            .or_else(|_| self.outcome(self.nominal.clone(), &deltas));
+        RunRecord {
+            run: index,
+            deltas,
+            outcome,
+        }
+    }
+
+    /// The outcome of the run with perturbations `deltas` applied to `deck`.
+    fn outcome(&self, deck: Deck, deltas: &[f64]) -> Result<RunOutcome, String> {
+        apply_to(deck, &self.uncertainties, deltas).and_then(|deck| {
             let winds = if self.exact {
                 crate::fly_winds(&deck)
             } else {
@@ -97,12 +118,7 @@ impl Study {
                 crossrange_ft: impact.crossrange_ft,
                 impact_time_s: winds.impact.predicted_time_s,
             })
-        });
-        RunRecord {
-            run: index,
-            deltas,
-            outcome,
-        }
+        })
     }
 
     /// Flights per run: the runs the nominal deck's wind selector asks for.
@@ -117,10 +133,14 @@ impl Study {
         range: Range<u64>,
         mut sink: impl FnMut(RunRecord) -> Result<(), E>,
     ) -> Result<(), E> {
+        let base = self.nominal.without_origins();
         let mut start = range.start;
         while start < range.end {
             let end = (start + CHUNK).min(range.end);
-            let chunk: Vec<RunRecord> = (start..end).into_par_iter().map(|i| self.fly(i)).collect();
+            let chunk: Vec<RunRecord> = (start..end)
+                .into_par_iter()
+                .map(|i| self.fly_from(&base, i))
+                .collect();
             for r in chunk {
                 sink(r)?;
             }

@@ -34,7 +34,15 @@ pub fn draw(model: &Uncertainties, seed: u64, index: u64) -> Vec<f64> {
 /// The nominal deck with the perturbations applied (`deltas` as [`draw`] returns them). A δ of
 /// zero leaves its input bit for bit as it was.
 pub fn apply(nominal: &Deck, model: &Uncertainties, deltas: &[f64]) -> Result<Deck, String> {
-    let mut deck = nominal.clone();
+    apply_to(nominal.clone(), model, deltas)
+}
+
+/// [`apply`] to a deck the caller already copied.
+pub(super) fn apply_to(
+    mut deck: Deck,
+    model: &Uncertainties,
+    deltas: &[f64],
+) -> Result<Deck, String> {
     for (u, &d) in model.uncertainty.iter().zip(deltas) {
         if d != 0.0 {
             apply_one(&mut deck, u, d)?;

@@ -65,12 +65,20 @@ impl DragModel {
 /// Fraction of a chute's full area open `elapsed_s` after deployment:
 /// 1 − exp(−elapsed/τ), zero before deployment (model §6).
 pub fn inflation_fraction(elapsed_s: f64, time_constant_s: f64) -> f64 {
+    let x = elapsed_s / time_constant_s;
     if elapsed_s <= 0.0 {
         0.0
+    } else if x > FULLY_OPEN_TIME_CONSTANTS {
+        // exp(−x) < 2⁻⁵⁴ here, so 1 − exp(−x) rounds to exactly 1: the same value without the
+        // `exp` that every derivative evaluation of a long descent would pay.
+        1.0
     } else {
         1.0 - (-elapsed_s / time_constant_s).exp()
     }
 }
+
+/// Time constants after which 1 − exp(−x) is 1 in double precision (exp(−38) ≈ 3.1e-17 < 2⁻⁵⁴).
+const FULLY_OPEN_TIME_CONSTANTS: f64 = 38.0;
 
 #[cfg(test)]
 mod tests {
@@ -100,6 +108,21 @@ mod tests {
         // Clamped at the ends.
         assert_eq!(d.cd(0.0, true), s.drag[0].cd_power_on);
         assert_eq!(d.cd(9.0, true), s.drag.last().unwrap().cd_power_on);
+    }
+
+    #[test]
+    fn a_canopy_open_for_38_time_constants_is_exactly_full() {
+        // The shortcut gives what the formula gives, bit for bit, either side of it.
+        for tau in [0.1, 2.0, 7.3] {
+            for k in 0..2000 {
+                let x = 30.0 + k as f64 * 0.01;
+                assert_eq!(
+                    inflation_fraction(x * tau, tau).to_bits(),
+                    (1.0 - (-(x * tau) / tau).exp()).to_bits(),
+                    "{x} τ"
+                );
+            }
+        }
     }
 
     #[test]
