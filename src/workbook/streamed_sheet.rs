@@ -207,18 +207,22 @@ pub fn splice_rows<E: std::fmt::Display>(
         // an error rather than writing a broken file.
         let options = SimpleFileOptions::default()
             .compression_method(CompressionMethod::Deflated)
-            .large_file(size_bound >= u64::from(u32::MAX));
+            .large_file(size_bound >= u64::from(u32::MAX))
+            .compression_level(Some(STREAMED_SHEET_LEVEL));
         out.start_file(part, options)?;
         out.write_all(head.as_bytes())?;
-        let mut rows = RowWriter {
-            out: &mut out,
-            styles: column_styles(&sheet),
-            row: None,
-            rows: 0,
-        };
-        write_rows(&mut rows).map_err(|e| SpliceError::Rows(e.to_string()))?;
-        rows.end_row()?;
-        written = rows.rows;
+        let styles = column_styles(&sheet);
+        written = pipelined(&mut out, |chunks| {
+            let mut rows = RowWriter {
+                out: chunks,
+                styles,
+                row: None,
+                rows: 0,
+            };
+            write_rows(&mut rows).map_err(|e| SpliceError::Rows(e.to_string()))?;
+            rows.end_row()?;
+            Ok(rows.rows)
+        })?;
         out.write_all(tail.as_bytes())?;
     }
     let mut file = out.finish()?;
@@ -226,6 +230,80 @@ pub fn splice_rows<E: std::fmt::Display>(
     file.get_ref().sync_all()?;
     Ok(written)
 }
+
+/// Run `produce` with a writer whose bytes reach `out` on another thread, a chunk at a time, so
+/// that producing the rows (reading the runs file, formatting the XML) and compressing them
+/// (`out` is the zip entry) go on at once on two cores. At most `PIPELINE_CHUNKS` chunks of
+/// `PIPELINE_CHUNK_BYTES` are in flight, so memory stays bounded.
+fn pipelined<T>(
+    out: &mut (dyn Write + Send),
+    produce: impl FnOnce(&mut dyn Write) -> Result<T, SpliceError>,
+) -> Result<T, SpliceError> {
+    let (send, receive) = std::sync::mpsc::sync_channel::<Vec<u8>>(PIPELINE_CHUNKS);
+    std::thread::scope(|scope| {
+        let consumer = scope.spawn(move || -> std::io::Result<()> {
+            for chunk in receive {
+                out.write_all(&chunk)?;
+            }
+            Ok(())
+        });
+        let mut chunks = ChunkSender {
+            buffer: Vec::with_capacity(PIPELINE_CHUNK_BYTES),
+            send: Some(send),
+        };
+        let produced = produce(&mut chunks).and_then(|t| {
+            chunks.flush()?;
+            Ok(t)
+        });
+        // Hang up, so the consumer ends once it has written what it was sent.
+        chunks.send = None;
+        let consumed = consumer
+            .join()
+            .unwrap_or_else(|_| Err(std::io::Error::other("the compressing thread panicked")));
+        // A failed write on the consumer's side shows to the producer as a hung-up channel:
+        // report the write's own error.
+        consumed?;
+        produced
+    })
+}
+
+/// Bytes per chunk handed to the compressing thread.
+const PIPELINE_CHUNK_BYTES: usize = 1 << 20;
+/// Chunks in flight between the threads.
+const PIPELINE_CHUNKS: usize = 4;
+
+/// The producer's end of [`pipelined`]: buffers writes and sends them a chunk at a time.
+struct ChunkSender {
+    buffer: Vec<u8>,
+    send: Option<std::sync::mpsc::SyncSender<Vec<u8>>>,
+}
+
+impl Write for ChunkSender {
+    fn write(&mut self, bytes: &[u8]) -> std::io::Result<usize> {
+        self.buffer.extend_from_slice(bytes);
+        if self.buffer.len() >= PIPELINE_CHUNK_BYTES {
+            self.flush()?;
+        }
+        Ok(bytes.len())
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        if self.buffer.is_empty() {
+            return Ok(());
+        }
+        let chunk = std::mem::replace(&mut self.buffer, Vec::with_capacity(PIPELINE_CHUNK_BYTES));
+        self.send
+            .as_ref()
+            .and_then(|s| s.send(chunk).ok())
+            .ok_or_else(|| std::io::Error::other("the compressing thread stopped"))
+    }
+}
+
+/// The deflate level of the streamed sheet. The study's serial tail is mostly this sheet's
+/// compression: for 20,000 runs level 3 took 0.63 s against level 6's 1.0–1.2 s (the default)
+/// for a workbook 4 % larger (5.8 MB against 5.5 MB); level 1 saved little more and was 50 %
+/// larger.
+const STREAMED_SHEET_LEVEL: i64 = 3;
 
 /// `head` with its `<dimension ref="..."/>` (if any) set to `dimension`.
 fn set_dimension(head: &str, dimension: &str) -> String {
