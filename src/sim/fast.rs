@@ -7,9 +7,10 @@
 //! * the troposphere's power law from a table (within 1e-12 relative, `physics::power_table`);
 //! * under a parachute, steps sized by the dynamics instead of SKYAERO's fixed chute and
 //!   general steps (4,300 of the manual flight's 4,900 steps are its descent): each step keeps
-//!   h·λ ≤ `stiffness` where λ = 2D/(m·V) is the drag's velocity relaxation rate, keeps the
-//!   chute area's change within `inflation_change` of full while it inflates, and stays between
-//!   the phase's own step and `max_s`;
+//!   h·λ ≤ `stiffness` (1 while a chute inflates, 2 once all are open) where λ = 2D/(m·V) is
+//!   the drag's velocity relaxation rate, keeps the chute area's change within
+//!   `inflation_change` of full while it inflates, and stays between the phase's own step and
+//!   `max_s`;
 //! * coasting, 0.2 s steps instead of the 0.05 s general step (about half of the manual
 //!   flight's remaining steps), each ending on the first kink of the right-hand side it would
 //!   cross ([`first_kink`]): a drag-table Mach number, an atmosphere corner, a wind-profile
@@ -54,9 +55,13 @@ pub(crate) const FULL: FlyMode = FlyMode {
 /// Step control under a parachute (fast path).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FastSteps {
-    /// Largest h·λ, λ = 2D/(m·V) (RK4 is stable to 2.78 and accurate to ~1 % of a decaying
-    /// transient per step at 1).
+    /// Largest h·λ, λ = 2D/(m·V), while a chute inflates (RK4 is stable to 2.78 and accurate
+    /// to ~1 % of a decaying transient per step at 1): λ grows with the canopy within a segment.
     pub stiffness: f64,
+    /// Largest h·λ once every chute is 99 % open: λ then changes by well under 1 % per segment
+    /// (only with the density the canopy descends through), and RK4 still damps a transient
+    /// threefold per step at 2 while the slow descent it follows is smooth.
+    pub stiffness_open: f64,
     /// Largest change of the chute's open fraction per step.
     pub inflation_change: f64,
     /// Largest step under a chute, s.
@@ -72,6 +77,7 @@ impl FastSteps {
     /// The fast path's settings.
     pub const DISPERSION: FastSteps = FastSteps {
         stiffness: 1.0,
+        stiffness_open: 2.0,
         inflation_change: 0.05,
         max_s: 2.0,
         steps_per_segment: 16.0,
@@ -96,16 +102,23 @@ impl FastSteps {
             0.0
         };
         let mut h = self.max_s;
-        if lambda > 0.0 {
-            h = h.min(self.stiffness / lambda);
-        }
         let tau = cfg.inflation_time_constant_s;
+        let mut open = true;
         for c in cfg.chutes.iter().flatten() {
             // d(open fraction)/dt = exp(−s/τ)/τ.
             let s = (t - c.deployed_s).max(0.0);
             if tau > 0.0 {
                 h = h.min(self.inflation_change * tau * (s / tau).exp());
+                open &= s >= OPEN_TIME_CONSTANTS * tau;
             }
+        }
+        if lambda > 0.0 {
+            let stiffness = if open {
+                self.stiffness_open
+            } else {
+                self.stiffness
+            };
+            h = h.min(stiffness / lambda);
         }
         let h = h.max(phase_step_s);
         (h, (t + self.steps_per_segment * h).min(end))
@@ -142,6 +155,9 @@ impl Prepared {
 pub fn fly_winds_fast(deck: &Deck) -> Result<WindFlights, RunError> {
     fly_winds_with(deck, |d| Prepared::new(d)?.fly_fast_once())
 }
+
+/// Time constants after deployment when a canopy is 99 % open (1 − e^−4.61 = 0.99).
+const OPEN_TIME_CONSTANTS: f64 = 4.61;
 
 /// The fast path's coast step, s.
 const COAST_S: f64 = 0.2;
