@@ -77,10 +77,13 @@ pub struct CoriolisPerturbation {
     dv: [f64; 3],
     /// The last sample.
     last: Option<NominalSample>,
+    /// The linear system at the last sample, the start of the next interval.
+    last_linear: Option<Linear>,
 }
 
 /// The linear system at one sample: δv' = A·δv + b, A acting on (x, z) in the plane and on y
 /// across it.
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct Linear {
     a_xz: [[f64; 2]; 2],
     a_y: f64,
@@ -110,6 +113,7 @@ impl CoriolisPerturbation {
             dr: [0.0; 3],
             dv: [0.0; 3],
             last: None,
+            last_linear: None,
         }
     }
 
@@ -156,6 +160,9 @@ impl CoriolisPerturbation {
     /// Advance the perturbation to a new sample of the nominal flight (samples in time order;
     /// a repeated time, as at a phase switch, only replaces the coefficients).
     pub fn sample(&mut self, now: NominalSample) {
+        // The system at `now` ends this interval and starts the next: computed once.
+        let l1 = self.linear(&now);
+        let l0 = self.last_linear.replace(l1);
         let Some(prev) = self.last.replace(now) else {
             return;
         };
@@ -168,7 +175,7 @@ impl CoriolisPerturbation {
         if h <= 0.0 {
             return;
         }
-        let (l0, l1) = (self.linear(&prev), self.linear(&now));
+        let l0 = l0.unwrap_or_else(|| self.linear(&prev));
         let v0 = self.dv;
         let half = 0.5 * h;
         // (I − h/2·A1)·v1 = (I + h/2·A0)·v0 + h/2·(b0 + b1), in the plane and across it.

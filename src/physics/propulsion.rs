@@ -102,7 +102,9 @@ impl Motor {
         }
     }
 
-    /// Thrust at altitude: T = Tvac − p·A_e, never negative (model §5).
+    /// Thrust at altitude: T = Tvac − p·A_e, never negative (model §5). The engine takes it
+    /// from [`Motor::thrust_and_burned_lb`]; this is the formula that is tested against.
+    #[cfg(test)]
     pub fn thrust_at(&self, t: f64, pressure_psf: f64) -> f64 {
         let tvac = self.vacuum_thrust_at(t);
         if tvac <= 0.0 {
@@ -126,6 +128,43 @@ impl Motor {
             }
             None => self.total_impulse_lbf_s(),
         }
+    }
+
+    /// [`Motor::thrust_at`] and [`Motor::burned_weight_lb`] at once, from one table lookup (the
+    /// hot loop needs both at every derivative of powered flight); the same values bit for bit.
+    pub fn thrust_and_burned_lb(&self, t: f64, pressure_psf: f64) -> (f64, f64) {
+        let segment = segment_within_indexed(&self.times_s, &self.times_index, t);
+        let tvac = match segment {
+            Some(i) => super::table::lerp(
+                self.times_s[i],
+                self.vacuum_thrust_lbf[i],
+                self.times_s[i + 1],
+                self.vacuum_thrust_lbf[i + 1],
+                t,
+            ),
+            None => 0.0,
+        };
+        let thrust = if tvac <= 0.0 {
+            0.0
+        } else {
+            (tvac - pressure_psf * self.exit_area_ft2).max(0.0)
+        };
+        let impulse = match (self.times_s.first(), segment) {
+            (None, _) => 0.0,
+            (Some(&t0), _) if t <= t0 => 0.0,
+            (_, Some(i)) => {
+                self.impulse_lbf_s[i]
+                    + 0.5 * (self.vacuum_thrust_lbf[i] + tvac) * (t - self.times_s[i])
+            }
+            (_, None) => self.total_impulse_lbf_s(),
+        };
+        let total = self.total_impulse_lbf_s();
+        let burned = if total <= 0.0 {
+            0.0
+        } else {
+            self.propellant_weight_lb * impulse / total
+        };
+        (thrust, burned)
     }
 
     /// Propellant weight burned by `t` s after ignition, lb: W_p·I(t)/I_total.
@@ -154,6 +193,20 @@ mod tests {
             0.0
         );
         assert_eq!(vacuum_thrust_lbf(84.7183, true, 1.0), 84.7183);
+    }
+
+    #[test]
+    fn thrust_and_burned_together_are_the_two_alone() {
+        let deck = manual_single_stage();
+        let m = Motor::from_stage(&deck.stages[0]).unwrap();
+        for k in -10..=1200 {
+            let t = k as f64 * 0.00731;
+            for p in [0.0, 500.0, 2116.2, 9000.0] {
+                let (thrust, burned) = m.thrust_and_burned_lb(t, p);
+                assert_eq!(thrust.to_bits(), m.thrust_at(t, p).to_bits(), "{t} {p}");
+                assert_eq!(burned.to_bits(), m.burned_weight_lb(t).to_bits(), "{t}");
+            }
+        }
     }
 
     #[test]

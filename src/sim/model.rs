@@ -266,8 +266,8 @@ impl Model {
             .and_then(|b| Some((self.motor(b)?, t - b.ignition_s)))
         {
             Some((m, tau)) => {
-                let w = cfg.weight_lb - m.burned_weight_lb(tau);
-                (m.thrust_at(tau, pressure_psf), w / STANDARD_GRAVITY_FPS2)
+                let (thrust, burned) = m.thrust_and_burned_lb(tau, pressure_psf);
+                (thrust, (cfg.weight_lb - burned) / STANDARD_GRAVITY_FPS2)
             }
             None => (0.0, cfg.weight_lb / STANDARD_GRAVITY_FPS2),
         }
