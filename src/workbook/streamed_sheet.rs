@@ -233,30 +233,41 @@ pub fn splice_rows<E: std::fmt::Display>(
 
 /// Run `produce` with a writer whose bytes reach `out` on another thread, a chunk at a time, so
 /// that producing the rows (reading the runs file, formatting the XML) and compressing them
-/// (`out` is the zip entry) go on at once on two cores. At most `PIPELINE_CHUNKS` chunks of
-/// `PIPELINE_CHUNK_BYTES` are in flight, so memory stays bounded.
+/// (`out` is the zip entry) go on at once on two cores. `PIPELINE_CHUNKS` buffers of
+/// `PIPELINE_CHUNK_BYTES` go round between the threads, the consumer handing each back once
+/// written: memory is fixed and nothing is allocated per chunk.
 fn pipelined<T>(
     out: &mut (dyn Write + Send),
     produce: impl FnOnce(&mut dyn Write) -> Result<T, SpliceError>,
 ) -> Result<T, SpliceError> {
-    let (send, receive) = std::sync::mpsc::sync_channel::<Vec<u8>>(PIPELINE_CHUNKS);
+    use std::sync::mpsc::sync_channel;
+    let (full, full_rx) = sync_channel::<Vec<u8>>(PIPELINE_CHUNKS);
+    let (empty, empty_rx) = sync_channel::<Vec<u8>>(PIPELINE_CHUNKS);
+    for _ in 1..PIPELINE_CHUNKS {
+        // Cannot fail: the receiver is alive and the channel has room.
+        let _ = empty.send(Vec::with_capacity(PIPELINE_CHUNK_BYTES));
+    }
     std::thread::scope(|scope| {
         let consumer = scope.spawn(move || -> std::io::Result<()> {
-            for chunk in receive {
+            for mut chunk in full_rx {
                 out.write_all(&chunk)?;
+                chunk.clear();
+                // The producer may have finished and gone: then the buffer is simply dropped.
+                let _ = empty.send(chunk);
             }
             Ok(())
         });
         let mut chunks = ChunkSender {
             buffer: Vec::with_capacity(PIPELINE_CHUNK_BYTES),
-            send: Some(send),
+            full: Some(full),
+            empty: empty_rx,
         };
         let produced = produce(&mut chunks).and_then(|t| {
             chunks.flush()?;
             Ok(t)
         });
         // Hang up, so the consumer ends once it has written what it was sent.
-        chunks.send = None;
+        chunks.full = None;
         let consumed = consumer
             .join()
             .unwrap_or_else(|_| Err(std::io::Error::other("the compressing thread panicked")));
@@ -268,14 +279,15 @@ fn pipelined<T>(
 }
 
 /// Bytes per chunk handed to the compressing thread.
-const PIPELINE_CHUNK_BYTES: usize = 1 << 20;
-/// Chunks in flight between the threads.
-const PIPELINE_CHUNKS: usize = 4;
+const PIPELINE_CHUNK_BYTES: usize = 1 << 18;
+/// Chunk buffers going round between the threads.
+const PIPELINE_CHUNKS: usize = 3;
 
-/// The producer's end of [`pipelined`]: buffers writes and sends them a chunk at a time.
+/// The producer's end of [`pipelined`]: fills a buffer, sends it, takes back an empty one.
 struct ChunkSender {
     buffer: Vec<u8>,
-    send: Option<std::sync::mpsc::SyncSender<Vec<u8>>>,
+    full: Option<std::sync::mpsc::SyncSender<Vec<u8>>>,
+    empty: std::sync::mpsc::Receiver<Vec<u8>>,
 }
 
 impl Write for ChunkSender {
@@ -291,11 +303,13 @@ impl Write for ChunkSender {
         if self.buffer.is_empty() {
             return Ok(());
         }
-        let chunk = std::mem::replace(&mut self.buffer, Vec::with_capacity(PIPELINE_CHUNK_BYTES));
-        self.send
+        let stopped = || std::io::Error::other("the compressing thread stopped");
+        let next = self.empty.recv().map_err(|_| stopped())?;
+        let chunk = std::mem::replace(&mut self.buffer, next);
+        self.full
             .as_ref()
             .and_then(|s| s.send(chunk).ok())
-            .ok_or_else(|| std::io::Error::other("the compressing thread stopped"))
+            .ok_or_else(stopped)
     }
 }
 
