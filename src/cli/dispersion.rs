@@ -250,7 +250,7 @@ fn write_outputs(
     output: &Path,
     inputs: &[&Path],
     header: &StudyHeader,
-    fly: impl FnOnce(&mut dyn FnMut(RunRecord) -> Result<()>) -> Result<()>,
+    fly: impl FnOnce(&mut (dyn FnMut(RunRecord) -> Result<()> + Send)) -> Result<()>,
 ) -> Result<Statistics> {
     let csv_path = runs_path(output);
     let mut acc = Accumulator::default();
@@ -294,9 +294,9 @@ fn open_runs(path: &Path) -> Result<RunsReader<BufReader<File>>> {
 fn apogees(path: &Path, ranks: &[u64]) -> Result<Vec<f64>> {
     order_statistics(
         |f: &mut dyn FnMut(f64)| -> Result<()> {
-            for r in open_runs(path)? {
-                if let Ok(o) = r.map_err(anyhow::Error::msg)?.outcome {
-                    f(o.apogee_ft);
+            for apogee in open_runs(path)?.apogees() {
+                if let Some(a) = apogee.map_err(anyhow::Error::msg)? {
+                    f(a);
                 }
             }
             Ok(())

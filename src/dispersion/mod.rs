@@ -127,26 +127,36 @@ impl Study {
     }
 
     /// Fly the runs of `range` on the current rayon pool, handing each record to `sink` in index
-    /// order. Runs go in chunks, so at most a chunk of records is held at a time.
-    pub fn fly_range<E>(
+    /// order. Runs go in chunks, so at most two chunks of records are held at a time: while one
+    /// chunk's records go to the sink (on this thread), the next chunk flies (on the others, and
+    /// on this one once the sink is done).
+    pub fn fly_range<E: Send>(
         &self,
         range: Range<u64>,
-        mut sink: impl FnMut(RunRecord) -> Result<(), E>,
+        mut sink: impl FnMut(RunRecord) -> Result<(), E> + Send,
     ) -> Result<(), E> {
         let base = self.nominal.without_origins();
-        let mut start = range.start;
-        while start < range.end {
-            let end = (start + CHUNK).min(range.end);
-            let chunk: Vec<RunRecord> = (start..end)
-                .into_par_iter()
+        let fly = |runs: Range<u64>| -> Vec<RunRecord> {
+            runs.into_par_iter()
                 .map(|i| self.fly_from(&base, i))
-                .collect();
-            for r in chunk {
-                sink(r)?;
+                .collect()
+        };
+        let chunk_end = |start: u64| (start + CHUNK).min(range.end);
+        let mut start = range.start;
+        let mut flown = Vec::new();
+        loop {
+            let end = chunk_end(start);
+            let (sunk, next) = rayon::join(
+                || flown.drain(..).try_for_each(&mut sink),
+                || fly(start..end),
+            );
+            sunk?;
+            if start >= range.end {
+                return Ok(());
             }
+            flown = next;
             start = end;
         }
-        Ok(())
     }
 }
 

@@ -145,6 +145,7 @@ impl<W: Write> RunsWriter<W> {
 pub struct RunsReader<R: Read> {
     /// The study line.
     pub header: StudyHeader,
+    /// The rows after the study line: their CSV line numbers are the file's less one.
     records: csv::StringRecordsIntoIter<BufReader<R>>,
     draws: usize,
     shown: String,
@@ -180,6 +181,32 @@ impl<R: Read> RunsReader<R> {
     }
 }
 
+impl<R: Read> RunsReader<R> {
+    /// The apogee of every run in order, `None` for a failed run: what the percentile passes
+    /// read, four times over, without parsing the rest of each row.
+    pub fn apogees(self) -> impl Iterator<Item = Result<Option<f64>, String>> {
+        let shown = self.shown;
+        self.records.map(move |rec| {
+            let r = rec.map_err(|e| format!("{shown}: {e}"))?;
+            let bad = |what: &str| {
+                let at = r
+                    .position()
+                    .map_or(String::new(), |p| format!(" line {}", p.line() + 1));
+                format!("{shown}{at}: bad {what}")
+            };
+            match r.get(1) {
+                Some("ok") => r
+                    .get(2)
+                    .and_then(|s| s.parse().ok())
+                    .map(Some)
+                    .ok_or_else(|| bad(FIXED[2])),
+                Some("failed") => Ok(None),
+                _ => Err(bad("status")),
+            }
+        })
+    }
+}
+
 impl<R: Read> Iterator for RunsReader<R> {
     type Item = Result<RunRecord, String>;
 
@@ -190,7 +217,7 @@ impl<R: Read> Iterator for RunsReader<R> {
                 .and_then(|r| {
                     let at = || {
                         r.position()
-                            .map_or(String::new(), |p| format!(" line {}", p.line()))
+                            .map_or(String::new(), |p| format!(" line {}", p.line() + 1))
                     };
                     let bad = |what: &str| format!("{}{}: bad {what}", self.shown, at());
                     let num = |i: usize| -> Result<f64, String> {
@@ -292,5 +319,30 @@ mod tests {
         assert_eq!(back[0].deltas[0].to_bits(), (0.1f64 + 0.2).to_bits());
         assert_eq!(back[1], records[1]);
         assert!(RunsReader::new(&b"run,status\n"[..], "y.csv").is_err());
+        // The apogee-only pass reads the same apogees, and None for the failed run.
+        let apogees: Vec<Option<f64>> = RunsReader::new(bytes.as_slice(), "x.csv")
+            .unwrap()
+            .apogees()
+            .map(Result::unwrap)
+            .collect();
+        assert_eq!(apogees, vec![Some(b.apogee_ft), None]);
+        // A damaged apogee or status is an error naming the file and line.
+        let text = String::from_utf8(bytes.clone()).unwrap();
+        let damaged = text.replacen("17324.561199258154", "17x24", 1);
+        let e = RunsReader::new(damaged.as_bytes(), "x.csv")
+            .unwrap()
+            .apogees()
+            .next()
+            .unwrap()
+            .unwrap_err();
+        assert!(e.contains("x.csv line 3: bad apogee_ft"), "{e}");
+        let damaged = text.replacen(",ok,", ",maybe,", 1);
+        let e = RunsReader::new(damaged.as_bytes(), "x.csv")
+            .unwrap()
+            .apogees()
+            .next()
+            .unwrap()
+            .unwrap_err();
+        assert!(e.contains("bad status"), "{e}");
     }
 }
