@@ -492,7 +492,7 @@ impl Sim<'_> {
         let burn_end = cfg
             .burn
             .and_then(|b| Some(b.ignition_s + model.motor(b)?.burn_time_s()));
-        // Long fast coast steps end at the drag and wind tables' kinks (`fast::first_kink`).
+        // Long fast coast steps end at the kinks of the right-hand side (`fast::first_kink`).
         let kinks = self.mode.steps.is_some()
             && !self.vba
             && cfg.rail.is_none()
@@ -523,13 +523,15 @@ impl Sim<'_> {
             if kinks && y1.iter().all(|v| v.is_finite()) {
                 let e1 = model.evaluate(&cfg, t_next, &y1);
                 match super::fast::first_kink(model, &cfg, (&y0, &e0), (&y1, &e1)) {
-                    Some(theta) => {
+                    // A split shorter than that leaves a negligible straddle, and a step of a
+                    // few ulps of t would never move on.
+                    Some(theta) if theta * h >= super::fast::MIN_KINK_STEP_S => {
                         h *= theta;
                         t_next = t + h;
                         y1 = rk4_step_from(&f, t, &y0, &e0.deriv, h);
                         kink = true;
                     }
-                    None => {
+                    _ => {
                         self.memo = Some(Memo {
                             cfg,
                             t: t_next,
@@ -661,7 +663,7 @@ impl Sim<'_> {
             }
             if organic_end || kink {
                 let e1 = match self.memo.take() {
-                    Some(m) if m.t == t_next && m.y == y1 => m.e,
+                    Some(m) if m.cfg == cfg && m.t == t_next && m.y == y1 => m.e,
                     _ => model.evaluate(&cfg, t_next, &y1),
                 };
                 self.rec.row_eval(&cfg, t_next, &y1, &e1, false);

@@ -162,8 +162,12 @@ const OPEN_TIME_CONSTANTS: f64 = 4.61;
 /// The fast path's coast step, s.
 const COAST_S: f64 = 0.2;
 
+/// The shortest step a kink ends, s (see the engine's coast loop).
+pub(super) const MIN_KINK_STEP_S: f64 = 1e-6;
+
 /// Steps that cross a kink this close to either end (as a fraction of the step) are kept: a
-/// kink at θ·h costs RK4 an error of order θ² of a straddled one.
+/// kink at θ·h from an end costs RK4 about θ times the error of one mid-step (a margin of 2 %
+/// still moved the apogee by 4e-7 relative at 0.2 s steps).
 const KINK_MARGIN: f64 = 1e-6;
 
 /// Where in a free-flight step from (y0, e0) to (y1, e1) the first kink of the right-hand side
