@@ -328,21 +328,19 @@ mod tests {
         assert_eq!(apogees, vec![Some(b.apogee_ft), None]);
         // A damaged apogee or status is an error naming the file and line.
         let text = String::from_utf8(bytes.clone()).unwrap();
-        let damaged = text.replacen("17324.561199258154", "17x24", 1);
-        let e = RunsReader::new(damaged.as_bytes(), "x.csv")
-            .unwrap()
-            .apogees()
-            .next()
-            .unwrap()
-            .unwrap_err();
+        let first_error = |from: &str, to: &str| {
+            let damaged = text.replacen(from, to, 1);
+            let error = RunsReader::new(damaged.as_bytes(), "x.csv")
+                .unwrap()
+                .apogees()
+                .next()
+                .unwrap()
+                .unwrap_err();
+            error
+        };
+        let e = first_error("17324.561199258154", "17x24");
         assert!(e.contains("x.csv line 3: bad apogee_ft"), "{e}");
-        let damaged = text.replacen(",ok,", ",maybe,", 1);
-        let e = RunsReader::new(damaged.as_bytes(), "x.csv")
-            .unwrap()
-            .apogees()
-            .next()
-            .unwrap()
-            .unwrap_err();
-        assert!(e.contains("bad status"), "{e}");
+        let e = first_error(",ok,", ",maybe,");
+        assert!(e.contains("x.csv line 3: bad status"), "{e}");
     }
 }

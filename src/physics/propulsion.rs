@@ -90,7 +90,17 @@ impl Motor {
 
     /// Vacuum thrust at `t` s after ignition: linear between points, zero outside the table.
     pub fn vacuum_thrust_at(&self, t: f64) -> f64 {
-        match segment_within_indexed(&self.times_s, &self.times_index, t) {
+        self.vacuum_thrust_in(self.segment(t), t)
+    }
+
+    /// The table segment holding `t`, if `t` is inside the table.
+    fn segment(&self, t: f64) -> Option<usize> {
+        segment_within_indexed(&self.times_s, &self.times_index, t)
+    }
+
+    /// The vacuum thrust at `t` in `segment` (as [`Motor::segment`] finds it).
+    fn vacuum_thrust_in(&self, segment: Option<usize>, t: f64) -> f64 {
+        match segment {
             Some(i) => super::table::lerp(
                 self.times_s[i],
                 self.vacuum_thrust_lbf[i],
@@ -133,17 +143,8 @@ impl Motor {
     /// [`Motor::thrust_at`] and [`Motor::burned_weight_lb`] at once, from one table lookup (the
     /// hot loop needs both at every derivative of powered flight); the same values bit for bit.
     pub fn thrust_and_burned_lb(&self, t: f64, pressure_psf: f64) -> (f64, f64) {
-        let segment = segment_within_indexed(&self.times_s, &self.times_index, t);
-        let tvac = match segment {
-            Some(i) => super::table::lerp(
-                self.times_s[i],
-                self.vacuum_thrust_lbf[i],
-                self.times_s[i + 1],
-                self.vacuum_thrust_lbf[i + 1],
-                t,
-            ),
-            None => 0.0,
-        };
+        let segment = self.segment(t);
+        let tvac = self.vacuum_thrust_in(segment, t);
         let thrust = if tvac <= 0.0 {
             0.0
         } else {
