@@ -141,11 +141,10 @@ impl Study {
                 .map(|i| self.fly_from(&base, i))
                 .collect()
         };
-        let chunk_end = |start: u64| (start + CHUNK).min(range.end);
         let mut start = range.start;
         let mut flown = Vec::new();
         loop {
-            let end = chunk_end(start);
+            let end = (start + CHUNK).min(range.end);
             let (sunk, next) = rayon::join(
                 || flown.drain(..).try_for_each(&mut sink),
                 || fly(start..end),

@@ -93,13 +93,7 @@ impl<W: Write> RunsWriter<W> {
         let line = serde_json::to_string(header).map_err(std::io::Error::other)?;
         writeln!(w, "{MARKER}{line}")?;
         let mut out = csv::Writer::from_writer(w);
-        let columns: Vec<String> = FIXED
-            .iter()
-            .map(|s| s.to_string())
-            .chain(header.uncertainties.uncertainty.iter().map(|u| u.column()))
-            .chain(["error".to_string()])
-            .collect();
-        out.write_record(&columns)?;
+        out.write_record(columns(header))?;
         Ok(RunsWriter {
             out,
             draws: header.uncertainties.uncertainty.len(),
@@ -139,6 +133,23 @@ impl<W: Write> RunsWriter<W> {
     pub fn finish(self) -> std::io::Result<W> {
         self.out.into_inner().map_err(|e| e.into_error())
     }
+}
+
+/// The columns of a study's runs: the fixed ones, one per uncertainty, and the error. The
+/// runs file and the workbook's Runs sheet both have them.
+pub(super) fn columns(header: &StudyHeader) -> Vec<String> {
+    FIXED
+        .iter()
+        .map(|s| s.to_string())
+        .chain(header.uncertainties.uncertainty.iter().map(|u| u.column()))
+        .chain(["error".to_string()])
+        .collect()
+}
+
+/// " line N" of a row, N counted in the file (the study line comes before the CSV), or nothing.
+fn at_line(r: &csv::StringRecord) -> String {
+    r.position()
+        .map_or(String::new(), |p| format!(" line {}", p.line() + 1))
 }
 
 /// Reads a runs file back.
@@ -188,12 +199,7 @@ impl<R: Read> RunsReader<R> {
         let shown = self.shown;
         self.records.map(move |rec| {
             let r = rec.map_err(|e| format!("{shown}: {e}"))?;
-            let bad = |what: &str| {
-                let at = r
-                    .position()
-                    .map_or(String::new(), |p| format!(" line {}", p.line() + 1));
-                format!("{shown}{at}: bad {what}")
-            };
+            let bad = |what: &str| format!("{shown}{}: bad {what}", at_line(&r));
             match r.get(1) {
                 Some("ok") => r
                     .get(2)
@@ -215,11 +221,7 @@ impl<R: Read> Iterator for RunsReader<R> {
         Some(
             rec.map_err(|e| format!("{}: {e}", self.shown))
                 .and_then(|r| {
-                    let at = || {
-                        r.position()
-                            .map_or(String::new(), |p| format!(" line {}", p.line() + 1))
-                    };
-                    let bad = |what: &str| format!("{}{}: bad {what}", self.shown, at());
+                    let bad = |what: &str| format!("{}{}: bad {what}", self.shown, at_line(&r));
                     let num = |i: usize| -> Result<f64, String> {
                         r.get(i)
                             .and_then(|s| s.parse().ok())

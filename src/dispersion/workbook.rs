@@ -62,12 +62,7 @@ impl DispersionWorkbook {
         let bold = Format::new().set_bold();
         let number = Format::new().set_num_format("0.000");
         let draw = Format::new().set_num_format("0.0000");
-        let columns: Vec<String> = RUN_COLUMNS
-            .iter()
-            .map(|s| s.to_string())
-            .chain(header.uncertainties.uncertainty.iter().map(|u| u.column()))
-            .chain(["error".to_string()])
-            .collect();
+        let columns = super::runs_file::columns(header);
         for (c, h) in columns.iter().enumerate() {
             let c = c as u16;
             runs.write_string_with_format(0, c, h, &bold)?;

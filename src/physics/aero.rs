@@ -73,7 +73,7 @@ pub fn inflation_fraction(elapsed_s: f64, time_constant_s: f64) -> f64 {
         // `exp` that every derivative evaluation of a long descent would pay.
         1.0
     } else {
-        1.0 - (-elapsed_s / time_constant_s).exp()
+        1.0 - (-x).exp()
     }
 }
 

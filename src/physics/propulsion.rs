@@ -116,7 +116,11 @@ impl Motor {
     /// from [`Motor::thrust_and_burned_lb`]; this is the formula that is tested against.
     #[cfg(test)]
     pub fn thrust_at(&self, t: f64, pressure_psf: f64) -> f64 {
-        let tvac = self.vacuum_thrust_at(t);
+        self.thrust_from_vacuum(self.vacuum_thrust_at(t), pressure_psf)
+    }
+
+    /// T = Tvac − p·A_e, never negative, and none without vacuum thrust.
+    fn thrust_from_vacuum(&self, tvac: f64, pressure_psf: f64) -> f64 {
         if tvac <= 0.0 {
             0.0
         } else {
@@ -126,17 +130,19 @@ impl Motor {
 
     /// Vacuum impulse delivered from ignition to `t`, lbf·s, exact for the linear table.
     pub fn impulse_at(&self, t: f64) -> f64 {
-        let n = self.times_s.len();
-        if n == 0 || t <= self.times_s[0] {
-            return 0.0;
-        }
-        match segment_within_indexed(&self.times_s, &self.times_index, t) {
-            Some(i) => {
-                let f = self.vacuum_thrust_at(t);
+        self.impulse_in(self.segment(t), t, self.vacuum_thrust_at(t))
+    }
+
+    /// The impulse to `t` in `segment`, where the vacuum thrust is `tvac`.
+    fn impulse_in(&self, segment: Option<usize>, t: f64, tvac: f64) -> f64 {
+        match (self.times_s.first(), segment) {
+            (None, _) => 0.0,
+            (Some(&t0), _) if t <= t0 => 0.0,
+            (_, Some(i)) => {
                 self.impulse_lbf_s[i]
-                    + 0.5 * (self.vacuum_thrust_lbf[i] + f) * (t - self.times_s[i])
+                    + 0.5 * (self.vacuum_thrust_lbf[i] + tvac) * (t - self.times_s[i])
             }
-            None => self.total_impulse_lbf_s(),
+            (_, None) => self.total_impulse_lbf_s(),
         }
     }
 
@@ -145,36 +151,24 @@ impl Motor {
     pub fn thrust_and_burned_lb(&self, t: f64, pressure_psf: f64) -> (f64, f64) {
         let segment = self.segment(t);
         let tvac = self.vacuum_thrust_in(segment, t);
-        let thrust = if tvac <= 0.0 {
-            0.0
-        } else {
-            (tvac - pressure_psf * self.exit_area_ft2).max(0.0)
-        };
-        let impulse = match (self.times_s.first(), segment) {
-            (None, _) => 0.0,
-            (Some(&t0), _) if t <= t0 => 0.0,
-            (_, Some(i)) => {
-                self.impulse_lbf_s[i]
-                    + 0.5 * (self.vacuum_thrust_lbf[i] + tvac) * (t - self.times_s[i])
-            }
-            (_, None) => self.total_impulse_lbf_s(),
-        };
-        let total = self.total_impulse_lbf_s();
-        let burned = if total <= 0.0 {
-            0.0
-        } else {
-            self.propellant_weight_lb * impulse / total
-        };
-        (thrust, burned)
+        (
+            self.thrust_from_vacuum(tvac, pressure_psf),
+            self.burned_from_impulse(self.impulse_in(segment, t, tvac)),
+        )
     }
 
     /// Propellant weight burned by `t` s after ignition, lb: W_p·I(t)/I_total.
     pub fn burned_weight_lb(&self, t: f64) -> f64 {
+        self.burned_from_impulse(self.impulse_at(t))
+    }
+
+    /// W_p·I/I_total for an impulse I delivered.
+    fn burned_from_impulse(&self, impulse_lbf_s: f64) -> f64 {
         let total = self.total_impulse_lbf_s();
         if total <= 0.0 {
             0.0
         } else {
-            self.propellant_weight_lb * self.impulse_at(t) / total
+            self.propellant_weight_lb * impulse_lbf_s / total
         }
     }
 }

@@ -391,6 +391,20 @@ impl Sim<'_> {
         self.y[VZ] = along * rail.sin;
     }
 
+    /// The equations of motion at (t, y): the remembered evaluation when it was made there
+    /// (evaluation is pure, so this is bit for bit), else a new one.
+    fn evaluate(&mut self, cfg: &Config, t: f64, y: &State) -> super::model::Eval {
+        match self.memo.take() {
+            Some(m) if m.cfg == *cfg && m.t == t && m.y == *y => m.e,
+            _ => self.model.evaluate(cfg, t, y),
+        }
+    }
+
+    /// Remember the evaluation at an accepted state for the next step to start from.
+    fn remember(&mut self, cfg: Config, t: f64, y: State, e: super::model::Eval) {
+        self.memo = Some(Memo { cfg, t, y, e });
+    }
+
     /// The integration step of a phase.
     fn step_of(&self, p: PhaseId) -> f64 {
         let s = &self.deck.steps;
@@ -508,11 +522,7 @@ impl Sim<'_> {
             }
             let mut h = t_next - t;
             let y0 = self.y;
-            let e0 = match self.memo.take() {
-                // The evaluation at the state the last step accepted (pure: bit for bit).
-                Some(m) if m.cfg == cfg && m.t == t && m.y == y0 => m.e,
-                _ => model.evaluate(&cfg, t, &y0),
-            };
+            let e0 = self.evaluate(&cfg, t, &y0);
             self.coriolis
                 .sample(nominal(t, &y0, &e0, cfg.rail.is_some()));
             if n > 0 {
@@ -522,23 +532,14 @@ impl Sim<'_> {
             let mut kink = false;
             if kinks && y1.iter().all(|v| v.is_finite()) {
                 let e1 = model.evaluate(&cfg, t_next, &y1);
-                match super::fast::first_kink(model, &cfg, (&y0, &e0), (&y1, &e1)) {
-                    // A split shorter than that leaves a negligible straddle, and a step of a
-                    // few ulps of t would never move on.
-                    Some(theta) if theta * h >= super::fast::MIN_KINK_STEP_S => {
+                match super::fast::first_kink(model, &cfg, h, (&y0, &e0), (&y1, &e1)) {
+                    Some(theta) => {
                         h *= theta;
                         t_next = t + h;
                         y1 = rk4_step_from(&f, t, &y0, &e0.deriv, h);
                         kink = true;
                     }
-                    _ => {
-                        self.memo = Some(Memo {
-                            cfg,
-                            t: t_next,
-                            y: y1,
-                            e: e1,
-                        })
-                    }
+                    None => self.remember(cfg, t_next, y1, e1),
                 }
             }
             if !y1.iter().all(|v| v.is_finite()) {
@@ -662,17 +663,9 @@ impl Sim<'_> {
                 }
             }
             if organic_end || kink {
-                let e1 = match self.memo.take() {
-                    Some(m) if m.cfg == cfg && m.t == t_next && m.y == y1 => m.e,
-                    _ => model.evaluate(&cfg, t_next, &y1),
-                };
+                let e1 = self.evaluate(&cfg, t_next, &y1);
                 self.rec.row_eval(&cfg, t_next, &y1, &e1, false);
-                self.memo = Some(Memo {
-                    cfg,
-                    t: t_next,
-                    y: y1,
-                    e: e1,
-                });
+                self.remember(cfg, t_next, y1, e1);
                 return Ok(if kink {
                     StopReason::Kink
                 } else {

@@ -69,7 +69,7 @@ pub struct FastSteps {
     /// Steps flown before the step is sized again.
     pub steps_per_segment: f64,
     /// The step of coasting flight, s (never finer than the phase's own step). Each step that
-    /// crosses a kink of the drag or wind table ends at the kink (see [`first_kink`]).
+    /// crosses a kink of the right-hand side ends at the kink (see [`first_kink`]).
     pub coast_s: f64,
 }
 
@@ -162,46 +162,48 @@ const OPEN_TIME_CONSTANTS: f64 = 4.61;
 /// The fast path's coast step, s.
 const COAST_S: f64 = 0.2;
 
-/// The shortest step a kink ends, s (see the engine's coast loop).
-pub(super) const MIN_KINK_STEP_S: f64 = 1e-6;
+/// The shortest step a kink ends, s: a split shorter than that leaves a negligible straddle,
+/// and a step of a few ulps of t would never move on.
+const MIN_KINK_STEP_S: f64 = 1e-6;
 
 /// Steps that cross a kink this close to either end (as a fraction of the step) are kept: a
 /// kink at θ·h from an end costs RK4 about θ times the error of one mid-step (a margin of 2 %
 /// still moved the apogee by 4e-7 relative at 0.2 s steps).
 const KINK_MARGIN: f64 = 1e-6;
 
-/// Where in a free-flight step from (y0, e0) to (y1, e1) the first kink of the right-hand side
-/// lies, as a fraction θ of the step, if one lies inside (`KINK_MARGIN`, 1 − `KINK_MARGIN`).
-/// The kinks are the drag table's Mach numbers (Cd is linear between them, model §6), the
-/// atmosphere's corners (where the lapse rate changes, model §4), the wind profile's altitudes
-/// (model §9) and, under a wind, the apogee, where the finite-inertia
-/// factor of the ascending leg stops applying (model §8) and the simulated wind jumps; θ is
-/// interpolated linearly between the step's ends.
+/// Where in a free-flight step of `h` s from (y0, e0) to (y1, e1) the first kink of the
+/// right-hand side lies, as a fraction θ of the step, if one lies inside (`KINK_MARGIN`,
+/// 1 − `KINK_MARGIN`) and at least `MIN_KINK_STEP_S` from the start. The kinks are the drag
+/// table's Mach numbers (Cd is linear between them, model §6), the atmosphere's corners (where
+/// the lapse rate changes, model §4), the wind profile's altitudes (model §9) and, under a
+/// wind, the apogee, where the finite-inertia factor of the ascending leg stops applying
+/// (model §8) and the simulated wind jumps; θ is interpolated linearly between the step's ends.
 /// RK4 loses its order across a kink (the error of a step that straddles one grows as h², not
 /// h⁵), so the fast path's long coast steps end there and the next step starts on it.
 pub(super) fn first_kink(
     model: &Model,
     cfg: &Config,
+    h: f64,
     (y0, e0): (&State, &Eval),
     (y1, e1): (&State, &Eval),
 ) -> Option<f64> {
-    let mach = model.drags[cfg.stage_index].mach_nodes();
-    let mut theta = crossing(mach, e0.mach, e1.mach);
-    if let Some(a) = crossing(model.atmosphere.corner_altitudes_ft(), y0[H], y1[H]) {
-        theta = Some(theta.map_or(a, |m| m.min(a)));
-    }
-    if e0.wind_physical_fps != 0.0 || e1.wind_physical_fps != 0.0 {
-        let ground = model.ground_altitude_ft;
+    let windy = e0.wind_physical_fps != 0.0 || e1.wind_physical_fps != 0.0;
+    let ground = model.ground_altitude_ft;
+    let wind_node = || {
         let nodes = model.wind.altitude_nodes_agl_ft();
-        let apogee = (y0[VZ] > 0.0 && y1[VZ] <= 0.0).then(|| y0[VZ] / (y0[VZ] - y1[VZ]));
-        for w in [crossing(nodes, y0[H] - ground, y1[H] - ground), apogee]
-            .into_iter()
-            .flatten()
-        {
-            theta = Some(theta.map_or(w, |m| m.min(w)));
-        }
-    }
-    theta.filter(|&th| th > KINK_MARGIN && th < 1.0 - KINK_MARGIN)
+        crossing(nodes, y0[H] - ground, y1[H] - ground)
+    };
+    let apogee = || (y0[VZ] > 0.0 && y1[VZ] <= 0.0).then(|| y0[VZ] / (y0[VZ] - y1[VZ]));
+    [
+        crossing(model.drags[cfg.stage_index].mach_nodes(), e0.mach, e1.mach),
+        crossing(model.atmosphere.corner_altitudes_ft(), y0[H], y1[H]),
+        windy.then(wind_node).flatten(),
+        windy.then(apogee).flatten(),
+    ]
+    .into_iter()
+    .flatten()
+    .min_by(f64::total_cmp)
+    .filter(|&th| th > KINK_MARGIN && th < 1.0 - KINK_MARGIN && th * h >= MIN_KINK_STEP_S)
 }
 
 /// The fraction of the way from `a` to `b` at which the first node of the sorted `nodes`
