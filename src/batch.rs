@@ -2,9 +2,9 @@
 //! file, and the summary tables. Flying a file never panics and never stops the batch: a file
 //! that cannot be read or flown becomes a row with its error message.
 
+use crate::sim::{CriticalEvent, Fidelity, Run};
 use crate::workbook::mark::{result_properties, ResultKind};
 use crate::workbook::read::read_deck_file;
-use crate::{Deck, Flight};
 use rust_xlsxwriter::{Format, Workbook, XlsxError};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -16,25 +16,39 @@ const INPUT_EXTENSIONS: [&str; 6] = ["xlsx", "xlsm", "xls", "ods", "json", "toml
 /// over the same folder does not fly the first batch's outputs.
 const OUTPUT_SUFFIXES: [&str; 3] = [".skyaero.xlsx", ".dispersion.xlsx", ".batch.xlsx"];
 
-/// The summary of one file of a batch.
+/// The summary of one file of a batch: what `run` reports for it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BatchRow {
     /// The file as given or found.
     pub file: String,
     /// `ok` or `failed`.
     pub status: &'static str,
+    /// The wind runs flown (`both`, `in_plane`, `cross_plane`, `none`).
+    pub wind: Option<&'static str>,
+    /// Apogee above the launch site, ft.
+    pub apogee_agl_ft: Option<f64>,
     /// Apogee altitude, ft MSL.
-    pub apogee_ft: Option<f64>,
+    pub apogee_msl_ft: Option<f64>,
     /// Apogee TALO, s.
     pub apogee_time_s: Option<f64>,
-    /// Impact range, ft.
-    pub impact_range_ft: Option<f64>,
-    /// Impact TALO, s.
+    /// Predicted impact along the trajectory azimuth, ft (Coriolis applied).
+    pub impact_downrange_ft: Option<f64>,
+    /// Predicted impact to the right of the trajectory plane, ft.
+    pub impact_crossrange_ft: Option<f64>,
+    /// Predicted impact north of the launcher, ft.
+    pub impact_north_ft: Option<f64>,
+    /// Predicted impact east of the launcher, ft.
+    pub impact_east_ft: Option<f64>,
+    /// Predicted impact TALO, s.
     pub impact_time_s: Option<f64>,
-    /// Maximum Mach number.
+    /// Speed at impact of the primary run, ft/s.
+    pub impact_speed_fps: Option<f64>,
+    /// Maximum Mach number (ascent).
     pub max_mach: Option<f64>,
-    /// Maximum dynamic pressure, lbf/ft².
+    /// Maximum dynamic pressure (ascent), lbf/ft².
     pub max_q_psf: Option<f64>,
+    /// How many warnings the run gave.
+    pub warnings: Option<usize>,
     /// Why the file failed (empty when it flew).
     pub error: String,
 }
@@ -49,29 +63,63 @@ impl BatchRow {
         BatchRow {
             file,
             status: "failed",
-            apogee_ft: None,
+            wind: None,
+            apogee_agl_ft: None,
+            apogee_msl_ft: None,
             apogee_time_s: None,
-            impact_range_ft: None,
+            impact_downrange_ft: None,
+            impact_crossrange_ft: None,
+            impact_north_ft: None,
+            impact_east_ft: None,
             impact_time_s: None,
+            impact_speed_fps: None,
             max_mach: None,
             max_q_psf: None,
+            warnings: None,
             error,
         }
     }
 
-    fn flown(file: String, flight: &Flight) -> BatchRow {
-        let max = |name: &str, f: fn(&crate::sim::CriticalEvent) -> f64| flight.event(name).map(f);
+    fn flown(file: String, run: &Run) -> BatchRow {
+        let flight = run.primary();
+        let max = |name: &str, f: fn(&CriticalEvent) -> f64| flight.event(name).map(f);
+        let impact = run.impact();
         BatchRow {
             file,
             status: "ok",
-            apogee_ft: Some(flight.apogee.altitude_ft),
+            wind: Some(impact.wind.name()),
+            apogee_agl_ft: Some(flight.apogee.altitude_ft - run.deck().initial.altitude_ft),
+            apogee_msl_ft: Some(flight.apogee.altitude_ft),
             apogee_time_s: Some(flight.apogee.time_s),
-            impact_range_ft: Some(flight.impact.range_ft),
-            impact_time_s: Some(flight.impact.time_s),
+            impact_downrange_ft: Some(impact.point.downrange_ft),
+            impact_crossrange_ft: Some(impact.point.crossrange_ft),
+            impact_north_ft: Some(impact.point.north_ft),
+            impact_east_ft: Some(impact.point.east_ft),
+            impact_time_s: Some(impact.predicted_time_s),
+            impact_speed_fps: Some(flight.impact.velocity_fps),
             max_mach: max("max_mach", |e| e.mach),
             max_q_psf: max("max_q", |e| e.dynamic_pressure_psf),
+            warnings: Some(run.warnings().len()),
             error: String::new(),
         }
+    }
+
+    /// The row's numbers in column order (the columns after `wind` up to `warnings`).
+    fn numbers(&self) -> [Option<f64>; 12] {
+        [
+            self.apogee_agl_ft,
+            self.apogee_msl_ft,
+            self.apogee_time_s,
+            self.impact_downrange_ft,
+            self.impact_crossrange_ft,
+            self.impact_north_ft,
+            self.impact_east_ft,
+            self.impact_time_s,
+            self.impact_speed_fps,
+            self.max_mach,
+            self.max_q_psf,
+            self.warnings.map(|n| n as f64),
+        ]
     }
 }
 
@@ -129,17 +177,18 @@ fn is_our_result(path: &Path) -> bool {
     crate::outputs::Format::of(path).is_some_and(|f| crate::outputs::is_skyaero_result(path, f))
 }
 
-/// Read and fly one file; `after` sees the deck and flight of a file that flew (to write its
-/// output workbook) and may turn it into a failure.
-pub fn fly_file(path: &Path, after: impl FnOnce(&Deck, &Flight) -> Result<(), String>) -> BatchRow {
+/// Read and fly one file exactly as `run` does (the wind runs its selector asks for, the
+/// predicted impact point); `after` sees the run of a file that flew (to write its output
+/// workbook) and may turn it into a failure.
+pub fn fly_file(path: &Path, after: impl FnOnce(&Run) -> Result<(), String>) -> BatchRow {
     let file = path.display().to_string();
-    let read = match read_deck_file(path) {
-        Ok(r) => r,
+    let prepared = match read_deck_file(path).and_then(|r| r.prepare()) {
+        Ok(p) => p,
         Err(e) => return BatchRow::failed(file, crate::message::with_causes(&e)),
     };
-    match crate::run(&read.deck) {
-        Ok(flight) => match after(&read.deck, &flight) {
-            Ok(()) => BatchRow::flown(file, &flight),
+    match prepared.fly(Fidelity::Full) {
+        Ok(run) => match after(&run) {
+            Ok(()) => BatchRow::flown(file, &run),
             Err(e) => BatchRow::failed(file, e),
         },
         Err(e) => BatchRow::failed(
@@ -179,28 +228,26 @@ pub fn summary_workbook(rows: &[BatchRow]) -> Result<Workbook, XlsxError> {
     for (c, h) in SUMMARY_COLUMNS.iter().enumerate() {
         ws.write_string_with_format(0, c as u16, *h, &bold)?;
     }
+    let count = Format::new().set_num_format("0");
+    let last = SUMMARY_COLUMNS.len() as u16 - 1;
     for (i, r) in rows.iter().enumerate() {
         let row = i as u32 + 1;
         ws.write_string(row, 0, &r.file)?;
         ws.write_string(row, 1, r.status)?;
-        let values = [
-            r.apogee_ft,
-            r.apogee_time_s,
-            r.impact_range_ft,
-            r.impact_time_s,
-            r.max_mach,
-            r.max_q_psf,
-        ];
+        ws.write_string(row, 2, r.wind.unwrap_or(""))?;
+        let values = r.numbers();
+        let n = values.len();
         for (k, v) in values.into_iter().enumerate() {
             if let Some(v) = v.filter(|v| v.is_finite()) {
-                ws.write_number_with_format(row, k as u16 + 2, v, &number)?;
+                let f = if k + 1 == n { &count } else { &number };
+                ws.write_number_with_format(row, k as u16 + 3, v, f)?;
             }
         }
-        ws.write_string(row, 8, &r.error)?;
+        ws.write_string(row, last, &r.error)?;
     }
     ws.set_column_width(0, 40)?;
-    ws.set_column_width(8, 80)?;
-    for c in 2..8 {
+    ws.set_column_width(last, 80)?;
+    for c in 2..last {
         ws.set_column_width(c, 16)?;
     }
     ws.set_freeze_panes(1, 0)?;
@@ -242,7 +289,7 @@ mod tests {
     fn walking_skips_our_results_under_any_name_but_keeps_the_users_files() {
         let dir = tempfile::tempdir().unwrap();
         let d = dir.path();
-        let rows = vec![fly_file(&d.join("missing.json"), |_, _| Ok(()))];
+        let rows = vec![fly_file(&d.join("missing.json"), |_| Ok(()))];
         summary_workbook(&rows)
             .unwrap()
             .save(d.join("my-summary.xlsx"))
@@ -261,7 +308,7 @@ mod tests {
     fn the_summary_csv_has_its_columns_even_without_rows() {
         let text = summary_csv(&[]).unwrap();
         assert_eq!(text.trim_end(), SUMMARY_COLUMNS.join(","));
-        let row = fly_file(Path::new("missing.json"), |_, _| Ok(()));
+        let row = fly_file(Path::new("missing.json"), |_| Ok(()));
         let text = summary_csv(&[row]).unwrap();
         assert_eq!(
             text.lines().next(),
@@ -275,7 +322,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("broken.xlsx");
         std::fs::write(&p, b"not a zip").unwrap();
-        let row = fly_file(&p, |_, _| Ok(()));
+        let row = fly_file(&p, |_| Ok(()));
         assert_eq!(row.status, "failed");
         assert!(row.error.contains("broken.xlsx"), "{}", row.error);
         assert!(row.apogee_ft.is_none());

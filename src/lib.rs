@@ -1,77 +1,99 @@
 //! skyaero: runs SKYAERO sounding-rocket trajectory workbooks natively.
 //!
 //! A workbook goes in, a workbook comes out, and the physics never sees a cell
-//! (docs/architecture.md): [`read_deck`] → [`Deck::prepare`] → [`Prepared::fly`] → [`Flight`] →
-//! [`write_output`] (or [`summary_json`], [`solution_csv`], [`events_csv`]).
+//! (docs/architecture.md). There is one way through:
+//!
+//! 1. **read**: [`read_deck`] finds every input of a workbook (`.xlsx`, `.xlsm`, `.xls`,
+//!    `.ods`) by its label, or reads a deck file (`.json`, `.toml`), and returns a
+//!    [`ReadResult`]: the [`Deck`] (plain data in SKYAERO's English units, yours to change) and
+//!    its [`Provenance`] (which cell each input came from);
+//! 2. **prepare**: [`ReadResult::prepare`] (or [`Deck::prepare`] for a deck built in code)
+//!    validates the deck once and decides everything that does not depend on the flight,
+//!    giving a [`Prepared`] run;
+//! 3. **fly**: [`Prepared::fly`] flies every wind run the deck's selector asks for and returns
+//!    one [`Run`]: the primary [`Flight`] (its Solution rows and critical events), the
+//!    cross-plane and reference flights where flown, the predicted [`ImpactPoint`] and the
+//!    [`Warning`]s. [`Fidelity::Fast`] flies the same run for apogee and impact only, for
+//!    Monte Carlo studies;
+//! 4. **write**: [`write_output`] saves the output workbook (Solution, Critical Events, Phases,
+//!    charts), [`summary_json`], [`solution_csv`] and [`events_csv`] give the text outputs.
 //!
 //! ```
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! use std::path::Path;
 //! let input = Path::new("samples/manual-single-stage.xlsx");
 //! let read = skyaero::read_deck(input)?;
-//! let flight = skyaero::run(&read.deck)?;
-//! assert!(flight.apogee.altitude_ft > 10_000.0);
+//! let run = read.prepare()?.fly(skyaero::Fidelity::Full)?;
+//! assert!(run.apogee().altitude_ft > 10_000.0);
 //! let dir = tempfile::tempdir()?;
 //! let output = dir.path().join("manual.skyaero.xlsx");
-//! skyaero::write_output(&output, &[input], &read.deck, &flight)?;
+//! skyaero::write_output(&output, &[input], &run)?;
 //! assert!(output.exists());
 //! # Ok(())
 //! # }
 //! ```
 //!
-//! For many variants of one deck (dispersion, launcher-angle sweeps), prepare once per variant
-//! and fly: a [`Prepared`] is `Send + Sync` and [`Prepared::fly`] takes `&self`.
+//! For many variants of one deck (a QE sweep, a dispersion study), change a copy of the deck,
+//! prepare it and fly: a [`Prepared`] is `Send + Sync` and [`Prepared::fly`] takes `&self`.
+//! The feature modules hold the rest: [`deck`] (the deck's parts), [`flight`] (what a flight
+//! records), [`angles`] (launcher settings for an impact point), [`report`] (the JSON summary and
+//! the CSV tables), [`files`] (atomic writing, workbook ranges, templates), [`convert`] (motor, drag and
+//! wind files), [`dispersion`], [`batch`], [`validation`], [`compare`] and [`outputs`] (where a
+//! command may write).
 #![warn(missing_docs)]
-
-// The crate names itself in its tests as the integration tests name it, so the test helpers in
-// `tests/support/` serve both.
-#[cfg(test)]
-extern crate self as skyaero;
 
 pub mod batch;
 pub mod compare;
 pub mod convert;
-mod deck;
+pub mod deck;
 pub mod dispersion;
 mod label;
 mod layout;
 mod message;
 pub mod outputs;
 mod physics;
-mod report;
+pub mod report;
 mod sim;
 pub mod validation;
 mod workbook;
 
-pub use deck::boundary_layer::PowerLawProfile;
-pub use deck::example;
-pub use deck::{
-    AtmosphereModel, Chute, Deck, DeckError, DeployTrigger, DragPoint, EventMode,
-    InitialConditions, Issue, Options, Parachutes, PhaseId, PhaseKind, PhaseSetting, Site, Stage,
-    StepKind, ThrustPoint, TimeSteps, Wind, WindComponent, WindPoint, PHASE_COUNT, PHASE_NAMES,
-};
-pub use message::with_causes as error_with_causes;
-pub use report::{
-    angles_json, angles_summary, events_csv, solution_csv, summary, summary_json, winds_summary,
-    winds_summary_json, AnglesSummary, ImpactSummary, Summary, SweepPoint,
-};
-pub use sim::checks::{after_flight, before_flight, fit_powered_phase, Finding};
-pub use sim::{
-    flights_per_impact, fly_winds, fly_winds_fast, launcher_settings, range_at, run,
-    with_component, AnglesError, AnglesIteration, AnglesRequest, AnglesSolution, CoriolisApplied,
-    CoriolisCorrections, CriticalEvent, Derived, Event, EventPoint, FastSteps, Flight, GroundPoint,
-    ImpactPoint, LauncherAngles, LauncherAnglesInput, OnlineCoriolis, PhaseSummary, Prepared,
-    Quantity, ResolvedWind, RunError, SolutionRow, StageDerived, WindFlights, SOLUTION_COLUMNS,
-};
-pub use workbook::atomic::{save_workbook, write_atomically, write_atomically_with};
-pub use workbook::guard::install_quiet_hook;
-pub use workbook::limits::LimitError;
-pub use workbook::open::OpenError;
-pub use workbook::range::{read_range, RangeError};
-pub use workbook::read::{
-    read_deck_file as read_deck, FoundInput, InputProblem, ReadError, ReadResult,
-};
-pub use workbook::template::{input_workbook, write_template};
-pub use workbook::{
-    write_angles_output, write_input_workbook, write_output, write_wind_output, WriteError,
-};
+pub use deck::{example, Deck, DeckError, Provenance, Warning, WarningCode, WindComponent};
+pub use report::{events_csv, solution_csv, summary_json};
+pub use sim::{Fidelity, Flight, GroundPoint, ImpactPoint, Prepared, Run, RunError};
+pub use workbook::read::{read_deck_file as read_deck, ReadError, ReadResult};
+pub use workbook::{output_workbook, write_output, WriteError};
+
+/// What a flight records: the Solution rows, the critical events, the phase and weight
+/// summary, the derived constants (the Input sheet's white cells) and the corrections.
+pub mod flight {
+    pub use crate::sim::{
+        CoriolisApplied, CoriolisCorrections, CriticalEvent, Derived, Event, EventPoint,
+        OnlineCoriolis, PhaseSummary, Quantity, ResolvedWind, SolutionRow, StageDerived,
+        SOLUTION_COLUMNS,
+    };
+}
+
+/// Launcher settings for a desired impact point: the manual's Figure 15 procedure with its own
+/// runs, then refined in a closed loop (`skyaero angles`).
+pub mod angles {
+    pub use crate::report::{angles_json, angles_summary, AnglesSummary, SweepPoint};
+    pub use crate::sim::{
+        launcher_settings, AnglesError, AnglesIteration, AnglesRequest, AnglesSolution,
+        LauncherAngles, LauncherAnglesInput,
+    };
+    pub use crate::workbook::write_angles_output;
+}
+
+/// Files: writing them atomically and never over an input, reading a workbook range, the input
+/// template, deck files with their provenance, and what the reader found where.
+pub mod files {
+    pub use crate::message::with_causes as error_with_causes;
+    pub use crate::workbook::atomic::{save_workbook, write_atomically, write_atomically_with};
+    pub use crate::workbook::guard::install_quiet_hook;
+    pub use crate::workbook::limits::LimitError;
+    pub use crate::workbook::open::OpenError;
+    pub use crate::workbook::range::{read_range, RangeError};
+    pub use crate::workbook::read::{deck_file_json, FoundInput, InputProblem};
+    pub use crate::workbook::template::{input_workbook, write_template};
+    pub use crate::workbook::write_input_workbook;
+}

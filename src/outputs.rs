@@ -368,7 +368,10 @@ fn is_summary_json(path: &Path) -> bool {
             !rows.is_empty()
                 && rows.iter().all(|r| {
                     r.as_object()
-                        .is_some_and(|o| has_all(o, &crate::report::BATCH_SUMMARY_COLUMNS))
+                        .is_some_and(|o| {
+                            has_all(o, &crate::report::BATCH_SUMMARY_COLUMNS)
+                                || has_all(o, &crate::report::EARLIER_BATCH_SUMMARY_COLUMNS)
+                        })
                 })
         }
         _ => false,
@@ -390,6 +393,7 @@ fn is_result_csv(path: &Path) -> bool {
     let run_table = snake && (header.starts_with("talo_s,") || header.starts_with("event,time_s,"));
     run_table
         || header == crate::report::BATCH_SUMMARY_COLUMNS.join(",")
+        || header == crate::report::EARLIER_BATCH_SUMMARY_COLUMNS.join(",")
         || crate::dispersion::StudyHeader::from_line(&header).is_some_and(|h| h.is_ok())
 }
 

@@ -1,13 +1,15 @@
-//! Machine-readable outputs of a flight: the JSON summary with stable key names for scripts
-//! (`run --json`) and CSV tables (`run --csv`). Text only; writing files is the caller's job.
+//! Machine-readable outputs of a run: the JSON summary with stable key names for scripts
+//! (`run --json`), the CSV tables (`run --csv`), the launcher-angles summary and the batch
+//! summary's columns. Text only; writing files is the caller's job.
 
+use crate::deck::Warning;
 use crate::sim::{
     AnglesIteration, AnglesSolution, CoriolisCorrections, CriticalEvent, Derived, EventPoint,
-    Flight, ImpactPoint, PhaseSummary, WindFlights,
+    ImpactPoint, PhaseSummary, Run,
 };
 use serde::Serialize;
 
-/// The `run --json` document. Key names are a stable interface for scripts (issue 3).
+/// The `run --json` document. Key names are a stable interface for scripts.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
     /// The workbook's white cells.
@@ -18,17 +20,16 @@ pub struct Summary {
     pub events: Vec<CriticalEvent>,
     /// Apogee.
     pub apogee: EventPoint,
-    /// Impact: the run's impact event and, when the run went through the wind runs, the
-    /// predicted impact point (`downrange_ft`, `crossrange_ft`, `north_ft`, `east_ft`,
-    /// `before_coriolis`, `coriolis_applied`).
+    /// Impact: the primary run's impact event and the predicted impact point (`downrange_ft`,
+    /// `crossrange_ft`, `north_ft`, `east_ft`, `before_coriolis`, `coriolis_applied`).
     pub impact: ImpactSummary,
     /// The cross-plane run's impact, when both components were flown.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cross_plane_impact: Option<EventPoint>,
     /// Off-line Coriolis corrections (model §10).
     pub coriolis: CoriolisCorrections,
-    /// Warnings.
-    pub warnings: Vec<String>,
+    /// Warnings, each with its stable `code`, the `cells` it concerns and its `message`.
+    pub warnings: Vec<Warning>,
 }
 
 /// The impact block of the summary.
@@ -38,12 +39,13 @@ pub struct ImpactSummary {
     #[serde(flatten)]
     pub event: EventPoint,
     /// The predicted impact point of the wind runs, Coriolis applied.
-    #[serde(flatten, skip_serializing_if = "Option::is_none")]
-    pub predicted: Option<ImpactPoint>,
+    #[serde(flatten)]
+    pub predicted: ImpactPoint,
 }
 
-/// The summary of a flight.
-pub fn summary(flight: &Flight) -> Summary {
+/// The summary of a run: the primary flight's, with the predicted impact point.
+pub fn summary(run: &Run) -> Summary {
+    let flight = run.primary();
     Summary {
         derived: flight.derived,
         phases: flight.phases.clone(),
@@ -51,30 +53,17 @@ pub fn summary(flight: &Flight) -> Summary {
         apogee: flight.apogee,
         impact: ImpactSummary {
             event: flight.impact,
-            predicted: None,
+            predicted: *run.impact(),
         },
-        cross_plane_impact: None,
+        cross_plane_impact: run.cross().map(|c| c.impact),
         coriolis: flight.coriolis,
-        warnings: flight.warnings.clone(),
+        warnings: run.warnings().to_vec(),
     }
 }
 
-/// The summary of the wind runs: the primary run's, with the predicted impact point.
-pub fn winds_summary(winds: &WindFlights) -> Summary {
-    let mut s = summary(&winds.primary);
-    s.impact.predicted = Some(winds.impact);
-    s.cross_plane_impact = winds.cross.as_ref().map(|c| c.impact);
-    s
-}
-
 /// The summary as pretty JSON (non-finite numbers become null).
-pub fn summary_json(flight: &Flight) -> String {
-    to_json(&summary(flight))
-}
-
-/// The wind runs' summary as pretty JSON.
-pub fn winds_summary_json(winds: &WindFlights) -> String {
-    to_json(&winds_summary(winds))
+pub fn summary_json(run: &Run) -> String {
+    to_json(&summary(run))
 }
 
 fn to_json(s: &Summary) -> String {
@@ -162,14 +151,14 @@ pub fn angles_json(s: &AnglesSolution) -> String {
         .unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
 }
 
-/// The Solution rows as CSV with unit-carrying column names.
-pub fn solution_csv(flight: &Flight) -> Result<String, csv::Error> {
-    to_csv(&flight.rows)
+/// The primary flight's Solution rows as CSV with unit-carrying column names.
+pub fn solution_csv(run: &Run) -> Result<String, csv::Error> {
+    to_csv(&run.primary().rows)
 }
 
-/// The critical events as CSV.
-pub fn events_csv(flight: &Flight) -> Result<String, csv::Error> {
-    to_csv(&flight.events)
+/// The primary flight's critical events as CSV.
+pub fn events_csv(run: &Run) -> Result<String, csv::Error> {
+    to_csv(&run.primary().events)
 }
 
 fn to_csv<T: Serialize>(rows: &[T]) -> Result<String, csv::Error> {
@@ -183,9 +172,31 @@ fn to_csv<T: Serialize>(rows: &[T]) -> Result<String, csv::Error> {
     Ok(String::from_utf8_lossy(&bytes).into_owned())
 }
 
-/// Columns of the batch summary (sheet, CSV and the keys of each JSON row), with units (`skyaero batch`,
-/// `batch::SUMMARY_COLUMNS`); the output policy recognises our summaries by them.
-pub const BATCH_SUMMARY_COLUMNS: [&str; 9] = [
+/// Columns of the batch summary (sheet, CSV and the keys of each JSON row), with units (`skyaero
+/// batch`, `batch::SUMMARY_COLUMNS`); the output policy recognises our summaries by them. The
+/// impact is the run's predicted impact point, as `run` reports it.
+pub const BATCH_SUMMARY_COLUMNS: [&str; 16] = [
+    "file",
+    "status",
+    "wind",
+    "apogee_agl_ft",
+    "apogee_msl_ft",
+    "apogee_time_s",
+    "impact_downrange_ft",
+    "impact_crossrange_ft",
+    "impact_north_ft",
+    "impact_east_ft",
+    "impact_time_s",
+    "impact_speed_fps",
+    "max_mach",
+    "max_q_psf",
+    "warnings",
+    "error",
+];
+
+/// The batch summary's columns before it carried the predicted impact point: a summary an
+/// earlier skyaero wrote is still ours to replace.
+pub const EARLIER_BATCH_SUMMARY_COLUMNS: [&str; 9] = [
     "file",
     "status",
     "apogee_ft",
@@ -201,10 +212,11 @@ pub const BATCH_SUMMARY_COLUMNS: [&str; 9] = [
 mod tests {
     use super::*;
     use crate::deck::example::manual_single_stage;
+    use crate::sim::Fidelity;
 
     #[test]
     fn json_keys_are_the_documented_ones() {
-        let f = crate::run(&manual_single_stage()).unwrap();
+        let f = manual_single_stage().prepare().unwrap().fly(Fidelity::Full).unwrap();
         let v: serde_json::Value = serde_json::from_str(&summary_json(&f)).unwrap();
         for key in [
             "sea_level_temperature_r",
@@ -263,8 +275,9 @@ mod tests {
 
     #[test]
     fn the_wind_runs_add_the_impact_point() {
-        let w = crate::sim::fly_winds(&crate::deck::example::manual_with_wind()).unwrap();
-        let v: serde_json::Value = serde_json::from_str(&winds_summary_json(&w)).unwrap();
+        let deck = crate::deck::example::manual_with_wind();
+        let w = deck.prepare().unwrap().fly(Fidelity::Full).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&summary_json(&w)).unwrap();
         let i = &v["impact"];
         for key in [
             "time_s",
@@ -295,10 +308,10 @@ mod tests {
 
     #[test]
     fn csv_has_a_row_per_solution_row() {
-        let f = crate::run(&manual_single_stage()).unwrap();
+        let f = manual_single_stage().prepare().unwrap().fly(Fidelity::Full).unwrap();
         let text = solution_csv(&f).unwrap();
         let mut lines = text.lines();
         assert!(lines.next().unwrap().starts_with("talo_s,phase,vz_fps"));
-        assert_eq!(lines.count(), f.rows.len());
+        assert_eq!(lines.count(), f.primary().rows.len());
     }
 }

@@ -344,6 +344,7 @@ fn flight_case(f: &Value) -> (Deck, Case) {
             impact_altitude_ft: elevation_ft,
             azimuth_deg: num(f, "/launch/heading_deg"),
             simulation_launcher_length_ft: None,
+            workbook_launcher_length_ft: None,
         },
         phases: phase_table(&phases),
         steps: TimeSteps::default(),

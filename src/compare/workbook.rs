@@ -5,7 +5,7 @@ use super::history::{events_of, History};
 use super::sheet::{read_events, read_history};
 use super::{compare, Comparison, DerivedDiff};
 use crate::deck::EventMode;
-use crate::sim::Prepared;
+use crate::sim::{Fidelity, Prepared};
 use crate::sim::RunError;
 use crate::workbook::open::{find_sheet, guarded, open_workbook, OpenError};
 use crate::workbook::read::ReadError;
@@ -106,23 +106,25 @@ pub fn compare_workbook(
     let mut deck = read.deck;
     deck.options.event_mode = EventMode::VbaCompatible;
     deck.options.print_interval_s = 0.0;
-    let prepared = Prepared::unvalidated(deck);
+    let prepared = Prepared::unvalidated(deck, read.provenance);
     let (theirs, their_events) = solution_of(vba)?;
     let (our_history, our_events) = match ours {
         Some(p) => solution_of(p)?,
         None => {
-            let flight = prepared.fly().map_err(|source| CompareError::Fly {
-                path: vba.to_path_buf(),
-                source,
-            })?;
-            (History::from_flight(&flight), events_of(&flight))
+            let run = prepared
+                .fly(Fidelity::Full)
+                .map_err(|source| CompareError::Fly {
+                    path: vba.to_path_buf(),
+                    source,
+                })?;
+            (History::from_flight(run.primary()), events_of(run.primary()))
         }
     };
     let mut c = compare(&theirs, &their_events, &our_history, &our_events, tol_rel);
     for (key, ours) in prepared.derived().entries() {
         c.derived.push(DerivedDiff {
             key,
-            theirs: prepared.deck().cached.get(key).copied(),
+            theirs: prepared.provenance().cached.get(key).copied(),
             ours,
         });
     }

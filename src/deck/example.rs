@@ -124,6 +124,7 @@ pub fn manual_single_stage() -> Deck {
             impact_altitude_ft: 1898.0,
             azimuth_deg: 0.0,
             simulation_launcher_length_ft: None,
+            workbook_launcher_length_ft: None,
         },
         phases: phase_table(&[(3, 0.0), (4, 6.95), (5, 23.4), (12, 135.0), (13, 9999.0)]),
         steps: TimeSteps::default(),
@@ -141,8 +142,6 @@ pub fn manual_single_stage() -> Deck {
         }],
         wind: Wind::default(),
         options: Options::default(),
-        origins: BTreeMap::new(),
-        cached: BTreeMap::new(),
     }
 }
 
@@ -265,6 +264,7 @@ pub fn rx450() -> Deck {
             impact_altitude_ft: 0.0,
             azimuth_deg: 180.0,
             simulation_launcher_length_ft: None,
+            workbook_launcher_length_ft: None,
         },
         phases: phase_table(&[(3, 0.0), (4, 16.0), (5, 9999.0)]),
         steps: TimeSteps::default(),
@@ -288,8 +288,6 @@ pub fn rx450() -> Deck {
         }],
         wind: Wind::default(),
         options: Options::default(),
-        origins: BTreeMap::new(),
-        cached: BTreeMap::new(),
     }
 }
 

@@ -1,17 +1,21 @@
 //! The deck: the typed, validated input of one SKYAERO run (model §12), in SKYAERO's English
 //! units. A deck is plain data — cheap to clone and vary for batch and dispersion runs — and
-//! (de)serialises to JSON and TOML. Every value may remember the workbook cell it came from
-//! (`origins`), so validation errors can point the user at `Input!C12`.
+//! (de)serialises to JSON and TOML. Where each value came from (the workbook cell) is kept
+//! beside it, in a [`Provenance`], so validation errors can point the user at `Input!C12`
+//! without the deck carrying the strings.
 
 pub mod boundary_layer;
 mod phase;
+mod provenance;
 mod validate;
+mod warning;
 
 pub use phase::{PhaseId, PhaseKind, StepKind, PHASE_COUNT, PHASE_NAMES};
+pub use provenance::Provenance;
 pub use validate::{DeckError, Issue};
+pub use warning::{Warning, WarningCode};
 
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
 
 /// One complete run. Field groups follow the workbook's input tables (model §12).
 ///
@@ -51,15 +55,6 @@ pub struct Deck {
     /// Engine options that SKYAERO does not have as cells.
     #[serde(default)]
     pub options: Options,
-    /// Where each value came from, keyed by field path (`initial.quadrant_elevation_deg`), e.g.
-    /// `Input!C12 (initial Quadrant Elevation Angle (QE))`.
-    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
-    pub origins: BTreeMap<String, String>,
-    /// Computed (white) cells a workbook carried, keyed like the JSON `derived` names; the engine
-    /// compares them with its own values, and VBA-compatible mode flies the cached simulation
-    /// launcher length (model §8).
-    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
-    pub cached: BTreeMap<String, f64>,
 }
 
 /// Launch site inputs (model §3, §4).
@@ -101,6 +96,11 @@ pub struct InitialConditions {
     /// A given simulation launcher length, ft, overriding the exact Φ(λL)/λ (model §8).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub simulation_launcher_length_ft: Option<f64>,
+    /// The Simulation Launcher Length the workbook carries as a computed (white) cell: what
+    /// SKYAERO's VBA flies, so VBA-compatible mode flies it too (model §8); `run` computes its
+    /// own.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub workbook_launcher_length_ft: Option<f64>,
 }
 
 /// One row of the phase table (manual Figure 6).
@@ -307,9 +307,21 @@ pub enum WindComponent {
     #[default]
     None,
     /// both: the in-plane and the cross-plane runs, combined into one impact point (model §9;
-    /// `sim::wind_runs`). A single engine run of such a deck flies the in-plane component, the
+    /// `Prepared::fly`). A single engine run of such a deck flies the in-plane component, the
     /// first of the pair.
     Both,
+}
+
+impl WindComponent {
+    /// The name the JSON and the summaries use (`in_plane`, `cross_plane`, `none`, `both`).
+    pub fn name(self) -> &'static str {
+        match self {
+            WindComponent::InPlane => "in_plane",
+            WindComponent::CrossPlane => "cross_plane",
+            WindComponent::None => "none",
+            WindComponent::Both => "both",
+        }
+    }
 }
 
 /// The wind input (model §9).
@@ -426,33 +438,6 @@ impl Deck {
         2.0 * std::f64::consts::PI / self.initial.yaw_wavelength_ft
     }
 
-    /// The deck without its `origins`: every input a flight uses, none of the provenance that
-    /// only words messages. A Monte Carlo study copies its nominal deck for every run, and the
-    /// hundred-odd origin strings were most of the cost of the copy.
-    pub fn without_origins(&self) -> Deck {
-        Deck {
-            title: self.title.clone(),
-            site: self.site,
-            initial: self.initial,
-            phases: self.phases.clone(),
-            steps: self.steps,
-            chutes: self.chutes,
-            stages: self.stages.clone(),
-            wind: self.wind.clone(),
-            options: self.options,
-            origins: BTreeMap::new(),
-            cached: self.cached.clone(),
-        }
-    }
-
-    /// "Input!C12 (label)" for a field, or the field path itself when the deck has no origin.
-    pub fn origin_of(&self, field: &str) -> String {
-        self.origins
-            .get(field)
-            .cloned()
-            .unwrap_or_else(|| field.to_string())
-    }
-
     /// Read a deck from JSON text.
     pub fn from_json(text: &str) -> Result<Deck, serde_json::Error> {
         serde_json::from_str(text)
@@ -472,6 +457,40 @@ impl Deck {
     pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
         toml::to_string_pretty(self)
     }
+}
+
+/// The powered phase of stage `i` (0-based) and the phases whose durations make its schedule
+/// from ignition: the launcher phase counts for stage 1 (model §7).
+pub(crate) fn powered_phases(i: usize) -> (PhaseId, Vec<PhaseId>) {
+    match i {
+        0 => (PhaseId(4), vec![PhaseId(3), PhaseId(4)]),
+        1 => (PhaseId(7), vec![PhaseId(7)]),
+        _ => (PhaseId(10), vec![PhaseId(10)]),
+    }
+}
+
+/// Set stage `n`'s (1-based) powered phase so the burn lasts `burn_time_s` from ignition, as
+/// the schedule needs when a new motor goes in (model §7: the schedule, not the table, ends the
+/// powered phase). Returns the phase and its old and new durations, or `None` when the deck has
+/// no such stage or the duration already fits.
+pub fn fit_powered_phase(
+    deck: &mut Deck,
+    n: usize,
+    burn_time_s: f64,
+) -> Option<(PhaseId, f64, f64)> {
+    let (powered, counted) = powered_phases(n.checked_sub(1)?);
+    let before: f64 = counted
+        .iter()
+        .filter(|&&p| p != powered && deck.phase(p).enabled)
+        .map(|&p| deck.phase(p).duration_s)
+        .sum();
+    let setting = deck.phases.get_mut(powered.index())?;
+    let new = (burn_time_s - before).max(0.0);
+    let old = setting.duration_s;
+    ((old - new).abs() > 1e-9).then(|| {
+        setting.duration_s = new;
+        (powered, old, new)
+    })
 }
 
 pub mod example;

@@ -1,7 +1,7 @@
 //! Deck validation: every impossible input is reported with the field, its origin (the workbook
 //! cell when the deck came from one) and what was expected, all at once, before a run starts.
 
-use super::{Deck, PhaseId, PhaseKind, Stage, WindComponent, PHASE_COUNT};
+use super::{Deck, PhaseId, PhaseKind, Provenance, Stage, WindComponent, PHASE_COUNT};
 
 /// One problem with one input value.
 #[derive(Debug, Clone, PartialEq)]
@@ -18,6 +18,21 @@ pub struct Issue {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{}", render(.0))]
 pub struct DeckError(pub Vec<Issue>);
+
+impl DeckError {
+    /// The same issues, each naming the cell its value came from where `provenance` knows it.
+    pub fn locate(self, provenance: &Provenance) -> DeckError {
+        DeckError(
+            self.0
+                .into_iter()
+                .map(|i| Issue {
+                    origin: provenance.origin_of(&i.field),
+                    ..i
+                })
+                .collect(),
+        )
+    }
+}
 
 fn render(issues: &[Issue]) -> String {
     let mut out = format!("the deck has {} invalid input(s):", issues.len());
@@ -37,7 +52,7 @@ impl Checker<'_> {
     fn fail(&mut self, field: &str, message: impl Into<String>) {
         self.issues.push(Issue {
             field: field.to_string(),
-            origin: self.deck.origin_of(field),
+            origin: field.to_string(),
             message: message.into(),
         });
     }
@@ -464,11 +479,14 @@ mod tests {
     fn errors_name_the_field_and_origin() {
         let mut d = manual_single_stage();
         d.stages[0].reference_area_ft2 = -1.0;
-        d.origins.insert(
+        let mut p = crate::deck::Provenance::default();
+        p.origins.insert(
             "stages[0].reference_area_ft2".into(),
             "Input!N40 (Sref)".into(),
         );
         let e = d.validate().unwrap_err();
+        assert!(e.to_string().contains("stages[0].reference_area_ft2"), "{e}");
+        let e = e.locate(&p);
         assert_eq!(e.0.len(), 1);
         assert!(e.to_string().contains("Input!N40 (Sref)"), "{e}");
         assert!(e.to_string().contains("S_ref"), "{e}");

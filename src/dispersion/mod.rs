@@ -26,7 +26,8 @@ pub use uncertainty::{
 pub use crate::workbook::streamed_sheet::SpliceError;
 pub use workbook::{wind_runs, DispersionWorkbook};
 
-use crate::{Deck, WindFlights};
+use crate::deck::{Deck, Provenance};
+use crate::sim::{Fidelity, Prepared, Run, RunError};
 use rayon::prelude::*;
 use std::ops::Range;
 
@@ -40,16 +41,17 @@ pub fn deck_hash(deck: &Deck) -> String {
 pub struct Study {
     /// The nominal deck (validated).
     pub nominal: Deck,
+    /// Where the nominal deck's values came from: a run whose deck is invalid names its cells.
+    pub provenance: Provenance,
     /// The uncertainty model (checked against the deck).
     pub uncertainties: Uncertainties,
     /// The seed of every run's generator.
     pub seed: u64,
     /// Total number of runs of the whole study (all shards).
     pub runs: u64,
-    /// Fly every run with `run` itself (bit-identical to a nominal `run` when every δ is 0)
-    /// instead of the fast path (`Prepared::fly_fast`: no Solution rows, tabulated
-    /// troposphere, descent steps sized by the dynamics; within 1e-6 relative on apogee and
-    /// 1 ft on impact of `run`).
+    /// Fly every run with [`Fidelity::Full`] (bit-identical to a nominal `run` when every δ is
+    /// 0) instead of [`Fidelity::Fast`] (no Solution rows, tabulated troposphere, descent steps
+    /// sized by the dynamics; within 1e-6 relative on apogee and 1 ft on impact of `run`).
     pub exact: bool,
 }
 
@@ -65,12 +67,13 @@ pub struct RunRecord {
 }
 
 /// The impact of one run in the nominal launcher frame: the combined impact point of the runs
-/// its wind selector asks for (Coriolis applied, `sim::wind_runs`), which is in the frame of the
+/// its wind selector asks for (Coriolis applied, `Prepared::fly`), which is in the frame of the
 /// run's own azimuth, turned by that azimuth's error from the nominal. With no azimuth error the
-/// point is the runs' own, bit for bit.
-pub fn impact_point(nominal: &Deck, winds: &WindFlights) -> ImpactPoint {
-    let p = winds.impact.point;
-    let error_deg = winds.impact.azimuth_deg - nominal.initial.azimuth_deg;
+/// point is the run's own, bit for bit.
+pub fn impact_point(nominal: &Deck, run: &Run) -> ImpactPoint {
+    let impact = run.impact();
+    let p = impact.point;
+    let error_deg = impact.azimuth_deg - nominal.initial.azimuth_deg;
     let (s, c) = error_deg.to_radians().sin_cos();
     ImpactPoint {
         downrange_ft: p.downrange_ft * c - p.crossrange_ft * s,
@@ -79,21 +82,19 @@ pub fn impact_point(nominal: &Deck, winds: &WindFlights) -> ImpactPoint {
 }
 
 impl Study {
+    /// The nominal deck prepared and flown in full, as `run` flies it: what the study's report
+    /// shows beside its statistics (its impact, its warnings). An error here means every run
+    /// of the study would start from a deck that cannot fly.
+    pub fn fly_nominal(&self) -> Result<Run, RunError> {
+        Prepared::with_provenance(self.nominal.clone(), self.provenance.clone())?
+            .fly(Fidelity::Full)
+    }
+
     /// Fly run `index` (a pure function of the study and the index): every run the deck's wind
     /// selector asks for, combined into one impact point as `run` combines them.
     pub fn fly(&self, index: u64) -> RunRecord {
-        self.fly_from(&self.nominal.without_origins(), index)
-    }
-
-    /// [`Study::fly`] from `base`, the nominal deck without its origins (copied once per
-    /// range, not per run). A run that fails is flown again from the nominal deck itself, so
-    /// that its message names the input cells as `run`'s would; the flight does not depend on
-    /// the origins, so the outcome is the same.
-    fn fly_from(&self, base: &Deck, index: u64) -> RunRecord {
         let deltas = draw(&self.uncertainties, self.seed, index);
-        let outcome = self
-            .outcome(base.clone(), &deltas)
-            .or_else(|_| self.outcome(self.nominal.clone(), &deltas));
+        let outcome = self.outcome(&deltas);
         RunRecord {
             run: index,
             deltas,
@@ -101,29 +102,35 @@ impl Study {
         }
     }
 
-    /// The outcome of the run with perturbations `deltas` applied to `deck`.
-    fn outcome(&self, deck: Deck, deltas: &[f64]) -> Result<RunOutcome, String> {
-        apply_to(deck, &self.uncertainties, deltas).and_then(|deck| {
-            let winds = if self.exact {
-                crate::fly_winds(&deck)
-            } else {
-                crate::fly_winds_fast(&deck)
-            }
+    /// The outcome of the run with perturbations `deltas`. The run's deck is prepared without
+    /// the nominal's provenance (a copy of a hundred-odd strings per run would cost more than
+    /// the rest of the copy); an invalid deck's error names the nominal's cells instead.
+    fn outcome(&self, deltas: &[f64]) -> Result<RunOutcome, String> {
+        let deck = apply_to(self.nominal.clone(), &self.uncertainties, deltas)?;
+        let fidelity = if self.exact {
+            Fidelity::Full
+        } else {
+            Fidelity::Fast
+        };
+        let run = Prepared::new(deck)
+            .map_err(|e| RunError::Deck(e.locate(&self.provenance)))
+            .and_then(|p| p.fly(fidelity))
             .map_err(|e| e.to_string())?;
-            let impact = impact_point(&self.nominal, &winds);
-            Ok(RunOutcome {
-                apogee_ft: winds.primary.apogee.altitude_ft,
-                apogee_time_s: winds.primary.apogee.time_s,
-                downrange_ft: impact.downrange_ft,
-                crossrange_ft: impact.crossrange_ft,
-                impact_time_s: winds.impact.predicted_time_s,
-            })
+        let impact = impact_point(&self.nominal, &run);
+        let primary = run.primary();
+        Ok(RunOutcome {
+            apogee_ft: primary.apogee.altitude_ft,
+            apogee_time_s: primary.apogee.time_s,
+            downrange_ft: impact.downrange_ft,
+            crossrange_ft: impact.crossrange_ft,
+            impact_time_s: run.impact().predicted_time_s,
+            impact_speed_fps: primary.impact.velocity_fps,
         })
     }
 
     /// Flights per run: the runs the nominal deck's wind selector asks for.
     pub fn flights_per_run(&self) -> u64 {
-        crate::flights_per_impact(self.nominal.wind.component)
+        crate::sim::flights_per_impact(self.nominal.wind.component)
     }
 
     /// Fly the runs of `range` on the current rayon pool, handing each record to `sink` in index
@@ -135,11 +142,8 @@ impl Study {
         range: Range<u64>,
         mut sink: impl FnMut(RunRecord) -> Result<(), E> + Send,
     ) -> Result<(), E> {
-        let base = self.nominal.without_origins();
         let fly = |runs: Range<u64>| -> Vec<RunRecord> {
-            runs.into_par_iter()
-                .map(|i| self.fly_from(&base, i))
-                .collect()
+            runs.into_par_iter().map(|i| self.fly(i)).collect()
         };
         let mut start = range.start;
         let mut flown = Vec::new();

@@ -15,7 +15,7 @@ use std::io::{BufRead, BufReader, Read, Write};
 const MARKER: &str = "# skyaero-dispersion ";
 
 /// The fixed columns of a run, before the draws: the runs file's and the `Runs` sheet's.
-pub(super) const FIXED: [&str; 7] = [
+pub(super) const FIXED: [&str; 8] = [
     "run",
     "status",
     "apogee_ft",
@@ -23,6 +23,7 @@ pub(super) const FIXED: [&str; 7] = [
     "impact_downrange_ft",
     "impact_crossrange_ft",
     "impact_time_s",
+    "impact_speed_fps",
 ];
 
 /// What identifies a study and which part of it a file holds.
@@ -114,13 +115,14 @@ impl<W: Write> RunsWriter<W> {
                     o.downrange_ft,
                     o.crossrange_ft,
                     o.impact_time_s,
+                    o.impact_speed_fps,
                 ] {
                     fields.push(num(v));
                 }
             }
             Err(_) => {
                 fields.push("failed".into());
-                fields.extend(std::iter::repeat_n(String::new(), 5));
+                fields.extend(std::iter::repeat_n(String::new(), FIXED.len() - 2));
             }
         }
         fields.extend(r.deltas.iter().map(|&d| num(d)));
@@ -241,6 +243,7 @@ impl<R: Read> Iterator for RunsReader<R> {
                             downrange_ft: num(4)?,
                             crossrange_ft: num(5)?,
                             impact_time_s: num(6)?,
+                            impact_speed_fps: num(7)?,
                         }),
                         Some("failed") => {
                             Err(r.get(FIXED.len() + self.draws).unwrap_or("").to_string())
@@ -293,6 +296,7 @@ mod tests {
                     downrange_ft: -1e-300,
                     crossrange_ft: 2.5e17,
                     impact_time_s: f64::NAN,
+                    impact_speed_fps: 1e-7,
                 }),
             },
             RunRecord {

@@ -23,6 +23,8 @@ pub struct RunOutcome {
     pub crossrange_ft: f64,
     /// Impact TALO, s.
     pub impact_time_s: f64,
+    /// Speed at impact of the primary run, ft/s.
+    pub impact_speed_fps: f64,
 }
 
 /// The running sums (Welford) of a study.
@@ -446,6 +448,7 @@ mod tests {
             downrange_ft: x,
             crossrange_ft: y,
             impact_time_s: 2.0,
+            impact_speed_fps: 20.0,
         })
     }
 

@@ -31,7 +31,7 @@ const CHART_X_COL: u16 = 5;
 const CHART_Y_COL: u16 = 4;
 
 /// The outcome columns (apogee to impact time), shown to 0.001.
-const OUTCOME_COLUMNS: std::ops::RangeInclusive<u16> = 2..=6;
+const OUTCOME_COLUMNS: std::ops::RangeInclusive<u16> = 2..=7;
 
 /// Points per ellipse outline.
 const OUTLINE_POINTS: usize = 72;
@@ -163,6 +163,7 @@ fn write_runs(
                     o.downrange_ft,
                     o.crossrange_ft,
                     o.impact_time_s,
+                    o.impact_speed_fps,
                 ]) {
                     w.number(c, v).map_err(io)?;
                 }

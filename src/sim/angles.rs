@@ -1,5 +1,5 @@
 //! Launcher angles for a desired impact point, automated and closed-loop (model §11, manual
-//! §3.3, Figure 15, issue 8). First the manual's procedure with runs of its own: QE = 90° with
+//! §3.3, Figure 15). First the manual's procedure with runs of its own: QE = 90° with
 //! the cross wind for D_c, the zero-wind and the in-plane-wind tilt sweeps, then T_C, T_I, T_T,
 //! QE and the launcher azimuth by the sheet's interpolation. Then past the manual: fly the full
 //! two-component flight at that setting (on-line Coriolis applied), measure the achieved impact
@@ -7,7 +7,8 @@
 //! Jacobian, then Broyden's updates — until the miss is within the tolerance.
 
 use super::engine::RunError;
-use super::wind_runs::{fly_winds, WindFlights};
+use super::prepare::Prepared;
+use super::run::{Fidelity, Run};
 use crate::deck::{Deck, WindComponent};
 use crate::physics::launcher_angles::{launcher_angles, LauncherAngles, LauncherAnglesInput};
 use serde::Serialize;
@@ -57,7 +58,7 @@ pub struct AnglesIteration {
 }
 
 /// The outcome: the manual's sheet as flown, its setting, and the refined setting.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct AnglesSolution {
     /// The sheet's inputs as this procedure flew them (Figure 15).
     pub sheet: LauncherAnglesInput,
@@ -66,7 +67,7 @@ pub struct AnglesSolution {
     /// Every closed-loop flight, the manual's setting first.
     pub iterations: Vec<AnglesIteration>,
     /// The refined setting's flights.
-    pub flights: WindFlights,
+    pub flights: Run,
     /// The deck at the refined setting (QE and azimuth set; the wind both components).
     pub deck: Deck,
 }
@@ -119,11 +120,21 @@ fn setting(deck: &Deck, qe_deg: f64, azimuth_deg: f64, component: WindComponent)
     d
 }
 
+/// Fly a setting of the prepared deck (its cells still named in any error).
+fn fly_setting(p: &Prepared, qe_deg: f64, azimuth_deg: f64, c: WindComponent) -> Result<Run, RunError> {
+    let deck = setting(p.deck(), qe_deg, azimuth_deg, c);
+    Prepared::with_provenance(deck, p.provenance().clone())?.fly(Fidelity::Full)
+}
+
 /// The largest tilt the closed loop may use: QE no lower than 30°.
 const MAX_TILT_DEG: f64 = 60.0;
 
 /// Run the procedure.
-pub fn launcher_settings(deck: &Deck, req: &AnglesRequest) -> Result<AnglesSolution, AnglesError> {
+pub fn launcher_settings(
+    prepared: &Prepared,
+    req: &AnglesRequest,
+) -> Result<AnglesSolution, AnglesError> {
+    let deck = prepared.deck();
     let tilts = &req.tilts_deg;
     if tilts.len() < 2
         || tilts.windows(2).any(|w| w[1] <= w[0])
@@ -155,14 +166,14 @@ pub fn launcher_settings(deck: &Deck, req: &AnglesRequest) -> Result<AnglesSolut
     }
     let has_wind = !deck.wind.profile.is_empty();
     let wind = |c: WindComponent| if has_wind { c } else { WindComponent::None };
-    let downrange = |f: &WindFlights| f.impact.before_coriolis.downrange_ft;
+    let downrange = |f: &Run| f.impact().before_coriolis.downrange_ft;
     // D_c at QE = 90°, the cross wind only.
-    let d_c = fly_winds(&setting(deck, 90.0, az, wind(WindComponent::CrossPlane)))?
-        .impact
+    let d_c = fly_setting(prepared, 90.0, az, wind(WindComponent::CrossPlane))?
+        .impact()
         .before_coriolis
         .crossrange_ft;
     let sweep = |c: WindComponent, t: f64| -> Result<(f64, f64), AnglesError> {
-        Ok((downrange(&fly_winds(&setting(deck, 90.0 - t, az, c))?), t))
+        Ok((downrange(&fly_setting(prepared, 90.0 - t, az, c)?), t))
     };
     let mut zero_wind = Vec::with_capacity(tilts.len());
     let mut in_plane_wind = Vec::with_capacity(tilts.len());
@@ -219,12 +230,12 @@ pub fn launcher_settings(deck: &Deck, req: &AnglesRequest) -> Result<AnglesSolut
     // The closed loop on the tilt vector u = (T_I, T_C).
     let both = wind(WindComponent::Both);
     let (sa, ca) = az.to_radians().sin_cos();
-    let fly = |u: [f64; 2]| -> Result<(WindFlights, AnglesIteration, [f64; 2]), AnglesError> {
+    let fly = |u: [f64; 2]| -> Result<(Run, AnglesIteration, [f64; 2]), AnglesError> {
         let total = u[0].hypot(u[1]).min(MAX_TILT_DEG);
         let qe = 90.0 - total;
         let launcher_az = az + u[1].atan2(u[0]).to_degrees();
-        let f = fly_winds(&setting(deck, qe, launcher_az, both))?;
-        let p = f.impact.point;
+        let f = fly_setting(prepared, qe, launcher_az, both)?;
+        let p = f.impact().point;
         let d = p.north_ft * ca + p.east_ft * sa;
         let c = -p.north_ft * sa + p.east_ft * ca;
         let r = [d - req.downrange_ft, c - req.crossrange_ft];

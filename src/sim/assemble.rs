@@ -5,6 +5,7 @@
 use super::events::Record;
 use super::flight::{CriticalEvent, EventPoint, Flight};
 use super::prepare::Prepared;
+use crate::deck::{Warning, WarningCode};
 use crate::physics::coriolis::corrections;
 
 /// The flight of `prepared` from its record, with the prepared run's warnings when
@@ -16,7 +17,10 @@ pub fn assemble(prepared: &Prepared, record: Record, with_warnings: bool) -> Fli
         warnings.extend(prepared.warnings().iter().cloned());
     }
     if record.apogee.is_none() {
-        warnings.push("no apogee: the vertical velocity never changed sign in free flight".into());
+        warnings.push(Warning::new(
+            WarningCode::NoApogee,
+            "no apogee: the vertical velocity never changed sign in free flight",
+        ));
     }
     let apogee = point(record.apogee.as_ref());
     let impact = point(record.impact.as_ref());

@@ -1,4 +1,4 @@
-//! Consistency checks of a run (issue 10: "never silently wrong"): what in a deck disagrees with
+//! Consistency checks of a run ("never silently wrong"): what in a deck disagrees with
 //! itself before it flies, and what in a flight went outside what its deck describes. Each
 //! finding names the cells involved and what to change; they join the flight's warnings, so
 //! the terminal, the Critical Events sheet and the JSON `warnings` all show them.
@@ -13,17 +13,26 @@
 use super::event::Event;
 use super::flight::{CriticalEvent, Flight};
 use crate::convert::{designations, known_motor};
-use crate::deck::{Deck, DeployTrigger, PhaseId, PhaseKind, Stage, WindComponent};
+use crate::deck::{
+    powered_phases, Deck, DeployTrigger, PhaseId, PhaseKind, Provenance, Stage, Warning, WarningCode,
+    WindComponent,
+};
 use crate::physics::atmosphere::SEA_LEVEL_PRESSURE_PSF;
 
-/// One finding: the cells it concerns (`Input!D50`, or a deck field path) and the message,
-/// which names them too.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Finding {
-    /// The cells (or deck fields) involved.
-    pub cells: Vec<String>,
-    /// What is wrong and what to change.
-    pub message: String,
+/// A deck with the provenance its messages name cells from: the checks read the deck through
+/// it and ask it for cells.
+pub struct Checked<'a> {
+    /// The deck checked.
+    pub deck: &'a Deck,
+    /// Where its values came from.
+    pub cells: &'a Provenance,
+}
+
+impl std::ops::Deref for Checked<'_> {
+    type Target = Deck;
+    fn deref(&self) -> &Deck {
+        self.deck
+    }
 }
 
 /// A powered phase may outlast its thrust table by this much, s, or this fraction of the burn
@@ -37,22 +46,8 @@ const MOTOR_TOLERANCE: f64 = 0.05;
 /// Propellant weight tolerance against a motor file, as `convert` uses.
 const PROPELLANT_TOLERANCE: f64 = 0.01;
 
-/// The checks of the deck as warning texts: part of the prepared run's warnings, so `inspect`
-/// shows them too.
-pub fn deck_warnings(deck: &Deck) -> Vec<String> {
-    before_flight(deck).into_iter().map(|f| f.message).collect()
-}
-
-/// The checks of a flight as warning texts, added to the flight's warnings.
-pub fn flight_warnings(deck: &Deck, flight: &Flight) -> Vec<String> {
-    after_flight(deck, flight)
-        .into_iter()
-        .map(|f| f.message)
-        .collect()
-}
-
 /// The checks of the deck alone.
-pub fn before_flight(deck: &Deck) -> Vec<Finding> {
+pub fn before_flight(deck: &Checked) -> Vec<Warning> {
     let mut out = Vec::new();
     for (i, stage) in deck.stages.iter().enumerate() {
         if stage.has_motor() {
@@ -65,7 +60,7 @@ pub fn before_flight(deck: &Deck) -> Vec<Finding> {
 }
 
 /// The checks of the flight against its deck.
-pub fn after_flight(deck: &Deck, flight: &Flight) -> Vec<Finding> {
+pub fn after_flight(deck: &Checked, flight: &Flight) -> Vec<Warning> {
     let mut out = Vec::new();
     out.extend(cut_off_phases(deck, flight));
     out.extend(drag_ranges(deck, flight));
@@ -75,35 +70,21 @@ pub fn after_flight(deck: &Deck, flight: &Flight) -> Vec<Finding> {
     out
 }
 
-/// The powered phase of stage `i` (0-based) and the phases whose durations make its schedule
-/// from ignition: the launcher phase counts for stage 1 (model §7).
-fn powered_phases(i: usize) -> (PhaseId, Vec<PhaseId>) {
-    match i {
-        0 => (PhaseId(4), vec![PhaseId(3), PhaseId(4)]),
-        1 => (PhaseId(7), vec![PhaseId(7)]),
-        _ => (PhaseId(10), vec![PhaseId(10)]),
-    }
-}
-
 /// The last enabled phase runs until impact whatever its duration.
-fn last_enabled(deck: &Deck) -> Option<PhaseId> {
+fn last_enabled(deck: &Checked) -> Option<PhaseId> {
     PhaseId::all().filter(|&p| deck.phase(p).enabled).last()
 }
 
 /// The cell a deck field came from (`Input!D50`), or the field path for a deck without origins.
-fn cell_of(deck: &Deck, field: &str) -> String {
-    let origin = deck.origin_of(field);
-    match origin.split_once(" (") {
-        Some((cell, _)) => cell.to_string(),
-        None => origin,
-    }
+fn cell_of(deck: &Checked, field: &str) -> String {
+    deck.cells.cell_of(field)
 }
 
-fn duration_cell(deck: &Deck, p: PhaseId) -> String {
+fn duration_cell(deck: &Checked, p: PhaseId) -> String {
     cell_of(deck, &format!("phases[{}].duration_s", p.index()))
 }
 
-fn stage_cell(deck: &Deck, i: usize, field: &str) -> String {
+fn stage_cell(deck: &Checked, i: usize, field: &str) -> String {
     cell_of(deck, &format!("stages[{i}].{field}"))
 }
 
@@ -128,7 +109,7 @@ fn table_impulse(stage: &Stage, from: f64, to: f64) -> f64 {
 }
 
 /// The burn the schedule gives against the thrust table's length.
-fn powered_phase(deck: &Deck, i: usize, stage: &Stage) -> Option<Finding> {
+fn powered_phase(deck: &Checked, i: usize, stage: &Stage) -> Option<Warning> {
     let (powered, counted) = powered_phases(i);
     if !deck.phase(powered).enabled || last_enabled(deck) == Some(powered) {
         return None;
@@ -168,12 +149,16 @@ fn powered_phase(deck: &Deck, i: usize, stage: &Stage) -> Option<Finding> {
     } else {
         return None;
     };
-    Some(Finding { cells, message })
+    Some(Warning {
+        code: WarningCode::PoweredPhaseSchedule,
+        cells,
+        message,
+    })
 }
 
 /// A stage whose motor name names a motor skyaero knows: its table and propellant weight
 /// against that motor's file.
-fn named_motor(deck: &Deck, i: usize, stage: &Stage) -> Option<Finding> {
+fn named_motor(deck: &Checked, i: usize, stage: &Stage) -> Option<Warning> {
     let known = known_motor(&stage.motor_name)?;
     let name_cell = stage_cell(deck, i, "motor_name");
     let table = stage_cell(deck, i, "thrust");
@@ -189,7 +174,8 @@ fn named_motor(deck: &Deck, i: usize, stage: &Stage) -> Option<Finding> {
     let our_impulse = table_impulse(stage, 0.0, our_end);
     let differs = |a: f64, b: f64| (a - b).abs() > MOTOR_TOLERANCE * b.abs();
     if differs(our_impulse, their_impulse) || differs(our_end, their_end) {
-        return Some(Finding {
+        return Some(Warning {
+            code: WarningCode::MotorMismatch,
             message: format!(
                 "stage {n}'s thrust table ({table}: {our_impulse:.1} lbf·s over {our_end:.3} s) \
                  is not the {} its motor name ({name_cell}: \"{}\") names ({their_impulse:.1} \
@@ -203,7 +189,8 @@ fn named_motor(deck: &Deck, i: usize, stage: &Stage) -> Option<Finding> {
     let wp = stage.propellant_weight_lb;
     ((wp - stated).abs() > PROPELLANT_TOLERANCE * stated).then(|| {
         let cell = stage_cell(deck, i, "propellant_weight_lb");
-        Finding {
+        Warning {
+            code: WarningCode::MotorMismatch,
             message: format!(
                 "stage {n}'s propellant weight W_p ({cell}) is {wp:.3} lb but the motor file of \
                  the {} named in {name_cell} ({}) states {stated:.3} lb: the Isp is ∫T dt / W_p and the mass falls by W_p over the \
@@ -217,7 +204,7 @@ fn named_motor(deck: &Deck, i: usize, stage: &Stage) -> Option<Finding> {
 
 /// A motor the title names that no stage's motor name carries (a motor swapped in, the title
 /// left as it was).
-fn title_motors(deck: &Deck) -> Option<Finding> {
+fn title_motors(deck: &Checked) -> Option<Warning> {
     let stage_designations: Vec<String> = deck
         .stages
         .iter()
@@ -250,7 +237,8 @@ fn title_motors(deck: &Deck) -> Option<Finding> {
         .collect();
     let mut cells = vec![title.clone()];
     cells.extend((0..deck.stages.len()).map(|i| stage_cell(deck, i, "motor_name")));
-    Some(Finding {
+    Some(Warning {
+        code: WarningCode::TitleMotor,
         message: format!(
             "the title ({title}) names {} but no stage's motor is one ({}): update the title",
             stale.join(", "),
@@ -261,7 +249,7 @@ fn title_motors(deck: &Deck) -> Option<Finding> {
 }
 
 /// What a chute phase's deployment waits for, with the cells that say so.
-fn deployment(deck: &Deck, p: PhaseId, flight: &Flight) -> (String, Vec<String>) {
+fn deployment(deck: &Checked, p: PhaseId, flight: &Flight) -> (String, Vec<String>) {
     let c = &deck.chutes;
     let (chute, key, trigger, trigger_key) = match p.kind() {
         PhaseKind::Drogue => (&c.drogue, "drogue", c.drogue_trigger, "drogue_trigger"),
@@ -291,7 +279,7 @@ fn deployment(deck: &Deck, p: PhaseId, flight: &Flight) -> (String, Vec<String>)
 /// When the phase schedule would have started `p`: at the scheduled end of the last phase
 /// flown (its start plus its duration; the powered phase after the launcher from the launcher's
 /// start, model §7), plus the durations of the enabled phases between that never flew.
-fn scheduled_start(deck: &Deck, p: PhaseId, flight: &Flight) -> (String, Vec<String>) {
+fn scheduled_start(deck: &Checked, p: PhaseId, flight: &Flight) -> (String, Vec<String>) {
     let flown = flight
         .phases
         .iter()
@@ -345,7 +333,7 @@ fn scheduled_start(deck: &Deck, p: PhaseId, flight: &Flight) -> (String, Vec<Str
 }
 
 /// The durations of the enabled phases strictly between `from` and `to`, s.
-fn after_total(deck: &Deck, from: PhaseId, to: PhaseId) -> f64 {
+fn after_total(deck: &Checked, from: PhaseId, to: PhaseId) -> f64 {
     (from.0 + 1..to.0)
         .map(PhaseId)
         .filter(|&q| deck.phase(q).enabled)
@@ -353,32 +341,8 @@ fn after_total(deck: &Deck, from: PhaseId, to: PhaseId) -> f64 {
         .sum()
 }
 
-/// Set stage `n`'s (1-based) powered phase so the burn lasts `burn_time_s` from ignition, as
-/// the schedule needs when a new motor goes in (model §7: the schedule, not the table, ends the
-/// powered phase). Returns the phase and its old and new durations, or `None` when the deck has
-/// no such stage or the duration already fits.
-pub fn fit_powered_phase(
-    deck: &mut Deck,
-    n: usize,
-    burn_time_s: f64,
-) -> Option<(PhaseId, f64, f64)> {
-    let (powered, counted) = powered_phases(n.checked_sub(1)?);
-    let before: f64 = counted
-        .iter()
-        .filter(|&&p| p != powered && deck.phase(p).enabled)
-        .map(|&p| deck.phase(p).duration_s)
-        .sum();
-    let setting = deck.phases.get_mut(powered.index())?;
-    let new = (burn_time_s - before).max(0.0);
-    let old = setting.duration_s;
-    ((old - new).abs() > 1e-9).then(|| {
-        setting.duration_s = new;
-        (powered, old, new)
-    })
-}
-
 /// Enabled phases the impact came before: above all, chutes that never opened.
-fn cut_off_phases(deck: &Deck, flight: &Flight) -> Vec<Finding> {
+fn cut_off_phases(deck: &Checked, flight: &Flight) -> Vec<Warning> {
     let impact = &flight.impact;
     // Phases a deployment time skipped lie before the last phase flown; only those after it
     // were cut off by the impact.
@@ -410,7 +374,8 @@ fn cut_off_phases(deck: &Deck, flight: &Flight) -> Vec<Finding> {
             _ => "pre-ignition parachute",
         };
         cells.push(duration_cell(deck, p));
-        out.push(Finding {
+        out.push(Warning {
+            code: WarningCode::PhaseNeverFlown,
             message: format!(
                 "the {what} never opened: {at}, before {when}; deploy it earlier (or by trigger) \
                  or check the phase durations"
@@ -421,7 +386,8 @@ fn cut_off_phases(deck: &Deck, flight: &Flight) -> Vec<Finding> {
     let others: Vec<PhaseId> = missed.iter().copied().filter(|p| !p.is_chute()).collect();
     if !others.is_empty() {
         let names: Vec<String> = others.iter().map(|p| p.to_string()).collect();
-        out.push(Finding {
+        out.push(Warning {
+            code: WarningCode::PhaseNeverFlown,
             message: format!(
                 "{at}, before enabled phase(s) {} could fly; check the phase durations",
                 names.join(", ")
@@ -444,7 +410,7 @@ fn stage_rows(flight: &Flight) -> impl Iterator<Item = (usize, &super::flight::S
 }
 
 /// Mach beyond a stage's drag table: Cd is held at the table's end (model §6).
-fn drag_ranges(deck: &Deck, flight: &Flight) -> Vec<Finding> {
+fn drag_ranges(deck: &Checked, flight: &Flight) -> Vec<Warning> {
     let mut out = Vec::new();
     for (i, stage) in deck.stages.iter().enumerate() {
         let (Some(first), Some(last)) = (stage.drag.first(), stage.drag.last()) else {
@@ -471,7 +437,8 @@ fn drag_ranges(deck: &Deck, flight: &Flight) -> Vec<Finding> {
             });
         let table = stage_cell(deck, i, "drag");
         if peak.0 > last.mach + 1e-9 {
-            out.push(Finding {
+            out.push(Warning {
+                code: WarningCode::BeyondDragTable,
                 message: format!(
                     "stage {n} flew to Mach {:.3} (at {:.3} s) but its drag table ({table}) ends \
                      at Mach {:.3}: Cd {:.4} (its last row) was held for the {:.3} Mach beyond \
@@ -491,7 +458,8 @@ fn drag_ranges(deck: &Deck, flight: &Flight) -> Vec<Finding> {
             .map(|r| r.mach)
             .fold(f64::INFINITY, f64::min);
         if first.mach > 0.1 && slowest < first.mach - 1e-9 {
-            out.push(Finding {
+            out.push(Warning {
+                code: WarningCode::BeyondDragTable,
                 message: format!(
                     "stage {n} flew at Mach {slowest:.3} but its drag table ({table}) starts at \
                      Mach {:.3}: Cd {:.4} (its first row) was held for the {:.3} Mach below it; \
@@ -516,7 +484,7 @@ fn stage_of(flight: &Flight, e: &CriticalEvent) -> usize {
 }
 
 /// Altitude beyond the wind profile: the end values are held (model §9).
-fn wind_range(deck: &Deck, flight: &Flight) -> Option<Finding> {
+fn wind_range(deck: &Checked, flight: &Flight) -> Option<Warning> {
     let w = &deck.wind;
     if w.component == WindComponent::None {
         return None;
@@ -525,7 +493,8 @@ fn wind_range(deck: &Deck, flight: &Flight) -> Option<Finding> {
     let agl = flight.apogee.altitude_ft - deck.initial.impact_altitude_ft;
     (agl > top.altitude_agl_ft + 1e-6).then(|| {
         let cell = cell_of(deck, "wind.profile");
-        Finding {
+        Warning {
+            code: WarningCode::BeyondWindTable,
             message: format!(
                 "the flight reached {agl:.0} ft AGL (apogee) but the wind profile ({cell}) ends at \
                  {:.0} ft: its last row ({:.2} ft/s north, {:.2} ft/s east) was held for the \
@@ -551,7 +520,7 @@ fn chute_key(p: PhaseId) -> &'static str {
 
 /// A descent under a chute faster than the ascent ever was: the chute is too small, opens too
 /// late, or its Cd or diameter is mistyped.
-fn chute_descent(deck: &Deck, flight: &Flight) -> Option<Finding> {
+fn chute_descent(deck: &Checked, flight: &Flight) -> Option<Warning> {
     let apogee = flight.apogee.time_s;
     if !apogee.is_finite() {
         return None;
@@ -573,7 +542,8 @@ fn chute_descent(deck: &Deck, flight: &Flight) -> Option<Finding> {
             cell_of(deck, &format!("chutes.{key}.diameter_ft")),
             cell_of(deck, &format!("chutes.{key}.cd")),
         ];
-        Finding {
+        Warning {
+            code: WarningCode::FastChuteDescent,
             message: format!(
                 "under the {} chute the descent reached {:.1} ft/s at {:.3} s, faster than the \
                  ascent's maximum {ascent:.1} ft/s: check the chute's diameter and Cd ({}) and \
@@ -589,7 +559,7 @@ fn chute_descent(deck: &Deck, flight: &Flight) -> Option<Finding> {
 }
 
 /// Chutes opening above the dynamic-pressure limit (`options.chute_opening_limit_psf`).
-fn chute_openings(deck: &Deck, flight: &Flight) -> Vec<Finding> {
+fn chute_openings(deck: &Checked, flight: &Flight) -> Vec<Warning> {
     let limit = deck.options.chute_opening_limit_psf;
     let limit_cell = cell_of(deck, "options.chute_opening_limit_psf");
     flight
@@ -605,7 +575,8 @@ fn chute_openings(deck: &Deck, flight: &Flight) -> Vec<Finding> {
             };
             let (when, mut cells) = deployment(deck, phase, flight);
             cells.push(limit_cell.clone());
-            Some(Finding {
+            Some(Warning {
+                code: WarningCode::ChuteOpeningLoad,
                 message: format!(
                     "the {} chute opens at {:.1} lbf/ft² ({:.1} ft/s at {:.3} s, by {when}), above \
                      the opening limit of {limit:.1} lbf/ft² ({limit_cell}): open it where the \

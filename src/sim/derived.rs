@@ -3,7 +3,7 @@
 
 use super::flight::Derived;
 use super::model::Model;
-use crate::deck::Deck;
+use crate::deck::{Deck, Provenance, Warning, WarningCode};
 use crate::physics::inertia::simulation_launcher_length_ft;
 
 /// The white cells of a prepared run.
@@ -24,8 +24,8 @@ pub fn derive(model: &Model, simulation_launcher_length_ft: f64) -> Derived {
 /// The simulation launcher length flown (model §8), the one rule: a given value, the
 /// workbook's cached value in VBA-compatible mode, or the exact Φ(λL)/λ.
 pub fn launcher_length(deck: &Deck, vba: bool) -> f64 {
-    let cached = deck.cached.get("simulation_launcher_length_ft").copied();
-    match (deck.initial.simulation_launcher_length_ft, cached) {
+    let carried = deck.initial.workbook_launcher_length_ft;
+    match (deck.initial.simulation_launcher_length_ft, carried) {
         (Some(given), _) => given,
         (None, Some(c)) if vba && c.is_finite() && c >= 0.0 => c,
         _ => simulation_launcher_length_ft(
@@ -35,7 +35,7 @@ pub fn launcher_length(deck: &Deck, vba: bool) -> f64 {
     }
 }
 
-/// Every computed cell a workbook carries, with its `Deck::cached` key: the white cells of
+/// Every computed cell a workbook carries, with its `Provenance::cached` key: the white cells of
 /// [`Derived::entries`] and the chutes' S = πD²/4 (model §6, §12). The one list of them.
 pub fn computed_cells<'d>(
     deck: &Deck,
@@ -53,15 +53,19 @@ pub fn computed_cells<'d>(
 /// One warning per carried computed cell (the white cells, and the chutes' S = πD²/4, which
 /// SKYAERO would fly if a user typed over it) that differs from ours by more than 1e-6
 /// relative (cached cells hold full doubles), naming the cell, theirs and ours.
-pub fn cached_differences(deck: &Deck, d: &Derived) -> Vec<String> {
+pub fn cached_differences(deck: &Deck, provenance: &Provenance, d: &Derived) -> Vec<Warning> {
     computed_cells(deck, d)
         .filter_map(|(key, value)| {
-            let theirs = *deck.cached.get(key)?;
+            let theirs = *provenance.cached.get(key)?;
             let scale = value.abs().max(theirs.abs()).max(1e-12);
             ((theirs - value).abs() / scale > 1e-6).then(|| {
-                format!(
-                    "{}: the workbook carries {theirs} but skyaero computes {value} ({key})",
-                    deck.origin_of(&format!("cached.{key}"))
+                Warning::at(
+                    WarningCode::CarriedCellDiffers,
+                    vec![provenance.cell_of(&format!("cached.{key}"))],
+                    format!(
+                        "{}: the workbook carries {theirs} but skyaero computes {value} ({key})",
+                        provenance.cached_origin(key)
+                    ),
                 )
             })
         })
@@ -95,21 +99,24 @@ mod tests {
 
     #[test]
     fn carried_cells_that_differ_are_reported() {
-        let mut deck = manual_single_stage();
+        let deck = manual_single_stage();
+        let mut p = Provenance::default();
         // The manual's printed radius and fitted launcher length (model §3, §8).
-        deck.cached
+        p.cached
             .insert("launch_site_earth_radius_ft".into(), 20_902_678.394);
-        deck.cached
+        p.cached
             .insert("simulation_launcher_length_ft".into(), 23.5362);
-        deck.cached
-            .insert("tropopause_altitude_ft".into(), 39_190.868);
+        p.cached.insert("tropopause_altitude_ft".into(), 39_190.868);
         // A Sref typed over the formula: SKYAERO would fly it, skyaero flies πD²/4: say so.
-        deck.cached.insert("main_chute_sref_ft2".into(), 70.0);
-        deck.origins.insert(
+        p.cached.insert("main_chute_sref_ft2".into(), 70.0);
+        p.origins.insert(
             "cached.launch_site_earth_radius_ft".into(),
             "Input!C20 (Launch Site Earth radius)".into(),
         );
-        let w = cached_differences(&deck, &derived_constants(&deck));
+        let w: Vec<String> = cached_differences(&deck, &p, &derived_constants(&deck))
+            .into_iter()
+            .map(|w| w.message)
+            .collect();
         assert_eq!(w.len(), 3, "{w:?}");
         assert!(
             w.iter()
@@ -125,8 +132,7 @@ mod tests {
     #[test]
     fn vba_mode_flies_the_carried_launcher_length() {
         let mut deck = manual_single_stage();
-        deck.cached
-            .insert("simulation_launcher_length_ft".into(), 23.5362);
+        deck.initial.workbook_launcher_length_ft = Some(23.5362);
         assert!((derived_constants(&deck).simulation_launcher_length_ft - 23.5362).abs() > 0.05);
         deck.options.event_mode = EventMode::VbaCompatible;
         assert_eq!(

@@ -5,12 +5,14 @@
 use super::assemble::assemble;
 use super::event::Event;
 use super::events::{Recorder, StopReason};
-use super::fast::{FlyMode, FULL};
+use super::fast::FlyMode;
 use super::flight::Flight;
 use super::model::{Burn, Config, Model, OpenChute, Rail, State, H, VX, VZ, X};
 use super::prepare::Prepared;
 use super::stepper::{find_crossing, rk4_step, rk4_step_from};
-use crate::deck::{Deck, DeckError, DeployTrigger, PhaseId, PhaseKind, StepKind};
+use crate::deck::{
+    Deck, DeckError, DeployTrigger, PhaseId, PhaseKind, StepKind, Warning, WarningCode,
+};
 use crate::physics::coriolis_online::{CoriolisPerturbation, NominalSample};
 
 /// Why a run could not produce a flight.
@@ -61,19 +63,10 @@ pub enum RunError {
     },
 }
 
-/// Fly a deck: a pure, deterministic function of its input (prepare, then fly).
-pub fn run(deck: &Deck) -> Result<Flight, RunError> {
-    deck.prepare()?.fly()
-}
-
 impl Prepared {
-    /// Fly the prepared run: a pure, deterministic function of its deck. Takes `&self`, so one
-    /// prepared run can fly on many threads.
-    pub fn fly(&self) -> Result<Flight, RunError> {
-        self.fly_in(self.model(), &FULL)
-    }
-
-    /// Fly with `model` (this run's, or a variant of it) the way `mode` says.
+    /// Fly this deck's one wind component with `model` (this run's, or a variant of it) the way
+    /// `mode` says: a pure, deterministic function of the deck. `Prepared::fly` flies every
+    /// component the deck's selector asks for through here (`sim::run`).
     pub(super) fn fly_in(&self, model: &Model, mode: &FlyMode) -> Result<Flight, RunError> {
         if !self.is_validated() {
             self.deck().validate()?;
@@ -113,7 +106,7 @@ impl Prepared {
         if mode.warnings {
             flight
                 .warnings
-                .extend(super::checks::flight_warnings(deck, &flight));
+                .extend(super::checks::after_flight(&self.checked(), &flight));
         }
         Ok(flight)
     }
@@ -381,10 +374,13 @@ impl Sim<'_> {
         let along = (vx * rail.cos + vz * rail.sin).max(0.0);
         let lost = ((vx - along * rail.cos).powi(2) + (vz - along * rail.sin).powi(2)).sqrt();
         if lost > 1.0 {
-            self.rec.warnings.push(format!(
-                "at {:.3} s the velocity ({vx:.2}, {vz:.2}) ft/s (Vx, Vz) was constrained to the \
-                 launcher direction (QE {:.2}°), discarding {lost:.2} ft/s across it",
-                self.t, self.deck.initial.quadrant_elevation_deg
+            self.rec.warnings.push(Warning::new(
+                WarningCode::VelocityConstrained,
+                format!(
+                    "at {:.3} s the velocity ({vx:.2}, {vz:.2}) ft/s (Vx, Vz) was constrained to \
+                     the launcher direction (QE {:.2}°), discarding {lost:.2} ft/s across it",
+                    self.t, self.deck.initial.quadrant_elevation_deg
+                ),
             ));
         }
         self.y[VX] = along * rail.cos;

@@ -10,7 +10,7 @@
 use super::event::Event;
 use super::flight::{CriticalEvent, SolutionRow};
 use super::model::{Config, Eval, Model, State, H, VX, VZ, X};
-use crate::deck::{PhaseId, PHASE_COUNT};
+use crate::deck::{PhaseId, Warning, PHASE_COUNT};
 
 /// Why a segment of integration stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -56,7 +56,7 @@ pub struct Record {
     /// The impact, if reached.
     pub impact: Option<CriticalEvent>,
     /// What the user should know about the flight itself.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<Warning>,
     /// Start and end TALO of every flown phase.
     pub phase_times: [Option<(f64, f64)>; PHASE_COUNT],
 }
@@ -65,7 +65,7 @@ pub struct Record {
 pub struct Recorder {
     pub(crate) rows: Vec<SolutionRow>,
     events: Vec<CriticalEvent>,
-    pub(crate) warnings: Vec<String>,
+    pub(crate) warnings: Vec<Warning>,
     pub(crate) lifted: bool,
     pub(crate) phase_times: [Option<(f64, f64)>; PHASE_COUNT],
     apogee: Option<CriticalEvent>,

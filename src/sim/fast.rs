@@ -25,14 +25,10 @@
 //!
 //! The apogee moves by up to 2e-7 relative, the impact by a few hundredths of a foot (tested on
 //! every sample, windy and VBA-compatible variants, and perturbed runs of the manual rocket,
-//! against `run`: 1e-6 relative on apogee, 1 ft on impact). `run` itself never takes this path.
+//! against `run`: 1e-6 relative on apogee, 1 ft on impact). It is `Fidelity::Fast` of
+//! `Prepared::fly`; `run` itself never takes this path.
 
-use super::engine::RunError;
-use super::flight::Flight;
 use super::model::{Config, Eval, Model, State, H, VZ};
-use super::prepare::Prepared;
-use super::wind_runs::{fly_winds_with, WindFlights};
-use crate::deck::Deck;
 
 /// How the engine flies: everything (`run`) or the fast path.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -54,7 +50,7 @@ pub(crate) const FULL: FlyMode = FlyMode {
 
 /// Step control under a parachute (fast path).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FastSteps {
+pub(crate) struct FastSteps {
     /// Largest h·λ, λ = 2D/(m·V), while a chute inflates (RK4 is stable to 2.78 and accurate
     /// to ~1 % of a decaying transient per step at 1): λ grows with the canopy within a segment.
     pub stiffness: f64,
@@ -126,35 +122,11 @@ impl FastSteps {
 }
 
 /// The fast path's mode.
-const FAST: FlyMode = FlyMode {
+pub(crate) const FAST: FlyMode = FlyMode {
     record_rows: false,
     steps: Some(FastSteps::DISPERSION),
     warnings: false,
 };
-
-impl Prepared {
-    /// Fly for apogee and impact only, fast (see the module documentation): a `Flight` with
-    /// no Solution rows and no warnings whose apogee and impact agree with
-    /// [`Prepared::fly`]'s to 1e-6 relative and 1 ft.
-    pub fn fly_fast(&self) -> Result<Flight, RunError> {
-        let mut model = self.model().clone();
-        model.atmosphere.tabulate_troposphere();
-        self.fly_in(&model, &FAST)
-    }
-
-    /// [`Prepared::fly_fast`] of a run flown once: its own model takes the table, uncloned.
-    fn fly_fast_once(mut self) -> Result<Flight, RunError> {
-        self.model_mut().atmosphere.tabulate_troposphere();
-        self.fly_in(self.model(), &FAST)
-    }
-}
-
-/// [`super::wind_runs::fly_winds`] on the fast path: the runs the deck's wind selector asks for,
-/// each flown by [`Prepared::fly_fast`], combined exactly as `fly_winds` combines them. Each
-/// run is within the fast path's bounds of `run`'s (tested: the combined impact within 1 ft).
-pub fn fly_winds_fast(deck: &Deck) -> Result<WindFlights, RunError> {
-    fly_winds_with(deck, |d| Prepared::new(d)?.fly_fast_once())
-}
 
 /// Time constants after deployment when a canopy is 99 % open (1 − e^−4.61 = 0.99).
 const OPEN_TIME_CONSTANTS: f64 = 4.61;

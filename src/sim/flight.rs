@@ -3,7 +3,7 @@
 //! corrections and warnings (model §12, architecture.md "Flight").
 
 use super::event::Event;
-use crate::deck::EventMode;
+use crate::deck::{EventMode, Warning};
 use crate::physics::coriolis::CoriolisCorrections;
 use crate::physics::coriolis_online::OnlineCoriolis;
 use crate::physics::wind::ResolvedWind;
@@ -326,7 +326,7 @@ pub struct Flight {
     /// drag acting on the perturbation (`physics::coriolis_online`).
     pub coriolis_online: OnlineCoriolis,
     /// Everything the user should know about the run.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<Warning>,
 }
 
 impl Flight {

@@ -13,26 +13,22 @@ pub mod flight;
 pub mod model;
 mod plan;
 mod prepare;
+mod run;
 pub mod stepper;
-mod wind_runs;
 
 pub use crate::physics::coriolis::CoriolisCorrections;
 pub use crate::physics::coriolis_online::OnlineCoriolis;
 pub use crate::physics::launcher_angles::{LauncherAngles, LauncherAnglesInput};
 pub use crate::physics::wind::ResolvedWind;
 pub use angles::{launcher_settings, AnglesError, AnglesIteration, AnglesRequest, AnglesSolution};
-pub use engine::{run, RunError};
+pub use engine::RunError;
 pub use event::Event;
-pub use fast::{fly_winds_fast, FastSteps};
 pub use flight::{
     CriticalEvent, Derived, EventPoint, Flight, PhaseSummary, Quantity, SolutionRow, StageDerived,
     SOLUTION_COLUMNS,
 };
 pub use prepare::Prepared;
-pub use wind_runs::{
-    flights_per_impact, fly_winds, range_at, with_component, CoriolisApplied, GroundPoint,
-    ImpactPoint, WindFlights,
-};
+pub use run::{flights_per_impact, CoriolisApplied, Fidelity, GroundPoint, ImpactPoint, Run};
 
 #[cfg(test)]
 mod tests;

@@ -10,18 +10,26 @@ use super::derived::{cached_differences, computed_cells, derive, launcher_length
 use super::flight::{Derived, PhaseSummary, StageDerived};
 use super::model::Model;
 use super::plan::{enabled_phases, stack_weight_lb, table_times, weight_summary};
-use crate::deck::{AtmosphereModel, Deck, DeckError, EventMode, PhaseId, PHASE_COUNT};
+use super::checks::{before_flight, Checked};
+use crate::deck::{
+    AtmosphereModel, Deck, DeckError, EventMode, PhaseId, Provenance, Warning, WindComponent,
+    PHASE_COUNT,
+};
 use crate::physics::aero::power_off_cd;
 use crate::physics::launcher_angles::{launcher_angles, LauncherAngles, LauncherAnglesInput};
 use crate::physics::propulsion::vacuum_thrust_lbf;
 use crate::physics::wind::{resolved_table, ResolvedWind};
-use std::sync::OnceLock;
+use std::sync::{Arc, OnceLock};
 
-/// A deck ready to fly (see the module documentation). Build it with [`Deck::prepare`], fly it
-/// with [`Prepared::fly`](Prepared::fly).
+/// A deck ready to fly (see the module documentation). Build it with [`Deck::prepare`] (or
+/// `ReadResult::prepare`, which keeps the workbook's cells for the messages), fly it with
+/// [`Prepared::fly`](Prepared::fly).
 #[derive(Debug, Clone)]
 pub struct Prepared {
     deck: Deck,
+    /// Where the deck's values came from: only messages use it, and the wind runs of one deck
+    /// share it.
+    provenance: Arc<Provenance>,
     validated: bool,
     model: Model,
     derived: Derived,
@@ -34,7 +42,7 @@ pub struct Prepared {
     /// Worked out on first use: only a report shows them, and a dispersion run, which reports
     /// apogee and impact alone, should not pay for their texts (or the motor catalogue lookup
     /// of the before-flight checks) thousands of times a second.
-    warnings: OnceLock<Vec<String>>,
+    warnings: OnceLock<Vec<Warning>>,
 }
 
 impl Deck {
@@ -47,18 +55,32 @@ impl Deck {
 impl Prepared {
     /// Validate `deck` and prepare it.
     pub fn new(deck: Deck) -> Result<Prepared, DeckError> {
-        deck.validate()?;
-        Ok(Prepared::build(deck, true))
+        Prepared::with_provenance(deck, Provenance::default())
+    }
+
+    /// Validate `deck` and prepare it, naming the cells of `provenance` in its errors and
+    /// warnings.
+    pub fn with_provenance(deck: Deck, provenance: Provenance) -> Result<Prepared, DeckError> {
+        deck.validate().map_err(|e| e.locate(&provenance))?;
+        Ok(Prepared::build(deck, Arc::new(provenance), true))
     }
 
     /// The prepared values of a deck that may not validate yet, for showing it (`inspect`, the
     /// Input sheet `convert --into` writes for a deck still being filled in). Flying it
     /// validates first.
-    pub fn unvalidated(deck: Deck) -> Prepared {
-        Prepared::build(deck, false)
+    pub fn unvalidated(deck: Deck, provenance: Provenance) -> Prepared {
+        Prepared::build(deck, Arc::new(provenance), false)
     }
 
-    fn build(deck: Deck, validated: bool) -> Prepared {
+    /// The same deck flying wind component `component`: the deck is not validated again (the
+    /// selector cannot make it invalid) and the provenance is shared.
+    pub(crate) fn for_component(&self, component: WindComponent) -> Prepared {
+        let mut deck = self.deck.clone();
+        deck.wind.component = component;
+        Prepared::build(deck, Arc::clone(&self.provenance), self.validated)
+    }
+
+    fn build(deck: Deck, provenance: Arc<Provenance>, validated: bool) -> Prepared {
         let vba = deck.options.event_mode == EventMode::VbaCompatible;
         // VBA-compatible mode flies SKYAERO's own two-layer air (model §4).
         let atmosphere = if vba {
@@ -80,6 +102,7 @@ impl Prepared {
             })
             .collect();
         Prepared {
+            provenance,
             validated,
             derived,
             stages,
@@ -104,6 +127,19 @@ impl Prepared {
         &self.deck
     }
 
+    /// Where the deck's values came from.
+    pub fn provenance(&self) -> &Provenance {
+        &self.provenance
+    }
+
+    /// The deck with its provenance, as the checks read it.
+    pub(crate) fn checked(&self) -> Checked<'_> {
+        Checked {
+            deck: &self.deck,
+            cells: &self.provenance,
+        }
+    }
+
     /// True in VBA-compatible event mode (model §7).
     pub fn is_vba_compatible(&self) -> bool {
         self.deck.options.event_mode == EventMode::VbaCompatible
@@ -125,7 +161,7 @@ impl Prepared {
     }
 
     /// Every computed cell a workbook carries (the white cells and the chutes' Sref), keyed as
-    /// `Deck::cached` and the layout's `cached.*` rows are.
+    /// `Provenance::cached` and the layout's `cached.*` rows are.
     pub fn computed_cells(&self) -> impl Iterator<Item = (&'static str, f64)> + '_ {
         computed_cells(&self.deck, &self.derived)
     }
@@ -171,13 +207,16 @@ impl Prepared {
         &self.wind_table
     }
 
-    /// Carried computed cells that differ from ours (model §12) and the before-flight checks'
-    /// findings, one message each.
-    pub fn warnings(&self) -> &[String] {
+    /// What the reader noticed, the carried computed cells that differ from ours (model §12)
+    /// and the before-flight checks' findings.
+    pub fn warnings(&self) -> &[Warning] {
         self.warnings.get_or_init(|| {
-            cached_differences(&self.deck, &self.derived)
-                .into_iter()
-                .chain(super::checks::deck_warnings(&self.deck))
+            let p = &self.provenance;
+            p.warnings
+                .iter()
+                .cloned()
+                .chain(cached_differences(&self.deck, p, &self.derived))
+                .chain(before_flight(&self.checked()))
                 .collect()
         })
     }
@@ -231,9 +270,9 @@ mod tests {
         let mut deck = manual_single_stage();
         deck.initial.yaw_wavelength_ft = -1.0;
         assert!(deck.prepare().is_err());
-        let shown = Prepared::unvalidated(deck);
+        let shown = Prepared::unvalidated(deck, Provenance::default());
         assert!(!shown.is_validated());
-        assert!(shown.fly().is_err());
+        assert!(shown.fly(crate::sim::Fidelity::Full).is_err());
     }
 
     #[test]

@@ -10,7 +10,9 @@ use std::path::{Path, PathBuf};
 use super::case::{read_case, Case, CaseKind, LogPoint};
 use super::ValidationError;
 use crate::workbook::read::read_deck_file;
-use crate::{Deck, WriteError};
+use crate::deck::Deck;
+use crate::sim::{Fidelity, Prepared, RunError};
+use crate::workbook::WriteError;
 
 /// Metres in one foot (exact): the flights are reported in metres, the engine flies feet.
 pub const METRES_PER_FOOT: f64 = 0.3048;
@@ -51,7 +53,7 @@ pub struct CaseResult {
     /// of the log (or impact without a log).
     pub history: Vec<LogPoint>,
     /// The run's warnings.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<crate::deck::Warning>,
 }
 
 /// Runs every validation workbook of `dir` ([`case_files`]), in file-name order. A workbook
@@ -85,20 +87,23 @@ pub fn case_files(dir: &Path) -> Result<Vec<PathBuf>, ValidationError> {
 }
 
 fn run_case(file: &Path) -> Result<CaseResult, ValidationError> {
-    let fly = |deck: &Deck, variant: &'static str| {
-        crate::run(deck).map_err(|source| ValidationError::Run {
-            path: file.to_path_buf(),
-            variant,
-            source,
-        })
-    };
     let case = read_case(file)?;
-    let deck = read_deck_file(file)
-        .map_err(|source| ValidationError::Read {
-            path: file.to_path_buf(),
-            source,
-        })?
-        .deck;
+    let read = read_deck_file(file).map_err(|source| ValidationError::Read {
+        path: file.to_path_buf(),
+        source,
+    })?;
+    let fly = |deck: &Deck, variant: &'static str| {
+        Prepared::with_provenance(deck.clone(), read.provenance.clone())
+            .map_err(RunError::from)
+            .and_then(|p| p.fly(Fidelity::Full))
+            .map(|run| run.primary().clone())
+            .map_err(|source| ValidationError::Run {
+                path: file.to_path_buf(),
+                variant,
+                source,
+            })
+    };
+    let deck = read.deck.clone();
     let flight = fly(&deck, "")?;
     let pad_ft = deck.initial.altitude_ft;
     let agl_m = |ft: f64| (ft - pad_ft) * METRES_PER_FOOT;

@@ -16,45 +16,28 @@ pub mod streamed_sheet;
 pub mod template;
 pub mod write;
 
-use crate::sim::{AnglesSolution, Flight, WindFlights};
-use crate::Deck;
+use crate::deck::{Deck, Provenance};
+use crate::sim::{AnglesSolution, Prepared, Run};
 pub use atomic::WriteError;
 use rust_xlsxwriter::Workbook;
 use std::path::Path;
 
 /// The output workbook of a run: Input (the deck in the template layout, so it runs again to
-/// the same flight), launcher angles, Solution, Critical Events, Phases, Chart Data and Charts;
-/// written atomically and never over one of `inputs`.
-pub fn write_output(
-    output: &Path,
-    inputs: &[&Path],
-    deck: &Deck,
-    flight: &Flight,
-) -> Result<(), WriteError> {
-    let mut wb = Workbook::new();
-    wb.set_properties(&mark::result_properties(mark::ResultKind::Run));
-    let assembled = template::add_input_sheets(&mut wb, deck)
-        .and_then(|()| write::add_flight_sheets(&mut wb, deck, flight));
-    assembled.map_err(|source| sheet_error(output, source))?;
+/// the same flight), launcher angles, Solution (and the cross-plane run's beside it when both
+/// wind components were flown), Critical Events with the predicted impact point, Phases, Chart
+/// Data and Charts; written atomically and never over one of `inputs`.
+pub fn write_output(output: &Path, inputs: &[&Path], run: &Run) -> Result<(), WriteError> {
+    let mut wb = output_workbook(run).map_err(|source| sheet_error(output, source))?;
     atomic::save_workbook(&mut wb, output, inputs)
 }
 
-/// The output workbook of the wind runs (issue 8): as [`write_output`] for the primary run,
-/// with the cross-plane run's Solution beside it when both components were flown, the
-/// predicted impact point on Critical Events, and the ground track and both wind components
-/// on the charts.
-pub fn write_wind_output(
-    output: &Path,
-    inputs: &[&Path],
-    deck: &Deck,
-    winds: &WindFlights,
-) -> Result<(), WriteError> {
+/// The output workbook of a run in memory (what [`write_output`] saves), to add sheets to.
+pub fn output_workbook(run: &Run) -> Result<Workbook, rust_xlsxwriter::XlsxError> {
     let mut wb = Workbook::new();
     wb.set_properties(&mark::result_properties(mark::ResultKind::Run));
-    let assembled = template::add_input_sheets(&mut wb, deck)
-        .and_then(|()| write::add_wind_flight_sheets(&mut wb, deck, winds));
-    assembled.map_err(|source| sheet_error(output, source))?;
-    atomic::save_workbook(&mut wb, output, inputs)
+    template::add_input_sheets(&mut wb, run.prepared())?;
+    write::add_run_sheets(&mut wb, run)?;
+    Ok(wb)
 }
 
 /// The `skyaero angles` workbook: the deck's Input sheet and the launcher angles sheet as the
@@ -62,12 +45,11 @@ pub fn write_wind_output(
 pub fn write_angles_output(
     output: &Path,
     inputs: &[&Path],
-    deck: &Deck,
     solution: &AnglesSolution,
 ) -> Result<(), WriteError> {
     let mut wb = Workbook::new();
     wb.set_properties(&mark::result_properties(mark::ResultKind::Angles));
-    template::add_angles_sheets(&mut wb, deck, solution)
+    template::add_angles_sheets(&mut wb, solution)
         .map_err(|source| sheet_error(output, source))?;
     atomic::save_workbook(&mut wb, output, inputs)
 }
@@ -79,7 +61,8 @@ pub fn write_input_workbook(
     deck: &Deck,
 ) -> Result<(), WriteError> {
     let mut wb = Workbook::new();
-    template::add_input_sheets(&mut wb, deck).map_err(|source| sheet_error(output, source))?;
+    let shown = Prepared::unvalidated(deck.clone(), Provenance::default());
+    template::add_input_sheets(&mut wb, &shown).map_err(|source| sheet_error(output, source))?;
     atomic::save_workbook(&mut wb, output, inputs)
 }
 

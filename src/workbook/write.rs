@@ -16,9 +16,9 @@ use super::charts::{
     MARKER_FIRST_COL, MARKER_HEADER_ROW,
 };
 use super::print;
-use crate::deck::{Deck, EventMode};
+use crate::deck::{Deck, EventMode, Provenance, Warning};
 use crate::sim::{
-    CriticalEvent, Event, EventPoint, Flight, PhaseSummary, Quantity, SolutionRow, WindFlights,
+    CriticalEvent, Event, EventPoint, Flight, PhaseSummary, Quantity, Run, SolutionRow,
     SOLUTION_COLUMNS,
 };
 use rust_xlsxwriter::{
@@ -100,33 +100,15 @@ const EVENT_VALUES: [(Quantity, EventValue); 7] = [
     (Quantity::DynamicPressure, |e| e.dynamic_pressure_psf),
 ];
 
-/// Add the output sheets for `flight` after whatever sheets `wb` already has (normally the
-/// Input sheet): Solution, Critical Events, Phases, Chart Data and Charts, in that order.
-pub fn add_flight_sheets(wb: &mut Workbook, deck: &Deck, flight: &Flight) -> Result<(), XlsxError> {
-    add_sheets(wb, deck, flight, None)
-}
-
-/// The output sheets of the wind runs (issue 8): those of [`add_flight_sheets`] for the
-/// primary run, with the cross-plane run's Solution after its own when both components were
-/// flown, the predicted impact point on Critical Events, the ground track (and the cross-plane
-/// run's wind) on Chart Data, and their charts.
-pub fn add_wind_flight_sheets(
-    wb: &mut Workbook,
-    deck: &Deck,
-    winds: &WindFlights,
-) -> Result<(), XlsxError> {
-    add_sheets(wb, deck, &winds.primary, Some(winds))
-}
-
-fn add_sheets(
-    wb: &mut Workbook,
-    deck: &Deck,
-    flight: &Flight,
-    winds: Option<&WindFlights>,
-) -> Result<(), XlsxError> {
+/// Add the output sheets of a run after whatever sheets `wb` already has (normally the Input
+/// sheet): Solution (and the cross-plane run's Solution after it when both components were
+/// flown), Critical Events with the predicted impact point, Phases, Chart Data with the ground
+/// track (and the cross-plane run's wind), and Charts, in that order.
+pub fn add_run_sheets(wb: &mut Workbook, run: &Run) -> Result<(), XlsxError> {
+    let flight = run.primary();
     let styles = Styles::new();
     write_solution(wb.add_worksheet(), SOLUTION_SHEET, flight, &styles)?;
-    if let Some(cross) = winds.and_then(|w| w.cross.as_ref()) {
+    if let Some(cross) = run.cross() {
         write_solution(
             wb.add_worksheet(),
             wind::CROSS_SOLUTION_SHEET,
@@ -134,15 +116,12 @@ fn add_sheets(
             &styles,
         )?;
     }
-    write_events_sheet(wb.add_worksheet(), deck, flight, winds, &styles)?;
+    write_events_sheet(wb.add_worksheet(), run, &styles)?;
     write_phases(wb.add_worksheet(), &flight.phases, &styles)?;
     let kept = chart_rows(&flight.rows, &flight.events, CHART_DATA_MAX_ROWS);
     let ws = wb.add_worksheet();
     write_chart_data(ws, flight, &kept, &styles)?;
-    let extra = match winds {
-        Some(w) => wind::write_chart_columns(ws, deck, w, &kept, &styles)?,
-        None => Vec::new(),
-    };
+    let extra = wind::write_chart_columns(ws, run, &kept, &styles)?;
     charts::add_charts_sheet(wb, &chart_data(flight, &kept), extra)
 }
 
@@ -366,13 +345,9 @@ const EVENTS_VALUE_COL: ColNum = 3;
 
 /// The Critical Events sheet: a title, then sections one below the other (no frozen panes:
 /// the sections have headers of their own).
-fn write_events_sheet(
-    ws: &mut Worksheet,
-    deck: &Deck,
-    flight: &Flight,
-    winds: Option<&WindFlights>,
-    styles: &Styles,
-) -> Result<(), XlsxError> {
+fn write_events_sheet(ws: &mut Worksheet, run: &Run, styles: &Styles) -> Result<(), XlsxError> {
+    let deck = run.deck();
+    let flight = run.primary();
     ws.set_name(EVENTS_SHEET)?;
     for (c, w) in EVENTS_SHEET_WIDTHS.iter().enumerate() {
         ws.set_column_width(c as ColNum, *w)?;
@@ -391,13 +366,11 @@ fn write_events_sheet(
     )?;
     let mut row = write_events_table(ws, 3, &flight.events, styles)?;
     row = write_apogee_impact(ws, row + 1, &flight.apogee, &flight.impact, styles)?;
-    if let Some(w) = winds {
-        row = wind::write_impact_point(ws, row + 1, w, styles)?;
-    }
+    row = wind::write_impact_point(ws, row + 1, run, styles)?;
     row = write_coriolis(ws, row + 1, flight, styles)?;
-    row = write_derived(ws, row + 1, deck, flight, styles)?;
+    row = write_derived(ws, row + 1, run.prepared().provenance(), flight, styles)?;
     row = write_stages(ws, row + 1, deck, flight, styles)?;
-    write_warnings(ws, row + 1, &flight.warnings, styles)?;
+    write_warnings(ws, row + 1, run.warnings(), styles)?;
     print::whole_sheet(ws, true, None)?;
     Ok(())
 }
@@ -577,7 +550,7 @@ fn write_coriolis(
 fn write_derived(
     ws: &mut Worksheet,
     row: RowNum,
-    deck: &Deck,
+    carried: &Provenance,
     flight: &Flight,
     styles: &Styles,
 ) -> Result<RowNum, XlsxError> {
@@ -607,7 +580,7 @@ fn write_derived(
     )?;
     ws.set_row_height(row + 1, 30)?;
     for (k, (_, _, format, key)) in values.iter().enumerate() {
-        if let Some(&theirs) = deck.cached.get(*key) {
+        if let Some(&theirs) = carried.cached.get(*key) {
             put_fmt(
                 ws,
                 row + 2 + k as RowNum,
@@ -676,7 +649,7 @@ fn write_stages(
 fn write_warnings(
     ws: &mut Worksheet,
     row: RowNum,
-    warnings: &[String],
+    warnings: &[Warning],
     styles: &Styles,
 ) -> Result<RowNum, XlsxError> {
     write_section(ws, row, "Warnings", styles)?;
@@ -685,7 +658,7 @@ fn write_warnings(
         return Ok(row + 2);
     }
     for (k, w) in warnings.iter().enumerate() {
-        write_wrapped(ws, row + 1 + k as RowNum, w, &styles.wrapped)?;
+        write_wrapped(ws, row + 1 + k as RowNum, &w.message, &styles.wrapped)?;
     }
     Ok(row + 1 + warnings.len() as RowNum)
 }

@@ -7,7 +7,7 @@ use super::grid::Grid;
 use super::search::{Hit, Sheet, TableHit};
 use super::value::{display, expected, parse_value, set_path, table_value};
 use super::FoundInput;
-use crate::deck::{Deck, PhaseId, PHASE_COUNT};
+use crate::deck::{Deck, PhaseId, Provenance, Warning, WarningCode, PHASE_COUNT};
 use crate::layout::{CellRef, Class, Column, Layout, Row, Table};
 use serde_json::{Map, Value as Json};
 use std::collections::{BTreeMap, HashMap};
@@ -38,7 +38,7 @@ impl Collected {
     }
 }
 
-type Output = (Deck, Vec<FoundInput>, Vec<String>);
+type Output = (Deck, Provenance, Vec<FoundInput>);
 
 impl<'a> SheetReader<'a> {
     pub(super) fn new(layout: &'a Layout, grid: &'a Grid) -> SheetReader<'a> {
@@ -81,9 +81,18 @@ impl<'a> SheetReader<'a> {
                 fix: Some("this is a skyaero bug; please report it with the workbook".into()),
             }]
         })?;
-        deck.origins = c.origins;
-        deck.cached = cached;
-        Ok((deck, c.found, c.warnings))
+        deck.initial.workbook_launcher_length_ft =
+            cached.get("simulation_launcher_length_ft").copied();
+        let provenance = Provenance {
+            origins: c.origins,
+            cached,
+            warnings: c
+                .warnings
+                .into_iter()
+                .map(|w| Warning::new(WarningCode::Workbook, w))
+                .collect(),
+        };
+        Ok((deck, provenance, c.found))
     }
 
     /// A deployment trigger at a descent altitude needs its altitude; other triggers ignore one

@@ -16,12 +16,14 @@
 //!   TRUE/FALSE text in any case, or 1/0 as .xls files and LibreOffice's .xlsx store TRUE() and
 //!   FALSE(); FALSE (or a blank, or 0 as in VBA) means "not given" for deployment times.
 //!
-//! Every value found records its cell in `deck.origins`, every computed (white) cell the
-//! workbook carries goes to `deck.cached` for the engine to cross-check, every missing or
+//! Every value found records its cell in the deck's [`Provenance`], every computed (white) cell
+//! the workbook carries goes there too for the prepared run to cross-check, and every missing or
 //! mistyped input is reported (all of them, with sheet, cell, label, what was found and what was
-//! expected), and then the deck is validated. No file makes the reader panic.
+//! expected). [`ReadResult::prepare`] then validates the deck once, naming the cells. No file
+//! makes the reader panic.
 
 mod assemble;
+mod deck_file;
 mod error;
 mod grid;
 mod search;
@@ -30,11 +32,13 @@ mod stages;
 mod tests;
 mod value;
 
+pub use deck_file::to_json as deck_file_json;
 pub use error::{InputProblem, ReadError};
 
 use super::open::guarded;
-use crate::deck::Deck;
+use crate::deck::{Deck, Provenance};
 use crate::layout::layout;
+use crate::sim::Prepared;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -54,12 +58,27 @@ pub struct FoundInput {
 /// A deck and how it was found.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReadResult {
-    /// The validated deck, with origins and cached white cells.
+    /// The file as the messages name it.
+    pub path: String,
+    /// The deck, not yet validated: change it (QE, the wind selector) before preparing.
     pub deck: Deck,
+    /// Which cell each input came from, the white cells the workbook carried, and what the
+    /// reader noticed (repeated labels, ignored stage blocks, unreadable white cells).
+    pub provenance: Provenance,
     /// Every input found (empty for JSON and TOML decks).
     pub found: Vec<FoundInput>,
-    /// What the user should know: repeated labels, ignored stage blocks, unreadable white cells.
-    pub warnings: Vec<String>,
+}
+
+impl ReadResult {
+    /// Validate the deck (once) and prepare it; errors name the workbook's cells.
+    pub fn prepare(&self) -> Result<Prepared, ReadError> {
+        Prepared::with_provenance(self.deck.clone(), self.provenance.clone()).map_err(|source| {
+            ReadError::Invalid {
+                path: self.path.clone(),
+                source,
+            }
+        })
+    }
 }
 
 /// Read a deck from a workbook (.xlsx, .xlsm, .xls, .ods) or a deck file (.json, .toml).
@@ -84,28 +103,16 @@ fn read_deck_text(path: &Path, shown: &str, ext: &str) -> Result<ReadResult, Rea
         source,
     };
     let text = std::fs::read_to_string(path).map_err(|e| unreadable(Arc::new(e)))?;
-    let deck = if ext == "json" {
-        Deck::from_json(&text).map_err(|e| unreadable(Arc::new(e)))?
+    let (deck, provenance) = if ext == "json" {
+        deck_file::from_json(&text).map_err(|e| unreadable(Arc::new(e)))?
     } else {
-        Deck::from_toml(&text).map_err(|e| unreadable(Arc::new(e)))?
+        deck_file::from_toml(&text).map_err(|e| unreadable(Arc::new(e)))?
     };
-    validated(shown, deck, Vec::new(), Vec::new())
-}
-
-fn validated(
-    path: &str,
-    deck: Deck,
-    found: Vec<FoundInput>,
-    warnings: Vec<String>,
-) -> Result<ReadResult, ReadError> {
-    deck.validate().map_err(|source| ReadError::Invalid {
-        path: path.to_string(),
-        source,
-    })?;
     Ok(ReadResult {
+        path: shown.to_string(),
         deck,
-        found,
-        warnings,
+        provenance,
+        found: Vec::new(),
     })
 }
 
@@ -119,9 +126,14 @@ fn read_workbook_file(path: &Path, shown: &str) -> Result<ReadResult, ReadError>
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
     let sheet = assemble::SheetReader::new(layout(), &grid);
-    let (deck, found, warnings) = sheet.read(&stem).map_err(|problems| ReadError::Inputs {
+    let (deck, provenance, found) = sheet.read(&stem).map_err(|problems| ReadError::Inputs {
         path: shown.to_string(),
         problems,
     })?;
-    validated(shown, deck, found, warnings)
+    Ok(ReadResult {
+        path: shown.to_string(),
+        deck,
+        provenance,
+        found,
+    })
 }

@@ -18,15 +18,16 @@ mod input;
 mod values;
 
 use crate::deck::example::manual_single_stage;
-use crate::deck::Deck;
+use crate::deck::{Deck, Provenance};
 use crate::layout::layout;
 use crate::sim::{AnglesSolution, LauncherAnglesInput, Prepared};
 use rust_xlsxwriter::{DocProperties, ExcelDateTime, Workbook, XlsxError};
 use std::path::Path;
 
-/// Add the "Input" and "launcher angles" sheets for a deck to a workbook; the launcher angles
-/// sheet shows the manual's example (Figure 15).
-pub fn add_input_sheets(wb: &mut Workbook, deck: &Deck) -> Result<(), XlsxError> {
+/// Add the "Input" and "launcher angles" sheets for a prepared deck to a workbook; the launcher
+/// angles sheet shows the manual's example (Figure 15).
+pub fn add_input_sheets(wb: &mut Workbook, prepared: &Prepared) -> Result<(), XlsxError> {
+    let deck = prepared.deck();
     let l = layout();
     let la = &l.launcher_angles;
     let example = LauncherAnglesInput {
@@ -37,28 +38,28 @@ pub fn add_input_sheets(wb: &mut Workbook, deck: &Deck) -> Result<(), XlsxError>
         desired_cross_plane_ft: la.desired_cross_plane_ft,
         azimuth_deg: deck.initial.azimuth_deg,
     };
-    add_sheets(wb, deck, &example, None)
+    add_sheets(wb, prepared, &example, None)
 }
 
 /// Add the "Input" sheet and the "launcher angles" sheet that `skyaero angles` flew, with its
 /// closed-loop refinement.
-pub fn add_angles_sheets(
-    wb: &mut Workbook,
-    deck: &Deck,
-    solution: &AnglesSolution,
-) -> Result<(), XlsxError> {
-    add_sheets(wb, deck, &solution.sheet, Some(solution))
+pub fn add_angles_sheets(wb: &mut Workbook, solution: &AnglesSolution) -> Result<(), XlsxError> {
+    add_sheets(
+        wb,
+        solution.flights.prepared(),
+        &solution.sheet,
+        Some(solution),
+    )
 }
 
 fn add_sheets(
     wb: &mut Workbook,
-    deck: &Deck,
+    prepared: &Prepared,
     sheet: &LauncherAnglesInput,
     refinement: Option<&AnglesSolution>,
 ) -> Result<(), XlsxError> {
     let l = layout();
-    let prepared = Prepared::unvalidated(deck.clone());
-    let values = values::Values::new(l, &prepared)?;
+    let values = values::Values::new(l, prepared)?;
     let plan = input::InputSheet::new(l, &values);
     let ws = wb.add_worksheet();
     ws.set_name(&l.sheet)?;
@@ -66,7 +67,7 @@ fn add_sheets(
     super::print::input_sheet(ws, l)?;
     let ws = wb.add_worksheet();
     ws.set_name(&l.launcher_angles.sheet)?;
-    angles::write_launcher_angles(ws, l, &prepared, sheet, refinement)?;
+    angles::write_launcher_angles(ws, l, prepared, sheet, refinement)?;
     super::print::whole_sheet(ws, true, None)
 }
 
@@ -75,7 +76,7 @@ fn add_sheets(
 pub fn input_workbook(deck: &Deck) -> Result<Workbook, XlsxError> {
     let mut wb = Workbook::new();
     wb.set_properties(&template_properties());
-    add_input_sheets(&mut wb, deck)?;
+    add_input_sheets(&mut wb, &Prepared::unvalidated(deck.clone(), Provenance::default()))?;
     Ok(wb)
 }
 

@@ -5,8 +5,8 @@
 
 use super::{num, put, put_fmt, write_headers, write_section, Styles, CHART_DATA_SHEET};
 use super::{CHART_DATA_COLUMNS, EVENTS_VALUE_COL};
-use crate::deck::{Deck, WindComponent};
-use crate::sim::{GroundPoint, WindFlights};
+use crate::deck::WindComponent;
+use crate::sim::{GroundPoint, Run};
 use rust_xlsxwriter::{
     Chart, ChartAxisLabelPosition, ChartFormat, ChartLegendPosition, ChartLine, ChartLineDashType,
     ChartMarker, ChartMarkerType, ChartSolidFill, ChartType, ColNum, Color, RowNum, Worksheet,
@@ -47,10 +47,10 @@ fn wind_label(w: WindComponent) -> &'static str {
 pub(super) fn write_impact_point(
     ws: &mut Worksheet,
     row: RowNum,
-    winds: &WindFlights,
+    winds: &Run,
     styles: &Styles,
 ) -> Result<RowNum, XlsxError> {
-    let p = &winds.impact;
+    let p = &winds.impact();
     write_section(ws, row, "Predicted impact point", styles)?;
     ws.write_string(
         row + 1,
@@ -128,20 +128,17 @@ pub(super) fn write_impact_point(
 /// The wind runs' columns of Chart Data, and the charts that read them.
 pub(super) fn write_chart_columns(
     ws: &mut Worksheet,
-    deck: &Deck,
-    winds: &WindFlights,
+    winds: &Run,
     kept: &[usize],
     styles: &Styles,
 ) -> Result<Vec<Chart>, XlsxError> {
-    let primary = winds.downrange_run();
     // The ground track at the Chart Data rows of the primary run.
     let rows: Vec<_> = kept
         .iter()
-        .filter_map(|&i| winds.primary.rows.get(i))
+        .filter_map(|&i| winds.primary().rows.get(i))
         .copied()
         .collect();
-    let track = winds.ground_track(deck, &rows);
-    let _ = primary;
+    let track = winds.ground_track(&rows);
     write_headers(
         ws,
         0,
@@ -170,10 +167,10 @@ pub(super) fn write_chart_columns(
         put(ws, 1 + k as RowNum, TRACK_NORTH, *north_ft)?;
         put(ws, 1 + k as RowNum, TRACK_EAST, *east_ft)?;
     }
-    put(ws, 1, IMPACT_NORTH, winds.impact.point.north_ft)?;
-    put(ws, 1, IMPACT_EAST, winds.impact.point.east_ft)?;
+    put(ws, 1, IMPACT_NORTH, winds.impact().point.north_ft)?;
+    put(ws, 1, IMPACT_EAST, winds.impact().point.east_ft)?;
     let mut charts = vec![ground_track_chart(track.len() as RowNum)];
-    if let Some(cross) = &winds.cross {
+    if let Some(cross) = winds.cross() {
         let apogee = cross.apogee.time_s;
         let ascent: Vec<_> = cross
             .rows
@@ -205,7 +202,7 @@ pub(super) fn write_chart_columns(
             put(ws, row, CROSS_SIMULATED, r.wind_simulated_fps)?;
         }
         let primary_ascent = {
-            let a = winds.primary.apogee.time_s;
+            let a = winds.primary().apogee.time_s;
             rows.iter()
                 .filter(|r| !a.is_finite() || r.talo_s <= a)
                 .count()

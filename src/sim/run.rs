@@ -1,0 +1,329 @@
+//! One run of a deck: the flights its wind selector asks for, combined into one predicted
+//! impact point (model §9, §10). SKYAERO flies the in-plane and the cross-plane wind components
+//! in two runs; [`Prepared::fly`] flies the runs the deck's selector asks for and combines them,
+//! in the trajectory frame (downrange, crossrange) and north/east of the launcher, with the
+//! on-line Coriolis correction applied and listed separately. Every front door (`run`, `batch`,
+//! `angles`, `dispersion`, `validate`, `compare`) flies a deck through this one call, so they
+//! report the same impact for the same deck.
+//!
+//! The cross-plane run is flown in the plane, as SKYAERO does; the cross displacement is its
+//! impact range less that of a run without wind, so a tilted launcher's own downrange does not
+//! count as crossrange (at QE = 90° the reference lands at the launcher and this is SKYAERO's
+//! D_c, Figure 15). The in-plane run gives the downrange and carries the Coriolis correction.
+
+use super::engine::RunError;
+use super::fast::{FAST, FULL};
+use super::flight::{Flight, SolutionRow};
+use super::prepare::Prepared;
+use crate::deck::{Deck, Warning, WindComponent};
+use crate::physics::coriolis_online::OnlineCoriolis;
+use serde::Serialize;
+
+/// How closely a run is flown.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Fidelity {
+    /// Everything: the Solution rows at the print interval and every event, SKYAERO's steps,
+    /// the warnings. What `run` writes.
+    #[default]
+    Full,
+    /// Apogee, impact, events and maxima only, for Monte Carlo studies (`sim::fast`): no
+    /// Solution rows, no warnings, descent and coast steps sized by the dynamics; within 1e-6
+    /// relative on apogee and 1 ft on impact of [`Fidelity::Full`].
+    Fast,
+}
+
+/// The result of flying a deck: the flights its wind selector asks for, the predicted impact
+/// point they give, and the warnings. Writers and summaries take a `Run`.
+///
+/// ```
+/// let deck = skyaero::example::manual_with_wind();
+/// let run = deck.prepare().unwrap().fly(skyaero::Fidelity::Full).unwrap();
+/// // Both wind components: the in-plane run, the cross-plane run and the no-wind reference.
+/// assert!(run.cross().is_some() && run.reference().is_some());
+/// let impact = run.impact();
+/// assert!(impact.point.crossrange_ft.abs() > 100.0);
+/// assert!(run.apogee().altitude_ft > 10_000.0);
+/// ```
+#[derive(Debug, Clone)]
+pub struct Run {
+    prepared: Prepared,
+    fidelity: Fidelity,
+    primary: Flight,
+    cross: Option<Flight>,
+    reference: Option<Flight>,
+    impact: ImpactPoint,
+    warnings: Vec<Warning>,
+}
+
+/// A point of the ground in the trajectory frame and north/east of the launcher, ft.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct GroundPoint {
+    /// Along the trajectory azimuth, ft.
+    pub downrange_ft: f64,
+    /// To the right of the trajectory plane, ft.
+    pub crossrange_ft: f64,
+    /// North of the launcher, ft.
+    pub north_ft: f64,
+    /// East of the launcher, ft.
+    pub east_ft: f64,
+}
+
+impl GroundPoint {
+    /// The point at (downrange, crossrange) for a trajectory azimuth (deg from north).
+    pub fn from_trajectory(downrange_ft: f64, crossrange_ft: f64, azimuth_deg: f64) -> Self {
+        let (s, c) = azimuth_deg.to_radians().sin_cos();
+        GroundPoint {
+            downrange_ft,
+            crossrange_ft,
+            north_ft: downrange_ft * c - crossrange_ft * s,
+            east_ft: downrange_ft * s + crossrange_ft * c,
+        }
+    }
+}
+
+/// The Coriolis correction applied to the impact point (`impact.coriolis_applied` in JSON).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CoriolisApplied {
+    /// How it was computed: "on-line" (integrated along the flight, `physics::coriolis_online`).
+    pub method: &'static str,
+    /// Downrange change, ft.
+    pub downrange_change_ft: f64,
+    /// Crossrange change, ft.
+    pub crossrange_change_ft: f64,
+    /// Northward change, ft.
+    pub north_change_ft: f64,
+    /// Eastward change, ft.
+    pub east_change_ft: f64,
+    /// Impact time change, s.
+    pub time_change_s: f64,
+}
+
+impl From<OnlineCoriolis> for CoriolisApplied {
+    fn from(c: OnlineCoriolis) -> Self {
+        CoriolisApplied {
+            method: "on-line",
+            downrange_change_ft: c.impact_downrange_change_ft,
+            crossrange_change_ft: c.impact_crossrange_change_ft,
+            north_change_ft: c.impact_north_change_ft,
+            east_change_ft: c.impact_east_change_ft,
+            time_change_s: c.impact_time_change_s,
+        }
+    }
+}
+
+/// The predicted impact point.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ImpactPoint {
+    /// The wind flown, as the selector names it.
+    pub wind: WindComponent,
+    /// The trajectory azimuth, deg from north.
+    pub azimuth_deg: f64,
+    /// Impact TALO with the Coriolis time change, s.
+    pub predicted_time_s: f64,
+    /// The impact point with Coriolis applied.
+    #[serde(flatten)]
+    pub point: GroundPoint,
+    /// The impact point of the runs as flown, before Coriolis.
+    pub before_coriolis: GroundPoint,
+    /// The correction applied.
+    pub coriolis_applied: CoriolisApplied,
+}
+
+/// How many flights the selector's impact point takes: the in-plane and cross-plane runs and
+/// the no-wind reference for `Both`, the cross-plane run and the reference for `CrossPlane`.
+pub fn flights_per_impact(mode: WindComponent) -> u64 {
+    match mode {
+        WindComponent::None | WindComponent::InPlane => 1,
+        WindComponent::CrossPlane => 2,
+        WindComponent::Both => 3,
+    }
+}
+
+impl Prepared {
+    /// Fly the runs the deck's wind selector asks for and combine them into one [`Run`]: a
+    /// pure, deterministic function of the deck. Takes `&self`, so one prepared run can fly on
+    /// many threads.
+    pub fn fly(&self, fidelity: Fidelity) -> Result<Run, RunError> {
+        let mode = self.deck().wind.component;
+        let fly = |c: WindComponent| self.fly_component(c, fidelity);
+        let (primary, cross, reference) = match mode {
+            WindComponent::None => (fly(WindComponent::None)?, None, None),
+            WindComponent::InPlane => (fly(WindComponent::InPlane)?, None, None),
+            WindComponent::CrossPlane => (
+                fly(WindComponent::CrossPlane)?,
+                None,
+                Some(fly(WindComponent::None)?),
+            ),
+            WindComponent::Both => (
+                fly(WindComponent::InPlane)?,
+                Some(fly(WindComponent::CrossPlane)?),
+                Some(fly(WindComponent::None)?),
+            ),
+        };
+        let impact = combine(self.deck(), &primary, cross.as_ref(), reference.as_ref());
+        let mut warnings = primary.warnings.clone();
+        for w in cross.iter().flat_map(|c| &c.warnings) {
+            if !warnings.contains(w) {
+                warnings.push(w.clone());
+            }
+        }
+        Ok(Run {
+            prepared: self.clone(),
+            fidelity,
+            primary,
+            cross,
+            reference,
+            impact,
+            warnings,
+        })
+    }
+
+    /// One wind component of this deck: this prepared run's own model when the deck flies it,
+    /// else a variant for it; the fast path tabulates the troposphere in its own copy.
+    fn fly_component(&self, c: WindComponent, fidelity: Fidelity) -> Result<Flight, RunError> {
+        let own = c == self.deck().wind.component;
+        match (fidelity, own) {
+            (Fidelity::Full, true) => self.fly_in(self.model(), &FULL),
+            (Fidelity::Full, false) => {
+                let variant = self.for_component(c);
+                variant.fly_in(variant.model(), &FULL)
+            }
+            (Fidelity::Fast, true) => {
+                let mut model = self.model().clone();
+                model.atmosphere.tabulate_troposphere();
+                self.fly_in(&model, &FAST)
+            }
+            (Fidelity::Fast, false) => {
+                let mut variant = self.for_component(c);
+                variant.model_mut().atmosphere.tabulate_troposphere();
+                variant.fly_in(variant.model(), &FAST)
+            }
+        }
+    }
+}
+
+/// The impact point of the runs of a selector: downrange from the in-plane (or no-wind) run,
+/// crossrange from the cross-plane run less the reference, Coriolis from the downrange run.
+fn combine(
+    deck: &Deck,
+    primary: &Flight,
+    cross: Option<&Flight>,
+    reference: Option<&Flight>,
+) -> ImpactPoint {
+    let mode = deck.wind.component;
+    let x0 = deck.initial.range_ft;
+    let az = deck.initial.azimuth_deg;
+    let (downrange_run, cross_run) = match mode {
+        WindComponent::CrossPlane => (reference.unwrap_or(primary), Some(primary)),
+        _ => (primary, cross),
+    };
+    let downrange = downrange_run.impact.range_ft - x0;
+    let crossrange = match (cross_run, reference) {
+        (Some(c), Some(r)) => c.impact.range_ft - r.impact.range_ft,
+        _ => 0.0,
+    };
+    let c = downrange_run.coriolis_online;
+    ImpactPoint {
+        wind: mode,
+        azimuth_deg: az,
+        predicted_time_s: downrange_run.impact.time_s + c.impact_time_change_s,
+        point: GroundPoint::from_trajectory(
+            downrange + c.impact_downrange_change_ft,
+            crossrange + c.impact_crossrange_change_ft,
+            az,
+        ),
+        before_coriolis: GroundPoint::from_trajectory(downrange, crossrange, az),
+        coriolis_applied: c.into(),
+    }
+}
+
+impl Run {
+    /// The prepared run flown (its deck, provenance and computed cells).
+    pub fn prepared(&self) -> &Prepared {
+        &self.prepared
+    }
+
+    /// The deck flown.
+    pub fn deck(&self) -> &Deck {
+        self.prepared.deck()
+    }
+
+    /// How closely it was flown.
+    pub fn fidelity(&self) -> Fidelity {
+        self.fidelity
+    }
+
+    /// The Solution SKYAERO's single run of this selector would give: the in-plane run for
+    /// `InPlane` and `Both`, the cross-plane run for `CrossPlane`, the no-wind run for `None`.
+    pub fn primary(&self) -> &Flight {
+        &self.primary
+    }
+
+    /// The cross-plane run of `Both`.
+    pub fn cross(&self) -> Option<&Flight> {
+        self.cross.as_ref()
+    }
+
+    /// The no-wind run the cross displacement is measured from (`Both`, `CrossPlane`).
+    pub fn reference(&self) -> Option<&Flight> {
+        self.reference.as_ref()
+    }
+
+    /// The predicted impact point, Coriolis applied.
+    pub fn impact(&self) -> &ImpactPoint {
+        &self.impact
+    }
+
+    /// The primary flight's apogee.
+    pub fn apogee(&self) -> &super::flight::EventPoint {
+        &self.primary.apogee
+    }
+
+    /// Everything the user should know: what the reader noticed, the deck's and the flights'
+    /// checks (the primary's, then the cross-plane run's that differ). Empty on the fast path.
+    pub fn warnings(&self) -> &[Warning] {
+        &self.warnings
+    }
+
+    /// The run whose range is the downrange (the in-plane or the no-wind run).
+    pub fn downrange_run(&self) -> &Flight {
+        match self.impact.wind {
+            WindComponent::CrossPlane => self.reference.as_ref().unwrap_or(&self.primary),
+            _ => &self.primary,
+        }
+    }
+
+    /// The ground track at the TALO of each of `rows` of the downrange run (before Coriolis):
+    /// downrange from the downrange run, crossrange from the cross run less the reference at
+    /// the same TALO (each holds its impact point after it has landed).
+    pub fn ground_track(&self, rows: &[SolutionRow]) -> Vec<GroundPoint> {
+        let deck = self.deck();
+        let x0 = deck.initial.range_ft;
+        let cross_run = match self.impact.wind {
+            WindComponent::CrossPlane => Some(&self.primary),
+            _ => self.cross.as_ref(),
+        };
+        rows.iter()
+            .map(|r| {
+                let cross = match (cross_run, &self.reference) {
+                    (Some(c), Some(f)) => range_at(&c.rows, r.talo_s) - range_at(&f.rows, r.talo_s),
+                    _ => 0.0,
+                };
+                GroundPoint::from_trajectory(r.range_ft - x0, cross, deck.initial.azimuth_deg)
+            })
+            .collect()
+    }
+}
+
+/// The range of a run at TALO `t`, interpolated between its Solution rows (held at the ends).
+fn range_at(rows: &[SolutionRow], t: f64) -> f64 {
+    let k = rows.partition_point(|r| r.talo_s <= t);
+    match (k.checked_sub(1).and_then(|i| rows.get(i)), rows.get(k)) {
+        (Some(a), Some(b)) if b.talo_s > a.talo_s => {
+            a.range_ft + (b.range_ft - a.range_ft) * (t - a.talo_s) / (b.talo_s - a.talo_s)
+        }
+        (Some(a), _) => a.range_ft,
+        (None, Some(b)) => b.range_ft,
+        (None, None) => 0.0,
+    }
+}
