@@ -5,8 +5,8 @@
 use anyhow::{Context, Result};
 use skyaero::outputs::{Format, Kind, OutputPlan};
 use skyaero::read_deck;
-use skyaero::write_atomically;
-use skyaero::{launcher_settings, AnglesRequest};
+use skyaero::files::write_atomically;
+use skyaero::angles::{launcher_settings, AnglesRequest};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -58,9 +58,10 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(json) = args.json.as_deref().filter(|j| *j != Path::new("-")) {
         plan.file(json, Kind::Result, &[Format::Json])?;
     }
-    let deck = read_deck(&args.input)
-        .with_context(|| format!("cannot read {}", args.input.display()))?
-        .deck;
+    let prepared = read_deck(&args.input)
+        .and_then(|r| r.prepare())
+        .with_context(|| format!("cannot read {}", args.input.display()))?;
+    let deck = prepared.deck();
     if deck.wind.profile.is_empty() {
         eprintln!("note: the deck has no wind table; the procedure flies without wind");
     }
@@ -71,14 +72,14 @@ pub fn run(args: Args) -> Result<()> {
         tolerance_ft: args.tolerance,
         ..AnglesRequest::default()
     };
-    let s = launcher_settings(&deck, &request)
+    let s = launcher_settings(&prepared, &request)
         .with_context(|| format!("no launcher setting for {}", args.input.display()))?;
     if let Some(out) = &args.output {
-        skyaero::write_angles_output(out, &[&args.input], &deck, &s)?;
+        skyaero::angles::write_angles_output(out, &[&args.input], &s)?;
     }
     let to_stdout = args.json.as_deref() == Some(Path::new("-"));
     if let Some(json) = &args.json {
-        let text = skyaero::angles_json(&s);
+        let text = skyaero::angles::angles_json(&s);
         if to_stdout {
             writeln!(std::io::stdout().lock(), "{text}")?;
         } else {

@@ -6,7 +6,7 @@ use anyhow::{bail, Result};
 use rayon::prelude::*;
 use skyaero::batch::{collect_inputs, fly_file, summary_csv, summary_workbook, BatchRow};
 use skyaero::outputs::{Format, Kind, OutputPlan};
-use skyaero::{save_workbook, write_atomically};
+use skyaero::files::{save_workbook, write_atomically};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -86,13 +86,13 @@ fn batch(args: &Args) -> Result<Vec<BatchRow>> {
             .par_iter()
             .zip(&outputs)
             .map(|(f, out)| {
-                let row = fly_file(f, |deck, flight| match out {
+                let row = fly_file(f, |run| match out {
                     Some(out) => {
-                        skyaero::write_output(out, &[f.as_path()], deck, flight).map_err(|e| {
+                        skyaero::write_output(out, &[f.as_path()], run).map_err(|e| {
                             format!(
                                 "cannot write {}: {}",
                                 out.display(),
-                                skyaero::error_with_causes(&e)
+                                skyaero::files::error_with_causes(&e)
                             )
                         })
                     }

@@ -163,7 +163,7 @@ fn thrust(a: ThrustArgs) -> Result<()> {
         }
     }
     let burn = curve.points.last().map_or(0.0, |p| p.time_s);
-    if let Some((phase, old, new)) = skyaero::fit_powered_phase(&mut deck, stage, burn) {
+    if let Some((phase, old, new)) = skyaero::deck::fit_powered_phase(&mut deck, stage, burn) {
         eprintln!(
             "phase {phase} duration: {old:.3} s → {new:.3} s, so burnout_{stage} falls at the new \
              motor's burn time ({burn:.3} s); later phases keep their durations"
@@ -342,7 +342,7 @@ fn plan_output(files: &[&Path], t: &Target) -> Result<Option<(usize, PathBuf, Fo
     Ok(Some((usize::from(stage), output.clone(), format)))
 }
 
-fn stage_mut(deck: &mut skyaero::Deck, n: usize) -> Result<&mut skyaero::Stage> {
+fn stage_mut(deck: &mut skyaero::Deck, n: usize) -> Result<&mut skyaero::deck::Stage> {
     let have = deck.stages.len();
     if n > have + 1 {
         bail!(
@@ -383,7 +383,7 @@ fn source(file: &Path, spec: &str) -> String {
 
 /// A workbook range as CSV text, so the file parsers read it with their own header logic.
 fn range_csv(file: &Path, spec: &str) -> Result<String> {
-    let rows = skyaero::read_range(file, spec)?;
+    let rows = skyaero::files::read_range(file, spec)?;
     let mut w = csv::Writer::from_writer(Vec::new());
     for row in rows {
         w.write_record(&row)?;

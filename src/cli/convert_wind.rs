@@ -9,7 +9,7 @@ use skyaero::convert::{
 };
 use skyaero::outputs::{Format, Kind, OutputPlan};
 use skyaero::read_deck;
-use skyaero::PowerLawProfile;
+use skyaero::deck::boundary_layer::PowerLawProfile;
 use skyaero::WindComponent;
 use std::io::Write;
 use std::path::PathBuf;

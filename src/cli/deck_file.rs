@@ -3,14 +3,14 @@
 
 use anyhow::{Context, Result};
 use skyaero::outputs::Format;
-use skyaero::write_atomically;
+use skyaero::files::write_atomically;
 use skyaero::Deck;
 use std::path::Path;
 
 /// Write `deck` to `path` atomically as `format` (never over one of `inputs`).
 pub fn write(path: &Path, format: Format, inputs: &[&Path], deck: &Deck) -> Result<()> {
     let bytes = match format {
-        Format::Xlsx => skyaero::input_workbook(deck)?
+        Format::Xlsx => skyaero::files::input_workbook(deck)?
             .save_to_buffer()
             .with_context(|| format!("could not assemble the workbook for {}", path.display()))?,
         Format::Json => (deck.to_json() + "\n").into_bytes(),

@@ -9,8 +9,9 @@ use skyaero::dispersion::{
     RunsReader, RunsWriter, Statistics, Study, StudyHeader, Uncertainties, PERCENTILES,
 };
 use skyaero::outputs::{Format, Kind, OutputPlan};
-use skyaero::read_deck;
-use skyaero::{write_atomically, write_atomically_with};
+use skyaero::{read_deck, Run};
+use std::process::ExitCode;
+use skyaero::files::{write_atomically, write_atomically_with};
 use std::fs::File;
 use std::io::{BufReader, BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -97,10 +98,33 @@ struct MergeArgs {
 #[derive(serde::Serialize)]
 struct Report<'a> {
     study: StudyInfo<'a>,
+    /// The nominal deck flown as `run` flies it (a study that flew its runs; not a merge).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    nominal: Option<Nominal<'a>>,
     #[serde(flatten)]
     statistics: &'a Statistics,
     workbook: String,
     runs_csv: String,
+}
+
+/// The nominal flight in the study's JSON: what `run --json` reports for the deck.
+#[derive(serde::Serialize)]
+struct Nominal<'a> {
+    apogee: &'a skyaero::flight::EventPoint,
+    impact: &'a skyaero::ImpactPoint,
+    impact_speed_fps: f64,
+    warnings: &'a [skyaero::Warning],
+}
+
+impl<'a> Nominal<'a> {
+    fn of(run: &'a Run) -> Nominal<'a> {
+        Nominal {
+            apogee: run.apogee(),
+            impact: run.impact(),
+            impact_speed_fps: run.primary().impact.velocity_fps,
+            warnings: run.warnings(),
+        }
+    }
 }
 
 #[derive(serde::Serialize)]
@@ -113,12 +137,18 @@ struct StudyInfo<'a> {
     wind: skyaero::WindComponent,
 }
 
-/// Run the subcommand.
-pub fn run(args: Args) -> Result<()> {
-    match args.merge {
-        Some(Merge::Merge(m)) => merge(m),
-        None => study(args.study),
-    }
+/// Run the subcommand: exit 1 when any run of the study failed (the runs are listed), 0 when
+/// every run flew.
+pub fn run(args: Args) -> Result<ExitCode> {
+    let failed = match args.merge {
+        Some(Merge::Merge(m)) => merge(m)?,
+        None => study(args.study)?,
+    };
+    Ok(if failed > 0 {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
 }
 
 /// `OUT.xlsx` → `OUT.runs.csv`.
@@ -151,11 +181,15 @@ fn parse_shard(s: &str) -> Result<(u64, u64)> {
     Ok((k, m))
 }
 
-fn study(a: StudyArgs) -> Result<()> {
+/// Fly a study (or a shard); returns how many of its runs failed.
+fn study(a: StudyArgs) -> Result<u64> {
     let started = Instant::now();
     let (Some(input), Some(runs)) = (a.input.clone(), a.runs) else {
         bail!("give the input and --runs");
     };
+    if runs == 0 {
+        bail!("--runs 0: a study needs at least one run (e.g. --runs 1000)");
+    }
     let (shard, shards) = a
         .shard
         .as_deref()
@@ -178,9 +212,8 @@ fn study(a: StudyArgs) -> Result<()> {
     let mut inputs = vec![input.as_path()];
     inputs.extend(a.uncertainties.as_deref());
     plan_outputs(&inputs, &output, a.json.as_deref(), a.force)?;
-    let mut deck = read_deck(&input)
-        .with_context(|| format!("cannot read {}", input.display()))?
-        .deck;
+    let read = read_deck(&input).with_context(|| format!("cannot read {}", input.display()))?;
+    let mut deck = read.deck;
     if let Some(w) = a.wind {
         deck.wind.component = w.into();
     }
@@ -200,9 +233,6 @@ fn study(a: StudyArgs) -> Result<()> {
             })?,
     };
     uncertainties.check(deck.stages.len())?;
-    // The nominal flight must fly: a study of a deck that cannot is all failures.
-    skyaero::fly_winds(&deck)
-        .with_context(|| format!("the nominal deck {} does not fly", input.display()))?;
     let header = StudyHeader {
         title: deck.title.clone(),
         deck_hash: skyaero::dispersion::deck_hash(&deck),
@@ -216,11 +246,21 @@ fn study(a: StudyArgs) -> Result<()> {
     };
     let study = Study {
         nominal: deck,
+        provenance: read.provenance,
         uncertainties,
         seed: a.seed,
         runs,
         exact: a.exact,
     };
+    // Every run starts from the nominal deck: one that cannot fly is refused before any run
+    // (its error is the deck's, not a flight's, so the exit status says "unusable input").
+    let nominal = study.fly_nominal().map_err(|e| {
+        anyhow::anyhow!(
+            "{}: the nominal deck does not fly, so no run of the study can start from it: {}",
+            input.display(),
+            skyaero::files::error_with_causes(&e)
+        )
+    })?;
     let range = shard_range(runs, shard, shards);
     let progress = bar(range.end - range.start, "runs");
     let stats = pool(a.jobs)?.install(|| {
@@ -234,7 +274,7 @@ fn study(a: StudyArgs) -> Result<()> {
     progress.finish_and_clear();
     finish(
         &header,
-        Some(study.flights_per_run()),
+        Some((study.flights_per_run(), &nominal)),
         &stats,
         &output,
         a.json.as_deref(),
@@ -305,17 +345,19 @@ fn apogees(path: &Path, ranks: &[u64]) -> Result<Vec<f64>> {
     )
 }
 
-/// Write the JSON and print the summary; `flights_per_run` is given when the runs were flown
-/// (not merged), for the flights/s figure.
+/// Write the JSON and print the summary; `flown` (the flights per run and the nominal run) is
+/// given when the runs were flown, not merged. Returns how many runs failed.
 fn finish(
     header: &StudyHeader,
-    flights_per_run: Option<u64>,
+    flown: Option<(u64, &Run)>,
     stats: &Statistics,
     output: &Path,
     json: Option<&Path>,
     inputs: &[&Path],
     started: Instant,
-) -> Result<()> {
+) -> Result<u64> {
+    let flights_per_run = flown.map(|(k, _)| k);
+    let nominal = flown.map(|(_, run)| run);
     let to_stdout = json == Some(Path::new("-"));
     if let Some(json) = json {
         let report = Report {
@@ -327,6 +369,7 @@ fn finish(
                 shards: header.shards,
                 wind: header.wind,
             },
+            nominal: nominal.map(Nominal::of),
             statistics: stats,
             workbook: output.display().to_string(),
             runs_csv: runs_path(output).display().to_string(),
@@ -358,6 +401,20 @@ fn finish(
         "{}: {} runs ({} flew, {} failed) in {:.2} s, {rate:.0} runs/s{flights}",
         header.title, s.runs.total, s.runs.ok, s.runs.failed, secs,
     )?;
+    if let Some(n) = nominal {
+        let p = n.impact().point;
+        writeln!(
+            out,
+            "  nominal: apogee {:.1} ft MSL, impact {} ft downrange, {} ft crossrange at {:.1} ft/s",
+            n.apogee().altitude_ft,
+            tenths(p.downrange_ft),
+            tenths(p.crossrange_ft),
+            n.primary().impact.velocity_fps
+        )?;
+        for w in n.warnings() {
+            writeln!(out, "  nominal warning: {w}")?;
+        }
+    }
     writeln!(
         out,
         "  mean impact {} ft downrange, {} ft crossrange",
@@ -384,8 +441,17 @@ fn finish(
         "  apogee p1 {:.1}, p50 {:.1}, p99 {:.1} ft",
         p.p1_ft, p.p50_ft, p.p99_ft
     )?;
-    for f in s.failures.iter().take(5) {
+    for f in &s.failures {
         writeln!(out, "  failed run {}: {}", f.run, f.error)?;
+    }
+    let listed = s.failures.len() as u64;
+    if s.runs.failed > listed {
+        writeln!(
+            out,
+            "  … and {} more failed runs (status \"failed\" in {})",
+            s.runs.failed - listed,
+            runs_path(output).display()
+        )?;
     }
     writeln!(
         out,
@@ -393,7 +459,7 @@ fn finish(
         output.display(),
         runs_path(output).display()
     )?;
-    Ok(())
+    Ok(s.runs.failed)
 }
 
 /// `v` to 0.1, with a value that rounds to zero shown as 0.0, never -0.0.
@@ -406,7 +472,8 @@ fn tenths(v: f64) -> String {
     }
 }
 
-fn merge(m: MergeArgs) -> Result<()> {
+/// Merge shards into one study; returns how many of its runs failed.
+fn merge(m: MergeArgs) -> Result<u64> {
     let started = Instant::now();
     let files: Vec<PathBuf> = m
         .shards

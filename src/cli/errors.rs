@@ -39,7 +39,7 @@ fn password_protected(e: &anyhow::Error) -> bool {
 
 /// Whether calamine could not open the file at all (damaged, or not a workbook).
 fn not_opened(e: &anyhow::Error) -> bool {
-    use skyaero::OpenError;
+    use skyaero::files::OpenError;
     e.chain().any(|c| {
         let open = c
             .downcast_ref::<OpenError>()
@@ -71,10 +71,10 @@ fn hint(e: &anyhow::Error, message: &str) -> Option<&'static str> {
     None
 }
 
-/// The message: the error and its causes, each said once (`skyaero::error_with_causes`), and
+/// The message: the error and its causes, each said once (`skyaero::files::error_with_causes`), and
 /// what to do where the causes do not say.
 pub fn render(e: &anyhow::Error) -> String {
-    let mut out = skyaero::error_with_causes(e.as_ref());
+    let mut out = skyaero::files::error_with_causes(e.as_ref());
     if let Some(h) = hint(e, &out) {
         out.push_str("\n  what to do: ");
         out.push_str(h);

@@ -29,13 +29,16 @@ pub fn run(args: Args) -> Result<()> {
         read_deck(&args.input).with_context(|| format!("cannot read {}", args.input.display()))?;
     let mut out = std::io::stdout().lock();
     if args.deck {
-        writeln!(out, "{}", read.deck.to_json())?;
+        writeln!(
+            out,
+            "{}",
+            skyaero::files::deck_file_json(&read.deck, &read.provenance)
+        )?;
         return Ok(());
     }
-    let prepared = skyaero::Prepared::unvalidated(read.deck);
+    let prepared = skyaero::Prepared::unvalidated(read.deck, read.provenance);
     let derived = prepared.derived();
-    let mut warnings = read.warnings.clone();
-    warnings.extend(prepared.warnings().iter().cloned());
+    let warnings = prepared.warnings();
     if args.json {
         let deck = serde_json::to_value(prepared.deck())?;
         let inputs: Vec<_> = read
@@ -62,7 +65,7 @@ pub fn run(args: Args) -> Result<()> {
             writeln!(out, "  {k:<36} {v}")?;
         }
     }
-    for w in &warnings {
+    for w in warnings {
         writeln!(out, "warning: {w}")?;
     }
     Ok(())

@@ -54,7 +54,7 @@ enum Command {
 
 /// Parse the command line and run it.
 pub fn main() -> ExitCode {
-    skyaero::install_quiet_hook();
+    skyaero::files::install_quiet_hook();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(a) => run::run(a),
@@ -63,7 +63,10 @@ pub fn main() -> ExitCode {
         Command::Convert(c) => convert::run(c),
         Command::Compare(a) => return compare::run(a),
         Command::Batch(a) => return batch::run(a),
-        Command::Dispersion(a) => dispersion::run(a),
+        Command::Dispersion(a) => match dispersion::run(a) {
+            Ok(code) => return code,
+            Err(e) => Err(e),
+        },
         Command::Angles(a) => angles::run(a),
         Command::Validate(a) => validate::run(a),
     };

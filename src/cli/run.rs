@@ -3,8 +3,9 @@
 use anyhow::{Context, Result};
 use skyaero::outputs::{Format, Kind, OutputPlan};
 use skyaero::read_deck;
-use skyaero::write_atomically;
-use skyaero::{EventMode, WindComponent};
+use skyaero::files::write_atomically;
+use skyaero::deck::EventMode;
+use skyaero::{Fidelity, WindComponent};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -111,15 +112,19 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(w) = args.wind {
         deck.wind.component = w.into();
     }
-    let winds = skyaero::fly_winds(&deck)
+    let prepared = skyaero::Prepared::with_provenance(deck, read.provenance)
+        .with_context(|| format!("cannot read {}", args.input.display()))?;
+    let run = prepared
+        .fly(Fidelity::Full)
         .with_context(|| format!("cannot fly {}", args.input.display()))?;
-    let flight = &winds.primary;
+    let flight = run.primary();
+    let deck = run.deck();
     // Text outputs are assembled before the first file is written.
-    let solution = skyaero::solution_csv(flight)?;
-    let events = skyaero::events_csv(flight)?;
-    skyaero::write_wind_output(&output, &[&args.input], &deck, &winds)?;
+    let solution = skyaero::solution_csv(&run)?;
+    let events = skyaero::events_csv(&run)?;
+    skyaero::write_output(&output, &[&args.input], &run)?;
     if let Some(json) = &args.json {
-        let text = skyaero::winds_summary_json(&winds);
+        let text = skyaero::summary_json(&run);
         if to_stdout {
             writeln!(std::io::stdout().lock(), "{text}")?;
         } else {
@@ -149,7 +154,7 @@ pub fn run(args: Args) -> Result<()> {
         "  impact at {:.3} s, range {:.1} ft, {:.1} ft/s",
         i.time_s, i.range_ft, i.velocity_fps
     )?;
-    let p = &winds.impact;
+    let p = run.impact();
     if p.wind != WindComponent::None {
         writeln!(
             out,
@@ -168,7 +173,7 @@ pub fn run(args: Args) -> Result<()> {
             p.point.north_ft, p.point.east_ft
         )?;
     }
-    for w in read.warnings.iter().chain(&flight.warnings) {
+    for w in run.warnings() {
         writeln!(out, "  warning: {w}")?;
     }
     writeln!(

@@ -60,7 +60,7 @@ pub fn run(a: Args) -> Result<()> {
         eprintln!("wrote {}", out.display());
     }
     if let Some(md) = &a.markdown {
-        skyaero::write_atomically(md, &inputs, table.as_bytes())
+        skyaero::files::write_atomically(md, &inputs, table.as_bytes())
             .with_context(|| format!("cannot write {}", md.display()))?;
         eprintln!("wrote {}", md.display());
     }
