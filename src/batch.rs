@@ -325,6 +325,6 @@ mod tests {
         let row = fly_file(&p, |_| Ok(()));
         assert_eq!(row.status, "failed");
         assert!(row.error.contains("broken.xlsx"), "{}", row.error);
-        assert!(row.apogee_ft.is_none());
+        assert!(row.apogee_msl_ft.is_none());
     }
 }

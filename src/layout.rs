@@ -908,7 +908,7 @@ mod tests {
 
     #[test]
     fn the_layout_places_every_computed_cell_and_only_those() {
-        let prepared = crate::sim::Prepared::unvalidated(manual_single_stage());
+        let prepared = crate::sim::Prepared::unvalidated(manual_single_stage(), Default::default());
         let ours: BTreeSet<String> = prepared
             .computed_cells()
             .map(|(k, _)| format!("cached.{k}"))

@@ -42,6 +42,11 @@
 //! command may write).
 #![warn(missing_docs)]
 
+// The crate names itself in its tests as the integration tests name it, so the test helpers in
+// `tests/support/` serve both.
+#[cfg(test)]
+extern crate self as skyaero;
+
 pub mod batch;
 pub mod compare;
 pub mod convert;

@@ -58,15 +58,15 @@ fn the_template_is_reproducible() {
 fn the_template_reads_back_as_the_manual_deck() {
     let r = read_ok(&repo(TEMPLATE));
     assert_eq!(bare(r.deck.clone()), manual_single_stage());
-    assert!(r.warnings.is_empty(), "{:?}", r.warnings);
+    assert!(r.provenance.warnings.is_empty(), "{:?}", r.provenance.warnings);
     // Every computed cell the engine cross-checks is carried, with its origin.
-    assert_eq!(r.deck.cached.len(), 12, "{:?}", r.deck.cached);
+    assert_eq!(r.provenance.cached.len(), 12, "{:?}", r.provenance.cached);
     assert_eq!(
-        r.deck.origins["initial.altitude_ft"],
+        r.provenance.origins["initial.altitude_ft"],
         "Input!C30 (Initial Altitude (MSL))"
     );
     assert_eq!(
-        r.deck.origins["site.launch_temperature_f"],
+        r.provenance.origins["site.launch_temperature_f"],
         "Input!C21 (Launch Site Temperature, deg F (at 6ft AGL))"
     );
     assert!(r
@@ -96,7 +96,7 @@ fn the_template_flies_without_cached_cell_warnings() {
     let cached: Vec<&String> = flight
         .warnings
         .iter()
-        .filter(|w| w.contains("the workbook carries"))
+        .filter(|w| w.message.contains("the workbook carries"))
         .collect();
     assert!(cached.is_empty(), "{cached:?}");
 }
@@ -167,9 +167,9 @@ fn close(a: &Json, b: &Json, rel: f64, path: &str) -> Result<(), String> {
 /// the engine's values that the template caches.
 fn assert_same_white_cells(r: &ReadResult, rel: f64) {
     let template = read_ok(&repo(TEMPLATE));
-    assert_eq!(r.deck.cached.len(), 12);
-    for (k, v) in &template.deck.cached {
-        let w = r.deck.cached[k];
+    assert_eq!(r.provenance.cached.len(), 12);
+    for (k, v) in &template.provenance.cached {
+        let w = r.provenance.cached[k];
         assert!((v - w).abs() <= rel * v.abs(), "{k}: {v} vs {w}");
     }
 }
@@ -191,7 +191,7 @@ fn the_ods_fixture_reads_to_the_same_deck() {
     close(&got, &want, 1e-14, "deck").unwrap();
     assert_same_white_cells(&r, 1e-14);
     assert_eq!(
-        r.deck.origins["initial.altitude_ft"],
+        r.provenance.origins["initial.altitude_ft"],
         "Input!C30 (Initial Altitude (MSL))"
     );
 }

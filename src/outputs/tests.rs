@@ -1,8 +1,8 @@
 use super::*;
 use crate::deck::example::manual_single_stage;
 
-fn flight() -> crate::Flight {
-    crate::run(&manual_single_stage()).unwrap()
+fn flight() -> crate::sim::Run {
+    crate::sim::fly_run(&manual_single_stage()).unwrap()
 }
 
 #[test]
@@ -131,7 +131,7 @@ fn our_batch_summaries_and_runs_files_are_recognised_and_lookalikes_are_not() {
     };
     let rows = vec![crate::batch::fly_file(
         &dir.path().join("missing.xlsx"),
-        |_, _| Ok(()),
+        |_| Ok(()),
     )];
     let csv = write(
         "sum.csv",

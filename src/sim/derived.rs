@@ -80,7 +80,7 @@ mod tests {
     use crate::sim::Prepared;
 
     fn derived_constants(deck: &Deck) -> Derived {
-        *Prepared::unvalidated(deck.clone()).derived()
+        *Prepared::unvalidated(deck.clone(), Default::default()).derived()
     }
 
     #[test]

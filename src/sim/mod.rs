@@ -30,5 +30,17 @@ pub use flight::{
 pub use prepare::Prepared;
 pub use run::{flights_per_impact, CoriolisApplied, Fidelity, GroundPoint, ImpactPoint, Run};
 
+/// The primary flight of a deck flown in full, as the engine's own tests look at it.
+#[cfg(test)]
+pub(crate) fn fly_primary(deck: &crate::deck::Deck) -> Result<Flight, RunError> {
+    Ok(deck.prepare()?.fly(Fidelity::Full)?.primary().clone())
+}
+
+/// A deck's run flown in full.
+#[cfg(test)]
+pub(crate) fn fly_run(deck: &crate::deck::Deck) -> Result<Run, RunError> {
+    Ok(deck.prepare()?.fly(Fidelity::Full)?)
+}
+
 #[cfg(test)]
 mod tests;

@@ -259,6 +259,12 @@ impl Run {
         &self.primary
     }
 
+    /// The primary flight, to damage in a writer's tests.
+    #[cfg(test)]
+    pub(crate) fn primary_mut(&mut self) -> &mut Flight {
+        &mut self.primary
+    }
+
     /// The cross-plane run of `Both`.
     pub fn cross(&self) -> Option<&Flight> {
         self.cross.as_ref()

@@ -2,7 +2,8 @@
 //! the error it came from.
 
 use super::case::CASE_SHEET;
-use crate::{ReadError, RunError, WriteError};
+use crate::sim::{RunError};
+use crate::{ReadError, WriteError};
 use std::path::PathBuf;
 
 /// An error of the validation set: reading a case, flying it, or writing the report or plot.

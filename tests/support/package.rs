@@ -9,11 +9,11 @@ use std::path::{Path, PathBuf};
 /// folder, kept while the first value lives), and its flight.
 pub fn written() -> (tempfile::TempDir, PathBuf, skyaero::Flight) {
     let deck = skyaero::example::manual_single_stage();
-    let flight = skyaero::run(&deck).unwrap();
+    let run = deck.prepare().unwrap().fly(skyaero::Fidelity::Full).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("out.xlsx");
-    skyaero::write_output(&path, &[], &deck, &flight).unwrap();
-    (dir, path, flight)
+    skyaero::write_output(&path, &[], &run).unwrap();
+    (dir, path, run.primary().clone())
 }
 
 /// The text of the part `name` (`xl/worksheets/sheet1.xml`) of the package at `path`.

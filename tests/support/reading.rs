@@ -11,10 +11,10 @@ pub fn repo(path: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
 }
 
-/// A deck without the workbook bookkeeping, for comparisons.
+/// A deck without the launcher length the workbook carries as a white cell, for comparisons
+/// with a deck built in code.
 pub fn bare(mut d: Deck) -> Deck {
-    d.origins.clear();
-    d.cached.clear();
+    d.initial.workbook_launcher_length_ft = None;
     d
 }
 

@@ -10,14 +10,14 @@
 //! (atmosphere, gravity, motor, drag tables: each tested on its own); its equations of motion,
 //! rail, chute schedule, stepping and impact location are its own.
 
-use crate::example::{manual_single_stage, phase_table};
+use crate::deck::example::{manual_single_stage, phase_table};
 use crate::physics::aero::{inflation_fraction, DragModel};
 use crate::physics::atmosphere::{Atmosphere, AtmosphereSite, STANDARD_GRAVITY_FPS2};
 use crate::physics::coriolis::{corrections, EARTH_ROTATION_RAD_PER_S};
 use crate::physics::gravity::Gravity;
 use crate::physics::inertia::simulation_launcher_length_ft;
 use crate::physics::propulsion::Motor;
-use crate::Deck;
+use crate::deck::Deck;
 
 type V3 = [f64; 3];
 
@@ -219,7 +219,7 @@ fn the_applied_correction_matches_a_3d_integration() {
             let (n1, e1) = fly_3d(&deck, true, chutes);
             let (n0, e0) = fly_3d(&deck, false, chutes);
             let (dn, de) = (n1 - n0, e1 - e0);
-            let f = crate::run(&deck).unwrap();
+            let f = crate::sim::fly_primary(&deck).unwrap();
             let c = f.coriolis_online;
             eprintln!(
                 "az {az} chutes {chutes}: 3-D ΔN {dn:.2} ΔE {de:.2}; applied ΔN {:.2} ΔE {:.2}; parabola ΔN {:.2} ΔE {:.2}",

@@ -108,7 +108,7 @@ fn two_stage_deck() -> Deck {
 /// A workbook with a deck's Input sheets, saved to `path`.
 fn save_deck(deck: &Deck, path: &Path) {
     let mut wb = Workbook::new();
-    add_input_sheets(&mut wb, deck).unwrap();
+    add_input_sheets(&mut wb, &crate::sim::Prepared::unvalidated(deck.clone(), Default::default())).unwrap();
     wb.save(path).unwrap();
 }
 
@@ -194,7 +194,7 @@ fn every_field_round_trips_exactly() {
     save_deck(&deck, &path);
     let r = read_ok(&path);
     assert_eq!(bare(r.deck), deck);
-    assert!(r.warnings.is_empty(), "{:?}", r.warnings);
+    assert!(r.provenance.warnings.is_empty(), "{:?}", r.provenance.warnings);
 }
 
 #[test]
@@ -243,10 +243,10 @@ fn tables_moved_blank_rows_notes_and_an_upper_case_sheet_name() {
     let r = read_ok(&path);
     assert_eq!(bare(r.deck.clone()), deck);
     assert_eq!(
-        r.deck.origins["initial.altitude_ft"],
+        r.provenance.origins["initial.altitude_ft"],
         "INPUT!C32 (Initial Altitude (MSL))"
     );
-    assert!(r.deck.origins["stages[1].reference_area_ft2"].starts_with("INPUT!AE28 "));
+    assert!(r.provenance.origins["stages[1].reference_area_ft2"].starts_with("INPUT!AE28 "));
 }
 
 #[test]
@@ -280,7 +280,7 @@ fn numbers_and_booleans_typed_as_text() {
         let r = read_ok(&path);
         assert_eq!(bare(r.deck.clone()), deck, "selector {selector:?}");
         // The white cells stored as text are cross-checked as numbers.
-        assert_eq!(r.deck.cached.len(), 12);
+        assert_eq!(r.provenance.cached.len(), 12);
     }
 }
 
@@ -303,7 +303,7 @@ fn a_sheet_not_named_input_is_found_by_its_labels() {
     });
     let r = read_ok(&path);
     assert_eq!(bare(r.deck.clone()), deck);
-    assert!(r.deck.origins["site.latitude_deg"].starts_with("SKYAERO 7.6.1!C39"));
+    assert!(r.provenance.origins["site.latitude_deg"].starts_with("SKYAERO 7.6.1!C39"));
 }
 
 #[test]
@@ -361,7 +361,7 @@ fn blocks_without_value_headers_read_the_first_cell_right_of_the_label() {
     let r = read_ok(&path);
     assert_eq!(bare(r.deck.clone()), deck);
     assert_eq!(
-        r.deck.origins["site.launch_temperature_f"],
+        r.provenance.origins["site.launch_temperature_f"],
         "Input!D21 (Launch Site Temperature, deg F (at 6ft AGL))"
     );
 }
@@ -374,9 +374,9 @@ fn a_cached_simulation_launcher_length_is_carried() {
         set(input(sheets), at, Data::Float(23.5362));
     });
     let r = read_ok(&path);
-    assert_eq!(r.deck.cached["simulation_launcher_length_ft"], 23.5362);
+    assert_eq!(r.provenance.cached["simulation_launcher_length_ft"], 23.5362);
     assert_eq!(
-        r.deck.origins["cached.simulation_launcher_length_ft"],
+        r.provenance.origins["cached.simulation_launcher_length_ft"],
         "Input!C43 (Simulation Launcher Length)"
     );
 }
@@ -441,7 +441,7 @@ fn validation_errors_carry_the_cells() {
     let path = rewrite(&manual_single_stage(), dir.path(), "invalid", |sheets| {
         set(input(sheets), sref, Data::Float(-1.0));
     });
-    match read_deck_file(&path) {
+    match read_deck_file(&path).and_then(|r| r.prepare()) {
         Err(ReadError::Invalid { source, .. }) => {
             let m = source.to_string();
             assert!(m.contains(&format!("Input!{sref} (S_ref)")), "{m}");
@@ -585,20 +585,20 @@ fn an_edited_physical_constant_is_reported_not_applied() {
     });
     let read = read_ok(&path);
     assert!(
-        read.warnings
+        read.provenance.warnings
             .iter()
-            .any(|w| w.contains(&format!("Input!{g}"))
-                && w.contains("32.2")
-                && w.contains("32.174")),
+            .any(|w| w.message.contains(&format!("Input!{g}"))
+                && w.message.contains("32.2")
+                && w.message.contains("32.174")),
         "{:?}",
-        read.warnings
+        read.provenance.warnings
     );
     // The untouched template carries no such warning.
     let clean = read_ok(&repo("templates/skyaero-template.xlsx"));
     assert!(
-        clean.warnings.iter().all(|w| !w.contains("constant")),
+        clean.provenance.warnings.iter().all(|w| !w.message.contains("constant")),
         "{:?}",
-        clean.warnings
+        clean.provenance.warnings
     );
 }
 

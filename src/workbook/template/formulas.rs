@@ -139,7 +139,7 @@ mod tests {
 
     #[test]
     fn placeholders_resolve_to_cells() {
-        let prepared = Prepared::unvalidated(manual_single_stage());
+        let prepared = Prepared::unvalidated(manual_single_stage(), Default::default());
         let values = Values::new(layout(), &prepared).unwrap();
         let formulas = Formulas::new(layout(), &values);
         let global = Scope {

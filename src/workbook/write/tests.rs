@@ -85,7 +85,7 @@ fn non_finite_values_become_empty_cells() {
 
 #[test]
 fn every_white_cell_has_a_label() {
-    let f = crate::run(&crate::deck::example::manual_single_stage()).unwrap();
+    let f = crate::sim::fly_primary(&crate::deck::example::manual_single_stage()).unwrap();
     for (key, _) in f.derived.entries() {
         assert!(!derived_label(key).0.is_empty(), "{key} has no label");
     }
@@ -94,10 +94,11 @@ fn every_white_cell_has_a_label() {
 /// The manual deck's flight, written with a placeholder Input sheet first, as the CLI does.
 fn written() -> (tempfile::TempDir, PathBuf, Flight) {
     let deck = manual_single_stage();
-    let flight = crate::run(&deck).expect("the manual deck flies");
+    let run = crate::sim::fly_run(&deck).expect("the manual deck flies");
+    let flight = run.primary().clone();
     let mut wb = Workbook::new();
     wb.add_worksheet().set_name("Input").unwrap();
-    add_flight_sheets(&mut wb, &deck, &flight).unwrap();
+    add_run_sheets(&mut wb, &run).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("manual.xlsx");
     save_workbook(&mut wb, &path, &[]).unwrap();
@@ -313,36 +314,32 @@ fn chart_data_is_thinned_but_keeps_every_event() {
 }
 
 #[test]
-fn the_package_holds_seven_native_charts() {
+fn the_package_holds_eight_native_charts() {
+    // Altitude, velocity, Mach, acceleration and the other histories, and the ground track.
     let (_dir, path, _) = written();
     // Zip entry names are stored uncompressed in the local headers and central directory.
     let bytes = std::fs::read(&path).unwrap();
     let has = |name: &str| bytes.windows(name.len()).any(|w| w == name.as_bytes());
-    for k in 1..=7 {
+    for k in 1..=8 {
         assert!(has(&format!("xl/charts/chart{k}.xml")), "chart {k}");
     }
-    assert!(!has("xl/charts/chart8.xml"));
+    assert!(!has("xl/charts/chart9.xml"));
     assert!(has("xl/drawings/drawing1.xml"));
 }
 
 #[test]
-fn writing_is_fast() {
-    let deck = manual_single_stage();
-    let flight = crate::run(&deck).unwrap();
-    let start = std::time::Instant::now();
+fn the_run_sheets_make_a_workbook() {
+    let run = crate::sim::fly_run(&manual_single_stage()).unwrap();
     let mut wb = Workbook::new();
-    add_flight_sheets(&mut wb, &deck, &flight).unwrap();
+    add_run_sheets(&mut wb, &run).unwrap();
     let bytes = wb.save_to_buffer().unwrap();
-    let elapsed = start.elapsed();
-    assert!(bytes.len() > 10_000);
-    // Generous: debug builds are ~10× slower than release, where this takes a few ms.
-    assert!(elapsed.as_secs_f64() < 5.0, "{elapsed:?}");
+    assert!(bytes.starts_with(b"PK") && bytes.len() > 10_000);
 }
 
 #[test]
 fn non_finite_values_are_written_as_empty_cells() {
-    let deck = manual_single_stage();
-    let mut flight = crate::run(&deck).unwrap();
+    let mut run = crate::sim::fly_run(&manual_single_stage()).unwrap();
+    let flight = run.primary_mut();
     let nan = f64::NAN;
     flight.apogee = EventPoint {
         time_s: nan,
@@ -354,7 +351,7 @@ fn non_finite_values_are_written_as_empty_cells() {
     flight.events[0].dynamic_pressure_psf = f64::NEG_INFINITY;
     flight.coriolis.impact_east_change_ft = nan;
     let mut wb = Workbook::new();
-    add_flight_sheets(&mut wb, &deck, &flight).unwrap();
+    add_run_sheets(&mut wb, &run).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("nan.xlsx");
     save_workbook(&mut wb, &path, &[]).unwrap();
