@@ -3,18 +3,18 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use skyaero::example::manual_single_stage;
-use skyaero::EventMode;
+use skyaero::deck::EventMode;
 
 fn flights(c: &mut Criterion) {
     let deck = manual_single_stage();
     c.bench_function("manual single stage, precise", |b| {
-        b.iter(|| skyaero::run(std::hint::black_box(&deck)).expect("the manual deck flies"))
+        b.iter(|| fly_deck(std::hint::black_box(&deck)).expect("the manual deck flies"))
     });
     let mut vba = deck.clone();
     vba.options.event_mode = EventMode::VbaCompatible;
     c.bench_function(
         "manual single stage, VBA-compatible (chute steps throughout)",
-        |b| b.iter(|| skyaero::run(std::hint::black_box(&vba)).expect("the manual deck flies")),
+        |b| b.iter(|| fly_deck(std::hint::black_box(&vba)).expect("the manual deck flies")),
     );
 }
 
@@ -27,3 +27,8 @@ criterion_group! {
     targets = flights
 }
 criterion_main!(benches);
+
+/// The primary flight of a deck, flown in full as `skyaero run` flies it.
+fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
+    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
+}

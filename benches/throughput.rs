@@ -11,7 +11,7 @@ fn sample_flights(c: &mut Criterion) {
     let mut g = c.benchmark_group("flight");
     for (name, deck) in skyaero::example::samples() {
         g.bench_function(name, |b| {
-            b.iter(|| skyaero::run(std::hint::black_box(&deck)).expect("samples fly"))
+            b.iter(|| fly_deck(std::hint::black_box(&deck)).expect("samples fly"))
         });
     }
     g.finish();
@@ -22,14 +22,14 @@ fn workbook(c: &mut Criterion) {
     let dir = tempfile::tempdir().expect("a scratch directory");
     let out = dir.path().join("out.xlsx");
     let deck = skyaero::read_deck(input).expect("the sample reads").deck;
-    let flight = skyaero::run(&deck).expect("the sample flies");
+    let flight = fly_deck(&deck).expect("the sample flies");
     c.bench_function("xlsx write of the manual flight's output workbook", |b| {
         b.iter(|| skyaero::write_output(&out, &[input], &deck, &flight).expect("writes"))
     });
     c.bench_function("run end to end (read, fly, write)", |b| {
         b.iter(|| {
             let deck = skyaero::read_deck(input).expect("reads").deck;
-            let flight = skyaero::run(&deck).expect("flies");
+            let flight = fly_deck(&deck).expect("flies");
             skyaero::write_output(&out, &[input], &deck, &flight).expect("writes")
         })
     });
@@ -90,3 +90,8 @@ criterion_group! {
     targets = sample_flights, workbook, dispersion
 }
 criterion_main!(benches);
+
+/// The primary flight of a deck, flown in full as `skyaero run` flies it.
+fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
+    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
+}

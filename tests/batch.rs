@@ -54,7 +54,7 @@ fn a_batch_of_100_with_3_broken_reports_them_and_fails() {
         .iter()
         .all(|r| !r["error"].as_str().unwrap().is_empty() && r["apogee_ft"].is_null()));
     // Every good copy flies the same deck: one apogee, and the same as `run` gives.
-    let nominal = skyaero::run(
+    let nominal = fly_deck(
         &skyaero::read_deck(std::path::Path::new("samples/manual-single-stage.xlsx"))
             .unwrap()
             .deck,
@@ -101,4 +101,9 @@ fn a_bad_summary_extension_is_an_error_before_flying() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains(".xlsx or .csv"));
+}
+
+/// The primary flight of a deck, flown in full as `skyaero run` flies it.
+fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
+    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
 }

@@ -4,8 +4,9 @@
 use calamine::{open_workbook, Data, Reader, Xlsx};
 use skyaero::example::{manual_single_stage, rockoon};
 use skyaero::read_deck;
-use skyaero::{after_flight, before_flight};
-use skyaero::{DeployTrigger, ThrustPoint, WindComponent, WindPoint};
+
+use skyaero::deck::{DeployTrigger, ThrustPoint, WindPoint};
+use skyaero::WindComponent;
 use std::path::Path;
 
 mod common;
@@ -42,7 +43,7 @@ fn k1000_table() -> Vec<ThrustPoint> {
 fn a_powered_phase_outlasting_the_thrust_table_is_named_with_both_times() {
     let mut deck = manual_single_stage();
     deck.stages[0].thrust = k1000_table();
-    let f = skyaero::run(&deck).unwrap();
+    let f = fly_deck(&deck).unwrap();
     assert!(
         has(
             &f.warnings,
@@ -177,7 +178,7 @@ fn mach_beyond_the_drag_table_says_how_far_and_that_cd_was_held() {
     deck.stages[0].drag.retain(|p| p.mach <= 0.8 + 1e-12);
     let last = *deck.stages[0].drag.last().unwrap();
     assert!((last.mach - 0.8).abs() < 1e-12);
-    let f = skyaero::run(&deck).unwrap();
+    let f = fly_deck(&deck).unwrap();
     let peak = f.event("max_mach").unwrap().mach;
     assert!(peak > 0.85, "the test needs a faster flight: {peak}");
     let beyond = format!("{:.3} Mach beyond", peak - 0.8);
@@ -196,7 +197,7 @@ fn mach_beyond_the_drag_table_says_how_far_and_that_cd_was_held() {
         f.warnings
     );
     assert!(!has(
-        &skyaero::run(&manual_single_stage()).unwrap().warnings,
+        &fly_deck(&manual_single_stage()).unwrap().warnings,
         &["drag table"]
     ));
 }
@@ -217,7 +218,7 @@ fn altitude_above_the_wind_profile_says_how_far_and_that_the_wind_was_held() {
             east_fps: 3.0,
         },
     ];
-    let f = skyaero::run(&deck).unwrap();
+    let f = fly_deck(&deck).unwrap();
     let agl = f.apogee.altitude_ft - deck.initial.impact_altitude_ft;
     let words = [
         format!("{agl:.0} ft AGL"),
@@ -231,7 +232,7 @@ fn altitude_above_the_wind_profile_says_how_far_and_that_the_wind_was_held() {
     // No wind flown, no warning about its table.
     deck.wind.component = WindComponent::None;
     assert!(!has(
-        &skyaero::run(&deck).unwrap().warnings,
+        &fly_deck(&deck).unwrap().warnings,
         &["wind profile"]
     ));
 }
@@ -241,7 +242,7 @@ fn a_chute_opening_above_the_dynamic_pressure_limit_is_warned_about() {
     // The drogue deployed 5 s after lift-off, in the burn.
     let mut deck = manual_single_stage();
     deck.chutes.drogue.deploy_time_s = Some(5.0);
-    let f = skyaero::run(&deck).unwrap();
+    let f = fly_deck(&deck).unwrap();
     let q = f.event("drogue_deploy").unwrap().dynamic_pressure_psf;
     // The main still opens by the schedule after the drogue: 5 s + the drogue phase's 135 s.
     assert!(
@@ -270,11 +271,11 @@ fn a_chute_opening_above_the_dynamic_pressure_limit_is_warned_about() {
     // A stated limit above it: no warning. The manual's own openings are far below the limit.
     deck.options.chute_opening_limit_psf = q + 1.0;
     assert!(!has(
-        &skyaero::run(&deck).unwrap().warnings,
+        &fly_deck(&deck).unwrap().warnings,
         &["opening limit"]
     ));
     assert!(!has(
-        &skyaero::run(&manual_single_stage()).unwrap().warnings,
+        &fly_deck(&manual_single_stage()).unwrap().warnings,
         &["opening limit"]
     ));
 }
@@ -288,7 +289,7 @@ fn a_descent_under_a_chute_faster_than_the_ascent_is_warned_about() {
     deck.phases[11].duration_s = 9999.0;
     deck.chutes.drogue_trigger = DeployTrigger::Apogee;
     deck.chutes.drogue.diameter_ft = 0.1;
-    let f = skyaero::run(&deck).unwrap();
+    let f = fly_deck(&deck).unwrap();
     let apogee = f.apogee.time_s;
     let ascent = f
         .rows
@@ -322,7 +323,7 @@ fn a_descent_under_a_chute_faster_than_the_ascent_is_warned_about() {
     // A real drogue: no warning.
     deck.chutes.drogue.diameter_ft = 3.0;
     assert!(!has(
-        &skyaero::run(&deck).unwrap().warnings,
+        &fly_deck(&deck).unwrap().warnings,
         &["under the drogue"]
     ));
 }
@@ -332,7 +333,7 @@ fn findings_name_cells_and_the_samples_raise_none_but_the_known_motor_weight() {
     for (stem, deck) in skyaero::example::samples() {
         let path = format!("samples/{stem}.xlsx");
         let read = read_deck(Path::new(&path)).unwrap().deck;
-        let f = skyaero::run(&read).unwrap();
+        let f = fly_deck(&read).unwrap();
         let found: Vec<_> = before_flight(&read)
             .into_iter()
             .chain(after_flight(&read, &f))
@@ -367,4 +368,9 @@ fn findings_name_cells_and_the_samples_raise_none_but_the_known_motor_weight() {
         assert!(others.is_empty(), "{stem}: {others:#?}");
         let _ = deck;
     }
+}
+
+/// The primary flight of a deck, flown in full as `skyaero run` flies it.
+fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
+    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
 }

@@ -3,7 +3,7 @@
 
 use skyaero::compare::compare_workbook;
 use skyaero::example::manual_single_stage;
-use skyaero::EventMode;
+use skyaero::deck::EventMode;
 use std::path::Path;
 
 mod common;
@@ -35,8 +35,8 @@ fn vba_workbook(path: &Path, perturb: impl Fn(usize, usize, f64) -> f64) {
     let mut deck = manual_single_stage();
     deck.options.event_mode = EventMode::VbaCompatible;
     deck.options.print_interval_s = 0.05;
-    let f = skyaero::run(&deck).unwrap();
-    let mut wb = skyaero::input_workbook(&manual_single_stage()).unwrap();
+    let f = fly_deck(&deck).unwrap();
+    let mut wb = skyaero::files::input_workbook(&manual_single_stage()).unwrap();
     let ws = wb.add_worksheet().set_name("Solution").unwrap();
     ws.write_string(0, 0, "SKYAERO 7.6.1 Solution").unwrap();
     for (c, h) in HEADERS.iter().enumerate() {
@@ -130,7 +130,7 @@ fn a_planted_difference_is_found_at_its_talo_and_column() {
     let mut deck = manual_single_stage();
     deck.options.event_mode = EventMode::VbaCompatible;
     deck.options.print_interval_s = 0.05;
-    let f = skyaero::run(&deck).unwrap();
+    let f = fly_deck(&deck).unwrap();
     assert_eq!(alt.at_talo_s, f.rows[300].talo_s);
     assert!(
         c.columns
@@ -164,7 +164,7 @@ fn our_own_vba_compatible_output_compares_within_tolerance() {
     let out = dir.path().join("ours.xlsx");
     let mut deck = manual_single_stage();
     deck.options.event_mode = EventMode::VbaCompatible;
-    let f = skyaero::run(&deck).unwrap();
+    let f = fly_deck(&deck).unwrap();
     skyaero::write_output(&out, &[], &deck, &f).unwrap();
     let c = compare_workbook(&out, None, 1e-6).unwrap();
     assert!(c.ok, "{}", c.render());
@@ -189,4 +189,9 @@ fn events_are_named_as_everywhere_else_and_no_value_reads_minus_zero() {
         assert!(!(word.starts_with('-') && zero), "{word:?} in\n{text}");
     }
     assert!(text.contains("launcher_exit") && !text.contains("launcherexit"));
+}
+
+/// The primary flight of a deck, flown in full as `skyaero run` flies it.
+fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
+    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
 }

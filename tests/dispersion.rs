@@ -51,7 +51,7 @@ fn windy_manual() -> skyaero::Deck {
     let mut deck = manual_single_stage();
     deck.wind.component = skyaero::WindComponent::InPlane;
     for (h, n) in [(0.0, 8.0), (2_000.0, 15.0), (20_000.0, 30.0)] {
-        deck.wind.profile.push(skyaero::WindPoint {
+        deck.wind.profile.push(skyaero::deck::WindPoint {
             altitude_agl_ft: h,
             north_fps: n,
             east_fps: 3.0,
@@ -242,7 +242,7 @@ fn the_spread_scales_linearly_with_a_small_sigma() {
     let (_, cb, _) = spread(one(Parameter::Azimuth, 0.2), 60);
     assert!((cb / ca - 2.0).abs() < 1e-3, "crossrange {ca} → {cb}");
     // And the crossrange σ is R·σ_az in radians (R is the nominal range here).
-    let r = skyaero::run(&windy_manual()).unwrap().impact.range_ft;
+    let r = fly_deck(&windy_manual()).unwrap().impact.range_ft;
     assert!(
         (ca / (r * 0.1f64.to_radians()) - 1.0).abs() < 0.25,
         "{ca} vs {r}"
@@ -412,7 +412,7 @@ fn a_4_shard_study_as_parallel_processes_merges_to_the_single_run() {
 fn a_dispersion_table_on_the_input_sheet_is_the_uncertainty_model() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("rocket.xlsx");
-    let mut wb = skyaero::input_workbook(&manual_single_stage()).unwrap();
+    let mut wb = skyaero::files::input_workbook(&manual_single_stage()).unwrap();
     let ws = wb.worksheet_from_name("Input").unwrap();
     let (r0, c0) = (300u32, 1u16);
     ws.write_string(r0, c0, "Dispersion").unwrap();
@@ -561,4 +561,9 @@ fn a_run_that_fails_validation_names_the_input_cell_like_run() {
         })
         .unwrap();
     assert!(failed > 3 && flew > 3, "{failed} failed, {flew} flew");
+}
+
+/// The primary flight of a deck, flown in full as `skyaero run` flies it.
+fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
+    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
 }

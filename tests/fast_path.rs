@@ -4,10 +4,11 @@
 //! perturbation (issue 8) to the same impact correction within 1 ft + 1 %.
 
 use skyaero::example::samples;
-use skyaero::{EventMode, WindComponent, WindPoint};
+use skyaero::deck::{EventMode, WindPoint};
+use skyaero::WindComponent;
 
 fn check(name: &str, deck: &skyaero::Deck) {
-    let exact = skyaero::run(deck).unwrap();
+    let exact = fly_deck(deck).unwrap();
     let fast = deck.prepare().unwrap().fly_fast().unwrap();
     let rel = |a: f64, b: f64| ((a - b) / a).abs();
     let (a, b) = (exact.apogee, fast.apogee);
@@ -114,4 +115,9 @@ fn the_fast_path_agrees_with_run_on_perturbed_runs() {
             assert!(miss < 1.0, "{name} run {index}: impact {miss} ft apart");
         }
     }
+}
+
+/// The primary flight of a deck, flown in full as `skyaero run` flies it.
+fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
+    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
 }

@@ -13,7 +13,7 @@ use common::skyaero;
 
 /// A deck flown and written by `skyaero run` (every Chart Data table it writes).
 fn written(deck: &Deck) -> (tempfile::TempDir, PathBuf, Flight) {
-    let flight = skyaero::run(deck).expect("the deck flies");
+    let flight = fly_deck(deck).expect("the deck flies");
     let dir = tempfile::tempdir().unwrap();
     let input = dir.path().join("deck.json");
     std::fs::write(&input, deck.to_json()).unwrap();
@@ -43,7 +43,7 @@ fn texts(xml: &str) -> Vec<String> {
 }
 
 /// The largest value of `f` over the Solution rows in `[from, to]` TALO.
-fn row_max(f: &Flight, from: f64, to: f64, value: fn(&skyaero::SolutionRow) -> f64) -> f64 {
+fn row_max(f: &Flight, from: f64, to: f64, value: fn(&skyaero::flight::SolutionRow) -> f64) -> f64 {
     f.rows
         .iter()
         .filter(|r| r.talo_s >= from && r.talo_s <= to)
@@ -55,7 +55,7 @@ fn row_max(f: &Flight, from: f64, to: f64, value: fn(&skyaero::SolutionRow) -> f
 fn max_q_and_max_mach_are_the_ascents_and_a_faster_descent_is_reported_too() {
     // RX-450: the body falls ballistically into dense air and impacts at a higher q than the
     // ascent's peak; the table used to report the impact as max q.
-    let f = skyaero::run(&rx450()).unwrap();
+    let f = fly_deck(&rx450()).unwrap();
     let apogee = f.apogee.time_s;
     let max_q = f.event("max_q").unwrap();
     assert!(
@@ -76,7 +76,7 @@ fn max_q_and_max_mach_are_the_ascents_and_a_faster_descent_is_reported_too() {
     assert!(descent.dynamic_pressure_psf >= descent_rows - 1e-9);
 
     // Rockoon: launched at 60,000 ft, it is fastest (in Mach) falling back into the air.
-    let f = skyaero::run(&rockoon()).unwrap();
+    let f = fly_deck(&rockoon()).unwrap();
     let apogee = f.apogee.time_s;
     let max_mach = f.event("max_mach").unwrap();
     assert!(max_mach.time_s <= apogee);
@@ -89,7 +89,7 @@ fn max_q_and_max_mach_are_the_ascents_and_a_faster_descent_is_reported_too() {
     }
 
     // Under chutes the descent never exceeds the ascent: no descent entries.
-    let f = skyaero::run(&manual_single_stage()).unwrap();
+    let f = fly_deck(&manual_single_stage()).unwrap();
     assert!(f.event("max_q_descent").is_none() && f.event("max_mach_descent").is_none());
     assert!(f.event("max_q").unwrap().time_s < f.apogee.time_s);
 }
@@ -189,4 +189,9 @@ fn altitude_and_velocity_charts_mark_the_critical_events() {
     }
     let xml = chart_xml(&path, 4);
     assert!(!texts(&xml).iter().any(|t| names.contains(t)));
+}
+
+/// The primary flight of a deck, flown in full as `skyaero run` flies it.
+fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
+    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
 }

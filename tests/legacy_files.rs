@@ -68,8 +68,8 @@ fn reads_to_the_manual_deck(name: &str) {
             &format!("{name}.{ext}"),
         )
         .unwrap_or_else(|e| panic!("{e}"));
-        let f = skyaero::run(&read.deck).unwrap();
-        let reference = skyaero::run(&manual_single_stage()).unwrap();
+        let f = fly_deck(&read.deck).unwrap();
+        let reference = fly_deck(&manual_single_stage()).unwrap();
         assert!(
             (f.apogee.altitude_ft - reference.apogee.altitude_ft).abs() < 1e-6,
             "{name}.{ext}: apogee {} vs {}",
@@ -117,4 +117,9 @@ fn hand_edited_cells_are_found_where_the_user_typed_them() {
         let flags: Vec<bool> = d.phases.iter().take(5).map(|p| p.enabled).collect();
         assert_eq!(flags, [false, false, true, true, true], "{ext}");
     }
+}
+
+/// The primary flight of a deck, flown in full as `skyaero run` flies it.
+fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
+    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
 }

@@ -2,9 +2,9 @@
 //! and shareable, and every consumer (flight, Input sheet) shows the same prepared values.
 
 use skyaero::example::{manual_single_stage, samples};
-use skyaero::input_workbook;
+use skyaero::files::input_workbook;
 use skyaero::read_deck;
-use skyaero::EventMode;
+use skyaero::deck::EventMode;
 use skyaero::Prepared;
 
 #[test]
@@ -14,7 +14,7 @@ fn flying_a_prepared_run_is_the_run_and_repeatable() {
         let a = prepared.fly().unwrap();
         let b = prepared.fly().unwrap();
         assert_eq!(a, b, "{stem}: a second flight differs");
-        assert_eq!(a, skyaero::run(&deck).unwrap(), "{stem}");
+        assert_eq!(a, fly_deck(&deck).unwrap(), "{stem}");
         // The flight carries the prepared values unchanged.
         assert_eq!(&a.derived, prepared.derived(), "{stem}");
         assert_eq!(a.stages, prepared.stages(), "{stem}");
@@ -47,7 +47,7 @@ fn the_input_sheet_shows_the_launcher_length_that_flies() {
     deck.options.event_mode = EventMode::VbaCompatible;
     deck.cached
         .insert("simulation_launcher_length_ft".into(), 23.5362);
-    let flown = skyaero::run(&deck)
+    let flown = fly_deck(&deck)
         .unwrap()
         .derived
         .simulation_launcher_length_ft;
@@ -62,4 +62,9 @@ fn the_input_sheet_shows_the_launcher_length_that_flies() {
     deck.options.event_mode = EventMode::Precise;
     let exact = Prepared::new(deck).unwrap().launcher_length_ft();
     assert!((exact - 23.5362).abs() > 0.05, "{exact}");
+}
+
+/// The primary flight of a deck, flown in full as `skyaero run` flies it.
+fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
+    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
 }

@@ -46,7 +46,7 @@ fn every_sheet_prints_one_page_wide_with_its_name_and_page() {
 fn long_texts_are_wrapped_across_their_sheet() {
     let mut deck = manual_single_stage();
     deck.chutes.drogue.deploy_time_s = Some(5.0);
-    let flight = skyaero::run(&deck).unwrap();
+    let flight = fly_deck(&deck).unwrap();
     assert!(
         flight.warnings.iter().any(|w| w.len() > 200),
         "the case needs a long warning"
@@ -122,4 +122,9 @@ fn the_batch_summary_prints_one_page_wide_landscape_with_its_header_repeated() {
     );
     let workbook = part(&path, "xl/workbook.xml");
     assert!(workbook.contains("_xlnm.Print_Titles"), "{workbook}");
+}
+
+/// The primary flight of a deck, flown in full as `skyaero run` flies it.
+fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
+    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
 }

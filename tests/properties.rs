@@ -7,7 +7,8 @@
 use proptest::prelude::*;
 use skyaero::example::{air_launch, manual_single_stage, rockoon, rx450, two_stage_dart};
 use skyaero::{Deck, Flight, RunError};
-use skyaero::{EventMode, WindComponent, WindPoint};
+use skyaero::deck::{EventMode, WindPoint};
+use skyaero::WindComponent;
 
 /// The knobs a user turns, in plausible ranges.
 #[derive(Debug, Clone)]
@@ -177,7 +178,7 @@ proptest! {
     #[test]
     fn generated_decks_fly_within_the_invariants(k in knobs()) {
         let d = deck(&k);
-        match skyaero::run(&d) {
+        match fly_deck(&d) {
             Ok(f) => check_flight(&d, &f)?,
             Err(RunError::NoImpact { max_time_s, .. }) => {
                 prop_assert_eq!(max_time_s, d.options.max_time_s);
@@ -216,7 +217,7 @@ proptest! {
     #[test]
     fn with_no_thrust_and_no_drag_energy_is_conserved(k in knobs()) {
         let d = ballistic(&k);
-        let f = match skyaero::run(&d) {
+        let f = match fly_deck(&d) {
             Ok(f) => f,
             Err(RunError::NeverLeftLauncher { .. }) => return Ok(()),
             Err(e) => return Err(TestCaseError::fail(format!("{e}"))),
@@ -226,7 +227,7 @@ proptest! {
         let last_thrust = f.rows.iter().rposition(|row| row.thrust_lbf > 0.0).unwrap_or(0);
         let coast = &f.rows[last_thrust + 1..];
         prop_assume!(coast.len() > 10);
-        let energy = |row: &skyaero::SolutionRow| {
+        let energy = |row: &skyaero::flight::SolutionRow| {
             0.5 * (row.vz_fps * row.vz_fps + row.vx_fps * row.vx_fps) - g0 * r * r / (r + row.altitude_ft)
         };
         let e0 = energy(&coast[0]);
@@ -255,10 +256,10 @@ fn most_generated_decks_fly_to_impact() {
     let (mut flown, mut ballistic_arcs) = (0, 0);
     for _ in 0..200 {
         let k = knobs().new_tree(&mut runner).unwrap().current();
-        if skyaero::run(&deck(&k)).is_ok() {
+        if fly_deck(&deck(&k)).is_ok() {
             flown += 1;
         }
-        if let Ok(f) = skyaero::run(&ballistic(&k)) {
+        if let Ok(f) = fly_deck(&ballistic(&k)) {
             let last = f.rows.iter().rposition(|r| r.thrust_lbf > 0.0).unwrap_or(0);
             if f.rows.len() - last > 100 {
                 ballistic_arcs += 1;
@@ -270,4 +271,9 @@ fn most_generated_decks_fly_to_impact() {
         ballistic_arcs >= 150,
         "only {ballistic_arcs} of 200 ballistic arcs"
     );
+}
+
+/// The primary flight of a deck, flown in full as `skyaero run` flies it.
+fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
+    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
 }

@@ -109,7 +109,7 @@ fn the_workbook_reader_never_panics_on_mutated_workbooks() {
         no_panic("xlsx", case, || {
             if let Ok(read) = skyaero::read_deck(&path) {
                 // Whatever reads must also fly or fail cleanly.
-                drop(skyaero::run(&read.deck));
+                drop(fly_deck(&read.deck));
             }
         });
     }
@@ -136,6 +136,11 @@ fn the_engine_never_panics_on_extreme_decks() {
             _ => d.stages[0].thrust[5].thrust_lbf = x,
         }
         d.options.max_time_s = 2_000.0;
-        no_panic("deck", case, || drop(skyaero::run(&d)));
+        no_panic("deck", case, || drop(fly_deck(&d)));
     }
+}
+
+/// The primary flight of a deck, flown in full as `skyaero run` flies it.
+fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
+    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
 }

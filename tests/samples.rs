@@ -3,7 +3,7 @@
 //! and each flies.
 
 use skyaero::example::samples;
-use skyaero::input_workbook;
+use skyaero::files::input_workbook;
 use skyaero::read_deck;
 use std::path::PathBuf;
 
@@ -26,7 +26,12 @@ fn committed_samples_are_what_the_code_writes_and_they_fly() {
         read.origins.clear();
         read.cached.clear();
         assert_eq!(read, deck, "{stem} does not read back to its deck");
-        let f = skyaero::run(&read).unwrap();
+        let f = fly_deck(&read).unwrap();
         assert!(f.impact.time_s.is_finite(), "{stem}");
     }
+}
+
+/// The primary flight of a deck, flown in full as `skyaero run` flies it.
+fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
+    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
 }

@@ -15,14 +15,12 @@ use skyaero::convert::{
     ThrustCurve, ThrustUnits, KILOGRAMS_PER_LB, NEWTONS_PER_LBF,
 };
 use skyaero::example::{phase_table, rx450};
-use skyaero::input_workbook;
+use skyaero::files::input_workbook;
 use skyaero::validation::{
     add_case_sheet, mean_absolute_errors, validate, Case, CaseKind, LogPoint, METRES_PER_FOOT,
 };
-use skyaero::{
-    Chute, Deck, DeployTrigger, InitialConditions, Options, Parachutes, Site, Stage, ThrustPoint,
-    TimeSteps, Wind,
-};
+use skyaero::deck::{Chute, DeployTrigger, InitialConditions, Options, Parachutes, Site, Stage, ThrustPoint, TimeSteps, Wind};
+use skyaero::Deck;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 

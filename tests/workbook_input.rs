@@ -12,7 +12,8 @@
 
 use serde_json::Value as Json;
 use skyaero::example::manual_single_stage;
-use skyaero::{read_deck, write_input_workbook, write_template, Deck, ReadError, ReadResult};
+use skyaero::{read_deck, Deck, ReadError, ReadResult};
+use skyaero::files::{write_input_workbook, write_template};
 #[path = "support/reading.rs"]
 mod reading;
 use reading::{bare, read_err, read_ok, repo};
@@ -92,7 +93,7 @@ fn the_template_flies_without_cached_cell_warnings() {
     // The white cells the template caches are the engine's own values, so a run of the read
     // deck has nothing to warn about them.
     let r = read_ok(&repo(TEMPLATE));
-    let flight = skyaero::run(&r.deck).unwrap();
+    let flight = fly_deck(&r.deck).unwrap();
     let cached: Vec<&String> = flight
         .warnings
         .iter()
@@ -194,4 +195,9 @@ fn the_ods_fixture_reads_to_the_same_deck() {
         r.provenance.origins["initial.altitude_ft"],
         "Input!C30 (Initial Altitude (MSL))"
     );
+}
+
+/// The primary flight of a deck, flown in full as `skyaero run` flies it.
+fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
+    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
 }
