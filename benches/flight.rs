@@ -2,8 +2,8 @@
 //! steps, whole flight. Target (issue 2): median under 2 ms.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use skyaero::example::manual_single_stage;
 use skyaero::deck::EventMode;
+use skyaero::example::manual_single_stage;
 
 fn flights(c: &mut Criterion) {
     let deck = manual_single_stage();
@@ -30,5 +30,9 @@ criterion_main!(benches);
 
 /// The primary flight of a deck, flown in full as `skyaero run` flies it.
 fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
+    Ok(deck
+        .prepare()?
+        .fly(skyaero::Fidelity::Full)?
+        .primary()
+        .clone())
 }

@@ -22,15 +22,19 @@ fn workbook(c: &mut Criterion) {
     let dir = tempfile::tempdir().expect("a scratch directory");
     let out = dir.path().join("out.xlsx");
     let deck = skyaero::read_deck(input).expect("the sample reads").deck;
-    let flight = fly_deck(&deck).expect("the sample flies");
+    let run = fly_run(&deck);
     c.bench_function("xlsx write of the manual flight's output workbook", |b| {
-        b.iter(|| skyaero::write_output(&out, &[input], &deck, &flight).expect("writes"))
+        b.iter(|| skyaero::write_output(&out, &[input], &run).expect("writes"))
     });
     c.bench_function("run end to end (read, fly, write)", |b| {
         b.iter(|| {
-            let deck = skyaero::read_deck(input).expect("reads").deck;
-            let flight = fly_deck(&deck).expect("flies");
-            skyaero::write_output(&out, &[input], &deck, &flight).expect("writes")
+            let read = skyaero::read_deck(input).expect("reads");
+            let run = read
+                .prepare()
+                .expect("prepares")
+                .fly(skyaero::Fidelity::Full)
+                .expect("flies");
+            skyaero::write_output(&out, &[input], &run).expect("writes")
         })
     });
 }
@@ -40,6 +44,7 @@ fn study(input: &str) -> Study {
     let text = std::fs::read_to_string("samples/manual-uncertainties.toml").expect("the file");
     Study {
         nominal: skyaero::read_deck(Path::new(input)).expect("reads").deck,
+        provenance: Default::default(),
         uncertainties: Uncertainties::parse(&text, "manual-uncertainties.toml").expect("parses"),
         seed: 1,
         runs: 1_000_000,
@@ -93,5 +98,17 @@ criterion_main!(benches);
 
 /// The primary flight of a deck, flown in full as `skyaero run` flies it.
 fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
+    Ok(deck
+        .prepare()?
+        .fly(skyaero::Fidelity::Full)?
+        .primary()
+        .clone())
+}
+
+/// A deck's run, flown in full as `skyaero run` flies it.
+fn fly_run(deck: &skyaero::Deck) -> skyaero::Run {
+    deck.prepare()
+        .unwrap()
+        .fly(skyaero::Fidelity::Full)
+        .unwrap()
 }

@@ -367,11 +367,10 @@ fn is_summary_json(path: &Path) -> bool {
         serde_json::Value::Array(rows) => {
             !rows.is_empty()
                 && rows.iter().all(|r| {
-                    r.as_object()
-                        .is_some_and(|o| {
-                            has_all(o, &crate::report::BATCH_SUMMARY_COLUMNS)
-                                || has_all(o, &crate::report::EARLIER_BATCH_SUMMARY_COLUMNS)
-                        })
+                    r.as_object().is_some_and(|o| {
+                        has_all(o, &crate::report::BATCH_SUMMARY_COLUMNS)
+                            || has_all(o, &crate::report::EARLIER_BATCH_SUMMARY_COLUMNS)
+                    })
                 })
         }
         _ => false,

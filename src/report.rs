@@ -216,7 +216,11 @@ mod tests {
 
     #[test]
     fn json_keys_are_the_documented_ones() {
-        let f = manual_single_stage().prepare().unwrap().fly(Fidelity::Full).unwrap();
+        let f = manual_single_stage()
+            .prepare()
+            .unwrap()
+            .fly(Fidelity::Full)
+            .unwrap();
         let v: serde_json::Value = serde_json::from_str(&summary_json(&f)).unwrap();
         for key in [
             "sea_level_temperature_r",
@@ -308,7 +312,11 @@ mod tests {
 
     #[test]
     fn csv_has_a_row_per_solution_row() {
-        let f = manual_single_stage().prepare().unwrap().fly(Fidelity::Full).unwrap();
+        let f = manual_single_stage()
+            .prepare()
+            .unwrap()
+            .fly(Fidelity::Full)
+            .unwrap();
         let text = solution_csv(&f).unwrap();
         let mut lines = text.lines();
         assert!(lines.next().unwrap().starts_with("talo_s,phase,vz_fps"));

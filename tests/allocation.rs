@@ -33,9 +33,9 @@ fn allocations_for(general_step_s: f64) -> (usize, usize) {
                                          // Preparing is done once per deck; flying is what a dispersion study repeats.
     let prepared = deck.prepare().expect("prepares");
     let before = ALLOCATIONS.load(Ordering::Relaxed);
-    let f = prepared.fly().expect("flies");
+    let f = prepared.fly(skyaero::Fidelity::Full).expect("flies");
     let after = ALLOCATIONS.load(Ordering::Relaxed);
-    (after - before, f.rows.len())
+    (after - before, f.primary().rows.len())
 }
 
 #[test]

@@ -1,4 +1,4 @@
-//! Never silently wrong (issue 10): a run that looks odd says so in its warnings, naming the
+//! Never silently wrong: a run that looks odd says so in its warnings, naming the
 //! cells involved and what to change. Each case is one a new user met.
 
 use calamine::{open_workbook, Data, Reader, Xlsx};
@@ -6,14 +6,21 @@ use skyaero::example::{manual_single_stage, rockoon};
 use skyaero::read_deck;
 
 use skyaero::deck::{DeployTrigger, ThrustPoint, WindPoint};
-use skyaero::WindComponent;
+use skyaero::{Warning, WindComponent};
 use std::path::Path;
 
 mod common;
 use common::skyaero;
 
-fn has(warnings: &[String], all: &[&str]) -> bool {
-    warnings.iter().any(|w| all.iter().all(|s| w.contains(s)))
+fn has(warnings: &[Warning], all: &[&str]) -> bool {
+    warnings
+        .iter()
+        .any(|w| all.iter().all(|s| w.message.contains(s)))
+}
+
+/// The checks of a deck before it flies: the prepared run's warnings.
+fn before_flight(deck: &skyaero::Deck) -> Vec<Warning> {
+    deck.prepare().unwrap().warnings().to_vec()
 }
 
 /// The K1000T's RASP points (samples/motors/AeroTech_K1000T.eng) in lbf: its burn ends at
@@ -133,8 +140,14 @@ fn convert_into_updates_the_motor_name_and_schedule_and_the_run_says_what_still_
         .as_array()
         .unwrap()
         .iter()
-        .map(|w| w.as_str().unwrap().to_string())
+        .map(|w| {
+            assert!(w["code"].is_string(), "{w}");
+            w["message"].as_str().unwrap().to_string()
+        })
         .collect();
+    let has = |warnings: &[String], all: &[&str]| {
+        warnings.iter().any(|w| all.iter().all(|s| w.contains(s)))
+    };
     let impact = summary["impact"]["time_s"].as_f64().unwrap();
     // The K1000 lifts the rocket a few thousand feet: it is down long before the drogue's
     // scheduled start, burnout (2.5 s) + the coast's 23.4 s.
@@ -231,10 +244,7 @@ fn altitude_above_the_wind_profile_says_how_far_and_that_the_wind_was_held() {
     assert!(has(&f.warnings, &words), "{:#?}", f.warnings);
     // No wind flown, no warning about its table.
     deck.wind.component = WindComponent::None;
-    assert!(!has(
-        &fly_deck(&deck).unwrap().warnings,
-        &["wind profile"]
-    ));
+    assert!(!has(&fly_deck(&deck).unwrap().warnings, &["wind profile"]));
 }
 
 #[test]
@@ -270,10 +280,7 @@ fn a_chute_opening_above_the_dynamic_pressure_limit_is_warned_about() {
     );
     // A stated limit above it: no warning. The manual's own openings are far below the limit.
     deck.options.chute_opening_limit_psf = q + 1.0;
-    assert!(!has(
-        &fly_deck(&deck).unwrap().warnings,
-        &["opening limit"]
-    ));
+    assert!(!has(&fly_deck(&deck).unwrap().warnings, &["opening limit"]));
     assert!(!has(
         &fly_deck(&manual_single_stage()).unwrap().warnings,
         &["opening limit"]
@@ -332,13 +339,11 @@ fn a_descent_under_a_chute_faster_than_the_ascent_is_warned_about() {
 fn findings_name_cells_and_the_samples_raise_none_but_the_known_motor_weight() {
     for (stem, deck) in skyaero::example::samples() {
         let path = format!("samples/{stem}.xlsx");
-        let read = read_deck(Path::new(&path)).unwrap().deck;
-        let f = fly_deck(&read).unwrap();
-        let found: Vec<_> = before_flight(&read)
-            .into_iter()
-            .chain(after_flight(&read, &f))
-            .collect();
-        for finding in &found {
+        let r = read_deck(Path::new(&path)).unwrap();
+        let run = r.prepare().unwrap().fly(skyaero::Fidelity::Full).unwrap();
+        let (read, f) = (run.deck(), run.primary());
+        let found = run.warnings();
+        for finding in found {
             assert!(!finding.cells.is_empty(), "{stem}: {}", finding.message);
             for cell in &finding.cells {
                 assert!(
@@ -366,11 +371,21 @@ fn findings_name_cells_and_the_samples_raise_none_but_the_known_motor_weight() {
             .filter(|f| !(above_profile && f.message.contains("wind profile")))
             .collect();
         assert!(others.is_empty(), "{stem}: {others:#?}");
-        let _ = deck;
+        assert_eq!(read, &deck_with_carried(deck, &r.deck), "{stem}");
     }
 }
 
 /// The primary flight of a deck, flown in full as `skyaero run` flies it.
 fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
+    Ok(deck
+        .prepare()?
+        .fly(skyaero::Fidelity::Full)?
+        .primary()
+        .clone())
+}
+
+/// A sample's deck as its workbook reads: with the launcher length the workbook carries.
+fn deck_with_carried(mut deck: skyaero::Deck, read: &skyaero::Deck) -> skyaero::Deck {
+    deck.initial.workbook_launcher_length_ft = read.initial.workbook_launcher_length_ft;
+    deck
 }

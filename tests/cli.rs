@@ -150,10 +150,18 @@ fn inspect_lists_inputs_with_cells_and_prints_a_runnable_deck() {
     assert!(t.contains("simulation_launcher_length_ft"), "{t}");
     let o = skyaero(&["inspect", "samples/manual-single-stage.xlsx", "--deck"]);
     assert!(o.status.success());
-    let deck = skyaero::Deck::from_json(&String::from_utf8_lossy(&o.stdout)).unwrap();
+    // The deck with its provenance beside it: every input's cell and the carried white cells.
+    let mut file: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let origins = file.as_object_mut().unwrap().remove("origins").unwrap();
+    let cached = file.as_object_mut().unwrap().remove("cached").unwrap();
+    assert!(origins["initial.quadrant_elevation_deg"]
+        .as_str()
+        .unwrap()
+        .starts_with("Input!"));
+    assert!(cached["simulation_launcher_length_ft"].is_number());
+    let deck: skyaero::Deck = serde_json::from_value(file).unwrap();
     let mut expected = skyaero::example::manual_single_stage();
-    expected.origins = deck.origins.clone();
-    expected.cached = deck.cached.clone();
+    expected.initial.workbook_launcher_length_ft = deck.initial.workbook_launcher_length_ft;
     assert_eq!(deck, expected);
 }
 
@@ -192,8 +200,7 @@ fn convert_thrust_prints_the_table_and_fills_a_stage() {
     expected.stages[0].motor_name = k[0].motor_name.clone();
     expected.phases[3].duration_s = k[0].points.last().unwrap().time_s;
     let mut got = read.deck.clone();
-    got.origins.clear();
-    got.cached.clear();
+    got.initial.workbook_launcher_length_ft = None;
     assert_eq!(got, expected);
 }
 

@@ -2,8 +2,8 @@
 //! sheet with its own title and header row and the critical-event values at the far right.
 
 use skyaero::compare::compare_workbook;
-use skyaero::example::manual_single_stage;
 use skyaero::deck::EventMode;
+use skyaero::example::manual_single_stage;
 use std::path::Path;
 
 mod common;
@@ -164,8 +164,7 @@ fn our_own_vba_compatible_output_compares_within_tolerance() {
     let out = dir.path().join("ours.xlsx");
     let mut deck = manual_single_stage();
     deck.options.event_mode = EventMode::VbaCompatible;
-    let f = fly_deck(&deck).unwrap();
-    skyaero::write_output(&out, &[], &deck, &f).unwrap();
+    skyaero::write_output(&out, &[], &fly_run(&deck)).unwrap();
     let c = compare_workbook(&out, None, 1e-6).unwrap();
     assert!(c.ok, "{}", c.render());
     assert!(c.events.len() >= 8, "{}", c.render());
@@ -193,5 +192,17 @@ fn events_are_named_as_everywhere_else_and_no_value_reads_minus_zero() {
 
 /// The primary flight of a deck, flown in full as `skyaero run` flies it.
 fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
+    Ok(deck
+        .prepare()?
+        .fly(skyaero::Fidelity::Full)?
+        .primary()
+        .clone())
+}
+
+/// A deck's run, flown in full as `skyaero run` flies it.
+fn fly_run(deck: &skyaero::Deck) -> skyaero::Run {
+    deck.prepare()
+        .unwrap()
+        .fly(skyaero::Fidelity::Full)
+        .unwrap()
 }

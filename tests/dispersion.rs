@@ -71,11 +71,16 @@ fn both_winds_manual() -> skyaero::Deck {
 fn with_every_sigma_zero_every_run_is_the_nominal_flight() {
     for deck in [both_winds_manual(), windy_manual(), manual_single_stage()] {
         // What `run` predicts for the deck's wind selector: the combined impact point.
-        let nominal = skyaero::fly_winds(&deck).unwrap();
-        let (apogee, impact) = (nominal.primary.apogee, nominal.impact);
+        let nominal = deck
+            .prepare()
+            .unwrap()
+            .fly(skyaero::Fidelity::Full)
+            .unwrap();
+        let (apogee, impact) = (nominal.primary().apogee, *nominal.impact());
         for exact in [true, false] {
             let study = Study {
                 nominal: deck.clone(),
+                provenance: Default::default(),
                 uncertainties: all_uncertainties().scaled(0.0),
                 seed: 11,
                 runs: 8,
@@ -117,13 +122,14 @@ fn with_every_sigma_zero_every_run_is_the_nominal_flight() {
         assert_eq!(
             Study {
                 nominal: deck.clone(),
+                provenance: Default::default(),
                 uncertainties: all_uncertainties(),
                 seed: 1,
                 runs: 1,
                 exact: false
             }
             .flights_per_run(),
-            skyaero::flights_per_impact(deck.wind.component)
+            skyaero::dispersion::flights_per_impact(deck.wind.component)
         );
     }
 }
@@ -200,6 +206,7 @@ fn spread(uncertainties: Uncertainties, runs: u64) -> (f64, f64, f64) {
 fn spread_of(deck: skyaero::Deck, uncertainties: Uncertainties, runs: u64) -> (f64, f64, f64) {
     let study = Study {
         nominal: deck,
+        provenance: Default::default(),
         uncertainties,
         seed: 5,
         runs,
@@ -531,11 +538,12 @@ fn a_run_that_fails_validation_names_the_input_cell_like_run() {
     // A propellant weight σ of 20 lb on the manual rocket's 10 lb makes about a third of the
     // runs' W_p negative, which validation refuses, citing the cell the value came from.
     let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("samples/manual-single-stage.xlsx");
-    let deck = skyaero::read_deck(&input).unwrap().deck;
-    let cell = deck.origin_of("stages[0].propellant_weight_lb");
+    let read = skyaero::read_deck(&input).unwrap();
+    let cell = read.provenance.origin_of("stages[0].propellant_weight_lb");
     assert!(cell.starts_with("Input!R7"), "{cell}");
     let study = Study {
-        nominal: deck,
+        nominal: read.deck,
+        provenance: read.provenance,
         uncertainties: Uncertainties {
             uncertainty: vec![u(Parameter::PropellantWeight, 20.0, None)],
         },
@@ -565,5 +573,9 @@ fn a_run_that_fails_validation_names_the_input_cell_like_run() {
 
 /// The primary flight of a deck, flown in full as `skyaero run` flies it.
 fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
+    Ok(deck
+        .prepare()?
+        .fly(skyaero::Fidelity::Full)?
+        .primary()
+        .clone())
 }

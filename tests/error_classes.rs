@@ -382,10 +382,12 @@ fn questionable_input_runs_with_warnings() {
     // A cached white cell that disagrees with the model's value (here the earth radius the
     // manual prints) is reported, naming the cell, and the run goes on.
     let dir = tempfile::tempdir().unwrap();
-    let p = deck_file(dir.path(), "cached", |d| {
-        d.cached
-            .insert("launch_site_earth_radius_ft".into(), 20_902_678.394);
-    });
+    // A deck file carries the workbook's white cells beside the deck, under "cached".
+    let p = deck_file(dir.path(), "cached", |_| {});
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+    v["cached"] = serde_json::json!({"launch_site_earth_radius_ft": 20_902_678.394});
+    std::fs::write(&p, v.to_string()).unwrap();
     let o = run(&p);
     expect(&o, 0, &["warning", "20902678.394"]);
 }

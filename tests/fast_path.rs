@@ -3,13 +3,19 @@
 //! and 0.05 s (time); the events it keeps are the same ones, and it carries the on-line Coriolis
 //! perturbation (issue 8) to the same impact correction within 1 ft + 1 %.
 
-use skyaero::example::samples;
 use skyaero::deck::{EventMode, WindPoint};
+use skyaero::example::samples;
 use skyaero::WindComponent;
 
 fn check(name: &str, deck: &skyaero::Deck) {
     let exact = fly_deck(deck).unwrap();
-    let fast = deck.prepare().unwrap().fly_fast().unwrap();
+    let fast = deck
+        .prepare()
+        .unwrap()
+        .fly(skyaero::Fidelity::Fast)
+        .unwrap()
+        .primary()
+        .clone();
     let rel = |a: f64, b: f64| ((a - b) / a).abs();
     let (a, b) = (exact.apogee, fast.apogee);
     eprintln!(
@@ -100,17 +106,25 @@ fn the_fast_path_agrees_with_run_on_perturbed_runs() {
         }
         for index in 0..24 {
             let deck = apply(&nominal, &model, &draw(&model, 5, index)).unwrap();
-            let exact = skyaero::fly_winds(&deck).unwrap();
-            let fast = skyaero::fly_winds_fast(&deck).unwrap();
+            let exact = deck
+                .prepare()
+                .unwrap()
+                .fly(skyaero::Fidelity::Full)
+                .unwrap();
+            let fast = deck
+                .prepare()
+                .unwrap()
+                .fly(skyaero::Fidelity::Fast)
+                .unwrap();
             let (a, b) = (
-                exact.primary.apogee.altitude_ft,
-                fast.primary.apogee.altitude_ft,
+                exact.primary().apogee.altitude_ft,
+                fast.primary().apogee.altitude_ft,
             );
             assert!(
                 ((a - b) / a).abs() < 1e-6,
                 "{name} run {index}: apogee {a} / {b}"
             );
-            let (p, q) = (exact.impact.point, fast.impact.point);
+            let (p, q) = (exact.impact().point, fast.impact().point);
             let miss = (p.downrange_ft - q.downrange_ft).hypot(p.crossrange_ft - q.crossrange_ft);
             assert!(miss < 1.0, "{name} run {index}: impact {miss} ft apart");
         }
@@ -119,5 +133,9 @@ fn the_fast_path_agrees_with_run_on_perturbed_runs() {
 
 /// The primary flight of a deck, flown in full as `skyaero run` flies it.
 fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
+    Ok(deck
+        .prepare()?
+        .fly(skyaero::Fidelity::Full)?
+        .primary()
+        .clone())
 }

@@ -18,10 +18,9 @@ fn fixture(name: &str, ext: &str) -> PathBuf {
         .join(format!("{name}.{ext}"))
 }
 
-/// The deck without what only a workbook carries (cell origins, cached white cells).
+/// The deck without what only a workbook carries (the white launcher-length cell).
 fn bare(mut d: Deck) -> Value {
-    d.origins.clear();
-    d.cached.clear();
+    d.initial.workbook_launcher_length_ft = None;
     serde_json::to_value(d).unwrap()
 }
 
@@ -121,5 +120,9 @@ fn hand_edited_cells_are_found_where_the_user_typed_them() {
 
 /// The primary flight of a deck, flown in full as `skyaero run` flies it.
 fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
+    Ok(deck
+        .prepare()?
+        .fly(skyaero::Fidelity::Full)?
+        .primary()
+        .clone())
 }

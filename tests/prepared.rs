@@ -1,18 +1,18 @@
 //! The prepared run: what a run decides before flight is decided once, flying it is repeatable
 //! and shareable, and every consumer (flight, Input sheet) shows the same prepared values.
 
+use skyaero::deck::EventMode;
 use skyaero::example::{manual_single_stage, samples};
 use skyaero::files::input_workbook;
 use skyaero::read_deck;
-use skyaero::deck::EventMode;
-use skyaero::Prepared;
+use skyaero::{Fidelity, Prepared};
 
 #[test]
 fn flying_a_prepared_run_is_the_run_and_repeatable() {
     for (stem, deck) in samples() {
         let prepared = deck.prepare().unwrap();
-        let a = prepared.fly().unwrap();
-        let b = prepared.fly().unwrap();
+        let a = prepared.fly(Fidelity::Full).unwrap().primary().clone();
+        let b = prepared.fly(Fidelity::Full).unwrap().primary().clone();
         assert_eq!(a, b, "{stem}: a second flight differs");
         assert_eq!(a, fly_deck(&deck).unwrap(), "{stem}");
         // The flight carries the prepared values unchanged.
@@ -29,9 +29,10 @@ fn flying_a_prepared_run_is_the_run_and_repeatable() {
 #[test]
 fn one_prepared_run_flies_on_many_threads() {
     let prepared = manual_single_stage().prepare().unwrap();
-    let alone = prepared.fly().unwrap();
+    let fly = || prepared.fly(Fidelity::Full).map(|r| r.primary().clone());
+    let alone = fly().unwrap();
     let flights: Vec<_> = std::thread::scope(|s| {
-        let handles: Vec<_> = (0..4).map(|_| s.spawn(|| prepared.fly())).collect();
+        let handles: Vec<_> = (0..4).map(|_| s.spawn(fly)).collect();
         handles.into_iter().map(|h| h.join().unwrap()).collect()
     });
     for f in flights {
@@ -45,8 +46,7 @@ fn the_input_sheet_shows_the_launcher_length_that_flies() {
     // length is flown, and the Input sheet written for that deck must show that length too.
     let mut deck = manual_single_stage();
     deck.options.event_mode = EventMode::VbaCompatible;
-    deck.cached
-        .insert("simulation_launcher_length_ft".into(), 23.5362);
+    deck.initial.workbook_launcher_length_ft = Some(23.5362);
     let flown = fly_deck(&deck)
         .unwrap()
         .derived
@@ -57,7 +57,7 @@ fn the_input_sheet_shows_the_launcher_length_that_flies() {
     let bytes = input_workbook(&deck).unwrap().save_to_buffer().unwrap();
     std::fs::write(&path, bytes).unwrap();
     let read = read_deck(&path).unwrap().deck;
-    assert_eq!(read.cached["simulation_launcher_length_ft"], flown);
+    assert_eq!(read.initial.workbook_launcher_length_ft, Some(flown));
     // In precise mode the exact Φ(λL)/λ flies and is shown, whatever the workbook carried.
     deck.options.event_mode = EventMode::Precise;
     let exact = Prepared::new(deck).unwrap().launcher_length_ft();
@@ -66,5 +66,9 @@ fn the_input_sheet_shows_the_launcher_length_that_flies() {
 
 /// The primary flight of a deck, flown in full as `skyaero run` flies it.
 fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
+    Ok(deck
+        .prepare()?
+        .fly(skyaero::Fidelity::Full)?
+        .primary()
+        .clone())
 }

@@ -48,12 +48,12 @@ fn long_texts_are_wrapped_across_their_sheet() {
     deck.chutes.drogue.deploy_time_s = Some(5.0);
     let flight = fly_deck(&deck).unwrap();
     assert!(
-        flight.warnings.iter().any(|w| w.len() > 200),
+        flight.warnings.iter().any(|w| w.message.len() > 200),
         "the case needs a long warning"
     );
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("out.xlsx");
-    skyaero::write_output(&path, &[], &deck, &flight).unwrap();
+    skyaero::write_output(&path, &[], &fly_run(&deck)).unwrap();
     // Critical Events (sheet 4): each warning sits in a merged A:J row whose height fits it.
     let xml = part(&path, "xl/worksheets/sheet4.xml");
     let styles = part(&path, "xl/styles.xml");
@@ -69,7 +69,8 @@ fn long_texts_are_wrapped_across_their_sheet() {
     for w in &flight.warnings {
         assert!(
             shared.contains(
-                &w.replace('&', "&amp;")
+                &w.message
+                    .replace('&', "&amp;")
                     .replace('<', "&lt;")
                     .replace('>', "&gt;")
             ),
@@ -91,7 +92,7 @@ fn long_texts_are_wrapped_across_their_sheet() {
     let long = flight
         .warnings
         .iter()
-        .filter(|w| w.chars().count() > 170)
+        .filter(|w| w.message.chars().count() > 170)
         .count();
     assert!(
         long > 0 && tall >= long,
@@ -104,7 +105,7 @@ fn the_batch_summary_prints_one_page_wide_landscape_with_its_header_repeated() {
     let dir = tempfile::tempdir().unwrap();
     let rows = vec![skyaero::batch::fly_file(
         Path::new("samples/manual-single-stage.xlsx"),
-        |_, _| Ok(()),
+        |_| Ok(()),
     )];
     let path = dir.path().join("summary.xlsx");
     skyaero::batch::summary_workbook(&rows)
@@ -126,5 +127,17 @@ fn the_batch_summary_prints_one_page_wide_landscape_with_its_header_repeated() {
 
 /// The primary flight of a deck, flown in full as `skyaero run` flies it.
 fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
+    Ok(deck
+        .prepare()?
+        .fly(skyaero::Fidelity::Full)?
+        .primary()
+        .clone())
+}
+
+/// A deck's run, flown in full as `skyaero run` flies it.
+fn fly_run(deck: &skyaero::Deck) -> skyaero::Run {
+    deck.prepare()
+        .unwrap()
+        .fly(skyaero::Fidelity::Full)
+        .unwrap()
 }

@@ -5,10 +5,10 @@
 //! (model §3: g(h) = g₀ (R/(R+h))²) to the integrator's tolerance.
 
 use proptest::prelude::*;
-use skyaero::example::{air_launch, manual_single_stage, rockoon, rx450, two_stage_dart};
-use skyaero::{Deck, Flight, RunError};
 use skyaero::deck::{EventMode, WindPoint};
+use skyaero::example::{air_launch, manual_single_stage, rockoon, rx450, two_stage_dart};
 use skyaero::WindComponent;
+use skyaero::{Deck, Flight, RunError};
 
 /// The knobs a user turns, in plausible ranges.
 #[derive(Debug, Clone)]
@@ -275,5 +275,9 @@ fn most_generated_decks_fly_to_impact() {
 
 /// The primary flight of a deck, flown in full as `skyaero run` flies it.
 fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
+    Ok(deck
+        .prepare()?
+        .fly(skyaero::Fidelity::Full)?
+        .primary()
+        .clone())
 }

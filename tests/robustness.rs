@@ -142,5 +142,9 @@ fn the_engine_never_panics_on_extreme_decks() {
 
 /// The primary flight of a deck, flown in full as `skyaero run` flies it.
 fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
+    Ok(deck
+        .prepare()?
+        .fly(skyaero::Fidelity::Full)?
+        .primary()
+        .clone())
 }

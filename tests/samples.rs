@@ -23,8 +23,7 @@ fn committed_samples_are_what_the_code_writes_and_they_fly() {
             path.display()
         );
         let mut read = read_deck(&path).unwrap().deck;
-        read.origins.clear();
-        read.cached.clear();
+        read.initial.workbook_launcher_length_ft = None;
         assert_eq!(read, deck, "{stem} does not read back to its deck");
         let f = fly_deck(&read).unwrap();
         assert!(f.impact.time_s.is_finite(), "{stem}");
@@ -33,5 +32,9 @@ fn committed_samples_are_what_the_code_writes_and_they_fly() {
 
 /// The primary flight of a deck, flown in full as `skyaero run` flies it.
 fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
+    Ok(deck
+        .prepare()?
+        .fly(skyaero::Fidelity::Full)?
+        .primary()
+        .clone())
 }

@@ -14,14 +14,17 @@ use skyaero::convert::{
     combine_power_on_off, parse_drag_csv, read_drag_file, read_thrust_file, DragCurve, DragOptions,
     ThrustCurve, ThrustUnits, KILOGRAMS_PER_LB, NEWTONS_PER_LBF,
 };
+use skyaero::deck::{
+    Chute, DeployTrigger, InitialConditions, Options, Parachutes, Site, Stage, ThrustPoint,
+    TimeSteps, Wind,
+};
 use skyaero::example::{phase_table, rx450};
 use skyaero::files::input_workbook;
 use skyaero::validation::{
     add_case_sheet, mean_absolute_errors, validate, Case, CaseKind, LogPoint, METRES_PER_FOOT,
 };
-use skyaero::deck::{Chute, DeployTrigger, InitialConditions, Options, Parachutes, Site, Stage, ThrustPoint, TimeSteps, Wind};
 use skyaero::Deck;
-use std::collections::BTreeMap;
+
 use std::path::{Path, PathBuf};
 
 const DATA: &str = "samples/validation/data";
@@ -360,8 +363,6 @@ fn flight_case(f: &Value) -> (Deck, Case) {
         }],
         wind: Wind::default(),
         options: Options::default(),
-        origins: BTreeMap::new(),
-        cached: BTreeMap::new(),
     };
     let case = Case {
         name: name.clone(),
@@ -520,8 +521,7 @@ fn validation_workbooks_are_what_the_builder_writes() {
         );
         // Each reads back to its deck and its case.
         let mut read = skyaero::read_deck(&path).unwrap().deck;
-        read.origins.clear();
-        read.cached.clear();
+        read.initial.workbook_launcher_length_ft = None;
         assert_eq!(read, deck, "{stem}");
         assert_eq!(
             skyaero::validation::read_case(&path).unwrap(),
@@ -590,7 +590,10 @@ fn the_validation_set_meets_the_acceptance_bounds() {
         rx.simulated_apogee_msl_m
     );
     let deck = skyaero::read_deck(&rx.file).unwrap().deck;
-    assert_eq!(deck.options.atmosphere, skyaero::AtmosphereModel::Extended);
+    assert_eq!(
+        deck.options.atmosphere,
+        skyaero::deck::AtmosphereModel::Extended
+    );
     let pad_m = deck.initial.altitude_ft * METRES_PER_FOOT;
     assert!(rx
         .history

@@ -12,8 +12,8 @@
 
 use serde_json::Value as Json;
 use skyaero::example::manual_single_stage;
-use skyaero::{read_deck, Deck, ReadError, ReadResult};
 use skyaero::files::{write_input_workbook, write_template};
+use skyaero::{read_deck, Deck, ReadError, ReadResult};
 #[path = "support/reading.rs"]
 mod reading;
 use reading::{bare, read_err, read_ok, repo};
@@ -59,7 +59,11 @@ fn the_template_is_reproducible() {
 fn the_template_reads_back_as_the_manual_deck() {
     let r = read_ok(&repo(TEMPLATE));
     assert_eq!(bare(r.deck.clone()), manual_single_stage());
-    assert!(r.provenance.warnings.is_empty(), "{:?}", r.provenance.warnings);
+    assert!(
+        r.provenance.warnings.is_empty(),
+        "{:?}",
+        r.provenance.warnings
+    );
     // Every computed cell the engine cross-checks is carried, with its origin.
     assert_eq!(r.provenance.cached.len(), 12, "{:?}", r.provenance.cached);
     assert_eq!(
@@ -71,7 +75,7 @@ fn the_template_reads_back_as_the_manual_deck() {
         "Input!C21 (Launch Site Temperature, deg F (at 6ft AGL))"
     );
     assert!(r
-        .deck
+        .provenance
         .origins
         .contains_key("stages[0].thrust[26].thrust_lbf"));
     assert!(r
@@ -93,9 +97,11 @@ fn the_template_flies_without_cached_cell_warnings() {
     // The white cells the template caches are the engine's own values, so a run of the read
     // deck has nothing to warn about them.
     let r = read_ok(&repo(TEMPLATE));
-    let flight = fly_deck(&r.deck).unwrap();
-    let cached: Vec<&String> = flight
-        .warnings
+    // Flown with the workbook's provenance, so its carried white cells are compared.
+    assert!(!r.provenance.cached.is_empty());
+    let run = r.prepare().unwrap().fly(skyaero::Fidelity::Full).unwrap();
+    let cached: Vec<_> = run
+        .warnings()
         .iter()
         .filter(|w| w.message.contains("the workbook carries"))
         .collect();
@@ -195,9 +201,4 @@ fn the_ods_fixture_reads_to_the_same_deck() {
         r.provenance.origins["initial.altitude_ft"],
         "Input!C30 (Initial Altitude (MSL))"
     );
-}
-
-/// The primary flight of a deck, flown in full as `skyaero run` flies it.
-fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck.prepare()?.fly(skyaero::Fidelity::Full)?.primary().clone())
 }

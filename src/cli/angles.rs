@@ -3,10 +3,10 @@
 //! the full two-component flight lands within the tolerance of the target.
 
 use anyhow::{Context, Result};
+use skyaero::angles::{launcher_settings, AnglesRequest};
+use skyaero::files::write_atomically;
 use skyaero::outputs::{Format, Kind, OutputPlan};
 use skyaero::read_deck;
-use skyaero::files::write_atomically;
-use skyaero::angles::{launcher_settings, AnglesRequest};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 

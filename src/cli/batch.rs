@@ -5,8 +5,8 @@ use super::progress::{bar, pool};
 use anyhow::{bail, Result};
 use rayon::prelude::*;
 use skyaero::batch::{collect_inputs, fly_file, summary_csv, summary_workbook, BatchRow};
-use skyaero::outputs::{Format, Kind, OutputPlan};
 use skyaero::files::{save_workbook, write_atomically};
+use skyaero::outputs::{Format, Kind, OutputPlan};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -87,15 +87,13 @@ fn batch(args: &Args) -> Result<Vec<BatchRow>> {
             .zip(&outputs)
             .map(|(f, out)| {
                 let row = fly_file(f, |run| match out {
-                    Some(out) => {
-                        skyaero::write_output(out, &[f.as_path()], run).map_err(|e| {
-                            format!(
-                                "cannot write {}: {}",
-                                out.display(),
-                                skyaero::files::error_with_causes(&e)
-                            )
-                        })
-                    }
+                    Some(out) => skyaero::write_output(out, &[f.as_path()], run).map_err(|e| {
+                        format!(
+                            "cannot write {}: {}",
+                            out.display(),
+                            skyaero::files::error_with_causes(&e)
+                        )
+                    }),
                     None => Ok(()),
                 });
                 progress.inc(1);

@@ -7,9 +7,9 @@ use skyaero::convert::{
     is_sounding, parse_sounding, parse_wind_csv, wind_table_csv, AltitudeDatum, AltitudeUnit,
     SpeedUnit, WindCsvOptions, WindTable,
 };
+use skyaero::deck::boundary_layer::PowerLawProfile;
 use skyaero::outputs::{Format, Kind, OutputPlan};
 use skyaero::read_deck;
-use skyaero::deck::boundary_layer::PowerLawProfile;
 use skyaero::WindComponent;
 use std::io::Write;
 use std::path::PathBuf;

@@ -2,8 +2,8 @@
 //! template layout, or a .json / .toml deck. `template` and `convert --into` share it.
 
 use anyhow::{Context, Result};
-use skyaero::outputs::Format;
 use skyaero::files::write_atomically;
+use skyaero::outputs::Format;
 use skyaero::Deck;
 use std::path::Path;
 

@@ -8,13 +8,13 @@ use skyaero::dispersion::{
     order_statistics, percentile_ranks, read_dispersion_table, shard_range, Accumulator, RunRecord,
     RunsReader, RunsWriter, Statistics, Study, StudyHeader, Uncertainties, PERCENTILES,
 };
+use skyaero::files::{write_atomically, write_atomically_with};
 use skyaero::outputs::{Format, Kind, OutputPlan};
 use skyaero::{read_deck, Run};
-use std::process::ExitCode;
-use skyaero::files::{write_atomically, write_atomically_with};
 use std::fs::File;
 use std::io::{BufReader, BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::process::ExitCode;
 use std::time::Instant;
 
 /// Arguments of `skyaero dispersion`.

@@ -1,10 +1,10 @@
 //! `skyaero run`: read a deck, fly it, write the output workbook (and JSON / CSV on request).
 
 use anyhow::{Context, Result};
+use skyaero::deck::EventMode;
+use skyaero::files::write_atomically;
 use skyaero::outputs::{Format, Kind, OutputPlan};
 use skyaero::read_deck;
-use skyaero::files::write_atomically;
-use skyaero::deck::EventMode;
 use skyaero::{Fidelity, WindComponent};
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -5,8 +5,8 @@ use super::history::{events_of, History};
 use super::sheet::{read_events, read_history};
 use super::{compare, Comparison, DerivedDiff};
 use crate::deck::EventMode;
-use crate::sim::{Fidelity, Prepared};
 use crate::sim::RunError;
+use crate::sim::{Fidelity, Prepared};
 use crate::workbook::open::{find_sheet, guarded, open_workbook, OpenError};
 use crate::workbook::read::ReadError;
 use calamine::{Data, Range, Reader};
@@ -117,7 +117,10 @@ pub fn compare_workbook(
                     path: vba.to_path_buf(),
                     source,
                 })?;
-            (History::from_flight(run.primary()), events_of(run.primary()))
+            (
+                History::from_flight(run.primary()),
+                events_of(run.primary()),
+            )
         }
     };
     let mut c = compare(&theirs, &their_events, &our_history, &our_events, tol_rel);

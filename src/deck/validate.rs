@@ -485,7 +485,10 @@ mod tests {
             "Input!N40 (Sref)".into(),
         );
         let e = d.validate().unwrap_err();
-        assert!(e.to_string().contains("stages[0].reference_area_ft2"), "{e}");
+        assert!(
+            e.to_string().contains("stages[0].reference_area_ft2"),
+            "{e}"
+        );
         let e = e.locate(&p);
         assert_eq!(e.0.len(), 1);
         assert!(e.to_string().contains("Input!N40 (Sref)"), "{e}");

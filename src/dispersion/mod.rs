@@ -23,6 +23,7 @@ pub use uncertainty::{
     ChuteId, Distribution, Parameter, Uncertainties, Uncertainty, UncertaintyError,
 };
 // The study workbook streams its Runs sheet into the package (workbook::streamed_sheet).
+pub use crate::sim::flights_per_impact;
 pub use crate::workbook::streamed_sheet::SpliceError;
 pub use workbook::{wind_runs, DispersionWorkbook};
 

@@ -121,7 +121,12 @@ fn setting(deck: &Deck, qe_deg: f64, azimuth_deg: f64, component: WindComponent)
 }
 
 /// Fly a setting of the prepared deck (its cells still named in any error).
-fn fly_setting(p: &Prepared, qe_deg: f64, azimuth_deg: f64, c: WindComponent) -> Result<Run, RunError> {
+fn fly_setting(
+    p: &Prepared,
+    qe_deg: f64,
+    azimuth_deg: f64,
+    c: WindComponent,
+) -> Result<Run, RunError> {
     let deck = setting(p.deck(), qe_deg, azimuth_deg, c);
     Prepared::with_provenance(deck, p.provenance().clone())?.fly(Fidelity::Full)
 }

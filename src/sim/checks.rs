@@ -14,8 +14,8 @@ use super::event::Event;
 use super::flight::{CriticalEvent, Flight};
 use crate::convert::{designations, known_motor};
 use crate::deck::{
-    powered_phases, Deck, DeployTrigger, PhaseId, PhaseKind, Provenance, Stage, Warning, WarningCode,
-    WindComponent,
+    powered_phases, Deck, DeployTrigger, PhaseId, PhaseKind, Provenance, Stage, Warning,
+    WarningCode, WindComponent,
 };
 use crate::physics::atmosphere::SEA_LEVEL_PRESSURE_PSF;
 

@@ -6,11 +6,11 @@
 //! Building one is cheap (a few small tables) and flying one takes `&self`, so a dispersion
 //! study can share one across threads or build thousands of variants a second.
 
+use super::checks::{before_flight, Checked};
 use super::derived::{cached_differences, computed_cells, derive, launcher_length};
 use super::flight::{Derived, PhaseSummary, StageDerived};
 use super::model::Model;
 use super::plan::{enabled_phases, stack_weight_lb, table_times, weight_summary};
-use super::checks::{before_flight, Checked};
 use crate::deck::{
     AtmosphereModel, Deck, DeckError, EventMode, PhaseId, Provenance, Warning, WindComponent,
     PHASE_COUNT,

@@ -2,7 +2,7 @@
 //! the error it came from.
 
 use super::case::CASE_SHEET;
-use crate::sim::{RunError};
+use crate::sim::RunError;
 use crate::{ReadError, WriteError};
 use std::path::PathBuf;
 

@@ -9,9 +9,9 @@ use std::path::{Path, PathBuf};
 
 use super::case::{read_case, Case, CaseKind, LogPoint};
 use super::ValidationError;
-use crate::workbook::read::read_deck_file;
 use crate::deck::Deck;
 use crate::sim::{Fidelity, Prepared, RunError};
+use crate::workbook::read::read_deck_file;
 use crate::workbook::WriteError;
 
 /// Metres in one foot (exact): the flights are reported in metres, the engine flies feet.

@@ -49,8 +49,7 @@ pub fn write_angles_output(
 ) -> Result<(), WriteError> {
     let mut wb = Workbook::new();
     wb.set_properties(&mark::result_properties(mark::ResultKind::Angles));
-    template::add_angles_sheets(&mut wb, solution)
-        .map_err(|source| sheet_error(output, source))?;
+    template::add_angles_sheets(&mut wb, solution).map_err(|source| sheet_error(output, source))?;
     atomic::save_workbook(&mut wb, output, inputs)
 }
 

@@ -9,7 +9,11 @@ use std::path::{Path, PathBuf};
 /// folder, kept while the first value lives), and its flight.
 pub fn written() -> (tempfile::TempDir, PathBuf, skyaero::Flight) {
     let deck = skyaero::example::manual_single_stage();
-    let run = deck.prepare().unwrap().fly(skyaero::Fidelity::Full).unwrap();
+    let run = deck
+        .prepare()
+        .unwrap()
+        .fly(skyaero::Fidelity::Full)
+        .unwrap();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("out.xlsx");
     skyaero::write_output(&path, &[], &run).unwrap();

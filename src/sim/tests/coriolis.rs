@@ -11,13 +11,13 @@
 //! rail, chute schedule, stepping and impact location are its own.
 
 use crate::deck::example::{manual_single_stage, phase_table};
+use crate::deck::Deck;
 use crate::physics::aero::{inflation_fraction, DragModel};
 use crate::physics::atmosphere::{Atmosphere, AtmosphereSite, STANDARD_GRAVITY_FPS2};
 use crate::physics::coriolis::{corrections, EARTH_ROTATION_RAD_PER_S};
 use crate::physics::gravity::Gravity;
 use crate::physics::inertia::simulation_launcher_length_ft;
 use crate::physics::propulsion::Motor;
-use crate::deck::Deck;
 
 type V3 = [f64; 3];
 

@@ -2,11 +2,11 @@
 //! bookkeeping, event timing in both modes, and bounded failure on impossible decks.
 
 use crate::deck::example::{manual_single_stage, phase_table};
+use crate::deck::Deck;
+use crate::deck::{DragPoint, EventMode, Stage, ThrustPoint};
 use crate::physics::atmosphere::{Atmosphere, AtmosphereSite, STANDARD_GRAVITY_FPS2};
 use crate::physics::gravity::Gravity;
-use crate::deck::{Deck};
 use crate::sim::{fly_primary as run, RunError};
-use crate::deck::{DragPoint, EventMode, Stage, ThrustPoint};
 
 /// A stage with no drag at any Mach.
 fn dragless_stage(structure_lb: f64, propellant_lb: f64, thrust: Vec<ThrustPoint>) -> Stage {
@@ -371,8 +371,8 @@ fn runs_are_deterministic_and_parallel_safe() {
 
 #[test]
 fn ascent_flies_the_finite_inertia_wind_and_descent_the_physical_wind() {
-    use crate::physics::inertia::wind_factor;
     use crate::deck::{Wind, WindComponent, WindPoint};
+    use crate::physics::inertia::wind_factor;
     let mut d = manual_single_stage();
     d.wind = Wind {
         component: WindComponent::InPlane,

@@ -4,9 +4,9 @@
 //! targets.
 
 use crate::deck::example::{dart_off_north_with_wind, manual_single_stage, manual_with_wind};
+use crate::deck::{Deck, WindComponent, WindPoint};
 use crate::physics::wind::resolve;
 use crate::sim::{launcher_settings, AnglesError, AnglesRequest};
-use crate::deck::{Deck, WindComponent, WindPoint};
 
 /// A steady wind of `north`, `east` ft/s at every altitude.
 fn steady(deck: &mut Deck, north: f64, east: f64, component: WindComponent) {

@@ -79,7 +79,8 @@ mod tests {
         let mut p = Provenance::default();
         p.origins
             .insert("site.latitude_deg".into(), "Input!C31 (Latitude)".into());
-        p.cached.insert("simulation_launcher_length_ft".into(), 23.5);
+        p.cached
+            .insert("simulation_launcher_length_ft".into(), 23.5);
         let (back, q) = from_json(&to_json(&deck, &p)).unwrap();
         assert_eq!(q.origins, p.origins);
         assert_eq!(q.cached, p.cached);
@@ -96,7 +97,8 @@ mod tests {
 
     #[test]
     fn an_unknown_key_is_still_refused() {
-        let mut v: serde_json::Value = serde_json::from_str(&manual_single_stage().to_json()).unwrap();
+        let mut v: serde_json::Value =
+            serde_json::from_str(&manual_single_stage().to_json()).unwrap();
         v["qe"] = serde_json::json!(80);
         assert!(from_json(&v.to_string()).is_err());
     }

@@ -108,7 +108,11 @@ fn two_stage_deck() -> Deck {
 /// A workbook with a deck's Input sheets, saved to `path`.
 fn save_deck(deck: &Deck, path: &Path) {
     let mut wb = Workbook::new();
-    add_input_sheets(&mut wb, &crate::sim::Prepared::unvalidated(deck.clone(), Default::default())).unwrap();
+    add_input_sheets(
+        &mut wb,
+        &crate::sim::Prepared::unvalidated(deck.clone(), Default::default()),
+    )
+    .unwrap();
     wb.save(path).unwrap();
 }
 
@@ -194,7 +198,11 @@ fn every_field_round_trips_exactly() {
     save_deck(&deck, &path);
     let r = read_ok(&path);
     assert_eq!(bare(r.deck), deck);
-    assert!(r.provenance.warnings.is_empty(), "{:?}", r.provenance.warnings);
+    assert!(
+        r.provenance.warnings.is_empty(),
+        "{:?}",
+        r.provenance.warnings
+    );
 }
 
 #[test]
@@ -374,7 +382,10 @@ fn a_cached_simulation_launcher_length_is_carried() {
         set(input(sheets), at, Data::Float(23.5362));
     });
     let r = read_ok(&path);
-    assert_eq!(r.provenance.cached["simulation_launcher_length_ft"], 23.5362);
+    assert_eq!(
+        r.provenance.cached["simulation_launcher_length_ft"],
+        23.5362
+    );
     assert_eq!(
         r.provenance.origins["cached.simulation_launcher_length_ft"],
         "Input!C43 (Simulation Launcher Length)"
@@ -585,7 +596,8 @@ fn an_edited_physical_constant_is_reported_not_applied() {
     });
     let read = read_ok(&path);
     assert!(
-        read.provenance.warnings
+        read.provenance
+            .warnings
             .iter()
             .any(|w| w.message.contains(&format!("Input!{g}"))
                 && w.message.contains("32.2")
@@ -596,7 +608,11 @@ fn an_edited_physical_constant_is_reported_not_applied() {
     // The untouched template carries no such warning.
     let clean = read_ok(&repo("templates/skyaero-template.xlsx"));
     assert!(
-        clean.provenance.warnings.iter().all(|w| !w.message.contains("constant")),
+        clean
+            .provenance
+            .warnings
+            .iter()
+            .all(|w| !w.message.contains("constant")),
         "{:?}",
         clean.provenance.warnings
     );

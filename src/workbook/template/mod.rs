@@ -76,7 +76,10 @@ fn add_sheets(
 pub fn input_workbook(deck: &Deck) -> Result<Workbook, XlsxError> {
     let mut wb = Workbook::new();
     wb.set_properties(&template_properties());
-    add_input_sheets(&mut wb, &Prepared::unvalidated(deck.clone(), Provenance::default()))?;
+    add_input_sheets(
+        &mut wb,
+        &Prepared::unvalidated(deck.clone(), Provenance::default()),
+    )?;
     Ok(wb)
 }
 
