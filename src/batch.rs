@@ -18,6 +18,7 @@ const OUTPUT_SUFFIXES: [&str; 3] = [".skyaero.xlsx", ".dispersion.xlsx", ".batch
 
 /// The summary of one file of a batch: what `run` reports for it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct BatchRow {
     /// The file as given or found.
     pub file: String,

@@ -11,6 +11,7 @@ use serde::Serialize;
 
 /// The `run --json` document. Key names are a stable interface for scripts.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct Summary {
     /// The workbook's white cells.
     pub derived: Derived,
@@ -34,6 +35,7 @@ pub struct Summary {
 
 /// The impact block of the summary.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct ImpactSummary {
     /// The impact event of the (primary) run.
     #[serde(flatten)]
@@ -72,6 +74,7 @@ fn to_json(s: &Summary) -> String {
 
 /// The `angles --json` document: the manual's procedure (§11) as flown and the refined setting.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct AnglesSummary {
     /// Cross-plane wind-induced impact displacement at QE = 90°, D_c, ft.
     pub d_c_ft: f64,
@@ -105,6 +108,7 @@ pub struct AnglesSummary {
 
 /// One flight of a tilt sweep.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct SweepPoint {
     /// Tilt 90° − QE, deg.
     pub tilt_deg: f64,

@@ -52,7 +52,7 @@ fn a_batch_of_100_with_3_broken_reports_them_and_fails() {
     assert_eq!(failed.len(), 3);
     assert!(failed
         .iter()
-        .all(|r| !r["error"].as_str().unwrap().is_empty() && r["apogee_ft"].is_null()));
+        .all(|r| !r["error"].as_str().unwrap().is_empty() && r["apogee_msl_ft"].is_null()));
     // Every good copy flies the same deck: one apogee, and the same as `run` gives.
     let nominal = fly_deck(
         &skyaero::read_deck(std::path::Path::new("samples/manual-single-stage.xlsx"))
@@ -61,12 +61,15 @@ fn a_batch_of_100_with_3_broken_reports_them_and_fails() {
     )
     .unwrap();
     for r in rows.iter().filter(|r| r["status"] == "ok") {
-        assert_eq!(r["apogee_ft"].as_f64().unwrap(), nominal.apogee.altitude_ft);
+        assert_eq!(
+            r["apogee_msl_ft"].as_f64().unwrap(),
+            nominal.apogee.altitude_ft
+        );
         assert!(r["max_mach"].as_f64().unwrap() > 0.5);
     }
 
     let mut csv = csv::Reader::from_path(&summary).unwrap();
-    assert_eq!(&csv.headers().unwrap()[2], "apogee_ft");
+    assert_eq!(&csv.headers().unwrap()[4], "apogee_msl_ft");
     let records: Vec<csv::StringRecord> = csv.records().map(Result::unwrap).collect();
     assert_eq!(records.len(), 100);
     assert_eq!(records.iter().filter(|r| &r[1] == "failed").count(), 3);

@@ -36,7 +36,12 @@ fn single(dir: &Path) -> serde_json::Value {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    json(&dir.join("single.json"))
+    // A merge reports the statistics of the runs; only a study that flew them has flown its
+    // nominal deck too.
+    let mut single = json(&dir.join("single.json"));
+    assert!(single["nominal"]["impact"]["downrange_ft"].is_number());
+    single.as_object_mut().unwrap().remove("nominal");
+    single
 }
 
 fn wait(c: Child) {

@@ -76,6 +76,12 @@ pub fn run(args: Args) -> Result<()> {
 /// FALSE, and the reader's description ("27 rows") for a table.
 fn typed(deck: &serde_json::Value, key: &str, shown: &str) -> serde_json::Value {
     use serde_json::Value;
+    // A carried white cell is a number, beside the deck rather than in it.
+    if key.starts_with("cached.") {
+        if let Ok(v) = shown.parse::<f64>() {
+            return serde_json::json!(v);
+        }
+    }
     let pointer = format!("/{}", key.replace(['.', '['], "/").replace(']', ""));
     match deck.pointer(&pointer) {
         Some(v @ (Value::Number(_) | Value::Bool(_) | Value::String(_))) => v.clone(),

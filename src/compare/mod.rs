@@ -65,6 +65,7 @@ pub struct DerivedDiff {
 
 /// The whole comparison.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct Comparison {
     /// Relative tolerance used.
     pub tol_rel: f64,

@@ -72,6 +72,7 @@ impl fmt::Display for WarningCode {
 /// One warning: its code, the cells (or deck fields) it concerns, and the message, which names
 /// them too and says what to change.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[non_exhaustive]
 pub struct Warning {
     /// The kind.
     pub code: WarningCode,

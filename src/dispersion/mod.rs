@@ -58,6 +58,7 @@ pub struct Study {
 
 /// One run's result: its draws and what it gave.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct RunRecord {
     /// Run index, 0-based.
     pub run: u64,

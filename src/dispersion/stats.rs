@@ -306,6 +306,7 @@ pub struct RunCounts {
 
 /// An impact point in the launcher frame.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct ImpactPoint {
     /// Along the nominal azimuth from the launch point, ft.
     pub downrange_ft: f64,
@@ -416,6 +417,7 @@ pub struct Failure {
 
 /// Everything a study reports (the `--json` keys).
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct Statistics {
     /// Run counts.
     pub runs: RunCounts,

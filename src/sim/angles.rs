@@ -42,6 +42,7 @@ impl Default for AnglesRequest {
 
 /// One flight of the closed loop.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct AnglesIteration {
     /// 0 is the manual's setting, then one per correction.
     pub iteration: usize,
@@ -59,6 +60,7 @@ pub struct AnglesIteration {
 
 /// The outcome: the manual's sheet as flown, its setting, and the refined setting.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct AnglesSolution {
     /// The sheet's inputs as this procedure flew them (Figure 15).
     pub sheet: LauncherAnglesInput,

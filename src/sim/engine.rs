@@ -374,11 +374,17 @@ impl Sim<'_> {
         let along = (vx * rail.cos + vz * rail.sin).max(0.0);
         let lost = ((vx - along * rail.cos).powi(2) + (vz - along * rail.sin).powi(2)).sqrt();
         if lost > 1.0 {
-            self.rec.warnings.push(Warning::new(
+            let qe_cell = self
+                .p
+                .provenance()
+                .cell_of("initial.quadrant_elevation_deg");
+            self.rec.warnings.push(Warning::at(
                 WarningCode::VelocityConstrained,
+                vec![qe_cell.clone()],
                 format!(
                     "at {:.3} s the velocity ({vx:.2}, {vz:.2}) ft/s (Vx, Vz) was constrained to \
-                     the launcher direction (QE {:.2}°), discarding {lost:.2} ft/s across it",
+                     the launcher direction (QE {:.2}°, {qe_cell}), discarding {lost:.2} ft/s \
+                     across it",
                     self.t, self.deck.initial.quadrant_elevation_deg
                 ),
             ));

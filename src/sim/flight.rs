@@ -11,6 +11,7 @@ use serde::Serialize;
 
 /// One row of the Solution sheet: the state vector and what acts on it at one TALO (M3.2).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct SolutionRow {
     /// Time after lift-off (from the start of the first phase), s.
     pub talo_s: f64,
@@ -166,6 +167,7 @@ impl Quantity {
 
 /// A critical event: its name and the flight's state at that moment.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct CriticalEvent {
     /// Which event; serialised as its stable name: `liftoff`, `launcher_exit`, `ignition_N`,
     /// `burnout_N`, `separation_N`, `pre_ignition_chute`, `apogee`, `drogue_deploy`,
@@ -192,6 +194,7 @@ pub struct CriticalEvent {
 
 /// One row of Figure 12 plus when the phase was actually flown.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct PhaseSummary {
     /// Phase number 1..=13.
     pub number: u8,
@@ -213,6 +216,7 @@ pub struct PhaseSummary {
 
 /// The computed (white) cells of the Input sheet.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct Derived {
     /// Sea-level temperature T0 of the adapted troposphere, °R.
     pub sea_level_temperature_r: f64,
@@ -265,6 +269,7 @@ impl Derived {
 
 /// Per-stage computed cells: total impulse and vacuum Isp under the thrust table (Figure 10).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct StageDerived {
     /// Stage number 1..=3.
     pub stage: usize,
@@ -278,6 +283,7 @@ pub struct StageDerived {
 
 /// Apogee or impact in brief.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct EventPoint {
     /// TALO, s.
     pub time_s: f64,
@@ -294,13 +300,15 @@ pub struct EventPoint {
 /// ```
 /// use skyaero::Event;
 /// let deck = skyaero::example::manual_single_stage();
-/// let flight = deck.prepare().unwrap().fly().unwrap();
+/// let run = deck.prepare().unwrap().fly(skyaero::Fidelity::Full).unwrap();
+/// let flight = run.primary();
 /// let burnout = flight.find(Event::Burnout(1)).expect("the motor burns out");
 /// assert_eq!(burnout.event.name(), "burnout_1");
 /// assert!(flight.apogee.time_s > burnout.time_s);
 /// assert_eq!(flight.event("impact").unwrap().time_s, flight.impact.time_s);
 /// ```
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct Flight {
     /// How events were timed.
     pub event_mode: EventMode,

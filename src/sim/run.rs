@@ -57,6 +57,7 @@ pub struct Run {
 
 /// A point of the ground in the trajectory frame and north/east of the launcher, ft.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct GroundPoint {
     /// Along the trajectory azimuth, ft.
     pub downrange_ft: f64,
@@ -83,6 +84,7 @@ impl GroundPoint {
 
 /// The Coriolis correction applied to the impact point (`impact.coriolis_applied` in JSON).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct CoriolisApplied {
     /// How it was computed: "on-line" (integrated along the flight, `physics::coriolis_online`).
     pub method: &'static str,
@@ -113,6 +115,7 @@ impl From<OnlineCoriolis> for CoriolisApplied {
 
 /// The predicted impact point.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct ImpactPoint {
     /// The wind flown, as the selector names it.
     pub wind: WindComponent,
@@ -161,9 +164,15 @@ impl Prepared {
             ),
         };
         let impact = combine(self.deck(), &primary, cross.as_ref(), reference.as_ref());
+        // The cross-plane run's own findings join the primary's; one of a kind the primary has
+        // already said about the same cells (the wind table's top, at a slightly different
+        // apogee) is not said twice.
         let mut warnings = primary.warnings.clone();
         for w in cross.iter().flat_map(|c| &c.warnings) {
-            if !warnings.contains(w) {
+            if !warnings
+                .iter()
+                .any(|p| p.code == w.code && p.cells == w.cells)
+            {
                 warnings.push(w.clone());
             }
         }
@@ -286,7 +295,8 @@ impl Run {
     }
 
     /// Everything the user should know: what the reader noticed, the deck's and the flights'
-    /// checks (the primary's, then the cross-plane run's that differ). Empty on the fast path.
+    /// checks (the primary's, then those of the cross-plane run about other things). Empty on
+    /// the fast path.
     pub fn warnings(&self) -> &[Warning] {
         &self.warnings
     }

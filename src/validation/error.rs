@@ -3,7 +3,8 @@
 
 use super::case::CASE_SHEET;
 use crate::sim::RunError;
-use crate::{ReadError, WriteError};
+use crate::workbook::read::ReadError;
+use crate::workbook::WriteError;
 use std::path::PathBuf;
 
 /// An error of the validation set: reading a case, flying it, or writing the report or plot.

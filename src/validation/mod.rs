@@ -10,11 +10,13 @@
 
 mod case;
 mod error;
+#[cfg(feature = "cli")]
 mod plot;
 mod report;
 
 pub use case::{add_case_sheet, read_case, Case, CaseKind, LogPoint, CASE_SHEET};
 pub use error::ValidationError;
+#[cfg(feature = "cli")]
 pub use plot::write_altitude_png;
 pub use report::{
     case_files, markdown, mean_absolute_errors, validate, write_report_workbook, CaseResult,

@@ -23,6 +23,7 @@ pub const HOT_DAY_DELTA_F: f64 = 18.0;
 
 /// One case flown.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct CaseResult {
     /// The workbook.
     pub file: PathBuf,

@@ -44,6 +44,7 @@ use std::sync::Arc;
 
 /// One input found in a workbook, for the user to check what was read.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct FoundInput {
     /// Deck field path, e.g. `initial.altitude_ft`, `stages[0].thrust`, `cached.<name>`.
     pub key: String,
@@ -57,6 +58,7 @@ pub struct FoundInput {
 
 /// A deck and how it was found.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct ReadResult {
     /// The file as the messages name it.
     pub path: String,
