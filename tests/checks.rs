@@ -369,6 +369,9 @@ fn findings_name_cells_and_the_samples_raise_none_but_the_known_motor_weight() {
             .iter()
             .filter(|f| !f.message.contains("propellant weight W_p"))
             .filter(|f| !(above_profile && f.message.contains("wind profile")))
+            // An air or balloon launch projects its velocity onto the virtual launcher at
+            // ignition, and says so.
+            .filter(|f| f.code != skyaero::WarningCode::VelocityConstrained)
             .collect();
         assert!(others.is_empty(), "{stem}: {others:#?}");
         assert_eq!(read, &deck_with_carried(deck, &r.deck), "{stem}");
