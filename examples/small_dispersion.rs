@@ -32,7 +32,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let nominal = study.fly_nominal()?;
     let mut acc = Accumulator::default();
-    study.fly_range(0..study.runs, |r| -> Result<(), ()> {
+    study.fly_range(0..study.runs, |r| -> Result<(), std::convert::Infallible> {
         acc.push(r.run, &r.outcome);
         Ok(())
     })?;

@@ -298,7 +298,7 @@ pub struct EventPoint {
 /// Everything one run produces.
 ///
 /// ```
-/// use skyaero::Event;
+/// use skyaero::flight::Event;
 /// let deck = skyaero::example::manual_single_stage();
 /// let run = deck.prepare().unwrap().fly(skyaero::Fidelity::Full).unwrap();
 /// let flight = run.primary();

@@ -39,7 +39,7 @@ pub(crate) fn fly_primary(deck: &crate::deck::Deck) -> Result<Flight, RunError> 
 /// A deck's run flown in full.
 #[cfg(test)]
 pub(crate) fn fly_run(deck: &crate::deck::Deck) -> Result<Run, RunError> {
-    Ok(deck.prepare()?.fly(Fidelity::Full)?)
+    deck.prepare()?.fly(Fidelity::Full)
 }
 
 #[cfg(test)]

@@ -131,15 +131,15 @@ fn a_cross_wind_moves_only_the_crossrange_and_its_sign_mirrors_it() {
         let mut base = manual_single_stage();
         base.initial.quadrant_elevation_deg = qe;
         base.initial.azimuth_deg = 30.0;
-        let none = crate::sim::fly_run(&base).unwrap().impact().clone();
+        let none = *crate::sim::fly_run(&base).unwrap().impact();
         // A wind straight across the trajectory plane (azimuth 30°: towards 120°).
         let (s, c) = 120f64.to_radians().sin_cos();
         let mut right = base.clone();
         steady(&mut right, 15.0 * c, 15.0 * s, WindComponent::Both);
         let mut left = base.clone();
         steady(&mut left, -15.0 * c, -15.0 * s, WindComponent::Both);
-        let r = crate::sim::fly_run(&right).unwrap().impact().clone();
-        let l = crate::sim::fly_run(&left).unwrap().impact().clone();
+        let r = *crate::sim::fly_run(&right).unwrap().impact();
+        let l = *crate::sim::fly_run(&left).unwrap().impact();
         // No downrange change from the no-wind run (the in-plane component is zero).
         let resolved = resolve(15.0 * c, 15.0 * s, 30.0);
         assert!(resolved.0.abs() < 1e-12);
@@ -169,7 +169,7 @@ fn a_cross_wind_moves_only_the_crossrange_and_its_sign_mirrors_it() {
 #[test]
 fn the_impact_point_moves_by_exactly_the_listed_coriolis() {
     for d in [manual_with_wind(), dart_off_north_with_wind()] {
-        let i = crate::sim::fly_run(&d).unwrap().impact().clone();
+        let i = *crate::sim::fly_run(&d).unwrap().impact();
         let (a, b, c) = (i.point, i.before_coriolis, i.coriolis_applied);
         assert_eq!(a.downrange_ft, b.downrange_ft + c.downrange_change_ft);
         assert_eq!(a.crossrange_ft, b.crossrange_ft + c.crossrange_change_ft);
