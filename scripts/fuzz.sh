@@ -11,7 +11,7 @@
 # through -rss_limit_mb and -timeout. So no nightly, no cargo-fuzz install.
 #
 # Seeds are in fuzz/corpus/TARGET (committed); what the fuzzer learns goes to fuzz/work/TARGET;
-# a crash is saved in fuzz/artifacts/TARGET/ — add it as a regression test (tests/fuzz_regressions.rs)
+# a crash is saved in fuzz/artifacts/TARGET/ — add it as a regression test (tests/suite/fuzz_regressions.rs)
 # and to the seeds. A run's log and libFuzzer's final stats are in fuzz/work/TARGET.log.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -23,11 +23,6 @@
 //! and fly: a [`Prepared`] is `Send + Sync` and [`Prepared::fly`] takes `&self`.
 #![warn(missing_docs)]
 
-// The crate names itself in its tests as the integration tests name it, so the test helpers in
-// `tests/support/` serve both.
-#[cfg(test)]
-extern crate self as skyaero;
-
 pub mod batch;
 pub mod compare;
 pub mod convert;

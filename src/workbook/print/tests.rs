@@ -1,10 +1,8 @@
 //! Print setup: the Input sheet's print area against the layout, and the written output
-//! workbook's print settings where they follow the layout (the rest is in tests/print.rs).
+//! workbook's print settings where they follow the layout (the rest is in the integration suite's `print`).
 
 use super::*;
 use crate::layout::layout;
-#[path = "../../../tests/support/package.rs"]
-mod package;
 use package::{attribute, part, written};
 
 #[test]
@@ -68,4 +66,41 @@ fn the_launcher_angles_guidance_is_wrapped_across_the_sheet() {
         .parse()
         .unwrap();
     assert!(height >= 30.0, "{height}");
+}
+
+/// The manual rocket's output workbook, and reading its package: one part's XML and one
+/// attribute of it.
+mod package {
+    use crate::deck::example::manual_single_stage;
+    use crate::sim::{run, Flight};
+    use crate::workbook::write_output;
+    use std::io::Read;
+    use std::path::{Path, PathBuf};
+
+    /// The manual deck's output workbook, written as `skyaero run` writes it (in a temporary
+    /// folder, kept while the first value lives), and its flight.
+    pub fn written() -> (tempfile::TempDir, PathBuf, Flight) {
+        let deck = manual_single_stage();
+        let flight = run(&deck).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("out.xlsx");
+        write_output(&path, &[], &deck, &flight).unwrap();
+        (dir, path, flight)
+    }
+
+    /// The text of the part `name` (`xl/worksheets/sheet1.xml`) of the package at `path`.
+    pub fn part(path: &Path, name: &str) -> String {
+        let mut zip = zip::ZipArchive::new(std::fs::File::open(path).unwrap()).unwrap();
+        let mut xml = String::new();
+        zip.by_name(name).unwrap().read_to_string(&mut xml).unwrap();
+        xml
+    }
+
+    /// The attribute `name` of the first `<tag …>` in `xml`.
+    pub fn attribute(xml: &str, tag: &str, name: &str) -> Option<String> {
+        let start = xml.find(&format!("<{tag} "))?;
+        let element = &xml[start..start + xml[start..].find('>')?];
+        let at = element.find(&format!(" {name}=\""))? + name.len() + 3;
+        Some(element[at..at + element[at..].find('"')?].to_string())
+    }
 }

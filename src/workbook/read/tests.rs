@@ -2,7 +2,7 @@
 //! written to an Input sheet reads back exactly (model §12); the reader finds inputs by their
 //! labels wherever they are and however they are typed; missing and mistyped inputs are
 //! reported with sheet, cell and label. These rewrite the Input sheet cell by cell where the
-//! layout puts things, so they live inside the crate; tests/workbook_input.rs has the rest.
+//! layout puts things, so they live inside the crate; the integration suite's `workbook_input` has the rest.
 
 use super::{read_deck_file, ReadError};
 use crate::deck::example::{manual_single_stage, phase_table};
@@ -13,10 +13,8 @@ use crate::deck::{
 use crate::layout::{layout, CellRef};
 use crate::workbook::template::add_input_sheets;
 use calamine::{open_workbook_auto, Data, Reader};
-use rust_xlsxwriter::Workbook;
-#[path = "../../../tests/support/reading.rs"]
-mod reading;
 use reading::{bare, read_err, read_ok, repo};
+use rust_xlsxwriter::Workbook;
 use std::path::{Path, PathBuf};
 
 /// Every deck field away from its default: two stages, wind, deployment times and triggers,
@@ -623,4 +621,40 @@ fn legacy_rows_with_the_description_right_of_the_value_read() {
     });
     let read = read_ok(&path);
     assert_eq!(read.deck.steps, deck.steps);
+}
+
+/// Reading a workbook in a test: a path in the repository, a deck without its workbook
+/// bookkeeping, a read that must succeed or fail.
+mod reading {
+    use super::super::{read_deck_file, ReadResult};
+    use crate::deck::Deck;
+    use std::path::{Path, PathBuf};
+
+    /// A path in the repository, wherever the test runs from.
+    pub fn repo(path: &str) -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+    }
+
+    /// A deck without the workbook bookkeeping, for comparisons.
+    pub fn bare(mut d: Deck) -> Deck {
+        d.origins.clear();
+        d.cached.clear();
+        d
+    }
+
+    /// The read of a workbook that must read.
+    pub fn read_ok(path: &Path) -> ReadResult {
+        match read_deck_file(path) {
+            Ok(r) => r,
+            Err(e) => panic!("{} should read: {e}", path.display()),
+        }
+    }
+
+    /// The error of a workbook that must not read.
+    pub fn read_err(path: &Path) -> String {
+        match read_deck_file(path) {
+            Ok(_) => panic!("{} should not read", path.display()),
+            Err(e) => e.to_string(),
+        }
+    }
 }

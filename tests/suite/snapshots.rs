@@ -7,12 +7,10 @@
 //! The snapshots were taken with the code before the prepared-run and layering work (fe17977).
 //! They hold to the last bit on x86_64 Linux (glibc's libm); elsewhere the test is ignored.
 //! A change that is meant to change results re-records them:
-//! `SKYAERO_BLESS=1 cargo test --release --test snapshots`, and says so in CHANGELOG.md.
+//! `SKYAERO_BLESS=1 cargo test --release --test suite snapshots::`, and says so in CHANGELOG.md.
 
-mod common;
-
+use crate::support::{s, skyaero, text};
 use calamine::{open_workbook, Reader, Xlsx};
-use common::{s, skyaero, text};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -104,7 +102,7 @@ fn every_sample_runs_to_its_recorded_results() {
     assert!(
         stale.is_empty(),
         "results differ from the recorded ones (if meant, re-record with SKYAERO_BLESS=1 \
-         cargo test --release --test snapshots and say so in CHANGELOG.md):\n{}",
+         cargo test --release --test suite snapshots:: and say so in CHANGELOG.md):\n{}",
         stale.join("\n")
     );
 }

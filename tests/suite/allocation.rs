@@ -1,24 +1,38 @@
 //! The step loop allocates nothing: a counting allocator shows that the number of allocations in
 //! flying a prepared run does not grow with the number of integration steps (only amortised row
-//! storage grows).
+//! storage grows). The allocator serves the whole suite; it counts per thread, so tests running
+//! beside this one do not add to its count.
 
 use skyaero::example::manual_single_stage;
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    // Const-initialised and without a destructor: touching it never allocates.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    // A thread being torn down has no counter any more; its allocations are not ours.
+    let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -32,9 +46,9 @@ fn allocations_for(general_step_s: f64) -> (usize, usize) {
     deck.options.print_interval_s = 1.0; // rows do not scale with the step count
                                          // Preparing is done once per deck; flying is what a dispersion study repeats.
     let prepared = deck.prepare().expect("prepares");
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = allocations();
     let f = prepared.fly().expect("flies");
-    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    let after = allocations();
     (after - before, f.rows.len())
 }
 

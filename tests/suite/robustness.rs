@@ -56,19 +56,31 @@ fn text_parsers_never_panic_on_mutated_files() {
     let inputs: [(&str, &[u8]); 5] = [
         (
             "eng",
-            include_bytes!("../samples/motors/AeroTech_M1939W.eng"),
+            include_bytes!(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/samples/motors/AeroTech_M1939W.eng"
+            )),
         ),
         (
             "rse",
-            include_bytes!("../samples/motors/rse_motor_example_file.rse"),
+            include_bytes!(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/samples/motors/rse_motor_example_file.rse"
+            )),
         ),
         (
             "thrust csv",
-            include_bytes!("../samples/motors/keron_thrust_curve.csv"),
+            include_bytes!(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/samples/motors/keron_thrust_curve.csv"
+            )),
         ),
         (
             "drag csv",
-            include_bytes!("../samples/drag/valetudo_Cd_PowerOn_RASAero.csv"),
+            include_bytes!(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/samples/drag/valetudo_Cd_PowerOn_RASAero.csv"
+            )),
         ),
         (
             "deck json",

@@ -4,8 +4,7 @@
 //! byte, and nothing else is written; `--force` replaces it; the command's own earlier results
 //! are replaced without it; an output naming an input is refused even with `--force`.
 
-mod common;
-use common::{s, skyaero, text};
+use crate::support::{s, skyaero, text};
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

@@ -2,8 +2,7 @@
 //! to the nominal flight when every σ is zero, spread linear in a small σ, and the Dispersion
 //! table of a workbook read as the TOML file says the same.
 
-mod common;
-use common::skyaero;
+use crate::support::skyaero;
 
 use skyaero::dispersion::{
     Accumulator, ChuteId, Distribution, Parameter, Study, Uncertainties, Uncertainty,

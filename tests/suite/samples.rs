@@ -1,5 +1,5 @@
 //! The committed sample workbooks are exactly what the code writes for the sample decks
-//! (`SKYAERO_BLESS=1 cargo test --test samples` regenerates them), each reads back to its deck,
+//! (`SKYAERO_BLESS=1 cargo test --test suite samples::` regenerates them), each reads back to its deck,
 //! and each flies.
 
 use skyaero::example::samples;
@@ -19,7 +19,7 @@ fn committed_samples_are_what_the_code_writes_and_they_fly() {
         let committed = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         assert!(
             committed == bytes,
-            "{} is stale: run SKYAERO_BLESS=1 cargo test --test samples",
+            "{} is stale: run SKYAERO_BLESS=1 cargo test --test suite samples::",
             path.display()
         );
         let mut read = read_deck(&path).unwrap().deck;

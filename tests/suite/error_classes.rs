@@ -3,8 +3,7 @@
 //! exit status — 2 unusable input or refused output, 1 a run that fails physically, 0 with
 //! warnings for questionable-but-usable input.
 
-mod common;
-use common::{s, skyaero, text};
+use crate::support::{s, skyaero, text};
 
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};

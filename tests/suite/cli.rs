@@ -1,8 +1,7 @@
 //! The `skyaero` binary end to end: what a user types, what they get, and what happens when the
 //! input is wrong.
 
-mod common;
-use common::{skyaero, text};
+use crate::support::{skyaero, text};
 
 use calamine::{open_workbook_auto, Data, Reader};
 use std::path::{Path, PathBuf};

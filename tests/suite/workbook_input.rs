@@ -6,16 +6,14 @@
 //! reports missing and mistyped ones, is tested against the layout inside the crate
 //! (`src/workbook/read/tests.rs`).
 //!
-//! `SKYAERO_BLESS=1 cargo test --test workbook_input` rewrites the committed template
+//! `SKYAERO_BLESS=1 cargo test --test suite workbook_input::` rewrites the committed template
 //! `templates/skyaero-template.xlsx`; the .xls/.ods fixtures are regenerated as
 //! `tests/data/workbooks/README.md` describes.
 
+use crate::support::reading::{bare, read_err, read_ok, repo};
 use serde_json::Value as Json;
 use skyaero::example::manual_single_stage;
 use skyaero::{read_deck, write_input_workbook, write_template, Deck, ReadError, ReadResult};
-#[path = "support/reading.rs"]
-mod reading;
-use reading::{bare, read_err, read_ok, repo};
 use std::path::Path;
 
 const TEMPLATE: &str = "templates/skyaero-template.xlsx";
@@ -40,8 +38,8 @@ fn the_committed_template_is_what_write_template_produces() {
     let b = std::fs::read(&committed).expect("templates/skyaero-template.xlsx is committed");
     assert!(
         a == b,
-        "{TEMPLATE} differs from write_template's output: run SKYAERO_BLESS=1 cargo test --test \
-         workbook_input to regenerate it"
+        "{TEMPLATE} differs from write_template's output: run SKYAERO_BLESS=1 cargo test --test suite \
+         workbook_input:: to regenerate it"
     );
 }
 

@@ -1,8 +1,7 @@
 //! `skyaero convert` on files as they come (issue 11) and on our own template's tables
 //! (issue 10): what a user types, what they get.
 
-mod common;
-use common::skyaero;
+use crate::support::skyaero;
 
 use std::process::Output;
 

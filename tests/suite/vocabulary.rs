@@ -4,8 +4,7 @@
 use calamine::{open_workbook, Data, Reader, Xlsx};
 use skyaero::example::two_stage_dart;
 
-mod common;
-use common::skyaero;
+use crate::support::skyaero;
 
 #[test]
 fn inspect_json_values_are_numbers_booleans_and_text_as_typed() {

@@ -1,14 +1,11 @@
-//! The fuzz targets' inputs, replayed under `cargo test` (issue 9): every file of the committed
-//! seed corpora (`fuzz/corpus/TARGET/`) goes through the same entry point as its fuzz target,
-//! without a panic and within a time bound. An input the fuzzer finds crashing is fixed and its
-//! file added there, so it stays a regression test.
+//! The fuzz targets' inputs, replayed under `cargo test`: every file of the committed seed
+//! corpora (`fuzz/corpus/TARGET/`) goes through the same entry point as its fuzz target without
+//! a panic. An input the fuzzer finds crashing is fixed and its file added there, so it stays a
+//! regression test. How long the seeds take is measured by `cargo bench --bench fuzz_seeds`,
+//! not asserted here, where it would depend on the machine's load.
 
 use skyaero::convert::{BaseGeometry, CdKind, DragOptions};
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
-
-/// Far above any input here (the slowest takes milliseconds).
-const BOUND: Duration = Duration::from_secs(10);
 
 fn corpus(target: &str) -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -23,19 +20,12 @@ fn corpus(target: &str) -> Vec<PathBuf> {
     files
 }
 
-/// Feed every seed of `target` to `f`, which must not panic and must return within [`BOUND`].
+/// Feed every seed of `target` to `f`, which must not panic.
 fn replay(target: &str, f: impl Fn(&[u8])) {
     for file in corpus(target) {
         let data = std::fs::read(&file).unwrap();
-        let started = Instant::now();
         let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(&data)));
         assert!(outcome.is_ok(), "{} panicked", file.display());
-        assert!(
-            started.elapsed() < BOUND,
-            "{} took {:?}",
-            file.display(),
-            started.elapsed()
-        );
     }
 }
 

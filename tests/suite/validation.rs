@@ -5,7 +5,7 @@
 //! (extracted from RocketPy's example notebooks; the copies of its motor and drag files and the
 //! decimated flight logs sit beside it, see scripts/validation-data.py) and one per published
 //! case of the seeds, using our own converters and template writer. The committed workbooks must
-//! be exactly what it writes; `SKYAERO_BLESS=1 cargo test --release --test validation`
+//! be exactly what it writes; `SKYAERO_BLESS=1 cargo test --release --test suite validation::`
 //! regenerates them. Every judgement an input needed is written into the workbook's
 //! `Validation` sheet.
 
@@ -516,7 +516,7 @@ fn validation_workbooks_are_what_the_builder_writes() {
         let committed = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         assert!(
             committed == bytes,
-            "{} is stale: run SKYAERO_BLESS=1 cargo test --release --test validation",
+            "{} is stale: run SKYAERO_BLESS=1 cargo test --release --test suite validation::",
             path.display()
         );
         // Each reads back to its deck and its case.

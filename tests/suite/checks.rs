@@ -8,8 +8,7 @@ use skyaero::{after_flight, before_flight};
 use skyaero::{DeployTrigger, ThrustPoint, WindComponent, WindPoint};
 use std::path::Path;
 
-mod common;
-use common::skyaero;
+use crate::support::skyaero;
 
 fn has(warnings: &[String], all: &[&str]) -> bool {
     warnings.iter().any(|w| all.iter().all(|s| w.contains(s)))

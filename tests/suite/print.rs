@@ -4,10 +4,8 @@
 //! themselves are looked at with `scripts/render.sh` (LibreOffice). The checks against the Input
 //! sheet's layout (print area, launcher angles columns) are in `src/workbook/print/tests.rs`.
 
+use crate::support::package::{attribute, part, written};
 use skyaero::example::manual_single_stage;
-#[path = "support/package.rs"]
-mod package;
-use package::{attribute, part, written};
 use std::path::Path;
 
 /// The XML of a package part.

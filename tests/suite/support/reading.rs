@@ -1,7 +1,5 @@
 //! Reading a workbook in a test: a path in the repository, a deck without its workbook
-//! bookkeeping, a read that must succeed or fail. Shared by `tests/workbook_input.rs` and the
-//! crate's reader tests (`src/workbook/read/tests.rs`, through `#[path]`); both name the crate
-//! `skyaero` (the crate calls itself so in its tests, `extern crate self as skyaero`).
+//! bookkeeping, a read that must succeed or fail.
 
 use skyaero::{read_deck, Deck, ReadResult};
 use std::path::{Path, PathBuf};

@@ -1,6 +1,5 @@
 //! The manual rocket's output workbook, and reading its package: one part's XML and one
-//! attribute of it. Shared by the integration tests (`tests/print.rs`) and the crate's own print tests
-//! (`src/workbook/print/tests.rs`, through `#[path]`), so both read the package the same way.
+//! attribute of it.
 
 use std::io::Read;
 use std::path::{Path, PathBuf};

@@ -8,8 +8,7 @@ use skyaero::{Deck, Flight};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
-mod common;
-use common::skyaero;
+use crate::support::skyaero;
 
 /// A deck flown and written by `skyaero run` (every Chart Data table it writes).
 fn written(deck: &Deck) -> (tempfile::TempDir, PathBuf, Flight) {

@@ -1,6 +1,9 @@
-//! Helpers shared by the integration tests that drive the `skyaero` binary as a user would.
-// Each test crate uses its own subset of these.
-#![allow(dead_code)]
+//! Helpers shared by the integration tests: running the built `skyaero` binary as a user would
+//! (here), reading an output workbook's package (`package`), reading a workbook that must or
+//! must not read (`reading`).
+
+pub mod package;
+pub mod reading;
 
 use std::path::Path;
 use std::process::{Command, Output};

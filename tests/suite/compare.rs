@@ -6,8 +6,7 @@ use skyaero::example::manual_single_stage;
 use skyaero::EventMode;
 use std::path::Path;
 
-mod common;
-use common::skyaero;
+use crate::support::skyaero;
 
 const HEADERS: [&str; 17] = [
     "TALO (sec)",

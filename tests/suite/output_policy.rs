@@ -2,8 +2,7 @@
 //! destroys a user's file; every output's format follows its extension; a command fails whole
 //! (exit 2, nothing written) or succeeds whole.
 
-mod common;
-use common::{s, skyaero, text};
+use crate::support::{s, skyaero, text};
 
 use std::path::{Path, PathBuf};
 use std::process::Output;

@@ -1,0 +1,34 @@
+//! The integration tests, one binary: each module drives the library or the built `skyaero`
+//! binary as a user would. One binary links the crate once, so the suite builds in one link
+//! instead of one per test file. Data files are found from `CARGO_MANIFEST_DIR` (or the package
+//! root, the working directory `cargo test` runs them in).
+
+mod support;
+
+mod allocation;
+mod batch;
+mod checks;
+mod cli;
+mod cluster;
+mod compare;
+mod convert;
+mod convert_cli;
+mod convert_wind;
+mod dispersion;
+mod error_classes;
+mod fast_path;
+mod fuzz_regressions;
+mod glance;
+mod layers;
+mod legacy_files;
+mod output_policy;
+mod output_policy_studies;
+mod prepared;
+mod print;
+mod properties;
+mod robustness;
+mod samples;
+mod snapshots;
+mod validation;
+mod vocabulary;
+mod workbook_input;
