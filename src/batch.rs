@@ -2,9 +2,10 @@
 //! file, and the summary tables. Flying a file never panics and never stops the batch: a file
 //! that cannot be read or flown becomes a row with its error message.
 
+use crate::deck::Deck;
+use crate::sim::Flight;
 use crate::workbook::mark::{result_properties, ResultKind};
 use crate::workbook::read::read_deck_file;
-use crate::{Deck, Flight};
 use rust_xlsxwriter::{Format, Workbook, XlsxError};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -137,7 +138,7 @@ pub fn fly_file(path: &Path, after: impl FnOnce(&Deck, &Flight) -> Result<(), St
         Ok(r) => r,
         Err(e) => return BatchRow::failed(file, crate::message::with_causes(&e)),
     };
-    match crate::run(&read.deck) {
+    match crate::sim::run(&read.deck) {
         Ok(flight) => match after(&read.deck, &flight) {
             Ok(()) => BatchRow::flown(file, &flight),
             Err(e) => BatchRow::failed(file, e),

@@ -6,6 +6,11 @@ use crate::sim::{Flight, SOLUTION_COLUMNS};
 /// The Solution's column vocabulary is the flight's own.
 pub use crate::sim::Quantity as Column;
 
+/// Excel column letters for a 0-based index (the layout's own naming).
+pub fn column_letters(col: usize) -> String {
+    crate::layout::column_name(u16::try_from(col).unwrap_or(u16::MAX))
+}
+
 /// The Solution columns that are compared: every one but TALO, which aligns the rows.
 pub fn compared_columns() -> impl Iterator<Item = Column> {
     SOLUTION_COLUMNS.into_iter().filter(|&q| q != Column::Talo)
@@ -128,7 +133,7 @@ impl History {
                 columns: SOLUTION_COLUMNS
                     .iter()
                     .enumerate()
-                    .map(|(k, &c)| (c, super::sheet::column_letters(k)))
+                    .map(|(k, &c)| (c, column_letters(k)))
                     .collect(),
             },
         }

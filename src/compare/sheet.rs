@@ -3,7 +3,7 @@
 //! row without a TALO. The values at critical events are found by their names anywhere on the
 //! sheet (SKYAERO puts them at the far right).
 
-use super::history::{is_talo_header, Column, EventValues, History, SheetCells};
+use super::history::{column_letters, is_talo_header, Column, EventValues, History, SheetCells};
 use crate::label::squash;
 use crate::workbook::cell::number_of;
 use calamine::{Data, Range};
@@ -18,11 +18,6 @@ fn text(cell: Option<&Data>) -> Option<String> {
         Data::String(s) => Some(s.clone()),
         _ => None,
     }
-}
-
-/// Excel column letters for a 0-based index (the layout's own naming).
-pub fn column_letters(col: usize) -> String {
-    crate::layout::column_name(u16::try_from(col).unwrap_or(u16::MAX))
 }
 
 /// The cell at a position relative to the range's start.

@@ -26,7 +26,8 @@ pub use uncertainty::{
 pub use crate::workbook::streamed_sheet::SpliceError;
 pub use workbook::{wind_runs, DispersionWorkbook};
 
-use crate::{Deck, WindFlights};
+use crate::deck::Deck;
+use crate::sim::WindFlights;
 use rayon::prelude::*;
 use std::ops::Range;
 
@@ -105,9 +106,9 @@ impl Study {
     fn outcome(&self, deck: Deck, deltas: &[f64]) -> Result<RunOutcome, String> {
         apply_to(deck, &self.uncertainties, deltas).and_then(|deck| {
             let winds = if self.exact {
-                crate::fly_winds(&deck)
+                crate::sim::fly_winds(&deck)
             } else {
-                crate::fly_winds_fast(&deck)
+                crate::sim::fly_winds_fast(&deck)
             }
             .map_err(|e| e.to_string())?;
             let impact = impact_point(&self.nominal, &winds);
@@ -123,7 +124,7 @@ impl Study {
 
     /// Flights per run: the runs the nominal deck's wind selector asks for.
     pub fn flights_per_run(&self) -> u64 {
-        crate::flights_per_impact(self.nominal.wind.component)
+        crate::sim::flights_per_impact(self.nominal.wind.component)
     }
 
     /// Fly the runs of `range` on the current rayon pool, handing each record to `sink` in index

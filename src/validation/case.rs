@@ -1,12 +1,9 @@
 //! One validation case and its `Validation` sheet.
 
-use super::ValidationError;
+use super::{ValidationError, CASE_SHEET};
 use calamine::{open_workbook_auto, Data, Reader};
 use rust_xlsxwriter::{Format, FormatAlign, Workbook, XlsxError};
 use std::path::Path;
-
-/// The sheet of a validation workbook that holds the case's reference data.
-pub const CASE_SHEET: &str = "Validation";
 
 /// What a case is checked against.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,8 +1,10 @@
 //! Why the validation set could not be run or reported: each variant names the file and keeps
 //! the error it came from.
 
-use super::case::CASE_SHEET;
-use crate::{ReadError, RunError, WriteError};
+use super::CASE_SHEET;
+use crate::sim::RunError;
+use crate::workbook::read::ReadError;
+use crate::workbook::WriteError;
 use std::path::PathBuf;
 
 /// An error of the validation set: reading a case, flying it, or writing the report or plot.

@@ -13,10 +13,14 @@ mod error;
 mod plot;
 mod report;
 
-pub use case::{add_case_sheet, read_case, Case, CaseKind, LogPoint, CASE_SHEET};
+pub use case::{add_case_sheet, read_case, Case, CaseKind, LogPoint};
 pub use error::ValidationError;
 pub use plot::write_altitude_png;
 pub use report::{
     case_files, markdown, mean_absolute_errors, validate, write_report_workbook, CaseResult,
     HOT_DAY_DELTA_F, MARKDOWN_HEADER, METRES_PER_FOOT,
 };
+
+/// The sheet of a validation workbook that holds the case's reference data; the case reads and
+/// writes it and the errors name it, so it lives in the folder's own file, which both import.
+pub const CASE_SHEET: &str = "Validation";

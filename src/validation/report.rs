@@ -9,8 +9,9 @@ use std::path::{Path, PathBuf};
 
 use super::case::{read_case, Case, CaseKind, LogPoint};
 use super::ValidationError;
+use crate::deck::Deck;
 use crate::workbook::read::read_deck_file;
-use crate::{Deck, WriteError};
+use crate::workbook::WriteError;
 
 /// Metres in one foot (exact): the flights are reported in metres, the engine flies feet.
 pub const METRES_PER_FOOT: f64 = 0.3048;
@@ -86,7 +87,7 @@ pub fn case_files(dir: &Path) -> Result<Vec<PathBuf>, ValidationError> {
 
 fn run_case(file: &Path) -> Result<CaseResult, ValidationError> {
     let fly = |deck: &Deck, variant: &'static str| {
-        crate::run(deck).map_err(|source| ValidationError::Run {
+        crate::sim::run(deck).map_err(|source| ValidationError::Run {
             path: file.to_path_buf(),
             variant,
             source,

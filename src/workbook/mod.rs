@@ -16,8 +16,8 @@ pub mod streamed_sheet;
 pub mod template;
 pub mod write;
 
+use crate::deck::Deck;
 use crate::sim::{AnglesSolution, Flight, WindFlights};
-use crate::Deck;
 pub use atomic::WriteError;
 use rust_xlsxwriter::Workbook;
 use std::path::Path;
