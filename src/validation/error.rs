@@ -1,7 +1,7 @@
 //! Why the validation set could not be run or reported: each variant names the file and keeps
 //! the error it came from.
 
-use super::case::CASE_SHEET;
+use super::CASE_SHEET;
 use crate::sim::RunError;
 use crate::workbook::read::ReadError;
 use crate::workbook::WriteError;

@@ -1,7 +1,8 @@
 //! The committed sample workbooks are exactly what the code writes for the sample decks
-//! (`SKYAERO_BLESS=1 cargo test --test samples` regenerates them), each reads back to its deck,
+//! (`SKYAERO_BLESS=1 cargo test --test suite samples::` regenerates them), each reads back to its deck,
 //! and each flies.
 
+use crate::support::fly_deck;
 use skyaero::example::samples;
 use skyaero::files::input_workbook;
 use skyaero::read_deck;
@@ -19,7 +20,7 @@ fn committed_samples_are_what_the_code_writes_and_they_fly() {
         let committed = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         assert!(
             committed == bytes,
-            "{} is stale: run SKYAERO_BLESS=1 cargo test --test samples",
+            "{} is stale: run SKYAERO_BLESS=1 cargo test --test suite samples::",
             path.display()
         );
         let mut read = read_deck(&path).unwrap().deck;
@@ -28,13 +29,4 @@ fn committed_samples_are_what_the_code_writes_and_they_fly() {
         let f = fly_deck(&read).unwrap();
         assert!(f.impact.time_s.is_finite(), "{stem}");
     }
-}
-
-/// The primary flight of a deck, flown in full as `skyaero run` flies it.
-fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck
-        .prepare()?
-        .fly(skyaero::Fidelity::Full)?
-        .primary()
-        .clone())
 }

@@ -8,8 +8,8 @@ use skyaero::{Deck, Flight};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
-mod common;
-use common::skyaero;
+use crate::support::fly_deck;
+use crate::support::skyaero;
 
 /// A deck flown and written by `skyaero run` (every Chart Data table it writes).
 fn written(deck: &Deck) -> (tempfile::TempDir, PathBuf, Flight) {
@@ -189,13 +189,4 @@ fn altitude_and_velocity_charts_mark_the_critical_events() {
     }
     let xml = chart_xml(&path, 4);
     assert!(!texts(&xml).iter().any(|t| names.contains(t)));
-}
-
-/// The primary flight of a deck, flown in full as `skyaero run` flies it.
-fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck
-        .prepare()?
-        .fly(skyaero::Fidelity::Full)?
-        .primary()
-        .clone())
 }

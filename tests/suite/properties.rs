@@ -4,6 +4,7 @@
 //! it conserves the total energy v²/2 − g₀R²/(R+h) of the model's inverse-square gravity
 //! (model §3: g(h) = g₀ (R/(R+h))²) to the integrator's tolerance.
 
+use crate::support::fly_deck;
 use proptest::prelude::*;
 use skyaero::deck::{EventMode, WindPoint};
 use skyaero::example::{air_launch, manual_single_stage, rockoon, rx450, two_stage_dart};
@@ -271,13 +272,4 @@ fn most_generated_decks_fly_to_impact() {
         ballistic_arcs >= 150,
         "only {ballistic_arcs} of 200 ballistic arcs"
     );
-}
-
-/// The primary flight of a deck, flown in full as `skyaero run` flies it.
-fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck
-        .prepare()?
-        .fly(skyaero::Fidelity::Full)?
-        .primary()
-        .clone())
 }

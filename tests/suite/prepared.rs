@@ -1,6 +1,7 @@
 //! The prepared run: what a run decides before flight is decided once, flying it is repeatable
 //! and shareable, and every consumer (flight, Input sheet) shows the same prepared values.
 
+use crate::support::fly_deck;
 use skyaero::deck::EventMode;
 use skyaero::example::{manual_single_stage, samples};
 use skyaero::files::input_workbook;
@@ -62,13 +63,4 @@ fn the_input_sheet_shows_the_launcher_length_that_flies() {
     deck.options.event_mode = EventMode::Precise;
     let exact = Prepared::new(deck).unwrap().launcher_length_ft();
     assert!((exact - 23.5362).abs() > 0.05, "{exact}");
-}
-
-/// The primary flight of a deck, flown in full as `skyaero run` flies it.
-fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck
-        .prepare()?
-        .fly(skyaero::Fidelity::Full)?
-        .primary()
-        .clone())
 }

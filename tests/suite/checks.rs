@@ -9,8 +9,8 @@ use skyaero::deck::{DeployTrigger, ThrustPoint, WindPoint};
 use skyaero::{Warning, WindComponent};
 use std::path::Path;
 
-mod common;
-use common::skyaero;
+use crate::support::fly_deck;
+use crate::support::skyaero;
 
 fn has(warnings: &[Warning], all: &[&str]) -> bool {
     warnings
@@ -376,15 +376,6 @@ fn findings_name_cells_and_the_samples_raise_none_but_the_known_motor_weight() {
         assert!(others.is_empty(), "{stem}: {others:#?}");
         assert_eq!(read, &deck_with_carried(deck, &r.deck), "{stem}");
     }
-}
-
-/// The primary flight of a deck, flown in full as `skyaero run` flies it.
-fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck
-        .prepare()?
-        .fly(skyaero::Fidelity::Full)?
-        .primary()
-        .clone())
 }
 
 /// A sample's deck as its workbook reads: with the launcher length the workbook carries.

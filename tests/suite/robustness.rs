@@ -1,6 +1,7 @@
 //! No panic on any file: deterministic mutations of real inputs through every parser must give
 //! `Ok` or an error, never a panic (a seed for the fuzzing the roadmap asks for).
 
+use crate::support::fly_deck;
 use skyaero::convert::{
     parse_drag_csv, parse_eng, parse_rse, parse_thrust_csv, DragOptions, ThrustUnits,
 };
@@ -56,19 +57,31 @@ fn text_parsers_never_panic_on_mutated_files() {
     let inputs: [(&str, &[u8]); 5] = [
         (
             "eng",
-            include_bytes!("../samples/motors/AeroTech_M1939W.eng"),
+            include_bytes!(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/samples/motors/AeroTech_M1939W.eng"
+            )),
         ),
         (
             "rse",
-            include_bytes!("../samples/motors/rse_motor_example_file.rse"),
+            include_bytes!(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/samples/motors/rse_motor_example_file.rse"
+            )),
         ),
         (
             "thrust csv",
-            include_bytes!("../samples/motors/keron_thrust_curve.csv"),
+            include_bytes!(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/samples/motors/keron_thrust_curve.csv"
+            )),
         ),
         (
             "drag csv",
-            include_bytes!("../samples/drag/valetudo_Cd_PowerOn_RASAero.csv"),
+            include_bytes!(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/samples/drag/valetudo_Cd_PowerOn_RASAero.csv"
+            )),
         ),
         (
             "deck json",
@@ -138,13 +151,4 @@ fn the_engine_never_panics_on_extreme_decks() {
         d.options.max_time_s = 2_000.0;
         no_panic("deck", case, || drop(fly_deck(&d)));
     }
-}
-
-/// The primary flight of a deck, flown in full as `skyaero run` flies it.
-fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck
-        .prepare()?
-        .fly(skyaero::Fidelity::Full)?
-        .primary()
-        .clone())
 }

@@ -4,10 +4,9 @@
 //! themselves are looked at with `scripts/render.sh` (LibreOffice). The checks against the Input
 //! sheet's layout (print area, launcher angles columns) are in `src/workbook/print/tests.rs`.
 
+use crate::support::package::{attribute, part, written};
+use crate::support::{fly_deck, fly_run};
 use skyaero::example::manual_single_stage;
-#[path = "support/package.rs"]
-mod package;
-use package::{attribute, part, written};
 use std::path::Path;
 
 /// The XML of a package part.
@@ -123,21 +122,4 @@ fn the_batch_summary_prints_one_page_wide_landscape_with_its_header_repeated() {
     );
     let workbook = part(&path, "xl/workbook.xml");
     assert!(workbook.contains("_xlnm.Print_Titles"), "{workbook}");
-}
-
-/// The primary flight of a deck, flown in full as `skyaero run` flies it.
-fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck
-        .prepare()?
-        .fly(skyaero::Fidelity::Full)?
-        .primary()
-        .clone())
-}
-
-/// A deck's run, flown in full as `skyaero run` flies it.
-fn fly_run(deck: &skyaero::Deck) -> skyaero::Run {
-    deck.prepare()
-        .unwrap()
-        .fly(skyaero::Fidelity::Full)
-        .unwrap()
 }

@@ -2,9 +2,9 @@
 //! to the nominal flight when every σ is zero, spread linear in a small σ, and the Dispersion
 //! table of a workbook read as the TOML file says the same.
 
-mod common;
-use common::skyaero;
+use crate::support::skyaero;
 
+use crate::support::fly_deck;
 use skyaero::dispersion::{
     Accumulator, ChuteId, Distribution, Parameter, Study, Uncertainties, Uncertainty,
 };
@@ -569,13 +569,4 @@ fn a_run_that_fails_validation_names_the_input_cell_like_run() {
         })
         .unwrap();
     assert!(failed > 3 && flew > 3, "{failed} failed, {flew} flew");
-}
-
-/// The primary flight of a deck, flown in full as `skyaero run` flies it.
-fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck
-        .prepare()?
-        .fly(skyaero::Fidelity::Full)?
-        .primary()
-        .clone())
 }

@@ -1,6 +1,7 @@
 //! `skyaero batch` end to end: a hundred workbooks with three broken ones finish, the three are
 //! reported with their errors, the summary has a row per file, and the exit status is non-zero.
 
+use crate::support::fly_deck;
 use std::process::Command;
 
 #[test]
@@ -104,13 +105,4 @@ fn a_bad_summary_extension_is_an_error_before_flying() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains(".xlsx or .csv"));
-}
-
-/// The primary flight of a deck, flown in full as `skyaero run` flies it.
-fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck
-        .prepare()?
-        .fly(skyaero::Fidelity::Full)?
-        .primary()
-        .clone())
 }

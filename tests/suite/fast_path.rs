@@ -3,6 +3,7 @@
 //! and 0.05 s (time); the events it keeps are the same ones, and it carries the on-line Coriolis
 //! perturbation (issue 8) to the same impact correction within 1 ft + 1 %.
 
+use crate::support::fly_deck;
 use skyaero::deck::{EventMode, WindPoint};
 use skyaero::example::samples;
 use skyaero::WindComponent;
@@ -129,13 +130,4 @@ fn the_fast_path_agrees_with_run_on_perturbed_runs() {
             assert!(miss < 1.0, "{name} run {index}: impact {miss} ft apart");
         }
     }
-}
-
-/// The primary flight of a deck, flown in full as `skyaero run` flies it.
-fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck
-        .prepare()?
-        .fly(skyaero::Fidelity::Full)?
-        .primary()
-        .clone())
 }

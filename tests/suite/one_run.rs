@@ -8,8 +8,7 @@ use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
-mod common;
-use common::skyaero;
+use crate::support::skyaero;
 
 fn text(o: &Output) -> String {
     format!(

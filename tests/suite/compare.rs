@@ -6,8 +6,8 @@ use skyaero::deck::EventMode;
 use skyaero::example::manual_single_stage;
 use std::path::Path;
 
-mod common;
-use common::skyaero;
+use crate::support::skyaero;
+use crate::support::{fly_deck, fly_run};
 
 const HEADERS: [&str; 17] = [
     "TALO (sec)",
@@ -188,21 +188,4 @@ fn events_are_named_as_everywhere_else_and_no_value_reads_minus_zero() {
         assert!(!(word.starts_with('-') && zero), "{word:?} in\n{text}");
     }
     assert!(text.contains("launcher_exit") && !text.contains("launcherexit"));
-}
-
-/// The primary flight of a deck, flown in full as `skyaero run` flies it.
-fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck
-        .prepare()?
-        .fly(skyaero::Fidelity::Full)?
-        .primary()
-        .clone())
-}
-
-/// A deck's run, flown in full as `skyaero run` flies it.
-fn fly_run(deck: &skyaero::Deck) -> skyaero::Run {
-    deck.prepare()
-        .unwrap()
-        .fly(skyaero::Fidelity::Full)
-        .unwrap()
 }

@@ -4,6 +4,7 @@
 //! 1/0 numbers and as TRUE/FALSE text, numbers typed as text, an input given as a formula with its
 //! cached result. Each reads to the manual's example deck and flies it.
 
+use crate::support::fly_deck;
 use serde_json::Value;
 use skyaero::example::manual_single_stage;
 use skyaero::read_deck;
@@ -116,13 +117,4 @@ fn hand_edited_cells_are_found_where_the_user_typed_them() {
         let flags: Vec<bool> = d.phases.iter().take(5).map(|p| p.enabled).collect();
         assert_eq!(flags, [false, false, true, true, true], "{ext}");
     }
-}
-
-/// The primary flight of a deck, flown in full as `skyaero run` flies it.
-fn fly_deck(deck: &skyaero::Deck) -> Result<skyaero::Flight, skyaero::RunError> {
-    Ok(deck
-        .prepare()?
-        .fly(skyaero::Fidelity::Full)?
-        .primary()
-        .clone())
 }
