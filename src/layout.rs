@@ -211,6 +211,18 @@ pub struct Normalise {
     pub value_search_columns: u16,
     /// How many rows above a label the reader looks for its block's header row.
     pub header_search_rows: u32,
+    /// Words that name the same thing, the canonical spelling first (`["lb", "lbs", "ibs"]`):
+    /// labels compared by their words treat each group as one word.
+    #[serde(default)]
+    pub synonyms: Vec<Vec<String>>,
+    /// Words that never tell labels apart ("the", "of"), dropped before labels are compared
+    /// by their words.
+    #[serde(default)]
+    pub filler: Vec<String>,
+    /// Units skyaero does not read ("N", "kg", "m"): a label matched by its words is refused
+    /// when one of them is left over, so a thrust in newtons never reads as one in lbf.
+    #[serde(default)]
+    pub foreign_units: Vec<String>,
 }
 
 /// A template column width, in Excel character units.
@@ -595,6 +607,37 @@ impl Normalise {
         let unit = squash(unit);
         let is_unit = !unit.is_empty() && self.units.iter().any(|u| squash(u) == unit);
         is_unit.then(|| head.trim_end().to_string())
+    }
+
+    /// A label as its words, for matching a label that is not spelled as the manual or an
+    /// alternative spells it ("Engine Nozzle Exit Area, ft^2" → engine, nozzle, exit, area):
+    /// lower case, Greek letters spelled out, trailing unit suffixes removed, split at
+    /// everything but letters and digits, filler words dropped. See [`Normalise::canonical`]
+    /// for the synonyms.
+    pub fn words(&self, text: &str) -> Vec<String> {
+        let mut s: String = text.to_lowercase().chars().map(spell_out).collect();
+        while let Some(stripped) = self.strip_unit_suffix(&s) {
+            s = stripped;
+        }
+        s.split(|c: char| !c.is_alphanumeric())
+            .filter(|w| !w.is_empty())
+            .filter(|w| !self.filler.iter().any(|f| f == w))
+            .map(str::to_string)
+            .collect()
+    }
+
+    /// A word as its synonym group's first word ("ibs" → "lb"), or itself.
+    pub fn canonical<'w>(&'w self, word: &'w str) -> &'w str {
+        self.synonyms
+            .iter()
+            .find(|group| group.iter().any(|g| g == word))
+            .and_then(|group| group.first())
+            .map_or(word, String::as_str)
+    }
+
+    /// True for a unit skyaero does not read ("n", "kg").
+    pub fn is_foreign_unit(&self, word: &str) -> bool {
+        self.foreign_units.iter().any(|u| u == word)
     }
 
     /// True when a cell's text is a unit (a units column, not a value).

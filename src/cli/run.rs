@@ -119,7 +119,9 @@ pub fn run(args: Args) -> Result<()> {
     let events = skyaero::events_csv(flight)?;
     skyaero::write_wind_output(&output, &[&args.input], &deck, &winds)?;
     if let Some(json) = &args.json {
-        let text = skyaero::winds_summary_json(&winds);
+        let mut summary = skyaero::winds_summary(&winds);
+        summary.warnings.splice(0..0, read.warnings.iter().cloned());
+        let text = serde_json::to_string_pretty(&summary)?;
         if to_stdout {
             writeln!(std::io::stdout().lock(), "{text}")?;
         } else {

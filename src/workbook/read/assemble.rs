@@ -1,10 +1,11 @@
 //! Deck assembly: every input of the layout looked up on the label-searchable sheet, parsed,
 //! recorded (deck JSON, origins, the found list) or reported as a problem; then the deck.
 
-use super::super::cell::{classify, number, shown, CellProblem};
-use super::error::InputProblem;
+use super::super::cell::{classify, number, shown, Cell, CellProblem};
+use super::error::{InputProblem, LabelCandidate};
 use super::grid::Grid;
 use super::search::{Hit, Sheet, TableHit};
+use super::words::Score;
 use super::value::{display, expected, parse_value, set_path, table_value};
 use super::FoundInput;
 use crate::deck::{Deck, PhaseId, PHASE_COUNT};
@@ -79,6 +80,7 @@ impl<'a> SheetReader<'a> {
                 found: Some(format!("inputs that do not form a deck ({e})")),
                 expected: "a deck".into(),
                 fix: Some("this is a skyaero bug; please report it with the workbook".into()),
+                candidates: Vec::new(),
             }]
         })?;
         deck.origins = c.origins;
@@ -164,12 +166,104 @@ impl<'a> SheetReader<'a> {
             found,
             expected,
             fix,
+            candidates: Vec::new(),
         }
     }
 
-    /// One scalar input outside the stage blocks: find its label, then read it.
+    /// A label found by its words: among the cells whose words match the row's label, the one
+    /// scoring best with a value of the row's kind beside it; two scoring equally are a tie.
+    pub(super) fn place_by_words<'g>(&self, r: &Row, hits: Vec<(Hit<'g>, Score)>) -> Placed<'g> {
+        let ok: Vec<(Hit<'g>, Score)> = hits
+            .into_iter()
+            .filter(|(h, _)| self.holds_value(r, h.at))
+            .collect();
+        match ok.as_slice() {
+            [] => Placed::Nowhere,
+            [(h, _)] => Placed::One(*h),
+            [(h, a), (_, b), ..] if a > b => Placed::One(*h),
+            [(_, a), ..] => Placed::Tie(ok.iter().filter(|(_, s)| s == a).map(|(h, _)| *h).collect()),
+        }
+    }
+
+    /// True when the value cell of a label holds a value of the row's kind, to the label's
+    /// right (a note right of a row's value is never taken for its label).
+    fn holds_value(&self, r: &Row, label: CellRef) -> bool {
+        let at = self.sheet.value_cell(label, &r.units);
+        let cell = classify(self.sheet.grid.get(at));
+        at.col > label.col
+            && !matches!(cell, Cell::Blank)
+            && parse_value(r, &cell, &mut Vec::new()).is_ok()
+    }
+
+    /// The cells most like a table's column header, for "did you mean" (on the header row
+    /// `row`, or anywhere in stage block `stage`, when given).
+    pub(super) fn header_candidates(
+        &self,
+        col: &Column,
+        row: Option<u32>,
+        stage: Option<usize>,
+    ) -> Vec<LabelCandidate> {
+        self.sheet
+            .nearest(col.headers(), |t| self.sheet.is_known_text(t))
+            .into_iter()
+            .filter(|h| row.is_none_or(|r| h.at.row == r))
+            .filter(|h| stage.is_none_or(|n| self.sheet.in_stage(h.at, n)))
+            .map(|h| self.candidate(&h))
+            .collect()
+    }
+
+    /// Two or more labels matching an input equally by their words: refused, naming them.
+    pub(super) fn tie(&self, key: &str, label: &str, r: &Row, hits: &[Hit]) -> InputProblem {
+        let mut p = self.input_problem(
+            key,
+            None,
+            label,
+            Some(format!(
+                "{} labels that match it equally by their words",
+                hits.len()
+            )),
+            format!("one label for it, with {} beside it", expected(r)),
+            Some(
+                "type the manual's label in the cell that holds it, or rename the other".into(),
+            ),
+        );
+        p.candidates = hits.iter().map(|h| self.candidate(h)).collect();
+        p
+    }
+
+    fn candidate(&self, h: &Hit) -> LabelCandidate {
+        LabelCandidate {
+            cell: self.sheet.cell_name(h.at),
+            text: h.text.to_string(),
+        }
+    }
+
+    /// The cells most like a missing row's label (in stage block `stage`, when given): texts
+    /// that are exactly another input's label are left out.
+    pub(super) fn candidates(&self, r: &Row, stage: Option<usize>) -> Vec<LabelCandidate> {
+        let this = self.sheet.layout.normalise(&r.label);
+        self.sheet
+            .nearest(r.labels(), |t| {
+                self.sheet.is_label_of_another(&r.key, t)
+                    || (stage.is_some() && self.sheet.layout.normalise(t) == this)
+            })
+            .into_iter()
+            .filter(|h| stage.is_none_or(|n| self.sheet.in_stage(h.at, n)))
+            .map(|h| self.candidate(&h))
+            .collect()
+    }
+
+    /// One scalar input outside the stage blocks: find its label (by its words when no cell
+    /// spells it as the layout does), then read it.
     fn read_row(&self, r: &Row, c: &mut Collected) {
         let hits = self.sheet.find_label(r.labels());
+        if hits.is_empty() && r.is_required_input() {
+            match self.place_by_words(r, self.sheet.word_hits(r)) {
+                Placed::One(h) => return self.read_row_at(r, &[h], r.key.clone(), c),
+                Placed::Tie(hs) => return c.problems.push(self.tie(&r.key, &searched(r), r, &hs)),
+                Placed::Nowhere => {}
+            }
+        }
         self.read_row_at(r, &hits, r.key.clone(), c);
     }
 
@@ -177,8 +271,9 @@ impl<'a> SheetReader<'a> {
     pub(super) fn read_row_at(&self, r: &Row, hits: &[Hit], key: String, c: &mut Collected) {
         let Some(hit) = hits.first() else {
             if r.is_required_input() {
-                c.problems
-                    .push(self.absent(&key, None, &searched(r), self.missing(r), None));
+                let mut p = self.absent(&key, None, &searched(r), self.missing(r), None);
+                p.candidates = self.candidates(r, stage_of_key(&key));
+                c.problems.push(p);
             }
             return;
         };
@@ -208,7 +303,7 @@ impl<'a> SheetReader<'a> {
     }
 
     /// A value read: into the JSON (at the row key, relative to a stage object), origins, found.
-    fn record(
+    pub(super) fn record(
         &self,
         r: &Row,
         key: &str,
@@ -297,14 +392,17 @@ impl<'a> SheetReader<'a> {
     fn read_phases(&self, c: &mut Collected) -> [bool; 3] {
         let t = &self.sheet.layout.phases;
         let mut flown = [false; 3];
-        let Some(hit) = self.sheet.find_tables(t).into_iter().next() else {
-            c.problems.push(self.absent(
-                "phases",
-                None,
-                &table_searched(t),
-                table_missing(t),
-                None,
-            ));
+        let by_headers = self.sheet.find_tables(t).into_iter().next();
+        let hit = match by_headers {
+            Some(h) if t.input_columns().all(|col| h.columns.contains_key(&col.id)) => Some(h),
+            other => self.phase_table_by_content(t).or(other),
+        };
+        let Some(hit) = hit else {
+            let mut p = self.absent("phases", None, &table_searched(t), table_missing(t), None);
+            if let Some((_, anchor)) = t.anchor_column() {
+                p.candidates = self.header_candidates(anchor, None, None);
+            }
+            c.problems.push(p);
             return flown;
         };
         self.check_phase_numbers(t, &hit, c);
@@ -342,26 +440,106 @@ impl<'a> SheetReader<'a> {
             let Some(text) = self.sheet.grid.text(at) else {
                 continue;
             };
-            let digits: String = text.chars().take_while(char::is_ascii_digit).collect();
-            if digits.parse::<u8>().is_ok_and(|n| n != id.0) {
-                c.problems.push(
-                    self.problem(
-                        &format!("phases[{}]", id.index()),
-                        Some(at),
-                        text,
-                        CellProblem {
-                            found: format!("phase {digits}"),
-                            expected: format!("phase {id} in row {} of the phase table", id.0),
-                            fix: Some(
-                                "a deleted or moved row shifts every phase after it; put the 13 \
-                             phase rows back in order"
-                                    .into(),
-                            ),
-                        },
+            let (number, named) = self.phase_named(text);
+            let shown = match number {
+                Some(n) if n != id.0 => format!("phase {n}"),
+                Some(_) => continue,
+                None if !named.is_empty() && !named.contains(&id.0) => {
+                    format!("the name of phase {}", named[0])
+                }
+                None => continue,
+            };
+            c.problems.push(self.problem(
+                &format!("phases[{}]", id.index()),
+                Some(at),
+                text,
+                CellProblem {
+                    found: shown,
+                    expected: format!("phase {id} in row {} of the phase table", id.0),
+                    fix: Some(
+                        "a deleted or moved row shifts every phase after it; put the 13 phase \
+                         rows back in order"
+                            .into(),
                     ),
-                );
+                },
+            ));
+        }
+    }
+
+    /// A phase row's text: the phase number it starts with ("3 - First Stage ..."; an ordinal
+    /// such as "1st Stage ..." is part of the name), and the phases whose name it carries, by
+    /// its words (phases 1 and 5 share a name).
+    fn phase_named(&self, text: &str) -> (Option<u8>, Vec<u8>) {
+        let t = text.trim_start();
+        let digits: String = t.chars().take_while(char::is_ascii_digit).collect();
+        let rest = &t[digits.len()..];
+        let ordinal = rest.starts_with(|c: char| c.is_alphabetic());
+        let (number, name) = if digits.is_empty() || ordinal {
+            (None, t)
+        } else {
+            (digits.parse::<u8>().ok(), rest)
+        };
+        let n = &self.sheet.layout.normalise;
+        let words = |s: &str| -> Vec<String> {
+            n.words(s)
+                .iter()
+                .map(|w| n.canonical(w).to_string())
+                .collect()
+        };
+        let mine = words(name);
+        let named = PhaseId::all()
+            .filter(|id| !mine.is_empty() && words(id.name()) == mine)
+            .map(|id| id.0)
+            .collect();
+        (number, named)
+    }
+
+    /// The phase table found by what it holds, for a sheet whose headers say something else
+    /// ("Phase Logic", "T/F") or nothing: 13 rows in one column carrying the phase names in
+    /// order (however numbered), the first column right of them holding 13 booleans (on/off)
+    /// and the next holding numbers (durations).
+    fn phase_table_by_content(&self, t: &Table) -> Option<TableHit> {
+        let grid = self.sheet.grid;
+        let carries = |at: CellRef, id: PhaseId| {
+            grid.text(at).is_some_and(|text| {
+                let (number, named) = self.phase_named(text);
+                number.map_or(named.contains(&id.0), |n| n == id.0)
+            })
+        };
+        let first = grid.cells.keys().copied().find(|at| {
+            (0u32..)
+                .zip(PhaseId::all())
+                .all(|(k, id)| carries(at.down(k), id))
+        })?;
+        let rows: Vec<u32> = (first.row..first.row + PHASE_COUNT as u32).collect();
+        let columns = first.col.saturating_add(1)..=first.col.saturating_add(8);
+        let enabled = columns.clone().find(|&col| {
+            rows.iter().all(|&r| {
+                matches!(
+                    super::super::cell::boolean(&classify(grid.get(CellRef::new(r, col)))),
+                    Ok(Some(_))
+                )
+            })
+        })?;
+        let duration = columns.filter(|&col| col > enabled).find(|&col| {
+            let cells: Vec<Cell> = rows
+                .iter()
+                .map(|&r| classify(grid.get(CellRef::new(r, col))))
+                .collect();
+            cells.iter().all(|c| matches!(c, Cell::Number(_) | Cell::Blank))
+                && cells.iter().any(|c| matches!(c, Cell::Number(_)))
+        })?;
+        let anchor = CellRef::new(first.row.checked_sub(1)?, enabled);
+        let mut found = HashMap::new();
+        for (id, col) in [("name", first.col), ("enabled", enabled), ("duration", duration)] {
+            if t.column(id).is_some() {
+                found.insert(id.to_string(), col);
             }
         }
+        Some(TableHit {
+            anchor,
+            columns: found,
+        })
     }
 
     /// The wind input table (manual Figure 3b); absent means no profile.
@@ -410,13 +588,17 @@ impl<'a> SheetReader<'a> {
         for col in t.input_columns() {
             match hit.columns.get(&col.id) {
                 Some(&k) => inputs.push((col, k)),
-                None => c.problems.push(self.absent(
-                    key,
-                    Some(hit.anchor),
-                    &format!("header row of {what}"),
-                    format!("a column headed {:?} in this header row", col.header),
-                    None,
-                )),
+                None => {
+                    let mut p = self.absent(
+                        key,
+                        Some(hit.anchor),
+                        &format!("header row of {what}"),
+                        format!("a column headed {:?} in this header row", col.header),
+                        None,
+                    );
+                    p.candidates = self.header_candidates(col, Some(hit.anchor.row), None);
+                    c.problems.push(p);
+                }
             }
         }
         if inputs.len() != t.input_columns().count() {
@@ -434,6 +616,9 @@ impl<'a> SheetReader<'a> {
             }
             let mut cols = inputs.iter().map(|(_, k)| *k).chain(label_col);
             if cols.all(|k| self.sheet.grid.is_blank(CellRef::new(row, k))) {
+                if t.rows.is_none() && !rows.is_empty() {
+                    self.check_gap(&inputs, row, (key, what), hit, c);
+                }
                 break;
             }
             let index = rows.len();
@@ -452,6 +637,55 @@ impl<'a> SheetReader<'a> {
             ));
         }
         rows
+    }
+
+    /// Numbers in the table's columns after the blank row that ends it: the table goes on past
+    /// a gap (a row inserted across the sheet), so where it ends is ambiguous. Rows that start
+    /// with text are another block and end the search.
+    fn check_gap(
+        &self,
+        inputs: &[(&Column, u16)],
+        blank: u32,
+        (key, what): (&str, &str),
+        hit: &TableHit,
+        c: &mut Collected,
+    ) {
+        let grid = self.sheet.grid;
+        let mut after = Vec::new();
+        for row in blank.saturating_add(1)..=grid.last_row.min(blank.saturating_add(200)) {
+            let cells: Vec<Cell> = inputs
+                .iter()
+                .map(|(_, k)| classify(grid.get(CellRef::new(row, *k))))
+                .collect();
+            if cells.iter().any(|c| matches!(c, Cell::Text(_))) {
+                break;
+            }
+            if cells.iter().any(|c| matches!(c, Cell::Number(_))) {
+                after.push(row);
+            }
+        }
+        let (Some(first), Some(last)) = (after.first(), after.last()) else {
+            return;
+        };
+        let rows = if first == last {
+            format!("row {}", first + 1)
+        } else {
+            format!("rows {}-{}", first + 1, last + 1)
+        };
+        c.problems.push(self.problem(
+            key,
+            Some(CellRef::new(blank, hit.anchor.col)),
+            what,
+            CellProblem {
+                found: format!("a blank row {} with data after it in {rows}", blank + 1),
+                expected: "one block of rows, with no blank row inside".into(),
+                fix: Some(format!(
+                    "delete the blank row {} to join the rows after it to the table, or clear \
+                     {rows} if they are not part of it",
+                    blank + 1
+                )),
+            },
+        ));
     }
 
     /// One data row; problems name the cell, the column and the row.
@@ -500,6 +734,23 @@ impl<'a> SheetReader<'a> {
         }
         out
     }
+}
+
+/// Where a label found by its words is.
+pub(super) enum Placed<'g> {
+    /// One cell, unambiguously.
+    One(Hit<'g>),
+    /// Several cells, equally.
+    Tie(Vec<Hit<'g>>),
+    /// None.
+    Nowhere,
+}
+
+/// The stage (1-based) of a stage key, `stages[1].thrust` → 2.
+fn stage_of_key(key: &str) -> Option<usize> {
+    let rest = key.strip_prefix("stages[")?;
+    let i: usize = rest.split(']').next()?.parse().ok()?;
+    Some(i + 1)
 }
 
 /// "label \"W_p\" (or \"Propellant Weight\")": what was searched for.

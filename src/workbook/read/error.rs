@@ -24,6 +24,18 @@ pub struct InputProblem {
     pub expected: String,
     /// How to put it right, when `expected` does not say it all.
     pub fix: Option<String>,
+    /// The cells that probably hold it, nearest first: for a label not found, the texts most
+    /// like it; for a label two cells match equally, both.
+    pub candidates: Vec<LabelCandidate>,
+}
+
+/// A cell that probably holds a missing input's label.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LabelCandidate {
+    /// The cell, e.g. `Input!B41`.
+    pub cell: String,
+    /// Its text.
+    pub text: String,
 }
 
 impl fmt::Display for InputProblem {
@@ -36,10 +48,18 @@ impl fmt::Display for InputProblem {
             Some(found) => write!(f, "found {found}, expected {}", self.expected)?,
             None => write!(f, "not found: expected {}", self.expected)?,
         }
-        match &self.fix {
-            Some(fix) => write!(f, ": {fix}"),
-            None => Ok(()),
+        if let Some(fix) = &self.fix {
+            write!(f, ": {fix}")?;
         }
+        if !self.candidates.is_empty() {
+            let named: Vec<String> = self
+                .candidates
+                .iter()
+                .map(|c| format!("`{}` {:?}", c.cell, c.text))
+                .collect();
+            write!(f, "; did you mean {}?", named.join(" or "))?;
+        }
+        Ok(())
     }
 }
 

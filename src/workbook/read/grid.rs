@@ -8,7 +8,7 @@ use super::super::open::{find_sheet, open_workbook, OpenError};
 use super::error::ReadError;
 use crate::layout::{layout, CellRef, Layout};
 use calamine::{Data, Range, Reader, Sheets, Xlsx, XlsxError};
-use std::collections::{BTreeMap, HashSet};
+use std::collections::{BTreeMap, HashMap, HashSet};
 use std::io::{Read, Seek};
 use std::path::Path;
 
@@ -65,6 +65,27 @@ fn xlsx_grid<RS: Read + Seek>(x: &mut Xlsx<RS>, name: &str) -> Result<Grid, Xlsx
         grid.insert(row, col, Data::from(cell.get_value().clone()));
     }
     Ok(grid)
+}
+
+/// The formulas of one sheet's cells by position (empty when they cannot be read): what a
+/// blank cell really holds when a workbook was saved without its formulas' results.
+pub(super) fn formulas(path: &Path, sheet: &str) -> HashMap<CellRef, String> {
+    let Ok(mut wb) = open_workbook(path, false) else {
+        return HashMap::new();
+    };
+    let Ok(range) = wb.worksheet_formula(sheet) else {
+        return HashMap::new();
+    };
+    let (r0, c0) = range.start().unwrap_or((0, 0));
+    range
+        .used_cells()
+        .filter(|(_, _, f)| !f.trim().is_empty())
+        .filter_map(|(r, c, f)| {
+            let row = u32::try_from(r).ok()?.checked_add(r0)?;
+            let col = u16::try_from(u32::try_from(c).ok()?.checked_add(c0)?).ok()?;
+            Some((CellRef::new(row, col), f.clone()))
+        })
+        .collect()
 }
 
 /// Every label variant of every row, normalised.

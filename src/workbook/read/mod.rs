@@ -28,9 +28,14 @@ mod search;
 mod stages;
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_corpus;
+#[cfg(test)]
+mod tests_words;
 mod value;
+mod words;
 
-pub use error::{InputProblem, ReadError};
+pub use error::{LabelCandidate, InputProblem, ReadError};
 
 use super::open::guarded;
 use crate::deck::Deck;
@@ -119,9 +124,39 @@ fn read_workbook_file(path: &Path, shown: &str) -> Result<ReadResult, ReadError>
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
     let sheet = assemble::SheetReader::new(layout(), &grid);
-    let (deck, found, warnings) = sheet.read(&stem).map_err(|problems| ReadError::Inputs {
-        path: shown.to_string(),
-        problems,
+    let (deck, found, warnings) = sheet.read(&stem).map_err(|mut problems| {
+        unsaved_formulas(path, &grid.name, &mut problems);
+        ReadError::Inputs {
+            path: shown.to_string(),
+            problems,
+        }
     })?;
     validated(shown, deck, found, warnings)
+}
+
+/// A blank input cell that holds a formula was saved without the formula's result (a workbook
+/// written by a script and never opened in a spreadsheet): say so, and how to compute it.
+fn unsaved_formulas(path: &Path, sheet: &str, problems: &mut [InputProblem]) {
+    let blank = |p: &InputProblem| p.found.as_deref() == Some("a blank cell") && p.sheet == sheet;
+    if !problems.iter().any(blank) {
+        return;
+    }
+    let Ok(formulas) = guarded(path, || Ok::<_, ReadError>(grid::formulas(path, sheet))) else {
+        return;
+    };
+    for p in problems.iter_mut().filter(|p| blank(p)) {
+        let formula = p
+            .cell
+            .as_deref()
+            .and_then(crate::layout::CellRef::parse)
+            .and_then(|at| formulas.get(&at));
+        if let Some(f) = formula {
+            p.found = Some(format!("a formula with no saved result (={f})"));
+            p.fix = Some(
+                "the workbook was saved without computing its formulas; open it in Excel or \
+                 LibreOffice and save it, which computes them"
+                    .into(),
+            );
+        }
+    }
 }

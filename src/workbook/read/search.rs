@@ -4,9 +4,11 @@
 
 use super::super::cell::{classify, number_text, Cell};
 use super::grid::{known_labels, Grid};
+use super::words::{likeness, score, Score, Words};
 use crate::label::squash;
-use crate::layout::{CellRef, Layout, Table};
+use crate::layout::{CellRef, Layout, Row, Table};
 use calamine::Data;
+use std::cell::OnceCell;
 use std::collections::{HashMap, HashSet};
 
 /// A label found on the sheet.
@@ -30,7 +32,14 @@ pub(super) struct Sheet<'a> {
     /// Normalised text of every text cell → its cells, row-major.
     by_text: HashMap<String, Vec<CellRef>>,
     labels: HashSet<String>,
+    /// Every table column header and alternative, normalised.
+    headers: HashSet<String>,
+    /// Every row's note as the template writes it, normalised: a note describes its row and is
+    /// never matched to a row by its words.
+    notes: HashSet<String>,
     headings: Vec<(CellRef, usize)>,
+    /// Every text cell's words, computed on the first search by words.
+    words: OnceCell<Vec<(CellRef, Words)>>,
 }
 
 impl<'a> Sheet<'a> {
@@ -45,13 +54,130 @@ impl<'a> Sheet<'a> {
                 }
             }
         }
+        let tables = [&layout.phases, &layout.weights, &layout.wind]
+            .into_iter()
+            .chain(&layout.stages.tables);
+        let headers = tables
+            .flat_map(|t| &t.columns)
+            .flat_map(|c| c.headers().map(|h| layout.normalise(h)))
+            .filter(|h| !h.is_empty())
+            .collect();
+        let notes = layout
+            .all_rows()
+            .flat_map(|r| (0..3).map(|i| layout.normalise(&layout.stages.fill(&r.note, i))))
+            .filter(|n| !n.is_empty())
+            .collect();
         Sheet {
             layout,
             grid,
             by_text,
             labels: known_labels(layout),
+            headers,
+            notes,
             headings,
+            words: OnceCell::new(),
         }
+    }
+
+    /// Every text cell's words.
+    fn text_words(&self) -> &[(CellRef, Words)] {
+        self.words.get_or_init(|| {
+            self.grid
+                .cells
+                .iter()
+                .filter_map(|(at, d)| match d {
+                    Data::String(s) if !s.trim().is_empty() => {
+                        Some((*at, Words::of(&self.layout.normalise, s)))
+                    }
+                    _ => None,
+                })
+                .collect()
+        })
+    }
+
+    /// True when a text is, exactly, a label of some row or a header of some table: it belongs
+    /// to that row or column and is never matched to another by its words.
+    pub(super) fn is_known_text(&self, text: &str) -> bool {
+        let t = self.layout.normalise(text);
+        self.labels.contains(&t) || self.headers.contains(&t) || self.notes.contains(&t)
+    }
+
+    /// The best score of any of `texts` on a cell's words.
+    fn best_score<'t>(&self, texts: impl Iterator<Item = &'t str>, cell: &Words) -> Option<Score> {
+        let n = &self.layout.normalise;
+        texts
+            .filter_map(|t| score(n, &Words::of(n, t), cell))
+            .fold(None, |best, s| match best {
+                Some(b) if b >= s => Some(b),
+                _ => Some(s),
+            })
+    }
+
+    /// The cells whose words match a row's label, best first: a cell that is exactly another
+    /// row's label or a table header, or that another row's label matches as well or better, is
+    /// left out.
+    pub(super) fn word_hits(&self, r: &Row) -> Vec<(Hit<'a>, Score)> {
+        let mut out = Vec::new();
+        for (at, w) in self.text_words() {
+            let Some(text) = self.grid.text(*at) else {
+                continue;
+            };
+            if self.is_known_text(text) {
+                continue;
+            }
+            let Some(mine) = self.best_score(r.labels(), w) else {
+                continue;
+            };
+            let rival = self
+                .layout
+                .all_rows()
+                .filter(|o| o.key != r.key)
+                .filter_map(|o| self.best_score(o.labels(), w))
+                .any(|s| s >= mine);
+            if !rival {
+                out.push((Hit { at: *at, text }, mine));
+            }
+        }
+        out.sort_by(|a, b| b.1.partial_cmp(&a.1).unwrap_or(std::cmp::Ordering::Equal));
+        out
+    }
+
+    /// The text cells nearest a set of labels, for "did you mean": the closest few, cells that
+    /// are exactly another input's label left out.
+    pub(super) fn nearest<'t>(
+        &self,
+        texts: impl Iterator<Item = &'t str>,
+        skip: impl Fn(&str) -> bool,
+    ) -> Vec<Hit<'a>> {
+        let n = &self.layout.normalise;
+        let labels: Vec<(Words, &str)> = texts.map(|t| (Words::of(n, t), t)).collect();
+        let mut scored: Vec<(f64, Hit<'a>)> = Vec::new();
+        for (at, w) in self.text_words() {
+            let Some(text) = self.grid.text(*at) else {
+                continue;
+            };
+            if skip(text) {
+                continue;
+            }
+            let like = labels
+                .iter()
+                .map(|(lw, lt)| likeness(lw, lt, w, text))
+                .fold(0.0, f64::max);
+            if like >= 0.3 {
+                scored.push((like, Hit { at: *at, text }));
+            }
+        }
+        scored.sort_by(|a, b| b.0.partial_cmp(&a.0).unwrap_or(std::cmp::Ordering::Equal));
+        scored.into_iter().take(3).map(|(_, h)| h).collect()
+    }
+
+    /// True when a text is exactly the label of a row other than `key`.
+    pub(super) fn is_label_of_another(&self, key: &str, text: &str) -> bool {
+        let t = self.layout.normalise(text);
+        self.layout
+            .all_rows()
+            .filter(|r| r.key != key)
+            .any(|r| r.labels().any(|l| self.layout.normalise(l) == t))
     }
 
     /// "Input!C12".
@@ -158,6 +284,9 @@ impl<'a> Sheet<'a> {
             .flatten()
             .copied()
             .collect();
+        if hits.is_empty() {
+            hits = self.word_cells(t, anchor.id.as_str(), None);
+        }
         hits.sort();
         hits.dedup();
         hits.into_iter()
@@ -184,6 +313,55 @@ impl<'a> Sheet<'a> {
                 out.insert(col.id.clone(), c);
             }
         }
+        for col in t.columns.iter().filter(|c| !c.is_spacer()) {
+            if out.contains_key(&col.id) {
+                continue;
+            }
+            let taken: HashSet<u16> = out.values().copied().collect();
+            let mut cells: Vec<CellRef> = self
+                .word_cells(t, &col.id, Some(anchor.row))
+                .into_iter()
+                .filter(|at| !taken.contains(&at.col))
+                .collect();
+            cells.sort_by_key(|at| at.col.abs_diff(anchor.col));
+            if let Some(at) = cells.first() {
+                out.insert(col.id.clone(), at.col);
+            }
+        }
+        out
+    }
+
+    /// The cells (on one row, or anywhere) whose words match a table column's headers and no
+    /// other column's of the table as well; cells that are exactly a known label or header are
+    /// left out.
+    fn word_cells(&self, t: &Table, id: &str, row: Option<u32>) -> Vec<CellRef> {
+        let Some((_, col)) = t.column(id) else {
+            return Vec::new();
+        };
+        let mut out = Vec::new();
+        for (at, w) in self.text_words() {
+            if row.is_some_and(|r| r != at.row) {
+                continue;
+            }
+            let Some(text) = self.grid.text(*at) else {
+                continue;
+            };
+            if self.is_known_text(text) {
+                continue;
+            }
+            let Some(mine) = self.best_score(col.headers(), w) else {
+                continue;
+            };
+            let rival = t
+                .columns
+                .iter()
+                .filter(|o| o.id != col.id && !o.is_spacer())
+                .filter_map(|o| self.best_score(o.headers(), w))
+                .any(|s| s >= mine);
+            if !rival {
+                out.push(*at);
+            }
+        }
         out
     }
 
@@ -203,6 +381,15 @@ impl<'a> Sheet<'a> {
             }
         }
         out
+    }
+
+    /// True when a cell is in stage block `n`: under its heading, or anywhere for stage 1 on a
+    /// sheet with no stage headings.
+    pub(super) fn in_stage(&self, at: CellRef, n: usize) -> bool {
+        match self.nearest_heading(at) {
+            Some(m) => m == n,
+            None => n == 1 && self.headings.is_empty(),
+        }
     }
 
     /// The stage of the nearest "Stage N" heading above a cell, preferring those above and left

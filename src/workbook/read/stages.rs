@@ -1,9 +1,10 @@
 //! The stage blocks (manual Figures 9–10): each label and table given to the stage of the
 //! nearest "Stage N" heading, stage 1 always read, the others when filled in.
 
-use super::assemble::{table_missing, table_searched, Collected, SheetReader};
+use super::assemble::{table_missing, table_searched, Collected, Placed, SheetReader};
 use super::search::{Hit, TableHit};
-use crate::layout::{CellRef, Class};
+use crate::label::squash;
+use crate::layout::{CellRef, Class, Row};
 use serde_json::Value as Json;
 use std::collections::HashMap;
 
@@ -14,6 +15,8 @@ struct StageHits<'g> {
     rows: HashMap<(usize, String), Vec<Hit<'g>>>,
     /// (stage, table key) → header rows.
     tables: HashMap<(usize, String), Vec<CellRef>>,
+    /// (stage, row key) → labels that match the row equally by their words.
+    ties: HashMap<(usize, String), Vec<Hit<'g>>>,
 }
 
 impl<'a> SheetReader<'a> {
@@ -64,6 +67,9 @@ impl<'a> SheetReader<'a> {
             {
                 out.rows.entry((n, r.key.clone())).or_default().push(hit);
             }
+            if r.is_required_input() {
+                self.stage_word_hits(r, &mut out);
+            }
         }
         for t in &s.tables {
             let anchors: Vec<CellRef> = self
@@ -77,6 +83,57 @@ impl<'a> SheetReader<'a> {
             }
         }
         out
+    }
+
+    /// A required stage input no cell of a stage spells as the layout does, found by its words
+    /// among the cells of that stage's block.
+    fn stage_word_hits(&self, r: &Row, out: &mut StageHits<'a>) {
+        let missing: Vec<usize> = (1..=3)
+            .filter(|n| !out.rows.contains_key(&(*n, r.key.clone())))
+            .collect();
+        if missing.is_empty() {
+            return;
+        }
+        let all = self.sheet.word_hits(r);
+        for n in missing {
+            let mine = all
+                .iter()
+                .filter(|(h, _)| self.sheet.in_stage(h.at, n))
+                .copied()
+                .collect();
+            match self.place_by_words(r, mine) {
+                Placed::One(h) => {
+                    out.rows.insert((n, r.key.clone()), vec![h]);
+                }
+                Placed::Tie(hs) => {
+                    out.ties.insert((n, r.key.clone()), hs);
+                }
+                Placed::Nowhere => {}
+            }
+        }
+    }
+
+    /// The motor name as the manual's sheet carries it: the first text under the block's
+    /// "Motor data here" heading, above the thrust table's header row.
+    fn motor_name_under_heading(&self, n: usize) -> Option<(Hit<'a>, CellRef)> {
+        let grid = self.sheet.grid;
+        let heading = grid.cells.keys().find(|at| {
+            grid.text(**at)
+                .is_some_and(|t| squash(t).starts_with("motordatahere"))
+                && self.sheet.in_stage(**at, n)
+        })?;
+        let text = grid.text(*heading)?;
+        for k in 1..=4 {
+            let at = heading.down(k);
+            if grid.is_blank(at) {
+                continue;
+            }
+            let name = grid.text(at)?;
+            let numeric = name.trim().parse::<f64>().is_ok();
+            return (!numeric && !self.sheet.is_known_text(name))
+                .then_some((Hit { at: *heading, text }, at));
+        }
+        None
     }
 
     /// A stage block is filled in when an input of it holds a value or a table of it has rows.
@@ -110,7 +167,20 @@ impl<'a> SheetReader<'a> {
                 .get(&(n, r.key.clone()))
                 .map_or(&[][..], Vec::as_slice);
             let before = sc.problems.len();
-            self.read_row_at(r, found, format!("stages[{i}].{}", r.key), sc);
+            let key = format!("stages[{i}].{}", r.key);
+            if let (true, Some(tied)) = (found.is_empty(), hits.ties.get(&(n, r.key.clone()))) {
+                let label = format!("label {:?}", r.label);
+                sc.problems.push(self.tie(&key, &label, r, tied));
+            } else if let (true, "motor_name", Some((hit, at))) = (
+                found.is_empty(),
+                r.key.as_str(),
+                self.motor_name_under_heading(n),
+            ) {
+                let name = self.sheet.grid.text(at).unwrap_or_default().to_string();
+                self.record(r, &key, &hit, at, Some(Json::String(name)), sc);
+            } else {
+                self.read_row_at(r, found, key, sc);
+            }
             for p in &mut sc.problems[before..] {
                 p.label = format!("stage {n} {}", p.label);
             }
@@ -121,8 +191,11 @@ impl<'a> SheetReader<'a> {
             let anchors = hits.tables.get(&(n, t.key.clone()));
             let Some(&anchor) = anchors.and_then(|a| a.first()) else {
                 let label = format!("stage {n} {}", table_searched(t));
-                sc.problems
-                    .push(self.absent(&key, None, &label, table_missing(t), None));
+                let mut p = self.absent(&key, None, &label, table_missing(t), None);
+                if let Some((_, col)) = t.anchor_column() {
+                    p.candidates = self.header_candidates(col, None, Some(n));
+                }
+                sc.problems.push(p);
                 continue;
             };
             let hit = TableHit {

@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 
 /// Every deck field away from its default: two stages, wind, deployment times and triggers,
 /// engine options, a given simulation launcher length.
-fn two_stage_deck() -> Deck {
+pub(super) fn two_stage_deck() -> Deck {
     let mut d = manual_single_stage();
     d.title = "Two stages, wind, dual deploy – «test» ✓".into();
     d.site.launch_temperature_f = 85.25;
@@ -106,20 +106,20 @@ fn two_stage_deck() -> Deck {
 }
 
 /// A workbook with a deck's Input sheets, saved to `path`.
-fn save_deck(deck: &Deck, path: &Path) {
+pub(super) fn save_deck(deck: &Deck, path: &Path) {
     let mut wb = Workbook::new();
     add_input_sheets(&mut wb, deck).unwrap();
     wb.save(path).unwrap();
 }
 
 /// A sheet as (row, column, value) cells, to rewrite in another shape.
-struct Sheet {
-    name: String,
-    cells: Vec<(u32, u16, Data)>,
+pub(super) struct Sheet {
+    pub(super) name: String,
+    pub(super) cells: Vec<(u32, u16, Data)>,
 }
 
 /// The sheets of a workbook file.
-fn load_sheets(path: &Path) -> Vec<Sheet> {
+pub(super) fn load_sheets(path: &Path) -> Vec<Sheet> {
     let mut wb = open_workbook_auto(path).unwrap();
     let names = wb.sheet_names();
     names
