@@ -5,8 +5,8 @@ use super::super::cell::{classify, number, shown, Cell, CellProblem};
 use super::error::{InputProblem, LabelCandidate};
 use super::grid::Grid;
 use super::search::{Hit, Sheet, TableHit};
-use super::words::Score;
 use super::value::{display, expected, parse_value, set_path, table_value};
+use super::words::Score;
 use super::FoundInput;
 use crate::deck::{Deck, PhaseId, PHASE_COUNT};
 use crate::layout::{CellRef, Class, Column, Layout, Row, Table};
@@ -181,7 +181,9 @@ impl<'a> SheetReader<'a> {
             [] => Placed::Nowhere,
             [(h, _)] => Placed::One(*h),
             [(h, a), (_, b), ..] if a > b => Placed::One(*h),
-            [(_, a), ..] => Placed::Tie(ok.iter().filter(|(_, s)| s == a).map(|(h, _)| *h).collect()),
+            [(_, a), ..] => {
+                Placed::Tie(ok.iter().filter(|(_, s)| s == a).map(|(h, _)| *h).collect())
+            }
         }
     }
 
@@ -223,9 +225,7 @@ impl<'a> SheetReader<'a> {
                 hits.len()
             )),
             format!("one label for it, with {} beside it", expected(r)),
-            Some(
-                "type the manual's label in the cell that holds it, or rename the other".into(),
-            ),
+            Some("type the manual's label in the cell that holds it, or rename the other".into()),
         );
         p.candidates = hits.iter().map(|h| self.candidate(h)).collect();
         p
@@ -449,20 +449,22 @@ impl<'a> SheetReader<'a> {
                 }
                 None => continue,
             };
-            c.problems.push(self.problem(
-                &format!("phases[{}]", id.index()),
-                Some(at),
-                text,
-                CellProblem {
-                    found: shown,
-                    expected: format!("phase {id} in row {} of the phase table", id.0),
-                    fix: Some(
-                        "a deleted or moved row shifts every phase after it; put the 13 phase \
+            c.problems.push(
+                self.problem(
+                    &format!("phases[{}]", id.index()),
+                    Some(at),
+                    text,
+                    CellProblem {
+                        found: shown,
+                        expected: format!("phase {id} in row {} of the phase table", id.0),
+                        fix: Some(
+                            "a deleted or moved row shifts every phase after it; put the 13 phase \
                          rows back in order"
-                            .into(),
-                    ),
-                },
-            ));
+                                .into(),
+                        ),
+                    },
+                ),
+            );
         }
     }
 
@@ -526,12 +528,18 @@ impl<'a> SheetReader<'a> {
                 .iter()
                 .map(|&r| classify(grid.get(CellRef::new(r, col))))
                 .collect();
-            cells.iter().all(|c| matches!(c, Cell::Number(_) | Cell::Blank))
+            cells
+                .iter()
+                .all(|c| matches!(c, Cell::Number(_) | Cell::Blank))
                 && cells.iter().any(|c| matches!(c, Cell::Number(_)))
         })?;
         let anchor = CellRef::new(first.row.checked_sub(1)?, enabled);
         let mut found = HashMap::new();
-        for (id, col) in [("name", first.col), ("enabled", enabled), ("duration", duration)] {
+        for (id, col) in [
+            ("name", first.col),
+            ("enabled", enabled),
+            ("duration", duration),
+        ] {
             if t.column(id).is_some() {
                 found.insert(id.to_string(), col);
             }

@@ -35,7 +35,7 @@ mod tests_words;
 mod value;
 mod words;
 
-pub use error::{LabelCandidate, InputProblem, ReadError};
+pub use error::{InputProblem, LabelCandidate, ReadError};
 
 use super::open::guarded;
 use crate::deck::Deck;

@@ -41,7 +41,10 @@ fn save(sheets: &[Sheet], extras: &Extras, path: &Path) {
         let is_input = s.name == "Input";
         let skip = |r: u32, c: u16| {
             is_input
-                && (extras.merges.iter().any(|m| m.0 == r && (m.1..=m.2).contains(&c))
+                && (extras
+                    .merges
+                    .iter()
+                    .any(|m| m.0 == r && (m.1..=m.2).contains(&c))
                     || extras.rich.iter().any(|x| x.0 == r && x.1 == c))
         };
         for (r, c, d) in &s.cells {
@@ -147,7 +150,10 @@ const REWORDINGS: &[(&str, &[&str])] = &[
     ("W_PL", &["Payload Weight, lbs", "Payload Wt"]),
     (
         "Geodetic Latitude",
-        &["Launch Site Geodetic Latitude, deg", "Geodetic Latitude (deg)"],
+        &[
+            "Launch Site Geodetic Latitude, deg",
+            "Geodetic Latitude (deg)",
+        ],
     ),
     (
         "Initial Altitude (MSL)",
@@ -163,7 +169,10 @@ const REWORDINGS: &[(&str, &[&str])] = &[
     ),
     (
         "Desired Trajectory Azimuth",
-        &["Desired Trajectory Azimuth, deg", "Trajectory Azimuth Angle"],
+        &[
+            "Desired Trajectory Azimuth, deg",
+            "Trajectory Azimuth Angle",
+        ],
     ),
     (
         "Launch Site Temperature, deg F (at 6ft AGL)",
@@ -178,10 +187,16 @@ const REWORDINGS: &[(&str, &[&str])] = &[
     ("Cd main chute", &["Main Chute Cd", "Cd, main parachute"]),
     (
         "Is the Input Vacuum Thrust?",
-        &["Input Vacuum Thrust", "Is the input vacuum thrust? (TRUE/FALSE)"],
+        &[
+            "Input Vacuum Thrust",
+            "Is the input vacuum thrust? (TRUE/FALSE)",
+        ],
     ),
     ("TRUE/FALSE", &["Phase Logic", "T/F", "On/Off", "Enabled?"]),
-    ("Duration, s", &["Duration (sec)", "Phase Duration, seconds", "Length, s"]),
+    (
+        "Duration, s",
+        &["Duration (sec)", "Phase Duration, seconds", "Length, s"],
+    ),
     ("Phases/Events", &["Phase / Event", "Event"]),
     (
         "N-S component, ft/s",
@@ -214,7 +229,10 @@ fn variants(base: &[Sheet]) -> Vec<Variant> {
         for to in *tos {
             let mut sheets = clone_sheets(base);
             let changed = relabel(&mut sheets, from, to);
-            assert!(!changed.is_empty(), "the template has no cell reading {from:?}");
+            assert!(
+                !changed.is_empty(),
+                "the template has no cell reading {from:?}"
+            );
             out.push(plain(format!("{from:?} → {to:?}"), sheets, changed));
         }
     }
@@ -232,7 +250,11 @@ fn variants(base: &[Sheet]) -> Vec<Variant> {
         let mut sheets = clone_sheets(base);
         let mut changed = Vec::new();
         for (i, id) in PhaseId::all().enumerate() {
-            changed.extend(relabel(&mut sheets, &id.to_string(), &naming(i, PHASE_NAMES[i])));
+            changed.extend(relabel(
+                &mut sheets,
+                &id.to_string(),
+                &naming(i, PHASE_NAMES[i]),
+            ));
         }
         out.push(plain(format!("phase {what}"), sheets, changed));
     }
@@ -245,7 +267,11 @@ fn variants(base: &[Sheet]) -> Vec<Variant> {
                 *c += dc;
             }
         }
-        out.push(plain(format!("stage blocks moved by {dr},{dc}"), sheets, vec![]));
+        out.push(plain(
+            format!("stage blocks moved by {dr},{dc}"),
+            sheets,
+            vec![],
+        ));
     }
     for (dr, dc) in [(2, 0), (0, 1), (4, 2)] {
         let mut sheets = clone_sheets(base);
@@ -259,7 +285,11 @@ fn variants(base: &[Sheet]) -> Vec<Variant> {
                 _ => {}
             }
         }
-        out.push(plain(format!("wind block moved by {dr},{dc}"), sheets, vec![]));
+        out.push(plain(
+            format!("wind block moved by {dr},{dc}"),
+            sheets,
+            vec![],
+        ));
     }
     // A column inserted, with notes in it.
     for at in [0u16, 5, 6, 12, 40] {
@@ -270,8 +300,11 @@ fn variants(base: &[Sheet]) -> Vec<Variant> {
                 *c += 1;
             }
         }
-        s.cells
-            .push((20, at, Data::String("checked by the range safety officer".into())));
+        s.cells.push((
+            20,
+            at,
+            Data::String("checked by the range safety officer".into()),
+        ));
         out.push(plain(format!("a column inserted at {at}"), sheets, vec![]));
     }
     // A blank row inserted across the sheet: where it cuts a table that goes on below, the
@@ -299,7 +332,10 @@ fn variants(base: &[Sheet]) -> Vec<Variant> {
             (1, 60, "Exit Area is measured"),
             (2, 60, "Engine Nozzle Exit Area"),
         ] {
-            assert!(!s.cells.iter().any(|x| (x.0, x.1) == (r, c)), "{r},{c} is taken");
+            assert!(
+                !s.cells.iter().any(|x| (x.0, x.1) == (r, c)),
+                "{r},{c} is taken"
+            );
             s.cells.push((r, c, Data::String(text.into())));
         }
         s.cells.push((2, 61, Data::Float(7.0)));
@@ -323,7 +359,10 @@ fn variants(base: &[Sheet]) -> Vec<Variant> {
             0,
             Sheet {
                 name: "Notes".into(),
-                cells: vec![(0, 0, Data::String("Nozzle Exit Area".into())), (0, 1, Data::Float(9.0))],
+                cells: vec![
+                    (0, 0, Data::String("Nozzle Exit Area".into())),
+                    (0, 1, Data::Float(9.0)),
+                ],
             },
         );
         out.push(plain("decoy sheets".into(), sheets, vec![]));
@@ -332,7 +371,10 @@ fn variants(base: &[Sheet]) -> Vec<Variant> {
     {
         let sheets = clone_sheets(base);
         let mut extras = Extras::default();
-        for heading in ["Stage 1 (1st rocket section)", "Stage 2 (2nd rocket section)"] {
+        for heading in [
+            "Stage 1 (1st rocket section)",
+            "Stage 2 (2nd rocket section)",
+        ] {
             for (r, c) in cells_reading(&sheets, heading) {
                 extras.merges.push((r, c, c + 3, heading.to_string()));
             }
@@ -340,11 +382,17 @@ fn variants(base: &[Sheet]) -> Vec<Variant> {
         for (r, c) in cells_reading(&sheets, "SKYAERO Input") {
             extras.merges.push((r, c, c + 4, "SKYAERO Input".into()));
         }
-        for (label, head, tail) in [("W_p", "W", "p"), ("S_ref", "S", "ref"), ("D_MC", "D", "MC")] {
+        for (label, head, tail) in [
+            ("W_p", "W", "p"),
+            ("S_ref", "S", "ref"),
+            ("D_MC", "D", "MC"),
+        ] {
             for (r, c) in cells_reading(&sheets, label) {
-                extras
-                    .rich
-                    .push((r, c, vec![(head.to_string(), false), (tail.to_string(), true)]));
+                extras.rich.push((
+                    r,
+                    c,
+                    vec![(head.to_string(), false), (tail.to_string(), true)],
+                ));
             }
         }
         out.push(Variant {
@@ -372,7 +420,8 @@ fn variants(base: &[Sheet]) -> Vec<Variant> {
                 .iter()
                 .find(|(rr, cc, _)| *rr == r && *cc == c + 1)
                 .map(|x| x.2.clone());
-            s.cells.retain(|(rr, cc, _)| !(*rr == r && (c..=c + 3).contains(cc)));
+            s.cells
+                .retain(|(rr, cc, _)| !(*rr == r && (c..=c + 3).contains(cc)));
             // The block's "Motor data here" is 7 rows below its "Motor Name" row.
             moved.push((r + 7, c + 1, value));
         }
@@ -388,7 +437,11 @@ fn variants(base: &[Sheet]) -> Vec<Variant> {
                 }
             }
         }
-        out.push(plain("motor name under Motor data here".into(), sheets, vec![]));
+        out.push(plain(
+            "motor name under Motor data here".into(),
+            sheets,
+            vec![],
+        ));
     }
     out
 }
@@ -433,5 +486,8 @@ fn every_layout_variant_reads_to_the_same_deck_or_is_refused_naming_the_cell() {
     // The variants a reader must refuse: a unit skyaero does not read, a word that is not the
     // label's, and rows inserted into the tables.
     eprintln!("{read} of {total} variants read; refused: {refused:#?}");
-    assert!(read * 10 >= total * 8, "{read} of {total} read: {refused:#?}");
+    assert!(
+        read * 10 >= total * 8,
+        "{read} of {total} read: {refused:#?}"
+    );
 }

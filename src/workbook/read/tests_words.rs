@@ -10,7 +10,12 @@ use std::path::{Path, PathBuf};
 
 /// The two-stage deck's workbook with its Input sheet edited, saved as plain values; formulas
 /// (cell, formula) are written without a saved result.
-fn edited(dir: &Path, name: &str, edit: impl Fn(&mut Sheet), formulas: &[(CellRef, &str)]) -> PathBuf {
+fn edited(
+    dir: &Path,
+    name: &str,
+    edit: impl Fn(&mut Sheet),
+    formulas: &[(CellRef, &str)],
+) -> PathBuf {
     let original = dir.join(format!("{name}-original.xlsx"));
     save_deck(&two_stage_deck(), &original);
     let mut sheets = load_sheets(&original);
@@ -131,7 +136,10 @@ fn a_label_found_by_its_words_is_read_and_two_equal_ones_are_refused() {
         &[],
     );
     let r = super::read_deck_file(&path).unwrap();
-    assert_eq!(r.deck.stages[0].nozzle_exit_area_ft2, two_stage_deck().stages[0].nozzle_exit_area_ft2);
+    assert_eq!(
+        r.deck.stages[0].nozzle_exit_area_ft2,
+        two_stage_deck().stages[0].nozzle_exit_area_ft2
+    );
     assert_eq!(
         r.deck.origins["stages[0].nozzle_exit_area_ft2"],
         format!("Input!{} (Engine Nozzle Exit Area, ft^2)", at.right(1))
@@ -150,7 +158,10 @@ fn a_label_found_by_its_words_is_read_and_two_equal_ones_are_refused() {
     );
     let e = error(&path);
     assert!(e.contains("match it equally"), "{e}");
-    assert!(e.contains(&format!("Input!{at}")) && e.contains(&format!("Input!{other}")), "{e}");
+    assert!(
+        e.contains(&format!("Input!{at}")) && e.contains(&format!("Input!{other}")),
+        "{e}"
+    );
 }
 
 #[test]
@@ -175,7 +186,13 @@ fn a_thrust_table_with_rows_after_a_blank_row_is_refused_naming_them() {
     );
     let e = error(&path);
     let blank = header.row + 3 + 1;
-    assert!(e.contains(&format!("a blank row {blank} with data after it in rows {}-", blank + 1)), "{e}");
+    assert!(
+        e.contains(&format!(
+            "a blank row {blank} with data after it in rows {}-",
+            blank + 1
+        )),
+        "{e}"
+    );
     assert!(e.contains("delete the blank row"), "{e}");
 }
 

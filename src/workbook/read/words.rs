@@ -137,7 +137,10 @@ mod tests {
     #[test]
     fn a_label_is_found_inside_a_longer_one() {
         assert!(s("Exit Area", "Engine Nozzle Exit Area, ft^2").is_some());
-        assert!(s("Nozzle Exit Area", "Engine Nozzle Exit Area") > s("Exit Area", "Engine Nozzle Exit Area"));
+        assert!(
+            s("Nozzle Exit Area", "Engine Nozzle Exit Area")
+                > s("Exit Area", "Engine Nozzle Exit Area")
+        );
         assert!(s("Reference Area", "Reference Area (Sref), ft^2").is_some());
         assert!(s("Sref", "Sref (on), ft^2").is_some());
     }
