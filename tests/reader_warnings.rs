@@ -80,8 +80,8 @@ fn a_thrust_table_cut_by_a_blank_row_fails_the_run() {
     // Stage 1's thrust table: header row 21, time in column Q, thrust in column S; row 24
     // emptied, as a row inserted across the sheet leaves it.
     let ws = wb.worksheet_from_name("Input").unwrap();
-    ws.write_string(23, 16, "").unwrap();
-    ws.write_string(23, 18, "").unwrap();
+    ws.clear_cell(23, 16);
+    ws.clear_cell(23, 18);
     wb.save(&input).unwrap();
     let out = dir.path().join("out.xlsx");
     let run = skyaero(&["run", input.to_str().unwrap(), "-o", out.to_str().unwrap()]);

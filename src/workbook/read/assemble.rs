@@ -435,12 +435,13 @@ impl<'a> SheetReader<'a> {
         let Some(&k) = label_col else {
             return;
         };
+        let names = self.phase_names();
         for (i, id) in (0u32..).zip(PhaseId::all()) {
             let at = CellRef::new(hit.anchor.row, k).down(1 + i);
             let Some(text) = self.sheet.grid.text(at) else {
                 continue;
             };
-            let (number, named) = self.phase_named(text);
+            let (number, named) = self.phase_named(text, &names);
             let shown = match number {
                 Some(n) if n != id.0 => format!("phase {n}"),
                 Some(_) => continue,
@@ -471,7 +472,7 @@ impl<'a> SheetReader<'a> {
     /// A phase row's text: the phase number it starts with ("3 - First Stage ..."; an ordinal
     /// such as "1st Stage ..." is part of the name), and the phases whose name it carries, by
     /// its words (phases 1 and 5 share a name).
-    fn phase_named(&self, text: &str) -> (Option<u8>, Vec<u8>) {
+    fn phase_named(&self, text: &str, names: &[Vec<String>]) -> (Option<u8>, Vec<u8>) {
         let t = text.trim_start();
         let digits: String = t.chars().take_while(char::is_ascii_digit).collect();
         let rest = &t[digits.len()..];
@@ -481,39 +482,65 @@ impl<'a> SheetReader<'a> {
         } else {
             (digits.parse::<u8>().ok(), rest)
         };
-        let n = &self.sheet.layout.normalise;
-        let words = |s: &str| -> Vec<String> {
-            n.words(s)
-                .iter()
-                .map(|w| n.canonical(w).to_string())
-                .collect()
-        };
-        let mine = words(name);
+        let mine = self.canonical_words(name);
         let named = PhaseId::all()
-            .filter(|id| !mine.is_empty() && words(id.name()) == mine)
-            .map(|id| id.0)
+            .zip(names)
+            .filter(|(_, words)| !mine.is_empty() && **words == mine)
+            .map(|(id, _)| id.0)
             .collect();
         (number, named)
     }
 
+    /// A text's words, each as its synonym group names it.
+    fn canonical_words(&self, text: &str) -> Vec<String> {
+        let n = &self.sheet.layout.normalise;
+        n.words(text)
+            .iter()
+            .map(|w| n.canonical(w).to_string())
+            .collect()
+    }
+
+    /// The 13 phase names' words, phase 1 first.
+    fn phase_names(&self) -> Vec<Vec<String>> {
+        PhaseId::all()
+            .map(|id| self.canonical_words(id.name()))
+            .collect()
+    }
+
     /// The phase table found by what it holds, for a sheet whose headers say something else
-    /// ("Phase Logic", "T/F") or nothing: 13 rows in one column carrying the phase names in
-    /// order (however numbered), the first column right of them holding 13 booleans (on/off)
-    /// and the next holding numbers (durations).
+    /// ("Phase Logic", "T/F") or nothing: 13 rows of text in one column carrying the phase
+    /// names in order (however numbered; at least 10 recognised, none naming another phase),
+    /// the first column right of them holding 13 booleans (on/off) and the next holding numbers
+    /// (durations).
     fn phase_table_by_content(&self, t: &Table) -> Option<TableHit> {
         let grid = self.sheet.grid;
-        let carries = |at: CellRef, id: PhaseId| {
-            grid.text(at).is_some_and(|text| {
-                let (number, named) = self.phase_named(text);
-                number.map_or(named.contains(&id.0), |n| n == id.0)
-            })
+        let names = self.phase_names();
+        // A row carries its phase (by number or name), another phase, or nothing recognisable
+        // (a name worded otherwise, or misspelled).
+        let carries = |at: CellRef, id: PhaseId| -> Option<bool> {
+            let text = grid.text(at)?;
+            let (number, named) = self.phase_named(text, &names);
+            match number {
+                Some(n) => Some(n == id.0),
+                None if named.is_empty() => None,
+                None => Some(named.contains(&id.0)),
+            }
         };
+        let count = PHASE_COUNT as u32;
         let first = grid.cells.keys().copied().find(|at| {
-            (0u32..)
+            if carries(*at, PhaseId(1)) != Some(true)
+                || !(0..count).all(|k| grid.text(at.down(k)).is_some())
+            {
+                return false;
+            }
+            let marks: Vec<Option<bool>> = (0u32..)
                 .zip(PhaseId::all())
-                .all(|(k, id)| carries(at.down(k), id))
+                .map(|(k, id)| carries(at.down(k), id))
+                .collect();
+            let right = marks.iter().filter(|m| **m == Some(true)).count();
+            right >= 10 && !marks.contains(&Some(false))
         })?;
-        let rows: Vec<u32> = (first.row..first.row + PHASE_COUNT as u32).collect();
+        let rows: Vec<u32> = (first.row..first.row.saturating_add(count)).collect();
         let columns = first.col.saturating_add(1)..=first.col.saturating_add(8);
         let enabled = columns.clone().find(|&col| {
             rows.iter().all(|&r| {

@@ -11,6 +11,10 @@ use calamine::Data;
 use std::cell::OnceCell;
 use std::collections::{HashMap, HashSet};
 
+/// The most text cells a sheet may have for its labels to be searched by their words (a SKYAERO
+/// input sheet has a few hundred).
+const MAX_WORD_SEARCH_TEXTS: usize = 20_000;
+
 /// A label found on the sheet.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Hit<'g> {
@@ -79,9 +83,20 @@ impl<'a> Sheet<'a> {
         }
     }
 
-    /// Every text cell's words.
+    /// Every text cell's words; none on a sheet with more text cells than a SKYAERO input
+    /// sheet could have, where a search by words would take too long (labels are then matched
+    /// as spelled only).
     fn text_words(&self) -> &[(CellRef, Words)] {
         self.words.get_or_init(|| {
+            let texts = self
+                .grid
+                .cells
+                .values()
+                .filter(|d| matches!(d, Data::String(_)))
+                .count();
+            if texts > MAX_WORD_SEARCH_TEXTS {
+                return Vec::new();
+            }
             self.grid
                 .cells
                 .iter()
@@ -284,7 +299,8 @@ impl<'a> Sheet<'a> {
             .flatten()
             .copied()
             .collect();
-        if hits.is_empty() {
+        let by_words = hits.is_empty();
+        if by_words {
             hits = self.word_cells(t, anchor.id.as_str(), None);
         }
         hits.sort();
@@ -294,6 +310,9 @@ impl<'a> Sheet<'a> {
                 anchor: at,
                 columns: self.table_columns(t, at),
             })
+            // A header row found by its words is one only when it has every input column: a
+            // stray text like a table header never makes a table appear.
+            .filter(|h| !by_words || t.input_columns().all(|c| h.columns.contains_key(&c.id)))
             .collect()
     }
 

@@ -258,6 +258,27 @@ fn variants(base: &[Sheet]) -> Vec<Variant> {
         }
         out.push(plain(format!("phase {what}"), sheets, changed));
     }
+    // The phase table with neither its headers nor all its names as the layout has them: found
+    // by its 13 rows of names (three misspelled, as OCR leaves them) and the booleans and
+    // numbers beside them.
+    for (on_off, duration) in [("T/F", "Time"), ("Phase Logic", "Seconds"), ("", "")] {
+        let mut sheets = clone_sheets(base);
+        let mut changed = relabel(&mut sheets, "TRUE/FALSE", on_off);
+        changed.extend(relabel(&mut sheets, "Duration, s", duration));
+        for (i, id) in PhaseId::all().enumerate() {
+            let name = if i % 4 == 1 {
+                PHASE_NAMES[i].replace('o', "0").replace('a', "q")
+            } else {
+                PHASE_NAMES[i].to_string()
+            };
+            changed.extend(relabel(&mut sheets, &id.to_string(), &name));
+        }
+        out.push(plain(
+            format!("phase table headed {on_off:?} and {duration:?}, names misspelled"),
+            sheets,
+            changed,
+        ));
+    }
     // Blocks moved: the stage blocks, the wind block.
     for (dr, dc) in [(0, 2), (5, 0), (3, 4), (12, 1)] {
         let mut sheets = clone_sheets(base);
