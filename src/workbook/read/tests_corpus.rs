@@ -13,13 +13,16 @@ use calamine::Data;
 use rust_xlsxwriter::{Format, Workbook};
 use std::path::Path;
 
+/// A rich-text cell: row, column and its runs (text, subscript).
+type RichCell = (u32, u16, Vec<(String, bool)>);
+
 /// What a variant does beyond rewriting cells.
 #[derive(Clone, Default)]
 struct Extras {
     /// Merged ranges on the Input sheet: (row, first col, last col, text).
     merges: Vec<(u32, u16, u16, String)>,
     /// Rich-text cells on the Input sheet: (row, col, [(text, subscript)]).
-    rich: Vec<(u32, u16, Vec<(String, bool)>)>,
+    rich: Vec<RichCell>,
 }
 
 /// One variant: a name, the rewritten sheets, and what a refusal must name.
