@@ -69,7 +69,8 @@ pub use workbook::limits::LimitError;
 pub use workbook::open::OpenError;
 pub use workbook::range::{read_range, RangeError};
 pub use workbook::read::{
-    read_deck_file as read_deck, FoundInput, InputProblem, LabelCandidate, ReadError, ReadResult,
+    read_deck_file as read_deck, read_deck_file_with_labels as read_deck_with_labels, FoundInput,
+    InputProblem, LabelCandidate, LabelMap, LabelMapError, LabelPlace, ReadError, ReadResult,
 };
 pub use workbook::template::{input_workbook, write_template};
 pub use workbook::{

@@ -2,9 +2,9 @@
 //! warnings — or the deck itself as JSON, which `run` accepts.
 
 use anyhow::{Context, Result};
-use skyaero::read_deck;
+use skyaero::LabelMap;
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `skyaero inspect`.
 #[derive(Debug, clap::Args)]
@@ -21,13 +21,35 @@ pub struct Args {
     /// Print the deck as JSON (which `skyaero run` accepts).
     #[arg(long)]
     deck: bool,
+    /// A label map (TOML: "deck key" = "cell or label") placing inputs of a customised
+    /// workbook.
+    #[arg(long, value_name = "FILE")]
+    labels: Option<PathBuf>,
+    /// Print a starting label map (TOML) of every input found, to edit and give to --labels.
+    #[arg(long, conflicts_with_all = ["json", "deck"])]
+    labels_template: bool,
+}
+
+/// The label map of a --labels option (empty without one).
+pub fn label_map(path: Option<&Path>) -> Result<LabelMap> {
+    let Some(path) = path else {
+        return Ok(LabelMap::default());
+    };
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read the label map {}", path.display()))?;
+    LabelMap::from_toml(&text).with_context(|| format!("{}", path.display()))
 }
 
 /// Run the subcommand.
 pub fn run(args: Args) -> Result<()> {
-    let read =
-        read_deck(&args.input).with_context(|| format!("cannot read {}", args.input.display()))?;
+    let map = label_map(args.labels.as_deref())?;
+    let read = skyaero::read_deck_with_labels(&args.input, &map)
+        .with_context(|| format!("cannot read {}", args.input.display()))?;
     let mut out = std::io::stdout().lock();
+    if args.labels_template {
+        write!(out, "{}", LabelMap::template(&read.found))?;
+        return Ok(());
+    }
     if args.deck {
         writeln!(out, "{}", read.deck.to_json())?;
         return Ok(());

@@ -2,7 +2,6 @@
 
 use anyhow::{Context, Result};
 use skyaero::outputs::{Format, Kind, OutputPlan};
-use skyaero::read_deck;
 use skyaero::write_atomically;
 use skyaero::{EventMode, WindComponent};
 use std::io::Write;
@@ -37,6 +36,10 @@ pub struct Args {
     /// cross-plane runs combined into one impact point), in-plane, cross or none.
     #[arg(long, value_name = "WIND")]
     wind: Option<WindArg>,
+    /// A label map (TOML: "deck key" = "cell or label") placing inputs of a customised
+    /// workbook; `skyaero inspect WORKBOOK --labels-template` writes a starting one.
+    #[arg(long, value_name = "FILE")]
+    labels: Option<PathBuf>,
 }
 
 /// The `--wind` choices.
@@ -102,8 +105,9 @@ pub fn run(args: Args) -> Result<()> {
         Some(dir) => Some(plan.directory(dir, &["solution.csv", "events.csv"], Kind::Result)?),
         None => None,
     };
-    let read =
-        read_deck(&args.input).with_context(|| format!("cannot read {}", args.input.display()))?;
+    let map = super::inspect::label_map(args.labels.as_deref())?;
+    let read = skyaero::read_deck_with_labels(&args.input, &map)
+        .with_context(|| format!("cannot read {}", args.input.display()))?;
     let mut deck = read.deck;
     if args.vba_compatible {
         deck.options.event_mode = EventMode::VbaCompatible;

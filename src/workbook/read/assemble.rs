@@ -4,6 +4,7 @@
 use super::super::cell::{classify, number, shown, Cell, CellProblem};
 use super::error::{InputProblem, LabelCandidate};
 use super::grid::Grid;
+use super::labels::{LabelMap, LabelPlace};
 use super::search::{Hit, Sheet, TableHit};
 use super::value::{display, expected, parse_value, set_path, table_value};
 use super::words::Score;
@@ -16,6 +17,8 @@ use std::collections::{BTreeMap, HashMap};
 /// Reads one sheet against the layout.
 pub(super) struct SheetReader<'a> {
     pub(super) sheet: Sheet<'a>,
+    /// The user's label map: inputs it names are read where it says.
+    pub(super) map: &'a LabelMap,
 }
 
 /// What one stage block or the whole sheet produced.
@@ -42,9 +45,61 @@ impl Collected {
 type Output = (Deck, Vec<FoundInput>, Vec<String>);
 
 impl<'a> SheetReader<'a> {
-    pub(super) fn new(layout: &'a Layout, grid: &'a Grid) -> SheetReader<'a> {
+    pub(super) fn new(layout: &'a Layout, grid: &'a Grid, map: &'a LabelMap) -> SheetReader<'a> {
         SheetReader {
             sheet: Sheet::new(layout, grid),
+            map,
+        }
+    }
+
+    /// An input the label map places: at its cell, or at its label's text.
+    pub(super) fn read_mapped(&self, r: &Row, place: &LabelPlace, key: String, c: &mut Collected) {
+        const FROM_MAP: &str = "from the label map";
+        match place {
+            LabelPlace::Label(text) => {
+                let hits = self.sheet.find_label(std::iter::once(text.as_str()));
+                if hits.is_empty() {
+                    let label = format!("label {text:?} ({FROM_MAP})");
+                    let mut p = self.absent(&key, None, &label, self.missing(r), None);
+                    p.candidates = self
+                        .sheet
+                        .nearest(std::iter::once(text.as_str()), |_| false)
+                        .iter()
+                        .map(|h| self.candidate(h))
+                        .collect();
+                    c.problems.push(p);
+                } else {
+                    self.read_row_at(r, &hits, key, c);
+                }
+            }
+            LabelPlace::Cell { sheet, at } => {
+                if let Some(s) = sheet.as_ref().filter(|s| {
+                    crate::label::squash(s) != crate::label::squash(&self.sheet.grid.name)
+                }) {
+                    c.problems.push(self.problem(
+                        &key,
+                        Some(*at),
+                        FROM_MAP,
+                        CellProblem {
+                            found: format!("a cell on the sheet {s:?}"),
+                            expected: format!(
+                                "a cell on the input sheet {:?}",
+                                self.sheet.grid.name
+                            ),
+                            fix: None,
+                        },
+                    ));
+                    return;
+                }
+                let hit = Hit {
+                    at: *at,
+                    text: FROM_MAP,
+                };
+                match parse_value(r, &classify(self.sheet.grid.get(*at)), &mut c.warnings) {
+                    Ok(v) => self.record(r, &key, &hit, *at, v, c),
+                    Err(m) => c.problems.push(self.problem(&key, Some(*at), FROM_MAP, m)),
+                }
+            }
         }
     }
 
@@ -256,6 +311,9 @@ impl<'a> SheetReader<'a> {
     /// One scalar input outside the stage blocks: find its label (by its words when no cell
     /// spells it as the layout does), then read it.
     fn read_row(&self, r: &Row, c: &mut Collected) {
+        if let Some(place) = self.map.get(&r.key) {
+            return self.read_mapped(r, place, r.key.clone(), c);
+        }
         let hits = self.sheet.find_label(r.labels());
         if hits.is_empty() && r.is_required_input() {
             match self.place_by_words(r, self.sheet.word_hits(r)) {

@@ -24,6 +24,7 @@
 mod assemble;
 mod error;
 mod grid;
+mod labels;
 mod search;
 mod stages;
 #[cfg(test)]
@@ -36,6 +37,7 @@ mod value;
 mod words;
 
 pub use error::{InputProblem, LabelCandidate, ReadError};
+pub use labels::{LabelMap, LabelMapError, LabelPlace};
 
 use super::open::guarded;
 use crate::deck::Deck;
@@ -69,6 +71,12 @@ pub struct ReadResult {
 
 /// Read a deck from a workbook (.xlsx, .xlsm, .xls, .ods) or a deck file (.json, .toml).
 pub fn read_deck_file(path: &Path) -> Result<ReadResult, ReadError> {
+    read_deck_file_with_labels(path, &LabelMap::default())
+}
+
+/// Read a deck as [`read_deck_file`] does, with a user's label map placing the inputs it names
+/// (a deck file has no labels: the map does not apply to it).
+pub fn read_deck_file_with_labels(path: &Path, map: &LabelMap) -> Result<ReadResult, ReadError> {
     let shown = path.display().to_string();
     let ext = path
         .extension()
@@ -76,7 +84,7 @@ pub fn read_deck_file(path: &Path) -> Result<ReadResult, ReadError> {
         .map(str::to_ascii_lowercase)
         .unwrap_or_default();
     match ext.as_str() {
-        "xlsx" | "xlsm" | "xls" | "ods" => read_workbook_file(path, &shown),
+        "xlsx" | "xlsm" | "xls" | "ods" => read_workbook_file(path, &shown, map),
         "json" | "toml" => read_deck_text(path, &shown, &ext),
         _ => Err(ReadError::UnknownFileType { path: shown }),
     }
@@ -115,7 +123,7 @@ fn validated(
 }
 
 /// A workbook: find the input sheet, read it, validate.
-fn read_workbook_file(path: &Path, shown: &str) -> Result<ReadResult, ReadError> {
+fn read_workbook_file(path: &Path, shown: &str, map: &LabelMap) -> Result<ReadResult, ReadError> {
     // calamine parses untrusted bytes; should it ever panic on a corrupted file, the user still
     // gets an error naming the file rather than a crash.
     let grid = guarded(path, || grid::input_sheet(path, shown))?;
@@ -123,7 +131,7 @@ fn read_workbook_file(path: &Path, shown: &str) -> Result<ReadResult, ReadError>
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let sheet = assemble::SheetReader::new(layout(), &grid);
+    let sheet = assemble::SheetReader::new(layout(), &grid, map);
     let (deck, found, warnings) = sheet.read(&stem).map_err(|mut problems| {
         unsaved_formulas(path, &grid.name, &mut problems);
         ReadError::Inputs {

@@ -168,7 +168,11 @@ impl<'a> SheetReader<'a> {
                 .map_or(&[][..], Vec::as_slice);
             let before = sc.problems.len();
             let key = format!("stages[{i}].{}", r.key);
-            if let (true, Some(tied)) = (found.is_empty(), hits.ties.get(&(n, r.key.clone()))) {
+            if let Some(place) = self.map.get(&key) {
+                self.read_mapped(r, place, key, sc);
+            } else if let (true, Some(tied)) =
+                (found.is_empty(), hits.ties.get(&(n, r.key.clone())))
+            {
                 let label = format!("label {:?}", r.label);
                 sc.problems.push(self.tie(&key, &label, r, tied));
             } else if let (true, "motor_name", Some((hit, at))) = (

@@ -206,3 +206,58 @@ fn a_formula_with_no_saved_result_is_named_with_how_to_compute_it() {
     assert!(e.contains("a formula with no saved result (=2+1.5)"), "{e}");
     assert!(e.contains("LibreOffice"), "{e}");
 }
+
+#[test]
+fn a_label_map_places_inputs_by_cell_or_by_label_and_a_template_lists_them() {
+    use super::{read_deck_file_with_labels, LabelMap};
+    let dir = tempfile::tempdir().unwrap();
+    let label = layout().row("site.latitude_deg").unwrap().at;
+    let path = edited(
+        dir.path(),
+        "custom",
+        |s| set(s, label, Data::String("Pad position (N)".into())),
+        &[],
+    );
+    assert!(error(&path).contains("Geodetic Latitude"));
+    let want = two_stage_deck().site.latitude_deg;
+    let by_cell = LabelMap::from_toml(&format!(
+        "\"site.latitude_deg\" = \"Input!{}\"",
+        label.right(1)
+    ))
+    .unwrap();
+    let r = read_deck_file_with_labels(&path, &by_cell).unwrap();
+    assert_eq!(r.deck.site.latitude_deg, want);
+    assert_eq!(
+        r.deck.origins["site.latitude_deg"],
+        format!("Input!{} (from the label map)", label.right(1))
+    );
+    let by_label = LabelMap::from_toml("\"site.latitude_deg\" = \"pad position (n)\"").unwrap();
+    let r = read_deck_file_with_labels(&path, &by_label).unwrap();
+    assert_eq!(r.deck.site.latitude_deg, want);
+    // A map pointing at a text cell is refused naming the cell, never read as something else.
+    let wrong = LabelMap::from_toml(&format!("\"site.latitude_deg\" = \"{label}\"")).unwrap();
+    let e = read_deck_file_with_labels(&path, &wrong)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains(&format!("Input!{label} (from the label map)")),
+        "{e}"
+    );
+    // The template of a read lists every scalar input at its value cell and reads back.
+    let original = dir.path().join("custom-original.xlsx");
+    let read = super::read_deck_file(&original).unwrap();
+    let template = LabelMap::template(&read.found);
+    assert!(
+        template.contains(&format!(
+            "\"site.latitude_deg\" = \"Input!{}\"",
+            label.right(1)
+        )),
+        "{template}"
+    );
+    let map = LabelMap::from_toml(&template).unwrap();
+    let again = read_deck_file_with_labels(&path, &map).unwrap();
+    let mut deck = again.deck;
+    deck.origins.clear();
+    deck.cached.clear();
+    assert_eq!(deck, two_stage_deck());
+}
