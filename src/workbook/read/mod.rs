@@ -6,11 +6,18 @@
 //!   the most known labels;
 //! * a label matches when it normalises equal to the manual's text or an alternative (case,
 //!   spacing, punctuation, unit suffixes, subscripts and Greek letters do not matter, see
-//!   [`crate::layout::Normalise::label`]);
+//!   [`crate::layout::Normalise::label`]); a required input no cell spells so is matched by its
+//!   words (synonyms such as lb/lbs/Ibs and north/N made one; "Exit Area" inside "Engine Nozzle
+//!   Exit Area"), taken only when one cell scores best with a value of its kind to the right —
+//!   two cells scoring equally are refused naming both, and a missing input's problem names the
+//!   cells most like its label; a user's [`LabelMap`] places inputs the reader cannot;
 //! * a value is the cell under the "Value" header of the label's block, or else the first
 //!   non-empty cell right of the label (a units text there means the value is blank);
-//! * a table is found by its header row and read down to the first empty row; stage blocks are
-//!   told apart by the nearest "Stage N" heading above and left of a label or table;
+//! * a table is found by its header row (headers matched by their words too) and read down to
+//!   the first empty row; numbers after that row make the table ambiguous and are refused; the
+//!   phase table is also found by its 13 phase names with the booleans and numbers beside them;
+//!   stage blocks are told apart by the nearest "Stage N" heading above and left of a label or
+//!   table; the motor name may be the text under a block's "Motor data here";
 //! * numbers may be stored as text ("12.5", " 12 "); text with a comma ("1,898") is rejected as
 //!   ambiguous (thousands separator or decimal comma); booleans are Excel booleans or
 //!   TRUE/FALSE text in any case, or 1/0 as .xls files and LibreOffice's .xlsx store TRUE() and

@@ -1,6 +1,7 @@
-//! The reader's warnings reach every machine-readable output: `run --json` carries them in its
-//! summary's `warnings`, as `inspect --json` does; and a workbook with a table cut by a blank row
-//! fails the command (exit 2) instead of flying a shortened table.
+//! The reader at the command line: its warnings reach every machine-readable output (`run
+//! --json` carries them in its summary's `warnings`, as `inspect --json` does); a workbook with a
+//! table cut by a blank row fails the command (exit 2) instead of flying a shortened table; a
+//! label map from `inspect --labels-template` flies a workbook whose labels were changed.
 
 use skyaero::example::manual_single_stage;
 use std::path::Path;
@@ -92,4 +93,64 @@ fn a_thrust_table_cut_by_a_blank_row_fails_the_run() {
         "{stderr}"
     );
     assert!(!out.exists());
+}
+
+#[test]
+fn a_label_map_from_the_template_flies_a_workbook_with_changed_labels() {
+    let dir = tempfile::tempdir().unwrap();
+    let original = dir.path().join("original.xlsx");
+    skyaero::input_workbook(&manual_single_stage())
+        .unwrap()
+        .save(&original)
+        .unwrap();
+    let template = skyaero(&["inspect", original.to_str().unwrap(), "--labels-template"]);
+    assert_eq!(template.status.code(), Some(0));
+    let map_text = String::from_utf8(template.stdout).unwrap();
+    assert!(
+        map_text.contains("\"stages[0].propellant_weight_lb\" = \"Input!R7\""),
+        "{map_text}"
+    );
+    let map = dir.path().join("map.toml");
+    std::fs::write(&map, &map_text).unwrap();
+    // The same workbook with W_p's label renamed past recognition.
+    let custom = dir.path().join("custom.xlsx");
+    let mut wb = skyaero::input_workbook(&manual_single_stage()).unwrap();
+    wb.worksheet_from_name("Input")
+        .unwrap()
+        .write_string(6, 16, "Grain, total")
+        .unwrap();
+    wb.save(&custom).unwrap();
+    let out = dir.path().join("out.xlsx");
+    let (c, o) = (custom.to_str().unwrap(), out.to_str().unwrap());
+    let refused = skyaero(&["run", c, "-o", o]);
+    assert_eq!(refused.status.code(), Some(2));
+    let mapped = skyaero(&[
+        "run",
+        c,
+        "-o",
+        o,
+        "--labels",
+        map.to_str().unwrap(),
+        "--json",
+        "-",
+    ]);
+    assert_eq!(
+        mapped.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&mapped.stderr)
+    );
+    let flown: serde_json::Value = serde_json::from_slice(&mapped.stdout).unwrap();
+    let out2 = dir.path().join("out2.xlsx");
+    let plain = skyaero(&[
+        "run",
+        original.to_str().unwrap(),
+        "-o",
+        out2.to_str().unwrap(),
+        "--json",
+        "-",
+    ]);
+    let reference: serde_json::Value = serde_json::from_slice(&plain.stdout).unwrap();
+    assert_eq!(flown["apogee"], reference["apogee"]);
+    assert_eq!(flown["impact"], reference["impact"]);
 }
