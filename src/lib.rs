@@ -60,7 +60,10 @@ mod workbook;
 pub use deck::{example, Deck, DeckError, Provenance, Warning, WarningCode, WindComponent};
 pub use report::{events_csv, solution_csv, summary_json};
 pub use sim::{Fidelity, Flight, GroundPoint, ImpactPoint, Prepared, Run, RunError};
-pub use workbook::read::{read_deck_file as read_deck, ReadError, ReadResult};
+pub use workbook::read::{
+    read_deck_file as read_deck, read_deck_file_with_labels as read_deck_with_labels, ReadError,
+    ReadResult,
+};
 pub use workbook::{output_workbook, write_output, WriteError};
 
 /// What a flight records: the Solution rows, the critical events, the phase and weight
@@ -93,7 +96,10 @@ pub mod files {
     pub use crate::workbook::limits::LimitError;
     pub use crate::workbook::open::OpenError;
     pub use crate::workbook::range::{read_range, RangeError};
-    pub use crate::workbook::read::{deck_file_json, FoundInput, InputProblem};
+    pub use crate::workbook::read::{
+        deck_file_json, FoundInput, InputProblem, LabelCandidate, LabelMap, LabelMapError,
+        LabelPlace,
+    };
     pub use crate::workbook::template::{input_workbook, write_template};
     pub use crate::workbook::write_input_workbook;
 }

@@ -27,6 +27,7 @@ mod output_policy_studies;
 mod prepared;
 mod print;
 mod properties;
+mod reader_cli;
 mod robustness;
 mod samples;
 mod snapshots;

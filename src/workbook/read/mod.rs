@@ -6,11 +6,18 @@
 //!   the most known labels;
 //! * a label matches when it normalises equal to the manual's text or an alternative (case,
 //!   spacing, punctuation, unit suffixes, subscripts and Greek letters do not matter, see
-//!   [`crate::layout::Normalise::label`]);
+//!   [`crate::layout::Normalise::label`]); a required input no cell spells so is matched by its
+//!   words (synonyms such as lb/lbs/Ibs and north/N made one; "Exit Area" inside "Engine Nozzle
+//!   Exit Area"), taken only when one cell scores best with a value of its kind to the right —
+//!   two cells scoring equally are refused naming both, and a missing input's problem names the
+//!   cells most like its label; a user's [`LabelMap`] places inputs the reader cannot;
 //! * a value is the cell under the "Value" header of the label's block, or else the first
 //!   non-empty cell right of the label (a units text there means the value is blank);
-//! * a table is found by its header row and read down to the first empty row; stage blocks are
-//!   told apart by the nearest "Stage N" heading above and left of a label or table;
+//! * a table is found by its header row (headers matched by their words too) and read down to
+//!   the first empty row; numbers after that row make the table ambiguous and are refused; the
+//!   phase table is also found by its 13 phase names with the booleans and numbers beside them;
+//!   stage blocks are told apart by the nearest "Stage N" heading above and left of a label or
+//!   table; the motor name may be the text under a block's "Motor data here";
 //! * numbers may be stored as text ("12.5", " 12 "); text with a comma ("1,898") is rejected as
 //!   ambiguous (thousands separator or decimal comma); booleans are Excel booleans or
 //!   TRUE/FALSE text in any case, or 1/0 as .xls files and LibreOffice's .xlsx store TRUE() and
@@ -26,14 +33,21 @@ mod assemble;
 mod deck_file;
 mod error;
 mod grid;
+mod labels;
 mod search;
 mod stages;
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_corpus;
+#[cfg(test)]
+mod tests_words;
 mod value;
+mod words;
 
 pub use deck_file::to_json as deck_file_json;
-pub use error::{InputProblem, ReadError};
+pub use error::{InputProblem, LabelCandidate, ReadError};
+pub use labels::{LabelMap, LabelMapError, LabelPlace};
 
 use super::open::guarded;
 use crate::deck::{Deck, Provenance};
@@ -85,6 +99,12 @@ impl ReadResult {
 
 /// Read a deck from a workbook (.xlsx, .xlsm, .xls, .ods) or a deck file (.json, .toml).
 pub fn read_deck_file(path: &Path) -> Result<ReadResult, ReadError> {
+    read_deck_file_with_labels(path, &LabelMap::default())
+}
+
+/// Read a deck as [`read_deck_file`] does, with a user's label map placing the inputs it names
+/// (a deck file has no labels: the map does not apply to it).
+pub fn read_deck_file_with_labels(path: &Path, map: &LabelMap) -> Result<ReadResult, ReadError> {
     let shown = path.display().to_string();
     let ext = path
         .extension()
@@ -92,7 +112,7 @@ pub fn read_deck_file(path: &Path) -> Result<ReadResult, ReadError> {
         .map(str::to_ascii_lowercase)
         .unwrap_or_default();
     match ext.as_str() {
-        "xlsx" | "xlsm" | "xls" | "ods" => read_workbook_file(path, &shown),
+        "xlsx" | "xlsm" | "xls" | "ods" => read_workbook_file(path, &shown, map),
         "json" | "toml" => read_deck_text(path, &shown, &ext),
         _ => Err(ReadError::UnknownFileType { path: shown }),
     }
@@ -119,7 +139,7 @@ fn read_deck_text(path: &Path, shown: &str, ext: &str) -> Result<ReadResult, Rea
 }
 
 /// A workbook: find the input sheet, read it, validate.
-fn read_workbook_file(path: &Path, shown: &str) -> Result<ReadResult, ReadError> {
+fn read_workbook_file(path: &Path, shown: &str, map: &LabelMap) -> Result<ReadResult, ReadError> {
     // calamine parses untrusted bytes; should it ever panic on a corrupted file, the user still
     // gets an error naming the file rather than a crash.
     let grid = guarded(path, || grid::input_sheet(path, shown))?;
@@ -127,10 +147,13 @@ fn read_workbook_file(path: &Path, shown: &str) -> Result<ReadResult, ReadError>
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let sheet = assemble::SheetReader::new(layout(), &grid);
-    let (deck, provenance, found) = sheet.read(&stem).map_err(|problems| ReadError::Inputs {
-        path: shown.to_string(),
-        problems,
+    let sheet = assemble::SheetReader::new(layout(), &grid, map);
+    let (deck, provenance, found) = sheet.read(&stem).map_err(|mut problems| {
+        unsaved_formulas(path, &grid.name, &mut problems);
+        ReadError::Inputs {
+            path: shown.to_string(),
+            problems,
+        }
     })?;
     Ok(ReadResult {
         path: shown.to_string(),
@@ -138,4 +161,31 @@ fn read_workbook_file(path: &Path, shown: &str) -> Result<ReadResult, ReadError>
         provenance,
         found,
     })
+}
+
+/// A blank input cell that holds a formula was saved without the formula's result (a workbook
+/// written by a script and never opened in a spreadsheet): say so, and how to compute it.
+fn unsaved_formulas(path: &Path, sheet: &str, problems: &mut [InputProblem]) {
+    let blank = |p: &InputProblem| p.found.as_deref() == Some("a blank cell") && p.sheet == sheet;
+    if !problems.iter().any(blank) {
+        return;
+    }
+    let Ok(formulas) = guarded(path, || Ok::<_, ReadError>(grid::formulas(path, sheet))) else {
+        return;
+    };
+    for p in problems.iter_mut().filter(|p| blank(p)) {
+        let formula = p
+            .cell
+            .as_deref()
+            .and_then(crate::layout::CellRef::parse)
+            .and_then(|at| formulas.get(&at));
+        if let Some(f) = formula {
+            p.found = Some(format!("a formula with no saved result (={f})"));
+            p.fix = Some(
+                "the workbook was saved without computing its formulas; open it in Excel or \
+                 LibreOffice and save it, which computes them"
+                    .into(),
+            );
+        }
+    }
 }
