@@ -74,7 +74,7 @@ fn template_with(dir: &Path, name: &str, cells: &[(&str, Option<&str>)]) -> Path
     let mut out = zip::ZipWriter::new(std::fs::File::create(&p).unwrap());
     for i in 0..zip.len() {
         let mut part = zip.by_index(i).unwrap();
-        let part_name = part.name().to_string();
+        let part_name = part.name().unwrap().to_string();
         let mut data = String::new();
         part.read_to_string(&mut data).unwrap();
         if part_name == "xl/worksheets/sheet1.xml" {

@@ -22,9 +22,7 @@ pub use stats::{
 pub use uncertainty::{
     ChuteId, Distribution, Parameter, Uncertainties, Uncertainty, UncertaintyError,
 };
-// The study workbook streams its Runs sheet into the package (workbook::streamed_sheet).
-pub use crate::workbook::streamed_sheet::SpliceError;
-pub use workbook::{wind_runs, DispersionWorkbook};
+pub use workbook::{wind_runs, DispersionWorkbook, SaveError};
 
 use crate::{Deck, WindFlights};
 use rayon::prelude::*;

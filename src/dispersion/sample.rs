@@ -7,7 +7,7 @@ use super::uncertainty::{ChuteId, Distribution, Parameter, Uncertainties, Uncert
 use crate::deck::{Deck, DeployTrigger, PhaseId, PhaseKind};
 use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution as _, Standard, StandardNormal};
+use rand_distr::{Distribution as _, StandardNormal, StandardUniform};
 
 /// The δ of every uncertainty for run `index`, in the model's order.
 pub fn draw(model: &Uncertainties, seed: u64, index: u64) -> Vec<f64> {
@@ -22,7 +22,7 @@ pub fn draw(model: &Uncertainties, seed: u64, index: u64) -> Vec<f64> {
             let z = match u.distribution {
                 Distribution::Normal => StandardNormal.sample(&mut rng),
                 Distribution::Uniform => {
-                    let x: f64 = Standard.sample(&mut rng);
+                    let x: f64 = StandardUniform.sample(&mut rng);
                     3f64.sqrt() * (2.0 * x - 1.0)
                 }
             };

@@ -1,27 +1,49 @@
 //! The dispersion workbook: a `Dispersion` sheet with the study, the statistics, the
 //! uncertainties and a scatter chart of the impacts with the 1σ/2σ/3σ ellipses, and a `Runs`
-//! sheet with every run. The workbook never holds the runs: `Runs` is saved with its header
-//! only and its rows are streamed from the runs file into the package
-//! (`workbook::streamed_sheet`), so the workbook costs the same memory for any number of runs.
+//! sheet with every run. The workbook never holds the runs: `Runs` is a constant-memory
+//! worksheet (rust_xlsxwriter keeps one row in memory and the rest in a temporary file), its
+//! rows written from the runs file as they are read, so the workbook costs the same memory for
+//! any number of runs.
 
 // The `Runs` sheet's columns before the draws are the runs file's.
 use super::runs_file::FIXED as RUN_COLUMNS;
 use super::{RunRecord, Statistics, StudyHeader};
 use crate::deck::WindComponent;
-use crate::workbook::atomic::write_atomically_with;
-use crate::workbook::streamed_sheet::{splice_rows, PartEdit, RowWriter, SpliceError};
+use crate::workbook::atomic::{write_atomically_with, WriteError};
 use rust_xlsxwriter::{
     Chart, ChartAxisCrossing, ChartAxisLabelPosition, ChartFormat, ChartLegendPosition, ChartLine,
     ChartMarker, ChartMarkerType, ChartSolidFill, ChartType, Format, Workbook, Worksheet,
     XlsxError,
 };
+use std::io::{Read, Seek, Write};
 use std::path::Path;
+
+/// Why a dispersion workbook could not be written.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SaveError {
+    /// rust_xlsxwriter rejected the workbook or could not write it.
+    #[error("could not assemble the workbook")]
+    Xlsx(#[from] XlsxError),
+    /// The saved package could not be read back or the output not be written.
+    #[error("could not assemble the workbook package")]
+    Zip(#[from] zip::result::ZipError),
+    /// Writing a file failed.
+    #[error("could not write the workbook")]
+    Io(#[from] std::io::Error),
+    /// The output could not be put in place (or would overwrite an input).
+    #[error(transparent)]
+    Write(#[from] WriteError),
+    /// The impact chart rust_xlsxwriter saved is not as [`widen_impact_series`] expects.
+    #[error("the workbook package's {0} is not as expected")]
+    Edit(String),
+    /// The rows could not be produced (their source failed).
+    #[error("{0}")]
+    Rows(String),
+}
 
 /// Excel's last row: runs beyond it are only in the runs CSV.
 const MAX_SHEET_RUNS: u32 = 1_048_575;
-
-/// The `Runs` sheet's part in the package (the second worksheet).
-const RUNS_PART: &str = "xl/worksheets/sheet2.xml";
 
 /// The impact chart's part (the workbook's only chart).
 const CHART_PART: &str = "xl/charts/chart1.xml";
@@ -42,11 +64,16 @@ const CHART_ROWS: u32 = 34;
 /// The chart's size, px: square, so that with equal axis spans a circle looks round.
 const CHART_PX: u32 = 640;
 
+/// The package's deflate level. The study's serial tail is mostly the Runs sheet's
+/// compression: for 20,000 runs level 3 took 0.63 s against level 6's 1.0–1.2 s (the default)
+/// for a workbook 4 % larger (5.8 MB against 5.5 MB); level 1 saved little more and was 50 %
+/// larger.
+const COMPRESSION_LEVEL: u8 = 3;
+
 /// A dispersion workbook being written.
 pub struct DispersionWorkbook {
     wb: Workbook,
     header: StudyHeader,
-    columns: u16,
 }
 
 impl DispersionWorkbook {
@@ -56,107 +83,114 @@ impl DispersionWorkbook {
         wb.set_properties(&crate::workbook::mark::result_properties(
             crate::workbook::mark::ResultKind::Dispersion,
         ));
+        wb.set_zip_compression_level(COMPRESSION_LEVEL);
         wb.add_worksheet().set_name("Dispersion")?;
-        let runs = wb.add_worksheet();
-        runs.set_name("Runs")?;
-        let bold = Format::new().set_bold();
-        let number = Format::new().set_num_format("0.000");
-        let draw = Format::new().set_num_format("0.0000");
-        let columns = super::runs_file::columns(header);
-        for (c, h) in columns.iter().enumerate() {
-            let c = c as u16;
-            runs.write_string_with_format(0, c, h, &bold)?;
-            runs.set_column_width(c, 18)?;
-            // The streamed cells take their format from their column (see `streamed_sheet`).
-            if OUTCOME_COLUMNS.contains(&c) {
-                runs.set_column_format(c, &number)?;
-            } else if c >= RUN_COLUMNS.len() as u16 && (c as usize) < columns.len() - 1 {
-                runs.set_column_format(c, &draw)?;
-            }
-        }
-        runs.set_freeze_panes(1, 0)?;
         Ok(DispersionWorkbook {
             wb,
             header: header.clone(),
-            columns: columns.len() as u16,
         })
     }
 
-    /// Fill in the statistics and the chart, and save the workbook atomically to `output`
-    /// (never over one of `inputs`) with the `Runs` rows streamed from `runs` (the runs file
-    /// read back, in index order; `stats.runs.total` of them).
+    /// Fill in the runs, the statistics and the chart, and save the workbook atomically to
+    /// `output` (never over one of `inputs`) with the `Runs` rows read from `runs` (the runs
+    /// file read back, in index order; `stats.runs.total` of them).
     pub fn save<I>(
         mut self,
         stats: &Statistics,
         runs: I,
         output: &Path,
         inputs: &[&Path],
-    ) -> Result<(), SpliceError>
+    ) -> Result<(), SaveError>
     where
         I: IntoIterator<Item = Result<RunRecord, String>>,
     {
         let total = stats.runs.total;
         let rows = u32::try_from(total).unwrap_or(u32::MAX).min(MAX_SHEET_RUNS);
         let header = self.header.clone();
+        let columns = super::runs_file::columns(&header);
+        // ZIP64 only when the sheet may pass 4 GiB: LibreOffice refuses a workbook whose small
+        // parts carry ZIP64 fields. A number cell is at most ~70 bytes of XML; an error message
+        // a few hundred.
+        let size_bound = u64::from(rows) * (70 * columns.len() as u64 + 1024);
+        self.wb.use_zip_large_file(size_bound >= u64::from(u32::MAX));
+        // The rows wait on disk beside the output, where there is room for them, rather than
+        // in the system's temporary directory, which may be memory.
+        let dir = output
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        self.wb.set_tempdir(dir)?;
+        let runs_ws = self.wb.add_worksheet_with_constant_memory()?;
+        runs_ws.set_name("Runs")?;
+        write_runs_header(runs_ws, &columns)?;
+        let written = write_runs(runs_ws, runs.into_iter().take(rows as usize))?;
+        if written != rows {
+            return Err(SaveError::Rows(format!(
+                "the runs file holds {written} runs where the statistics counted {rows}"
+            )));
+        }
+        crate::workbook::print::whole_sheet(runs_ws, true, Some((0, 0)))?;
         let ws = self.wb.worksheet_from_index(0)?;
         let (summary_rows, outline_col) = write_summary(ws, &header, stats, total, rows)?;
         let chart = impact_chart(stats, outline_col);
-        let ws = self.wb.worksheet_from_index(0)?;
         ws.insert_chart(1, CHART_COL, &chart)?;
         // The statistics and the chart on one landscape page; the outline data to the right
         // of the chart stay on screen.
         ws.set_print_area(0, 0, summary_rows.max(CHART_ROWS), outline_col - 1)?;
         crate::workbook::print::whole_sheet(ws, true, None)?;
         ws.set_print_fit_to_pages(1, 1);
-        let runs_ws = self.wb.worksheet_from_index(1)?;
-        crate::workbook::print::whole_sheet(runs_ws, true, Some((0, 0)))?;
-        let package = self.wb.save_to_buffer()?;
-        let dimension = format!(
-            "A1:{}{}",
-            crate::layout::column_name(self.columns - 1),
-            rows + 1
-        );
-        // A number cell is at most ~70 bytes of XML; an error message a few hundred.
-        let size_bound = u64::from(rows) * (70 * u64::from(self.columns) + 1024);
+        // Saved once to an unnamed temporary file, then copied into the output with the chart
+        // widened to every run (the copy takes the compressed parts as they are).
+        let mut package = tempfile::tempfile_in(dir)?;
+        self.wb.save_to_writer(&mut package)?;
+        package.rewind()?;
         let last = rows.max(1);
-        let widen = |xml: &str| widen_impact_series(xml, last);
-        let edits = [PartEdit {
-            part: CHART_PART,
-            edit: &widen,
-        }];
         write_atomically_with(output, inputs, |temp| {
-            let written = splice_rows(
-                &package,
-                RUNS_PART,
-                &dimension,
-                size_bound,
-                &edits,
-                temp,
-                |w| write_runs(w, runs.into_iter().take(rows as usize)),
-            )?;
-            if written != rows {
-                return Err(SpliceError::Rows(format!(
-                    "the runs file holds {written} runs where the statistics counted {rows}"
-                )));
-            }
-            Ok(())
+            copy_widening_chart(&mut package, temp, last)
         })
     }
 }
 
-/// One `Runs` row per run, from row 1 (under the header).
+/// The `Runs` header row, column widths and formats (a number cell takes its column's format).
+fn write_runs_header(runs: &mut Worksheet, columns: &[String]) -> Result<(), XlsxError> {
+    let bold = Format::new().set_bold();
+    let number = Format::new().set_num_format("0.000");
+    let draw = Format::new().set_num_format("0.0000");
+    for (c, h) in columns.iter().enumerate() {
+        let c = c as u16;
+        runs.set_column_width(c, 18)?;
+        if OUTCOME_COLUMNS.contains(&c) {
+            runs.set_column_format(c, &number)?;
+        } else if c >= RUN_COLUMNS.len() as u16 && (c as usize) < columns.len() - 1 {
+            runs.set_column_format(c, &draw)?;
+        }
+        runs.write_string_with_format(0, c, h, &bold)?;
+    }
+    runs.set_freeze_panes(1, 0)?;
+    Ok(())
+}
+
+/// One `Runs` row per run, from row 1 (under the header), in row order as a constant-memory
+/// sheet needs them; returns how many. A non-finite number leaves its cell blank (the xlsx
+/// format has no NaN).
 fn write_runs(
-    w: &mut RowWriter,
+    ws: &mut Worksheet,
     runs: impl Iterator<Item = Result<RunRecord, String>>,
-) -> Result<(), String> {
-    let io = |e: std::io::Error| e.to_string();
-    for (i, r) in runs.enumerate() {
-        let r = r?;
-        w.row(1 + i as u32).map_err(io)?;
-        w.number(0, r.run as f64).map_err(io)?;
+) -> Result<u32, SaveError> {
+    let mut written = 0u32;
+    let number = |ws: &mut Worksheet, row: u32, col: u16, v: f64| -> Result<(), XlsxError> {
+        if v.is_finite() {
+            ws.write_number(row, col, v)?;
+        }
+        Ok(())
+    };
+    for r in runs {
+        let r = r.map_err(SaveError::Rows)?;
+        let row = 1 + written;
+        number(ws, row, 0, r.run as f64)?;
         match &r.outcome {
             Ok(o) => {
-                w.text(1, "ok").map_err(io)?;
+                ws.write_string(row, 1, "ok")?;
                 for (c, v) in OUTCOME_COLUMNS.zip([
                     o.apogee_ft,
                     o.apogee_time_s,
@@ -164,19 +198,57 @@ fn write_runs(
                     o.crossrange_ft,
                     o.impact_time_s,
                 ]) {
-                    w.number(c, v).map_err(io)?;
+                    number(ws, row, c, v)?;
                 }
             }
-            Err(_) => w.text(1, "failed").map_err(io)?,
+            Err(_) => {
+                ws.write_string(row, 1, "failed")?;
+            }
         }
         let draws = RUN_COLUMNS.len() as u16;
         for (j, d) in r.deltas.iter().enumerate() {
-            w.number(draws + j as u16, *d).map_err(io)?;
+            number(ws, row, draws + j as u16, *d)?;
         }
         if let Err(e) = &r.outcome {
-            w.text(draws + r.deltas.len() as u16, e).map_err(io)?;
+            ws.write_string(row, draws + r.deltas.len() as u16, e)?;
         }
+        written += 1;
     }
+    Ok(written)
+}
+
+/// Copy the saved `package` into `dest`, its chart widened to runs 1..=`last`
+/// ([`widen_impact_series`]) and every other part copied compressed as it is.
+fn copy_widening_chart(
+    package: &mut (impl Read + Seek),
+    dest: &Path,
+    last: u32,
+) -> Result<(), SaveError> {
+    let mut zip = zip::ZipArchive::new(package)?;
+    if zip.index_for_name(CHART_PART).is_none() {
+        return Err(SaveError::Edit(CHART_PART.into()));
+    }
+    let file = std::fs::File::create(dest)?;
+    let mut out = zip::ZipWriter::new(std::io::BufWriter::new(file));
+    for i in 0..zip.len() {
+        let entry = zip.by_index_raw(i)?;
+        if entry.name()? != CHART_PART {
+            out.raw_copy_file(entry)?;
+            continue;
+        }
+        drop(entry);
+        let mut old = String::new();
+        zip.by_index(i)?.read_to_string(&mut old)?;
+        let new =
+            widen_impact_series(&old, last).ok_or_else(|| SaveError::Edit(CHART_PART.into()))?;
+        let options = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Deflated);
+        out.start_file(CHART_PART, options)?;
+        out.write_all(new.as_bytes())?;
+    }
+    let mut file = out.finish()?;
+    file.flush()?;
+    file.get_ref().sync_all()?;
     Ok(())
 }
 
@@ -421,9 +493,9 @@ fn runs_ref(col: u16, last: u32) -> String {
 
 /// The saved chart's XML with the impact series widened from the first run to runs 1..=`last`
 /// (sheet rows 2..=last+1). rust_xlsxwriter builds a cache entry for every row of a series'
-/// range from the sheet it holds, and its `Runs` holds only the header, so the chart is saved
-/// over one row and widened here; the series' (empty) cache is dropped, which the schema
-/// allows, and Excel and LibreOffice read the points from the sheet. `None` unless both
+/// range (for a constant-memory sheet, an empty point per row: memory growing with the runs),
+/// so the chart is saved over one row and widened here; the series' cache is dropped, which the
+/// schema allows, and Excel and LibreOffice read the points from the sheet. `None` unless both
 /// series are found exactly once.
 fn widen_impact_series(xml: &str, last: u32) -> Option<String> {
     let mut out = xml.to_string();
@@ -446,7 +518,7 @@ fn widen_impact_series(xml: &str, last: u32) -> Option<String> {
 
 /// Impacts as markers (crossrange across, downrange up, as seen from above looking down the
 /// azimuth), the ellipses as lines and the mean impact. The impact series cover the first run;
-/// [`widen_impact_series`] gives them every run when the package is assembled.
+/// [`widen_impact_series`] gives them every run when the package is copied into the output.
 fn impact_chart(s: &Statistics, c0: u16) -> Chart {
     let mut chart = Chart::new(ChartType::Scatter);
     chart

@@ -95,7 +95,7 @@ fn zip_parts<R: Read + Seek>(file: R, measure: Measure) -> Result<(), LimitError
         let Ok(part) = zip.by_index(i) else {
             continue;
         };
-        let name = part.name().to_string();
+        let name = part.name().map(|n| n.into_owned()).unwrap_or_default();
         let mut limited = part.take(budget + 1);
         let scan = match measure {
             Measure::Ods => name == "content.xml",
@@ -181,12 +181,12 @@ mod xlsx {
         loop {
             match reader.read_event_into(&mut buf) {
                 Ok(Event::Eof) | Err(_) => break,
-                Ok(Event::Start(e) | Event::Empty(e)) if e.name().as_ref() == b"c" => {
+                Ok(Event::Start(e) | Event::Empty(e)) if e.name().as_ref() == "c" => {
                     let at = e
                         .attributes()
                         .flatten()
-                        .find(|a| a.key.as_ref() == b"r")
-                        .and_then(|a| a1(&a.value));
+                        .find(|a| a.key.as_ref() == "r")
+                        .and_then(|a| a1(a.value.as_bytes()));
                     if let Some((r, c)) = at {
                         bbox = Some(match bbox {
                             None => (r, r, c, c),
@@ -233,11 +233,11 @@ mod ods {
         }
     }
 
-    fn repeats(e: &BytesStart<'_>, key: &[u8]) -> u64 {
+    fn repeats(e: &BytesStart<'_>, key: &str) -> u64 {
         e.attributes()
             .flatten()
             .find(|a| a.key.as_ref() == key)
-            .and_then(|a| std::str::from_utf8(&a.value).ok()?.trim().parse().ok())
+            .and_then(|a| a.value.trim().parse().ok())
             .unwrap_or(1)
     }
 
@@ -246,13 +246,13 @@ mod ods {
         e.attributes().flatten().any(|a| {
             matches!(
                 a.key.as_ref(),
-                b"office:value"
-                    | b"office:value-type"
-                    | b"office:string-value"
-                    | b"office:date-value"
-                    | b"office:time-value"
-                    | b"office:boolean-value"
-                    | b"table:formula"
+                "office:value"
+                    | "office:value-type"
+                    | "office:string-value"
+                    | "office:date-value"
+                    | "office:time-value"
+                    | "office:boolean-value"
+                    | "table:formula"
             )
         })
     }
@@ -277,8 +277,8 @@ mod ods {
                 Ok(Event::Empty(e)) => (e, true),
                 Ok(Event::End(e)) => {
                     match e.name().as_ref() {
-                        b"table:table-row" => end_row(&mut table, &mut row),
-                        b"table:table" => {
+                        "table:table-row" => end_row(&mut table, &mut row),
+                        "table:table" => {
                             total = total.saturating_add(table.cost());
                             table = Table::default();
                         }
@@ -296,15 +296,15 @@ mod ods {
                 }
             };
             match e.name().as_ref() {
-                b"table:table-row" => {
-                    row = Some((repeats(&e, b"table:number-rows-repeated"), 0, 0));
+                "table:table-row" => {
+                    row = Some((repeats(&e, "table:number-rows-repeated"), 0, 0));
                     if empty {
                         end_row(&mut table, &mut row);
                     }
                 }
-                b"table:table-cell" | b"table:covered-table-cell" => {
+                "table:table-cell" | "table:covered-table-cell" => {
                     if let Some((_, pushed, pending)) = row.as_mut() {
-                        let n = repeats(&e, b"table:number-columns-repeated");
+                        let n = repeats(&e, "table:number-columns-repeated");
                         if has_value(&e) {
                             *pushed = pushed.saturating_add(*pending).saturating_add(n);
                             *pending = 0;
@@ -313,8 +313,8 @@ mod ods {
                         }
                     }
                 }
-                b"text:s" => {
-                    spaces = spaces.saturating_add(repeats(&e, b"text:c"));
+                "text:s" => {
+                    spaces = spaces.saturating_add(repeats(&e, "text:c"));
                     if spaces > MAX_SPACES {
                         return Err(super::refuse(format!(
                             "its cells would expand to more than {MAX_SPACES} spaces"

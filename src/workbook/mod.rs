@@ -12,7 +12,6 @@ pub mod open;
 pub mod print;
 pub mod range;
 pub mod read;
-pub mod streamed_sheet;
 pub mod template;
 pub mod write;
 
