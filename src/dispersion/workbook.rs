@@ -112,7 +112,8 @@ impl DispersionWorkbook {
         // parts carry ZIP64 fields. A number cell is at most ~70 bytes of XML; an error message
         // a few hundred.
         let size_bound = u64::from(rows) * (70 * columns.len() as u64 + 1024);
-        self.wb.use_zip_large_file(size_bound >= u64::from(u32::MAX));
+        self.wb
+            .use_zip_large_file(size_bound >= u64::from(u32::MAX));
         // The rows wait on disk beside the output, where there is room for them, rather than
         // in the system's temporary directory, which may be memory.
         let dir = output
