@@ -154,7 +154,8 @@ fn too_many_cells(cells: u64) -> LimitError {
 }
 
 mod xlsx {
-    //! The dense range calamine 0.32 builds for an .xlsx sheet: the bounding box of its cells.
+    //! The dense range calamine (as of 0.32) builds for an .xlsx sheet: the bounding box of its
+    //! cells.
 
     use quick_xml::events::Event;
     use std::io::{BufReader, Read};
@@ -205,8 +206,8 @@ mod xlsx {
 }
 
 mod ods {
-    //! What calamine 0.32's ODS reader allocates: every cell of a row up to its last non-empty
-    //! one (repeats expanded), then each table's non-empty area, row repeats expanded.
+    //! What calamine's ODS reader allocates (as of 0.32): every cell of a row up to its last
+    //! non-empty one (repeats expanded), then each table's non-empty area, row repeats expanded.
 
     use super::{too_many_cells, LimitError, MAX_CELLS};
     use quick_xml::events::{BytesStart, Event};
@@ -351,8 +352,8 @@ mod ods {
 }
 
 mod xls {
-    //! What calamine 0.32's XLS reader allocates: its CFB header's sector counts, each sheet's
-    //! DIMENSIONS record, and each sheet's cell bounding box (its dense range).
+    //! What calamine's XLS reader allocates (as of 0.32): its CFB header's sector counts, each
+    //! sheet's DIMENSIONS record, and each sheet's cell bounding box (its dense range).
 
     use super::{refuse, too_many_cells, LimitError, MAX_CELLS};
     use std::io::{Read, Seek};
