@@ -10,6 +10,7 @@ mod stats;
 mod uncertainty;
 mod workbook;
 
+pub use crate::sim::flights_per_impact;
 pub use runs_file::{RunsReader, RunsWriter, StudyHeader};
 use sample::apply_to;
 pub use sample::{apply, draw};
@@ -22,10 +23,7 @@ pub use stats::{
 pub use uncertainty::{
     ChuteId, Distribution, Parameter, Uncertainties, Uncertainty, UncertaintyError,
 };
-// The study workbook streams its Runs sheet into the package (workbook::streamed_sheet).
-pub use crate::sim::flights_per_impact;
-pub use crate::workbook::streamed_sheet::SpliceError;
-pub use workbook::{wind_runs, DispersionWorkbook};
+pub use workbook::{wind_runs, DispersionWorkbook, SaveError};
 
 use crate::deck::{Deck, Provenance};
 use crate::sim::{Fidelity, Prepared, Run, RunError};
