@@ -181,7 +181,10 @@ fn is_our_result(path: &Path) -> bool {
 /// Read and fly one file exactly as `run` does (the wind runs its selector asks for, the
 /// predicted impact point); `after` sees the run of a file that flew (to write its output
 /// workbook) and may turn it into a failure.
-pub fn fly_file(path: &Path, after: impl FnOnce(&Run) -> Result<(), String>) -> BatchRow {
+pub fn fly_file<E: std::error::Error + 'static>(
+    path: &Path,
+    after: impl FnOnce(&Run) -> Result<(), E>,
+) -> BatchRow {
     let file = path.display().to_string();
     let prepared = match read_deck_file(path).and_then(|r| r.prepare()) {
         Ok(p) => p,
@@ -190,7 +193,7 @@ pub fn fly_file(path: &Path, after: impl FnOnce(&Run) -> Result<(), String>) -> 
     match prepared.fly(Fidelity::Full) {
         Ok(run) => match after(&run) {
             Ok(()) => BatchRow::flown(file, &run),
-            Err(e) => BatchRow::failed(file, e),
+            Err(e) => BatchRow::failed(file, crate::message::with_causes(&e)),
         },
         Err(e) => BatchRow::failed(
             file,
@@ -290,7 +293,7 @@ mod tests {
     fn walking_skips_our_results_under_any_name_but_keeps_the_users_files() {
         let dir = tempfile::tempdir().unwrap();
         let d = dir.path();
-        let rows = vec![fly_file(&d.join("missing.json"), |_| Ok(()))];
+        let rows = vec![fly_file(&d.join("missing.json"), |_| Ok::<(), std::convert::Infallible>(()))];
         summary_workbook(&rows)
             .unwrap()
             .save(d.join("my-summary.xlsx"))
@@ -309,7 +312,7 @@ mod tests {
     fn the_summary_csv_has_its_columns_even_without_rows() {
         let text = summary_csv(&[]).unwrap();
         assert_eq!(text.trim_end(), SUMMARY_COLUMNS.join(","));
-        let row = fly_file(Path::new("missing.json"), |_| Ok(()));
+        let row = fly_file(Path::new("missing.json"), |_| Ok::<(), std::convert::Infallible>(()));
         let text = summary_csv(&[row]).unwrap();
         assert_eq!(
             text.lines().next(),
@@ -323,7 +326,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("broken.xlsx");
         std::fs::write(&p, b"not a zip").unwrap();
-        let row = fly_file(&p, |_| Ok(()));
+        let row = fly_file(&p, |_| Ok::<(), std::convert::Infallible>(()));
         assert_eq!(row.status, "failed");
         assert!(row.error.contains("broken.xlsx"), "{}", row.error);
         assert!(row.apogee_msl_ft.is_none());

@@ -16,8 +16,8 @@
 //!   [`Kind::UserFile`] (a template, a deck) is the user's the moment it is written: it never
 //!   replaces anything without `--force`.
 //!
-//! The writers themselves stay atomic and refuse inputs again ([`crate::write_atomically`],
-//! [`crate::save_workbook`]); the plan only decides, up front, what may be written.
+//! The writers themselves stay atomic and refuse inputs again ([`crate::files::write_atomically`],
+//! [`crate::files::save_workbook`]); the plan only decides, up front, what may be written.
 //!
 //! A new command calls it like this, before reading its inputs:
 //!

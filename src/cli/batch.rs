@@ -87,13 +87,7 @@ fn batch(args: &Args) -> Result<Vec<BatchRow>> {
             .zip(&outputs)
             .map(|(f, out)| {
                 let row = fly_file(f, |run| match out {
-                    Some(out) => skyaero::write_output(out, &[f.as_path()], run).map_err(|e| {
-                        format!(
-                            "cannot write {}: {}",
-                            out.display(),
-                            skyaero::files::error_with_causes(&e)
-                        )
-                    }),
+                    Some(out) => skyaero::write_output(out, &[f.as_path()], run),
                     None => Ok(()),
                 });
                 progress.inc(1);

@@ -34,7 +34,7 @@ pub enum SaveError {
     /// The output could not be put in place (or would overwrite an input).
     #[error(transparent)]
     Write(#[from] WriteError),
-    /// The impact chart rust_xlsxwriter saved is not as [`widen_impact_series`] expects.
+    /// The impact chart rust_xlsxwriter saved is not as `widen_impact_series` expects.
     #[error("the workbook package's {0} is not as expected")]
     Edit(String),
     /// The rows could not be produced (their source failed).

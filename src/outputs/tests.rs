@@ -131,7 +131,7 @@ fn our_batch_summaries_and_runs_files_are_recognised_and_lookalikes_are_not() {
     };
     let rows = vec![crate::batch::fly_file(
         &dir.path().join("missing.xlsx"),
-        |_| Ok(()),
+        |_| Ok::<(), std::convert::Infallible>(()),
     )];
     let csv = write(
         "sum.csv",

@@ -22,7 +22,7 @@ pub fn catch<T>(f: impl FnOnce() -> T) -> Option<T> {
 
 /// Wrap the current panic hook so that it stays silent for the panics the reader catches:
 /// calamine can panic on a corrupted file, and the reader turns that into an error naming the
-/// file ([`crate::OpenError::Crashed`]), so the hook's "thread panicked" message would only
+/// file ([`crate::files::OpenError::Crashed`]), so the hook's "thread panicked" message would only
 /// look like a crash above the clean error. Any other panic still reaches the hook installed
 /// before. The CLI installs it once at start; a library user may too.
 pub fn install_quiet_hook() {

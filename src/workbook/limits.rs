@@ -10,7 +10,6 @@
 //! a file over the limits with a message that says so. The limits are far above any SKYAERO
 //! workbook (a VBA run's Solution sheet is some 20 columns by a few thousand rows).
 
-use std::fmt;
 use std::io::{Read, Seek};
 use std::path::Path;
 
@@ -22,19 +21,63 @@ pub const MAX_INFLATED_BYTES: u64 = 512 << 20;
 pub const MAX_CELLS: u64 = 4_000_000;
 
 /// Why a workbook is refused before loading.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct LimitError(String);
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum LimitError {
+    /// The file could not be measured (its metadata or bytes could not be read).
+    #[error("{reason}")]
+    Unreadable {
+        /// The operating system's reason.
+        reason: String,
+    },
+    /// The file is larger than a workbook may be.
+    #[error(
+        "the file is {mib} MiB, more than the {} MiB a workbook may have; delete what the \
+         run does not need (old Solution sheets, pictures) and save it again",
+        MAX_FILE_BYTES >> 20
+    )]
+    FileTooLarge {
+        /// The file's size, MiB.
+        mib: u64,
+    },
+    /// The zip parts inflate to more than a workbook may.
+    #[error(
+        "its parts inflate to more than {} MiB, more than a workbook may have (a zip bomb?)",
+        MAX_INFLATED_BYTES >> 20
+    )]
+    Inflates,
+    /// Loading it would allocate more cells than a workbook may have.
+    #[error(
+        "loading it would take about {cells} cells, more than the {MAX_CELLS} a workbook may \
+         have (a sheet with content at its far corners or hugely repeated cells); delete the \
+         unused rows and columns and save it again"
+    )]
+    TooManyCells {
+        /// The cells loading would allocate.
+        cells: u64,
+    },
+    /// An .ods cell's repeated spaces would expand past the limit.
+    #[error("its cells would expand to more than {max} spaces")]
+    TooManySpaces {
+        /// The limit.
+        max: u64,
+    },
+    /// An .xls compound file whose structure is inconsistent or unreadable.
+    #[error("{what}")]
+    CompoundFile {
+        /// What is wrong with it.
+        what: String,
+    },
+}
 
-impl fmt::Display for LimitError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
+fn unreadable(e: std::io::Error) -> LimitError {
+    LimitError::Unreadable {
+        reason: e.to_string(),
     }
 }
 
-impl std::error::Error for LimitError {}
-
-fn refuse(what: impl Into<String>) -> LimitError {
-    LimitError(what.into())
+fn compound(what: impl Into<String>) -> LimitError {
+    LimitError::CompoundFile { what: what.into() }
 }
 
 /// Check a workbook file before calamine opens it; its extension (any case) says how. `dense`
@@ -47,24 +90,19 @@ pub fn check_workbook(path: &Path, dense: bool) -> Result<(), LimitError> {
         .map(str::to_ascii_lowercase)
         .unwrap_or_default();
     let len = std::fs::metadata(path)
-        .map_err(|e| refuse(e.to_string()))?
+        .map_err(unreadable)?
         .len();
     if len > MAX_FILE_BYTES {
-        return Err(refuse(format!(
-            "the file is {} MiB, more than the {} MiB a workbook may have; delete what the \
-             run does not need (old Solution sheets, pictures) and save it again",
-            len >> 20,
-            MAX_FILE_BYTES >> 20
-        )));
+        return Err(LimitError::FileTooLarge { mib: len >> 20 });
     }
-    let mut file = std::fs::File::open(path).map_err(|e| refuse(e.to_string()))?;
+    let mut file = std::fs::File::open(path).map_err(unreadable)?;
     // calamine looks inside any compound file (an encrypted .xlsx is one) with its own CFB
     // reader, whose header counts become allocation sizes.
     let mut head = [0u8; 512];
     if file.read_exact(&mut head).is_ok() && head[..8] == xls::SIGNATURE {
         xls::header(&head, len)?;
     }
-    file.rewind().map_err(|e| refuse(e.to_string()))?;
+    file.rewind().map_err(unreadable)?;
     match ext.as_str() {
         "xls" => xls::check(file, len),
         "ods" => zip_parts(file, Measure::Ods),
@@ -121,10 +159,7 @@ fn zip_parts<R: Read + Seek>(file: R, measure: Measure) -> Result<(), LimitError
             std::io::copy(&mut limited, &mut std::io::sink()).unwrap_or(0)
         };
         if used > budget {
-            return Err(refuse(format!(
-                "its parts inflate to more than {} MiB, more than a workbook may have (a zip bomb?)",
-                MAX_INFLATED_BYTES >> 20
-            )));
+            return Err(LimitError::Inflates);
         }
         budget -= used;
     }
@@ -146,11 +181,7 @@ impl<R: Read> Read for Counting<'_, R> {
 }
 
 fn too_many_cells(cells: u64) -> LimitError {
-    refuse(format!(
-        "loading it would take about {cells} cells, more than the {MAX_CELLS} a workbook may have \
-         (a sheet with content at its far corners or hugely repeated cells); delete the unused \
-         rows and columns and save it again"
-    ))
+    LimitError::TooManyCells { cells }
 }
 
 mod xlsx {
@@ -317,9 +348,7 @@ mod ods {
                 "text:s" => {
                     spaces = spaces.saturating_add(repeats(&e, "text:c"));
                     if spaces > MAX_SPACES {
-                        return Err(super::refuse(format!(
-                            "its cells would expand to more than {MAX_SPACES} spaces"
-                        )));
+                        return Err(LimitError::TooManySpaces { max: MAX_SPACES });
                     }
                 }
                 _ => {}
@@ -355,7 +384,7 @@ mod xls {
     //! What calamine's XLS reader allocates (as of 0.32): its CFB header's sector counts, each
     //! sheet's DIMENSIONS record, and each sheet's cell bounding box (its dense range).
 
-    use super::{refuse, too_many_cells, LimitError, MAX_CELLS};
+    use super::{compound, too_many_cells, unreadable, LimitError, MAX_CELLS};
     use std::io::{Read, Seek};
 
     fn u16_at(d: &[u8], at: usize) -> Option<u64> {
@@ -372,7 +401,7 @@ mod xls {
 
     /// The CFB header fields calamine turns into allocation sizes must fit in the file.
     pub fn header(h: &[u8], len: u64) -> Result<(), LimitError> {
-        let corrupted = || refuse("its compound-file header is inconsistent (corrupted?)");
+        let corrupted = || compound("its compound-file header is inconsistent (corrupted?)");
         if h.get(..8) != Some(&SIGNATURE[..]) {
             // Not a compound file at all: calamine says so.
             return Ok(());
@@ -405,17 +434,17 @@ mod xls {
             return Ok(());
         }
         header(&h, len)?;
-        file.rewind().map_err(|e| refuse(e.to_string()))?;
+        file.rewind().map_err(unreadable)?;
         let mut cfb = cfb::CompoundFile::open(file)
-            .map_err(|e| refuse(format!("its compound-file structure is broken: {e}")))?;
+            .map_err(|e| compound(format!("its compound-file structure is broken: {e}")))?;
         let name = ["/Workbook", "/Book"]
             .into_iter()
             .find(|n| cfb.is_stream(n))
-            .ok_or_else(|| refuse("it has no Workbook stream: not an Excel 97-2003 workbook"))?;
+            .ok_or_else(|| compound("it has no Workbook stream: not an Excel 97-2003 workbook"))?;
         let mut stream = Vec::new();
         cfb.open_stream(name)
             .and_then(|mut s| s.read_to_end(&mut stream))
-            .map_err(|e| refuse(format!("its Workbook stream cannot be read: {e}")))?;
+            .map_err(|e| compound(format!("its Workbook stream cannot be read: {e}")))?;
         biff(&stream)
     }
 

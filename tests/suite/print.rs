@@ -104,7 +104,7 @@ fn the_batch_summary_prints_one_page_wide_landscape_with_its_header_repeated() {
     let dir = tempfile::tempdir().unwrap();
     let rows = vec![skyaero::batch::fly_file(
         Path::new("samples/manual-single-stage.xlsx"),
-        |_| Ok(()),
+        |_| Ok::<(), std::convert::Infallible>(()),
     )];
     let path = dir.path().join("summary.xlsx");
     skyaero::batch::summary_workbook(&rows)
