@@ -74,8 +74,14 @@ impl Motor {
     }
 
     /// The first table time strictly after `t` s from ignition (where the thrust curve kinks).
+    /// A binary search of the (validated, increasing) times: precise mode asks at every step
+    /// of powered flight, and a table of many rows lands a step on each of them.
     pub fn point_after(&self, t: f64) -> Option<f64> {
-        self.times_s.iter().copied().find(|&k| k > t)
+        if t.is_nan() {
+            return None;
+        }
+        let i = self.times_s.partition_point(|&k| k <= t);
+        self.times_s.get(i).copied()
     }
 
     /// Total vacuum impulse ∫Tvac dt, lbf·s (the workbook's "total impulse" cell).
@@ -202,6 +208,21 @@ mod tests {
                 assert_eq!(burned.to_bits(), m.burned_weight_lb(t).to_bits(), "{t}");
             }
         }
+    }
+
+    #[test]
+    fn the_point_after_a_time_is_the_first_table_time_beyond_it() {
+        let deck = manual_single_stage();
+        let m = Motor::from_stage(&deck.stages[0]).unwrap();
+        let times: Vec<f64> = deck.stages[0].thrust.iter().map(|p| p.time_s).collect();
+        let mut probes: Vec<f64> = (-10..=800).map(|k| k as f64 * 0.00937).collect();
+        probes.extend(&times);
+        for t in probes {
+            let expected = times.iter().copied().find(|&k| k > t);
+            assert_eq!(m.point_after(t), expected, "{t}");
+        }
+        assert_eq!(m.point_after(m.burn_time_s()), None);
+        assert_eq!(m.point_after(f64::NAN), None);
     }
 
     #[test]

@@ -124,6 +124,39 @@ const MAX_TILT_DEG: f64 = 60.0;
 
 /// Run the procedure.
 pub fn launcher_settings(deck: &Deck, req: &AnglesRequest) -> Result<AnglesSolution, AnglesError> {
+    check_request(deck, req)?;
+    let wind = Winds::of(deck);
+    let sheet = sheet(deck, req, wind)?;
+    let manual = launcher_angles(&sheet);
+    let aim = Aim { deck, req, wind };
+    let (iterations, flights, best) = aim.closed_loop(&manual)?;
+    let last = *iterations.last().unwrap_or(&best);
+    if last.miss_ft > req.tolerance_ft {
+        return Err(AnglesError::NotConverged {
+            tolerance_ft: req.tolerance_ft,
+            iterations: iterations.len() - 1,
+            qe_deg: best.qe_deg,
+            launcher_azimuth_deg: best.launcher_azimuth_deg,
+            miss_ft: best.miss_ft,
+        });
+    }
+    Ok(AnglesSolution {
+        sheet,
+        manual,
+        iterations,
+        flights,
+        deck: setting(
+            deck,
+            last.qe_deg,
+            last.launcher_azimuth_deg,
+            wind.flown(WindComponent::Both),
+        ),
+    })
+}
+
+/// The tilts ascending within [0, `MAX_TILT_DEG`], a finite target ahead of the launcher and a
+/// positive tolerance.
+fn check_request(deck: &Deck, req: &AnglesRequest) -> Result<(), AnglesError> {
     let tilts = &req.tilts_deg;
     if tilts.len() < 2
         || tilts.windows(2).any(|w| w[1] <= w[0])
@@ -153,26 +186,67 @@ pub fn launcher_settings(deck: &Deck, req: &AnglesRequest) -> Result<AnglesSolut
             -req.downrange_ft
         )));
     }
-    let has_wind = !deck.wind.profile.is_empty();
-    let wind = |c: WindComponent| if has_wind { c } else { WindComponent::None };
-    let downrange = |f: &WindFlights| f.impact.before_coriolis.downrange_ft;
-    // D_c at QE = 90°, the cross wind only.
-    let d_c = fly_winds(&setting(deck, 90.0, az, wind(WindComponent::CrossPlane)))?
-        .impact
-        .before_coriolis
-        .crossrange_ft;
+    Ok(())
+}
+
+/// Which wind components the deck can fly: all when it has a profile, else none.
+#[derive(Clone, Copy)]
+struct Winds {
+    has_wind: bool,
+}
+
+impl Winds {
+    fn of(deck: &Deck) -> Winds {
+        Winds {
+            has_wind: !deck.wind.profile.is_empty(),
+        }
+    }
+
+    /// `c`, or no wind for a deck without a profile.
+    fn flown(self, c: WindComponent) -> WindComponent {
+        if self.has_wind {
+            c
+        } else {
+            WindComponent::None
+        }
+    }
+}
+
+/// The impact downrange of the flights before Coriolis, ft.
+fn downrange(f: &WindFlights) -> f64 {
+    f.impact.before_coriolis.downrange_ft
+}
+
+/// The manual's sheet (Figure 15) from runs of its own: D_c at QE = 90° with the cross wind,
+/// and the zero-wind and in-plane-wind tilt sweeps, extended until they reach the target.
+fn sheet(
+    deck: &Deck,
+    req: &AnglesRequest,
+    wind: Winds,
+) -> Result<LauncherAnglesInput, AnglesError> {
+    let az = deck.initial.azimuth_deg;
+    let d_c = fly_winds(&setting(
+        deck,
+        90.0,
+        az,
+        wind.flown(WindComponent::CrossPlane),
+    ))?
+    .impact
+    .before_coriolis
+    .crossrange_ft;
     let sweep = |c: WindComponent, t: f64| -> Result<(f64, f64), AnglesError> {
         Ok((downrange(&fly_winds(&setting(deck, 90.0 - t, az, c))?), t))
     };
-    let mut zero_wind = Vec::with_capacity(tilts.len());
-    let mut in_plane_wind = Vec::with_capacity(tilts.len());
-    for &t in tilts {
+    let in_plane = wind.flown(WindComponent::InPlane);
+    let mut zero_wind = Vec::with_capacity(req.tilts_deg.len());
+    let mut in_plane_wind = Vec::with_capacity(req.tilts_deg.len());
+    for &t in &req.tilts_deg {
         zero_wind.push(sweep(WindComponent::None, t)?);
-        in_plane_wind.push(sweep(wind(WindComponent::InPlane), t)?);
+        in_plane_wind.push(sweep(in_plane, t)?);
     }
     // A target beyond the sweep: extend it, or say how far the rocket can reach.
     let target_distance = req.downrange_ft.hypot(req.crossrange_ft);
-    let mut t = *tilts.last().unwrap_or(&0.0);
+    let mut t = *req.tilts_deg.last().unwrap_or(&0.0);
     while in_plane_wind.iter().all(|p| p.0 < target_distance) {
         let step = if t < 10.0 { 2.0 } else { 5.0 };
         let next = (t + step).min(MAX_TILT_DEG);
@@ -180,7 +254,7 @@ pub fn launcher_settings(deck: &Deck, req: &AnglesRequest) -> Result<AnglesSolut
             break;
         }
         t = next;
-        let p = sweep(wind(WindComponent::InPlane), t)?;
+        let p = sweep(in_plane, t)?;
         let before = in_plane_wind
             .last()
             .map_or(f64::NEG_INFINITY, |q: &(f64, f64)| q.0);
@@ -190,11 +264,34 @@ pub fn launcher_settings(deck: &Deck, req: &AnglesRequest) -> Result<AnglesSolut
             break; // past the maximum range
         }
     }
-    let (best_range, best_tilt) = in_plane_wind.iter().copied().fold(
-        (f64::NEG_INFINITY, 0.0),
-        |a, p| if p.0 > a.0 { p } else { a },
-    );
-    if best_range < target_distance - req.tolerance_ft {
+    reachable(&in_plane_wind, target_distance, req.tolerance_ft)?;
+    let sorted = |mut v: Vec<(f64, f64)>| {
+        v.sort_by(|a, b| a.0.total_cmp(&b.0));
+        v
+    };
+    Ok(LauncherAnglesInput {
+        cross_displacement_ft: d_c,
+        zero_wind: sorted(zero_wind),
+        in_plane_wind: sorted(in_plane_wind),
+        desired_in_plane_ft: req.downrange_ft,
+        desired_cross_plane_ft: req.crossrange_ft,
+        azimuth_deg: az,
+    })
+}
+
+/// The farthest impact of the sweep (range, tilt) reaches `target_distance` (ft) within the
+/// tolerance.
+fn reachable(
+    sweep: &[(f64, f64)],
+    target_distance: f64,
+    tolerance_ft: f64,
+) -> Result<(), AnglesError> {
+    let (best_range, best_tilt) =
+        sweep.iter().copied().fold(
+            (f64::NEG_INFINITY, 0.0),
+            |a, p| if p.0 > a.0 { p } else { a },
+        );
+    if best_range < target_distance - tolerance_ft {
         return Err(AnglesError::Unreachable(format!(
             "the target is {target_distance:.1} ft from the launcher, but the farthest impact \
              of the tilts flown is {best_range:.1} ft (tilt {best_tilt}°, QE {:.1}°): the \
@@ -202,32 +299,42 @@ pub fn launcher_settings(deck: &Deck, req: &AnglesRequest) -> Result<AnglesSolut
             90.0 - best_tilt
         )));
     }
-    let sorted = |mut v: Vec<(f64, f64)>| {
-        v.sort_by(|a, b| a.0.total_cmp(&b.0));
-        v
-    };
-    let sheet = LauncherAnglesInput {
-        cross_displacement_ft: d_c,
-        zero_wind: sorted(zero_wind),
-        in_plane_wind: sorted(in_plane_wind),
-        desired_in_plane_ft: req.downrange_ft,
-        desired_cross_plane_ft: req.crossrange_ft,
-        azimuth_deg: az,
-    };
-    let manual = launcher_angles(&sheet);
+    Ok(())
+}
 
-    // The closed loop on the tilt vector u = (T_I, T_C).
-    let both = wind(WindComponent::Both);
-    let (sa, ca) = az.to_radians().sin_cos();
-    let fly = |u: [f64; 2]| -> Result<(WindFlights, AnglesIteration, [f64; 2]), AnglesError> {
+/// The closed loop on the tilt vector u = (T_I, T_C): fly the full two-component flight and
+/// correct u by Newton steps on the miss.
+struct Aim<'a> {
+    deck: &'a Deck,
+    req: &'a AnglesRequest,
+    wind: Winds,
+}
+
+/// A flight of the closed loop: its flights, its iteration record and its miss vector
+/// (downrange, crossrange), ft.
+type Shot = (WindFlights, AnglesIteration, [f64; 2]);
+
+/// The tilt step of the finite-difference Jacobian, deg.
+const JACOBIAN_STEP_DEG: f64 = 0.1;
+
+/// The longest correction a step may make, deg: a poor first Jacobian cannot throw the
+/// launcher over.
+const MAX_CORRECTION_DEG: f64 = 5.0;
+
+impl Aim<'_> {
+    /// Fly at tilt vector `u`, deg.
+    fn fly(&self, u: [f64; 2]) -> Result<Shot, AnglesError> {
+        let az = self.deck.initial.azimuth_deg;
+        let (sa, ca) = az.to_radians().sin_cos();
         let total = u[0].hypot(u[1]).min(MAX_TILT_DEG);
         let qe = 90.0 - total;
         let launcher_az = az + u[1].atan2(u[0]).to_degrees();
-        let f = fly_winds(&setting(deck, qe, launcher_az, both))?;
+        let both = self.wind.flown(WindComponent::Both);
+        let f = fly_winds(&setting(self.deck, qe, launcher_az, both))?;
         let p = f.impact.point;
         let d = p.north_ft * ca + p.east_ft * sa;
         let c = -p.north_ft * sa + p.east_ft * ca;
-        let r = [d - req.downrange_ft, c - req.crossrange_ft];
+        let r = [d - self.req.downrange_ft, c - self.req.crossrange_ft];
         let it = AnglesIteration {
             iteration: 0,
             qe_deg: qe,
@@ -237,78 +344,89 @@ pub fn launcher_settings(deck: &Deck, req: &AnglesRequest) -> Result<AnglesSolut
             miss_ft: r[0].hypot(r[1]),
         };
         Ok((f, it, r))
-    };
-    let mut u = [manual.in_plane_tilt_deg, manual.cross_tilt_deg];
-    let (mut flights, first, mut r) = fly(u)?;
-    let mut iterations = vec![first];
-    // Jacobian dr/du by finite differences at the manual's setting (ft per degree).
-    let h = 0.1;
-    let mut jac = [[0.0; 2]; 2];
-    if first.miss_ft > req.tolerance_ft {
+    }
+
+    /// Every flight from the manual's setting on, the last one's flights, and the best.
+    fn closed_loop(
+        &self,
+        manual: &LauncherAngles,
+    ) -> Result<(Vec<AnglesIteration>, WindFlights, AnglesIteration), AnglesError> {
+        let tolerance = self.req.tolerance_ft;
+        let mut u = [manual.in_plane_tilt_deg, manual.cross_tilt_deg];
+        let (mut flights, first, mut r) = self.fly(u)?;
+        let mut iterations = vec![first];
+        let mut jac = if first.miss_ft > tolerance {
+            self.jacobian(u, r)?
+        } else {
+            [[0.0; 2]; 2]
+        };
+        let mut best = first;
+        while iterations.last().is_some_and(|i| i.miss_ft > tolerance)
+            && iterations.len() <= self.req.max_iterations
+        {
+            let Some(du) = newton_step(&jac, r) else {
+                break;
+            };
+            let next = [u[0] + du[0], u[1] + du[1]];
+            let (f, mut it, rn) = self.fly(next)?;
+            it.iteration = iterations.len();
+            broyden_update(&mut jac, du, [rn[0] - r[0], rn[1] - r[1]]);
+            u = next;
+            r = rn;
+            flights = f;
+            if it.miss_ft < best.miss_ft {
+                best = it;
+            }
+            iterations.push(it);
+        }
+        Ok((iterations, flights, best))
+    }
+
+    /// The Jacobian dr/du at `u`, where the miss is `r`, by finite differences (ft per degree).
+    fn jacobian(&self, u: [f64; 2], r: [f64; 2]) -> Result<[[f64; 2]; 2], AnglesError> {
+        let h = JACOBIAN_STEP_DEG;
+        let mut jac = [[0.0; 2]; 2];
         for k in 0..2 {
             let mut v = u;
             v[k] += h;
-            let (_, _, rk) = fly(v)?;
+            let (_, _, rk) = self.fly(v)?;
             jac[0][k] = (rk[0] - r[0]) / h;
             jac[1][k] = (rk[1] - r[1]) / h;
         }
+        Ok(jac)
     }
-    let mut best = first;
-    while iterations
-        .last()
-        .is_some_and(|i| i.miss_ft > req.tolerance_ft)
-        && iterations.len() <= req.max_iterations
-    {
-        let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
-        if det.abs() < 1e-9 {
-            break;
-        }
-        let mut du = [
-            -(jac[1][1] * r[0] - jac[0][1] * r[1]) / det,
-            -(jac[0][0] * r[1] - jac[1][0] * r[0]) / det,
-        ];
-        // No more than 5° a step, so a poor first Jacobian cannot throw the launcher over.
-        let len = du[0].hypot(du[1]);
-        if len > 5.0 {
-            du = [du[0] * 5.0 / len, du[1] * 5.0 / len];
-        }
-        let next = [u[0] + du[0], u[1] + du[1]];
-        let (f, mut it, rn) = fly(next)?;
-        it.iteration = iterations.len();
-        // Broyden's update of the Jacobian with the step taken.
-        let dr = [rn[0] - r[0], rn[1] - r[1]];
-        let dd = du[0] * du[0] + du[1] * du[1];
-        if dd > 0.0 {
-            for i in 0..2 {
-                let pred = jac[i][0] * du[0] + jac[i][1] * du[1];
-                for k in 0..2 {
-                    jac[i][k] += (dr[i] - pred) * du[k] / dd;
-                }
+}
+
+/// The Newton correction −J⁻¹·r, no longer than `MAX_CORRECTION_DEG`; `None` for a singular J.
+fn newton_step(jac: &[[f64; 2]; 2], r: [f64; 2]) -> Option<[f64; 2]> {
+    let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
+    if det.abs() < 1e-9 {
+        return None;
+    }
+    let du = [
+        -(jac[1][1] * r[0] - jac[0][1] * r[1]) / det,
+        -(jac[0][0] * r[1] - jac[1][0] * r[0]) / det,
+    ];
+    let len = du[0].hypot(du[1]);
+    Some(if len > MAX_CORRECTION_DEG {
+        [
+            du[0] * MAX_CORRECTION_DEG / len,
+            du[1] * MAX_CORRECTION_DEG / len,
+        ]
+    } else {
+        du
+    })
+}
+
+/// Broyden's update of the Jacobian with the step `du` taken and the change `dr` it made.
+fn broyden_update(jac: &mut [[f64; 2]; 2], du: [f64; 2], dr: [f64; 2]) {
+    let dd = du[0] * du[0] + du[1] * du[1];
+    if dd > 0.0 {
+        for i in 0..2 {
+            let pred = jac[i][0] * du[0] + jac[i][1] * du[1];
+            for k in 0..2 {
+                jac[i][k] += (dr[i] - pred) * du[k] / dd;
             }
         }
-        u = next;
-        r = rn;
-        flights = f;
-        if it.miss_ft < best.miss_ft {
-            best = it;
-        }
-        iterations.push(it);
     }
-    let last = *iterations.last().unwrap_or(&first);
-    if last.miss_ft > req.tolerance_ft {
-        return Err(AnglesError::NotConverged {
-            tolerance_ft: req.tolerance_ft,
-            iterations: iterations.len() - 1,
-            qe_deg: best.qe_deg,
-            launcher_azimuth_deg: best.launcher_azimuth_deg,
-            miss_ft: best.miss_ft,
-        });
-    }
-    Ok(AnglesSolution {
-        sheet,
-        manual,
-        iterations,
-        flights,
-        deck: setting(deck, last.qe_deg, last.launcher_azimuth_deg, both),
-    })
 }

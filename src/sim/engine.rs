@@ -7,9 +7,10 @@ use super::event::Event;
 use super::events::{Recorder, StopReason};
 use super::fast::{FlyMode, FULL};
 use super::flight::Flight;
-use super::model::{Burn, Config, Model, OpenChute, Rail, State, H, VX, VZ, X};
+use super::model::{Burn, Config, Eval, Model, OpenChute, Rail, State, H, VX, VZ, X};
 use super::prepare::Prepared;
-use super::stepper::{find_crossing, rk4_step, rk4_step_from};
+use super::segment::Memo;
+use super::timing::EventTiming;
 use crate::deck::{Deck, DeckError, DeployTrigger, PhaseId, PhaseKind, StepKind};
 use crate::physics::coriolis_online::{CoriolisPerturbation, NominalSample};
 
@@ -79,33 +80,7 @@ impl Prepared {
             self.deck().validate()?;
         }
         let deck = self.deck();
-        let first = self.enabled_phases().first().copied().unwrap_or(PhaseId(1));
-        let mut sim = Sim {
-            p: self,
-            deck,
-            model,
-            mode,
-            vba: self.is_vba_compatible(),
-            rec: Recorder::new(deck.options.print_interval_s, mode.record_rows),
-            cfg: Config {
-                phase: first,
-                stage_index: 0,
-                weight_lb: self.stack_weight_lb(1),
-                burn: None,
-                rail: None,
-                chutes: [None, None],
-                inflation_time_constant_s: deck.chutes.inflation_time_constant_s,
-            },
-            coriolis: CoriolisPerturbation::new(deck.site.latitude_deg, deck.initial.azimuth_deg),
-            t: 0.0,
-            y: [
-                deck.initial.altitude_ft,
-                deck.initial.vz_fps,
-                deck.initial.range_ft,
-                deck.initial.vx_fps,
-            ],
-            memo: None,
-        };
+        let mut sim = Sim::new(self, model, mode);
         sim.fly()?;
         let coriolis_online = sim.coriolis.impact_correction();
         let mut flight = assemble(self, sim.rec.finish(), mode.warnings);
@@ -120,7 +95,7 @@ impl Prepared {
 }
 
 /// The nominal flight at (t, y) as the on-line Coriolis perturbation needs it.
-fn nominal(t: f64, y: &State, e: &super::model::Eval, on_rail: bool) -> NominalSample {
+pub(super) fn nominal(t: f64, y: &State, e: &Eval, on_rail: bool) -> NominalSample {
     NominalSample {
         time_s: t,
         vx_fps: y[VX],
@@ -147,34 +122,62 @@ enum PhaseEnd {
     Impact,
 }
 
+/// The adaptive triggers of the later chute phases: (index in the enabled list, trigger).
+pub(super) type Triggers = [(usize, DeployTrigger)];
+
 /// The mutable state of one run.
-struct Sim<'p> {
-    p: &'p Prepared,
-    deck: &'p Deck,
-    model: &'p Model,
-    mode: &'p FlyMode,
-    vba: bool,
-    rec: Recorder,
-    cfg: Config,
+pub(super) struct Sim<'p> {
+    pub p: &'p Prepared,
+    pub deck: &'p Deck,
+    pub model: &'p Model,
+    pub mode: &'p FlyMode,
+    /// When events happen inside a step: precisely, or as SKYAERO's VBA times them.
+    pub timing: EventTiming,
+    pub rec: Recorder,
+    pub cfg: Config,
     /// The on-line Coriolis perturbation carried with the flight.
-    coriolis: CoriolisPerturbation,
-    t: f64,
-    y: State,
-    /// The last evaluation at an accepted state, for the next step to start from.
-    memo: Option<Memo>,
+    pub coriolis: CoriolisPerturbation,
+    pub t: f64,
+    pub y: State,
+    /// The evaluation at the end of the last segment, for the next one to start from.
+    pub memo: Option<Memo>,
 }
 
-/// An evaluation of the equations of motion and where it was made.
-#[derive(Clone, Copy)]
-struct Memo {
-    cfg: Config,
-    t: f64,
-    y: State,
-    e: super::model::Eval,
-}
+impl<'p> Sim<'p> {
+    /// A run of `p` with `model` the way `mode` says, at its initial state.
+    pub fn new(p: &'p Prepared, model: &'p Model, mode: &'p FlyMode) -> Sim<'p> {
+        let deck = p.deck();
+        let first = p.enabled_phases().first().copied().unwrap_or(PhaseId(1));
+        Sim {
+            p,
+            deck,
+            model,
+            mode,
+            timing: EventTiming::of(p.is_vba_compatible()),
+            rec: Recorder::new(deck.options.print_interval_s, mode.record_rows),
+            cfg: Config {
+                phase: first,
+                stage_index: 0,
+                weight_lb: p.stack_weight_lb(1),
+                burn: None,
+                rail: None,
+                chutes: [None, None],
+                inflation_time_constant_s: deck.chutes.inflation_time_constant_s,
+            },
+            coriolis: CoriolisPerturbation::new(deck.site.latitude_deg, deck.initial.azimuth_deg),
+            t: 0.0,
+            y: [
+                deck.initial.altitude_ft,
+                deck.initial.vz_fps,
+                deck.initial.range_ft,
+                deck.initial.vx_fps,
+            ],
+            memo: None,
+        }
+    }
 
-impl Sim<'_> {
-    fn fly(&mut self) -> Result<(), RunError> {
+    /// Fly the enabled phases in order until impact.
+    pub fn fly(&mut self) -> Result<(), RunError> {
         let enabled = self.p.enabled_phases();
         let mut i = 0;
         let mut launcher_start: Option<f64> = None;
@@ -190,36 +193,8 @@ impl Sim<'_> {
             if p.kind() == PhaseKind::Launcher {
                 launcher_start = Some(start);
             }
-            let last = i + 1 == enabled.len();
-            let duration = self.deck.phase(p).duration_s;
-            let mut end = match (p.kind(), launcher_start) {
-                (PhaseKind::Launcher, _) => f64::INFINITY,
-                _ if last => f64::INFINITY,
-                // The powered phase after the launcher keeps the schedule: burnout at ignition +
-                // the launcher and powered durations (model §7).
-                (PhaseKind::Powered, Some(ls)) if p == PhaseId::FIRST_STAGE_FREE_POWERED => {
-                    ls + self.deck.phase(PhaseId::LAUNCHER).duration_s + duration
-                }
-                _ => start + duration,
-            }
-            .max(start);
-            // A later chute phase with a deployment time overrides the schedule (model §7).
-            let mut next = i + 1;
-            for (j, &q) in enabled.iter().enumerate().skip(i + 1) {
-                if let Some(tq) = self.deploy_time(q) {
-                    let tq = tq.max(start);
-                    if tq < end {
-                        end = tq;
-                        next = j;
-                    }
-                }
-            }
-            let triggers: Vec<(usize, DeployTrigger)> = enabled
-                .iter()
-                .enumerate()
-                .skip(i + 1)
-                .filter_map(|(j, &q)| self.trigger(q).map(|t| (j, t)))
-                .collect();
+            let (end, next) = self.scheduled_end(i, start, launcher_start);
+            let triggers = self.triggers_after(i);
             let outcome = self.fly_phase(p, end, &triggers)?;
             self.rec.phase_times[p.index()] = Some((start, self.t));
             i = match outcome {
@@ -238,6 +213,49 @@ impl Sim<'_> {
             altitude_ft: self.y[H],
             impact_altitude_ft: self.deck.initial.impact_altitude_ft,
         })
+    }
+
+    /// When the `i`th enabled phase, started at `start`, ends by the schedule, and the index of
+    /// the phase that follows it then. A later chute phase with a deployment time overrides
+    /// the schedule (model §7).
+    fn scheduled_end(&self, i: usize, start: f64, launcher_start: Option<f64>) -> (f64, usize) {
+        let enabled = self.p.enabled_phases();
+        let p = enabled[i];
+        let last = i + 1 == enabled.len();
+        let duration = self.deck.phase(p).duration_s;
+        let mut end = match (p.kind(), launcher_start) {
+            (PhaseKind::Launcher, _) => f64::INFINITY,
+            _ if last => f64::INFINITY,
+            // The powered phase after the launcher keeps the schedule: burnout at ignition +
+            // the launcher and powered durations (model §7).
+            (PhaseKind::Powered, Some(ls)) if p == PhaseId::FIRST_STAGE_FREE_POWERED => {
+                ls + self.deck.phase(PhaseId::LAUNCHER).duration_s + duration
+            }
+            _ => start + duration,
+        }
+        .max(start);
+        let mut next = i + 1;
+        for (j, &q) in enabled.iter().enumerate().skip(i + 1) {
+            if let Some(tq) = self.deploy_time(q) {
+                let tq = tq.max(start);
+                if tq < end {
+                    end = tq;
+                    next = j;
+                }
+            }
+        }
+        (end, next)
+    }
+
+    /// The adaptive triggers of the phases after the `i`th enabled one.
+    fn triggers_after(&self, i: usize) -> Vec<(usize, DeployTrigger)> {
+        self.p
+            .enabled_phases()
+            .iter()
+            .enumerate()
+            .skip(i + 1)
+            .filter_map(|(j, &q)| self.trigger(q).map(|t| (j, t)))
+            .collect()
     }
 
     /// The deployment time (TALO) a chute phase carries, if given (DT_DC, DT_MC, Dt1).
@@ -264,56 +282,82 @@ impl Sim<'_> {
     }
 
     /// Switch the vehicle configuration at the start of phase `p`, recording the events that
-    /// the switch is (ignition, burnout, separation, deployments).
+    /// the switch is (burnout, separation, ignition, deployments) and a row.
     fn enter_phase(&mut self, p: PhaseId, first: bool) {
         let prev = self.cfg;
         let t = self.t;
+        let change = self.change_stage(p, first, &prev);
+        let cfg = self.config_for(p, &prev, change);
+        self.cfg = cfg;
+        if cfg.burn.is_some() && !change.continuing_burn {
+            let ignition = Event::Ignition(stage_number(cfg.stage_index));
+            self.rec.event(ignition, self.model, &cfg, t, &self.y);
+        }
+        if let Some(rail) = cfg.rail {
+            self.put_on_rail(&rail);
+        }
+        let deployment = match p.kind() {
+            PhaseKind::PreIgnitionChute => Some(Event::PreIgnitionChute),
+            PhaseKind::Drogue => Some(Event::DrogueDeploy),
+            PhaseKind::Main => Some(Event::MainDeploy),
+            _ => None,
+        };
+        if let Some(name) = deployment {
+            self.rec.event(name, self.model, &cfg, t, &self.y);
+        }
+        self.rec.row(self.model, &cfg, t, &self.y, true);
+    }
+
+    /// The stage and weight phase `p` starts with after the configuration `prev`, recording
+    /// the burnout of a motor that stops and the separation of a stage dropped.
+    fn change_stage(&mut self, p: PhaseId, first: bool, prev: &Config) -> StageChange {
+        let t = self.t;
         let stage_index = p.stage().map_or(prev.stage_index, |n| n - 1);
-        let was_burning = prev.burn;
-        let mut weight = prev.weight_lb - self.model.burned_lb(&prev, t);
         let powered = matches!(p.kind(), PhaseKind::Launcher | PhaseKind::Powered);
-        let continuing_burn = powered && was_burning.map(|b| b.stage_index) == Some(stage_index);
-        if let Some(b) = was_burning {
+        let continuing_burn = powered && prev.burn.map(|b| b.stage_index) == Some(stage_index);
+        let mut weight_lb = prev.weight_lb - self.model.burned_lb(prev, t);
+        if let Some(b) = prev.burn {
             if !continuing_burn {
-                self.rec.event(
-                    Event::Burnout(stage_number(b.stage_index)),
-                    self.model,
-                    &prev,
-                    t,
-                    &self.y,
-                );
+                let burnout = Event::Burnout(stage_number(b.stage_index));
+                self.rec.event(burnout, self.model, prev, t, &self.y);
             }
         }
         if !first && stage_index != prev.stage_index {
-            weight = self.p.stack_weight_lb(stage_index + 1);
-            self.rec.event(
-                Event::Separation(stage_number(prev.stage_index)),
-                self.model,
-                &prev,
-                t,
-                &self.y,
-            );
+            weight_lb = self.p.stack_weight_lb(stage_index + 1);
+            let separation = Event::Separation(stage_number(prev.stage_index));
+            self.rec.event(separation, self.model, prev, t, &self.y);
         }
+        StageChange {
+            stage_index,
+            weight_lb,
+            powered,
+            continuing_burn,
+        }
+    }
+
+    /// The configuration of phase `p` entered now from `prev`: its burn, rail and chutes.
+    fn config_for(&self, p: PhaseId, prev: &Config, change: StageChange) -> Config {
+        let t = self.t;
         let mut cfg = Config {
             phase: p,
-            stage_index,
-            weight_lb: weight,
+            stage_index: change.stage_index,
+            weight_lb: change.weight_lb,
             burn: None,
             rail: None,
             chutes: [None, None],
             inflation_time_constant_s: prev.inflation_time_constant_s,
         };
-        if continuing_burn {
-            cfg.burn = was_burning;
+        if change.continuing_burn {
+            cfg.burn = prev.burn;
             cfg.weight_lb = prev.weight_lb;
-        } else if powered {
+        } else if change.powered {
             cfg.burn = Some(Burn {
-                stage_index,
+                stage_index: change.stage_index,
                 ignition_s: t,
             });
         }
         let virtual_launcher = p == PhaseId::FIRST_STAGE_FREE_POWERED
-            && !continuing_burn
+            && !change.continuing_burn
             && !self.deck.phase(PhaseId::LAUNCHER).enabled;
         if p.kind() == PhaseKind::Launcher || virtual_launcher {
             cfg.rail = Some(self.rail_here());
@@ -334,29 +378,7 @@ impl Sim<'_> {
             }
             _ => {}
         }
-        self.cfg = cfg;
-        if cfg.burn.is_some() && !continuing_burn {
-            self.rec.event(
-                Event::Ignition(stage_number(stage_index)),
-                self.model,
-                &cfg,
-                t,
-                &self.y,
-            );
-        }
-        if let Some(rail) = cfg.rail {
-            self.put_on_rail(&rail);
-        }
-        let name = match p.kind() {
-            PhaseKind::PreIgnitionChute => Some(Event::PreIgnitionChute),
-            PhaseKind::Drogue => Some(Event::DrogueDeploy),
-            PhaseKind::Main => Some(Event::MainDeploy),
-            _ => None,
-        };
-        if let Some(name) = name {
-            self.rec.event(name, self.model, &cfg, t, &self.y);
-        }
-        self.rec.row(self.model, &cfg, t, &self.y, true);
+        cfg
     }
 
     /// A rail of the simulation launcher length from the current position at QE.
@@ -391,20 +413,6 @@ impl Sim<'_> {
         self.y[VZ] = along * rail.sin;
     }
 
-    /// The equations of motion at (t, y): the remembered evaluation when it was made there
-    /// (evaluation is pure, so this is bit for bit), else a new one.
-    fn evaluate(&mut self, cfg: &Config, t: f64, y: &State) -> super::model::Eval {
-        match self.memo.take() {
-            Some(m) if m.cfg == *cfg && m.t == t && m.y == *y => m.e,
-            _ => self.model.evaluate(cfg, t, y),
-        }
-    }
-
-    /// Remember the evaluation at an accepted state for the next step to start from.
-    fn remember(&mut self, cfg: Config, t: f64, y: State, e: super::model::Eval) {
-        self.memo = Some(Memo { cfg, t, y, e });
-    }
-
     /// The integration step of a phase.
     fn step_of(&self, p: PhaseId) -> f64 {
         let s = &self.deck.steps;
@@ -415,65 +423,71 @@ impl Sim<'_> {
         }
     }
 
-    /// Fly phase `p` until `end` (scheduled) or an adaptive event.
+    /// Fly phase `p` until `end` (scheduled) or an adaptive event, segment by segment.
     fn fly_phase(
         &mut self,
         p: PhaseId,
         end: f64,
-        triggers: &[(usize, DeployTrigger)],
+        triggers: &Triggers,
     ) -> Result<PhaseEnd, RunError> {
         let window = self.deck.options.chute_fine_step_time_constants
             * self.deck.chutes.inflation_time_constant_s;
-        let fine_until = if !self.vba && p.is_chute() && window > 0.0 {
-            (self.t + window).min(end)
-        } else {
-            end
-        };
+        let fine_until = self
+            .timing
+            .fine_step_until(p.is_chute(), self.t, window, end);
         loop {
             // A rail no longer than the distance already travelled (L_sim = 0) is left at once.
             if let Some(rail) = self.cfg.rail {
                 if rail.travelled_ft(&self.y) >= rail.length_ft {
                     self.rec
                         .event(Event::Liftoff, self.model, &self.cfg, self.t, &self.y);
-                    self.rec
-                        .event(Event::LauncherExit, self.model, &self.cfg, self.t, &self.y);
-                    if p.kind() == PhaseKind::Launcher {
-                        return Ok(PhaseEnd::LauncherExit);
+                    if let Some(left) = self.leave_rail(p) {
+                        return Ok(left);
                     }
-                    self.cfg.rail = None;
                 }
             }
-            let (dt, mut seg_end) = match self.mode.steps {
-                Some(d) if !self.vba && p.is_chute() => {
-                    d.segment(self.model, &self.cfg, self.t, &self.y, self.step_of(p), end)
-                }
-                Some(d) if !self.vba && p.kind() == PhaseKind::Coast => {
-                    (d.coast_s.max(self.step_of(p)), end)
-                }
-                _ if self.t < fine_until => (self.step_of(p), fine_until),
-                _ => (self.deck.steps.general_s, end),
-            };
-            // Precise mode lands steps on the thrust table's points, where the thrust has kinks
-            // that would cost RK4 its order.
-            if !self.vba {
-                if let Some(k) = self.next_thrust_point() {
-                    seg_end = seg_end.min(k);
-                }
-            }
+            let (dt, seg_end) = self.next_segment(p, end, fine_until);
             match self.fly_segment(dt, seg_end, triggers)? {
                 StopReason::Time if seg_end >= end => return Ok(PhaseEnd::Scheduled),
                 StopReason::Time | StopReason::Liftoff | StopReason::Kink => {}
                 StopReason::RailExit => {
-                    self.rec
-                        .event(Event::LauncherExit, self.model, &self.cfg, self.t, &self.y);
-                    if p.kind() == PhaseKind::Launcher {
-                        return Ok(PhaseEnd::LauncherExit);
+                    if let Some(left) = self.leave_rail(p) {
+                        return Ok(left);
                     }
-                    self.cfg.rail = None;
                 }
                 StopReason::Trigger(j) => return Ok(PhaseEnd::Trigger(j)),
                 StopReason::Impact => return Ok(PhaseEnd::Impact),
             }
+        }
+    }
+
+    /// Record launcher exit: it ends the launcher phase; a virtual launcher just goes.
+    fn leave_rail(&mut self, p: PhaseId) -> Option<PhaseEnd> {
+        self.rec
+            .event(Event::LauncherExit, self.model, &self.cfg, self.t, &self.y);
+        if p.kind() == PhaseKind::Launcher {
+            return Some(PhaseEnd::LauncherExit);
+        }
+        self.cfg.rail = None;
+        None
+    }
+
+    /// The step and the end of the next segment of phase `p` (which ends at `end` and flies its
+    /// own step until `fine_until`): the fast path's steps sized by the dynamics, else the
+    /// phase's step, then the general one; precise mode ends it on the next thrust point.
+    fn next_segment(&self, p: PhaseId, end: f64, fine_until: f64) -> (f64, f64) {
+        let adaptive = self.mode.steps.filter(|_| self.timing.adapts_steps());
+        let (dt, seg_end) = match adaptive {
+            Some(d) if p.is_chute() => {
+                d.segment(self.model, &self.cfg, self.t, &self.y, self.step_of(p), end)
+            }
+            Some(d) if p.kind() == PhaseKind::Coast => (d.coast_s.max(self.step_of(p)), end),
+            _ if self.t < fine_until => (self.step_of(p), fine_until),
+            _ => (self.deck.steps.general_s, end),
+        };
+        match self.next_thrust_point() {
+            Some(k) if self.timing.lands_on_thrust_points() => (dt, seg_end.min(k)),
+            _ => (dt, seg_end),
         }
     }
 
@@ -486,195 +500,19 @@ impl Sim<'_> {
             .point_after(self.t - ign + 1e-9)
             .map(|k| ign + k)
     }
+}
 
-    /// Integrate with step `dt` from the current time to `t_end` or the first stopping event.
-    fn fly_segment(
-        &mut self,
-        dt: f64,
-        t_end: f64,
-        triggers: &[(usize, DeployTrigger)],
-    ) -> Result<StopReason, RunError> {
-        let t0 = self.t;
-        if t_end <= t0 {
-            return Ok(StopReason::Time);
-        }
-        let model = self.model;
-        let cfg = self.cfg;
-        let f = |t: f64, y: &State| model.evaluate(&cfg, t, y).deriv;
-        let ground = self.deck.initial.impact_altitude_ft;
-        let max_time = self.deck.options.max_time_s;
-        let burn_end = cfg
-            .burn
-            .and_then(|b| Some(b.ignition_s + model.motor(b)?.burn_time_s()));
-        // Long fast coast steps end at the kinks of the right-hand side (`fast::first_kink`).
-        let kinks = self.mode.steps.is_some()
-            && !self.vba
-            && cfg.rail.is_none()
-            && cfg.phase.kind() == PhaseKind::Coast;
-        let mut n: u64 = 0;
-        loop {
-            // Time from an integer step count, never by repeated addition (model §2).
-            let t = t0 + n as f64 * dt;
-            let mut t_next = t0 + (n + 1) as f64 * dt;
-            let organic_end = t_next >= t_end - 1e-9 * dt;
-            if organic_end && !self.vba {
-                t_next = t_end;
-            }
-            let mut h = t_next - t;
-            let y0 = self.y;
-            let e0 = self.evaluate(&cfg, t, &y0);
-            self.coriolis
-                .sample(nominal(t, &y0, &e0, cfg.rail.is_some()));
-            if n > 0 {
-                self.rec.row_eval(&cfg, t, &y0, &e0, false);
-            }
-            let mut y1 = rk4_step_from(&f, t, &y0, &e0.deriv, h);
-            let mut kink = false;
-            if kinks && y1.iter().all(|v| v.is_finite()) {
-                let e1 = model.evaluate(&cfg, t_next, &y1);
-                match super::fast::first_kink(model, &cfg, h, (&y0, &e0), (&y1, &e1)) {
-                    Some(theta) => {
-                        h *= theta;
-                        t_next = t + h;
-                        y1 = rk4_step_from(&f, t, &y0, &e0.deriv, h);
-                        kink = true;
-                    }
-                    None => self.remember(cfg, t_next, y1, e1),
-                }
-            }
-            if !y1.iter().all(|v| v.is_finite()) {
-                return Err(RunError::Diverged {
-                    time_s: t_next,
-                    phase: cfg.phase.0,
-                    state: y1,
-                });
-            }
-            if t_next > max_time {
-                return Err(RunError::NoImpact {
-                    max_time_s: max_time,
-                    altitude_ft: y1[H],
-                    impact_altitude_ft: ground,
-                });
-            }
-            let step = |tau: f64| rk4_step(&f, t, &y0, tau);
-            // Stopping events: the earliest in the step wins. Lift-off stops the step in precise
-            // mode so that RK4 never straddles the rail's "sits until thrust > weight" kink.
-            let mut stop: Option<(f64, StopReason)> = None;
-            let mut vba_liftoff = false;
-            if cfg.rail.is_some() && !self.rec.lifted {
-                let drive = |tt: f64| model.evaluate(&cfg, tt, &y0).rail_drive_fps2;
-                let d0 = drive(t);
-                if d0 > 0.0 {
-                    self.rec.event(Event::Liftoff, model, &cfg, t, &y0);
-                } else {
-                    let d1 = drive(t_next);
-                    if d1 > 0.0 && self.vba {
-                        vba_liftoff = true;
-                    } else if d1 > 0.0 {
-                        let tau = find_crossing(|tau| drive(t + tau), d0, h, d1, 1e-10);
-                        stop = Some((tau, StopReason::Liftoff));
-                    }
-                }
-            }
-            let mut consider = |g: &dyn Fn(&State) -> f64, reason: StopReason| {
-                let (g0, g1) = (g(&y0), g(&y1));
-                if g0 < 0.0 && g1 >= 0.0 {
-                    let tau = if self.vba {
-                        h
-                    } else {
-                        find_crossing(|tau| g(&step(tau)), g0, h, g1, 1e-10)
-                    };
-                    if stop.as_ref().is_none_or(|s| tau < s.0) {
-                        stop = Some((tau, reason));
-                    }
-                }
-            };
-            if let Some(rail) = cfg.rail {
-                consider(
-                    &|y: &State| rail.travelled_ft(y) - rail.length_ft,
-                    StopReason::RailExit,
-                );
-            } else {
-                consider(&|y: &State| ground - y[H], StopReason::Impact);
-                for &(j, trig) in triggers {
-                    match trig {
-                        DeployTrigger::Apogee => {
-                            consider(&|y: &State| -y[VZ], StopReason::Trigger(j))
-                        }
-                        DeployTrigger::DescentAltitude { altitude_agl_ft } => {
-                            if y1[VZ] < 0.0 {
-                                consider(
-                                    &|y: &State| ground + altitude_agl_ft - y[H],
-                                    StopReason::Trigger(j),
-                                )
-                            }
-                        }
-                        DeployTrigger::Schedule => {}
-                    }
-                }
-            }
-            let stop_tau = stop.as_ref().map_or(h, |s| s.0);
-            // Recorded events inside the step: apogee in free flight; lift-off in VBA mode.
-            if vba_liftoff {
-                self.rec.event(Event::Liftoff, model, &cfg, t_next, &y1);
-            }
-            if cfg.rail.is_none() && y0[VZ] > 0.0 && y1[VZ] <= 0.0 {
-                if self.vba {
-                    self.rec.apogee_estimate(model, &cfg, t, &y0);
-                } else {
-                    let tau = find_crossing(|tau| -step(tau)[VZ], -y0[VZ], h, -y1[VZ], 1e-10);
-                    if tau <= stop_tau {
-                        self.rec.apogee(model, &cfg, t + tau, &step(tau));
-                    }
-                }
-            }
-            if let Some((tau, reason)) = stop {
-                let (te, ye) = if self.vba {
-                    (t_next, y1)
-                } else {
-                    (t + tau, step(tau))
-                };
-                self.t = te;
-                self.y = ye;
-                if matches!(reason, StopReason::Impact) {
-                    let e = model.evaluate(&cfg, te, &ye);
-                    self.coriolis.sample(nominal(te, &ye, &e, false));
-                    self.rec.impact(model, &cfg, te, &ye, &y0, self.vba);
-                } else if matches!(reason, StopReason::Liftoff) {
-                    self.rec.event(Event::Liftoff, model, &cfg, te, &ye);
-                } else {
-                    self.rec.row(model, &cfg, te, &ye, true);
-                }
-                return Ok(reason);
-            }
-            self.t = t_next;
-            self.y = y1;
-            if let (Some(rail), Some(be)) = (cfg.rail, burn_end) {
-                // Past burnout, at rest and not driven: the rocket will never leave the rail.
-                if t_next > be
-                    && (y1[VX] * rail.cos + y1[VZ] * rail.sin) <= 0.0
-                    && model.evaluate(&cfg, t_next, &y1).acceleration_fps2 <= 0.0
-                {
-                    return Err(RunError::NeverLeftLauncher {
-                        time_s: t_next,
-                        travelled_ft: rail.travelled_ft(&y1),
-                        length_ft: rail.length_ft,
-                    });
-                }
-            }
-            if organic_end || kink {
-                let e1 = self.evaluate(&cfg, t_next, &y1);
-                self.rec.row_eval(&cfg, t_next, &y1, &e1, false);
-                self.remember(cfg, t_next, y1, e1);
-                return Ok(if kink {
-                    StopReason::Kink
-                } else {
-                    StopReason::Time
-                });
-            }
-            n += 1;
-        }
-    }
+/// What a phase's start does to the stack.
+#[derive(Clone, Copy)]
+struct StageChange {
+    /// The lowest attached stage, 0-based.
+    stage_index: usize,
+    /// The stack's weight before this phase's burn, lb.
+    weight_lb: f64,
+    /// The phase is powered.
+    powered: bool,
+    /// The motor burning in the last phase goes on burning.
+    continuing_burn: bool,
 }
 
 /// The 1-based stage number of a 0-based stage index (at most 3 stages).

@@ -1,6 +1,6 @@
 //! Recording the flight as it is flown: Solution rows at the print interval and at events, the
-//! critical events, maxima, and SKYAERO's own apogee and impact estimates for VBA-compatible
-//! mode (model §7, S9–S10).
+//! critical events and maxima (model §7); the VBA's apogee and impact estimates are worked out in
+//! `timing`.
 //!
 //! `max_q` and `max_mach` are the ascent's (lift-off to apogee): the values SKYAERO users size
 //! structures and pick drag tables with. A descent that exceeds them (a ballistic body falling
@@ -137,15 +137,22 @@ impl Recorder {
         self.row(model, cfg, t, y, true);
     }
 
-    /// Record the apogee located inside a step (precise mode); the highest apogee wins.
+    /// Record the apogee located inside a step (precise mode) with its row; the highest
+    /// apogee wins.
     pub fn apogee(&mut self, model: &Model, cfg: &Config, t: f64, y: &State) {
         let ev = self.snapshot(Event::Apogee, model, cfg, t, y);
-        let highest = self
+        // The row first: the apogee's state counts in the ascent's maxima.
+        self.row(model, cfg, t, y, true);
+        self.offer_apogee(ev);
+    }
+
+    /// Keep `ev` as the apogee if it is the highest yet (an estimate records no row).
+    pub fn offer_apogee(&mut self, ev: CriticalEvent) {
+        if self
             .apogee
             .as_ref()
-            .is_none_or(|a| ev.altitude_ft > a.altitude_ft);
-        self.row(model, cfg, t, y, true);
-        if highest {
+            .is_none_or(|a| ev.altitude_ft > a.altitude_ft)
+        {
             self.apogee = Some(ev);
             self.close_ascent();
         }
@@ -157,58 +164,8 @@ impl Recorder {
         self.ascent_max_mach = self.max_mach;
     }
 
-    /// SKYAERO's apogee estimate from the last row before Vz changes sign (S9):
-    /// dt = Vz_i/g, H = H_i + Vz_i²/(2g), and γ advanced by dγ/dt = −g·cos γ / V (S10).
-    pub fn apogee_estimate(&mut self, model: &Model, cfg: &Config, t: f64, y: &State) {
-        let e = model.evaluate(cfg, t, y);
-        let g = e.gravity_fps2;
-        let vz = y[VZ];
-        let dt = vz / g;
-        let altitude = y[H] + vz * vz / (2.0 * g);
-        let gamma_rate = if e.velocity_fps > 0.0 {
-            -g * e.cos_gamma / e.velocity_fps
-        } else {
-            0.0
-        };
-        let air = model.atmosphere.at(altitude);
-        let v = e.vxr_fps.abs();
-        let ev = CriticalEvent {
-            event: Event::Apogee,
-            time_s: t + dt,
-            altitude_ft: altitude,
-            range_ft: y[X] + y[VX] * dt,
-            velocity_fps: v,
-            mach: v / air.speed_of_sound_fps,
-            flight_path_deg: (e.flight_path_rad() + gamma_rate * dt).to_degrees(),
-            dynamic_pressure_psf: 0.5 * air.density_slug_ft3 * v * v,
-            phase: cfg.phase.0,
-        };
-        if self
-            .apogee
-            .as_ref()
-            .is_none_or(|a| ev.altitude_ft > a.altitude_ft)
-        {
-            self.apogee = Some(ev);
-            self.close_ascent();
-        }
-    }
-
-    /// Record impact at (t, y). In VBA-compatible mode the step's end is the impact time and the
-    /// range is the mean of the two rows around it, R = ½(R_j + R_j+1) (S10).
-    pub fn impact(
-        &mut self,
-        model: &Model,
-        cfg: &Config,
-        t: f64,
-        y: &State,
-        before: &State,
-        vba: bool,
-    ) {
-        let mut ev = self.snapshot(Event::Impact, model, cfg, t, y);
-        if vba {
-            ev.range_ft = 0.5 * (before[X] + y[X]);
-            ev.altitude_ft = model.ground_altitude_ft;
-        }
+    /// Record the impact `ev` at (t, y) with its row.
+    pub fn impact(&mut self, ev: CriticalEvent, model: &Model, cfg: &Config, t: f64, y: &State) {
         self.impact = Some(ev);
         self.row(model, cfg, t, y, true);
     }

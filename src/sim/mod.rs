@@ -13,7 +13,10 @@ pub mod flight;
 pub mod model;
 mod plan;
 mod prepare;
+mod segment;
 pub mod stepper;
+mod stop;
+mod timing;
 mod wind_runs;
 
 pub use crate::physics::coriolis::CoriolisCorrections;

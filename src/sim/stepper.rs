@@ -3,7 +3,9 @@
 
 use super::model::State;
 
-/// One RK4 step of size `dt` from (t, y) for dy/dt = f(t, y).
+/// One RK4 step of size `dt` from (t, y) for dy/dt = f(t, y) (the engine, which always knows
+/// the derivative at the start, calls [`rk4_step_from`]).
+#[cfg(test)]
 pub fn rk4_step(f: &impl Fn(f64, &State) -> State, t: f64, y: &State, dt: f64) -> State {
     rk4_step_from(f, t, y, &f(t, y), dt)
 }

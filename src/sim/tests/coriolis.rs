@@ -85,110 +85,156 @@ fn off_line_corrections_match_an_integration_along_the_parabola() {
     }
 }
 
-/// The manual rocket flown in 3-D: impact (north, east) relative to the launcher, ft.
-fn fly_3d(deck: &Deck, coriolis: bool, chutes: bool) -> (f64, f64) {
-    let stage = &deck.stages[0];
-    let motor = Motor::from_stage(stage).unwrap();
-    let drag = DragModel::from_stage(stage);
-    let lat = deck.site.latitude_deg;
-    let air = Atmosphere::new(
-        deck.options.atmosphere,
-        AtmosphereSite {
-            launch_temperature_f: deck.site.launch_temperature_f,
-            site_altitude_ft: deck.initial.altitude_ft,
-            latitude_deg: lat,
-        },
-    );
-    let gravity = Gravity::new(lat);
-    let om = omega(lat, coriolis);
-    let (sq, cq) = deck.initial.quadrant_elevation_deg.to_radians().sin_cos();
-    let (sa, ca) = deck.initial.azimuth_deg.to_radians().sin_cos();
-    let rail_dir = [cq * sa, cq * ca, sq];
-    let rail_len = simulation_launcher_length_ft(
-        deck.initial.physical_launcher_length_ft,
-        deck.wavenumber_rad_per_ft(),
-    );
-    // The phase schedule: burnout at 6.95 s, drogue 23.4 s later, main 135 s after that.
-    let drogue_at = deck.phases[3].duration_s + deck.phases[4].duration_s;
-    let main_at = drogue_at + deck.phases[11].duration_s;
-    let c = &deck.chutes;
-    let tau = c.inflation_time_constant_s;
-    let w0 = stage.gross_weight_lb();
-    let h0 = deck.initial.altitude_ft;
-    let accel = |t: f64, r: &V3, v: &V3, on_rail: bool| -> V3 {
-        let h = h0 + r[2];
-        let a = air.at(h);
-        let g = gravity.at(h);
-        let burning = t < motor.burn_time_s();
+/// The manual rocket in 3-D (east-north-up, from the launcher): its tables and schedule.
+struct Rocket3d {
+    motor: Motor,
+    drag: DragModel,
+    air: Atmosphere,
+    gravity: Gravity,
+    /// Ω, rad/s (zero without Coriolis).
+    omega: V3,
+    /// Unit vector along the rail, and sin QE.
+    rail_dir: V3,
+    sin_qe: f64,
+    rail_len_ft: f64,
+    /// Drogue and main deployment TALO, s (`None` flies without chutes).
+    chutes_at: Option<(f64, f64)>,
+    /// Cd·S of the open drogue and main, ft², and their inflation time constant, s.
+    chute_cd_area_ft2: (f64, f64),
+    tau_s: f64,
+    gross_weight_lb: f64,
+    launch_altitude_ft: f64,
+}
+
+impl Rocket3d {
+    fn new(deck: &Deck, coriolis: bool, chutes: bool) -> Rocket3d {
+        let stage = &deck.stages[0];
+        let lat = deck.site.latitude_deg;
+        let (sq, cq) = deck.initial.quadrant_elevation_deg.to_radians().sin_cos();
+        let (sa, ca) = deck.initial.azimuth_deg.to_radians().sin_cos();
+        // The phase schedule: burnout at 6.95 s, drogue 23.4 s later, main 135 s after that.
+        let drogue_at = deck.phases[3].duration_s + deck.phases[4].duration_s;
+        let main_at = drogue_at + deck.phases[11].duration_s;
+        let c = &deck.chutes;
+        Rocket3d {
+            motor: Motor::from_stage(stage).unwrap(),
+            drag: DragModel::from_stage(stage),
+            air: Atmosphere::new(
+                deck.options.atmosphere,
+                AtmosphereSite {
+                    launch_temperature_f: deck.site.launch_temperature_f,
+                    site_altitude_ft: deck.initial.altitude_ft,
+                    latitude_deg: lat,
+                },
+            ),
+            gravity: Gravity::new(lat),
+            omega: omega(lat, coriolis),
+            rail_dir: [cq * sa, cq * ca, sq],
+            sin_qe: sq,
+            rail_len_ft: simulation_launcher_length_ft(
+                deck.initial.physical_launcher_length_ft,
+                deck.wavenumber_rad_per_ft(),
+            ),
+            chutes_at: chutes.then_some((drogue_at, main_at)),
+            chute_cd_area_ft2: (
+                c.drogue.cd * c.drogue.area_ft2(),
+                c.main.cd * c.main.area_ft2(),
+            ),
+            tau_s: c.inflation_time_constant_s,
+            gross_weight_lb: stage.gross_weight_lb(),
+            launch_altitude_ft: deck.initial.altitude_ft,
+        }
+    }
+
+    /// Cd·S of body and open chutes at TALO `t` and Mach `mach`, ft².
+    fn cd_area_ft2(&self, t: f64, mach: f64, burning: bool) -> f64 {
+        let mut cd_s = self.drag.cd(mach, burning) * self.drag.reference_area_ft2;
+        if let Some((drogue_at, main_at)) = self.chutes_at {
+            let (drogue, main) = self.chute_cd_area_ft2;
+            if t >= drogue_at {
+                cd_s += drogue * inflation_fraction(t - drogue_at, self.tau_s);
+            }
+            if t >= main_at {
+                cd_s += main * inflation_fraction(t - main_at, self.tau_s);
+            }
+        }
+        cd_s
+    }
+
+    /// The acceleration at (t, r, v): along the rail while on it, else thrust and drag along
+    /// the velocity, gravity and −2Ω×v.
+    fn accel(&self, t: f64, r: &V3, v: &V3, on_rail: bool) -> V3 {
+        let h = self.launch_altitude_ft + r[2];
+        let a = self.air.at(h);
+        let g = self.gravity.at(h);
+        let burning = t < self.motor.burn_time_s();
         let thrust = if burning {
-            motor.thrust_at(t, a.pressure_psf)
+            self.motor.thrust_at(t, a.pressure_psf)
         } else {
             0.0
         };
-        let mass = (w0 - motor.burned_weight_lb(t)) / STANDARD_GRAVITY_FPS2;
+        let mass = (self.gross_weight_lb - self.motor.burned_weight_lb(t)) / STANDARD_GRAVITY_FPS2;
         let speed = norm(*v);
-        let mut cd_s = drag.cd(speed / a.speed_of_sound_fps, burning) * drag.reference_area_ft2;
-        if chutes && t >= drogue_at {
-            cd_s += c.drogue.cd * c.drogue.area_ft2() * inflation_fraction(t - drogue_at, tau);
-        }
-        if chutes && t >= main_at {
-            cd_s += c.main.cd * c.main.area_ft2() * inflation_fraction(t - main_at, tau);
-        }
+        let cd_s = self.cd_area_ft2(t, speed / a.speed_of_sound_fps, burning);
         let d = 0.5 * a.density_slug_ft3 * speed * speed * cd_s;
+        let rail = self.rail_dir;
         if on_rail {
-            let along = ((thrust - d) / mass - g * sq).max(0.0);
-            return [
-                along * rail_dir[0],
-                along * rail_dir[1],
-                along * rail_dir[2],
-            ];
+            let along = ((thrust - d) / mass - g * self.sin_qe).max(0.0);
+            return [along * rail[0], along * rail[1], along * rail[2]];
         }
         let u = if speed > 0.0 {
             [v[0] / speed, v[1] / speed, v[2] / speed]
         } else {
-            rail_dir
+            rail
         };
         let f = (thrust - d) / mass;
-        let cor = cross(om, *v);
+        let cor = cross(self.omega, *v);
         [
             f * u[0] - 2.0 * cor[0],
             f * u[1] - 2.0 * cor[1],
             f * u[2] - g - 2.0 * cor[2],
         ]
-    };
+    }
+
+    /// One RK4 step of `dt` of (r, v) from TALO `t`.
+    fn step(&self, r: &V3, v: &V3, t: f64, dt: f64, on_rail: bool) -> (V3, V3) {
+        let f = |rr: &V3, vv: &V3, tt: f64| (*vv, self.accel(tt, rr, vv, on_rail));
+        let add = |a: &V3, b: &V3, s: f64| [a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2]];
+        let (k1r, k1v) = f(r, v, t);
+        let (k2r, k2v) = f(
+            &add(r, &k1r, dt / 2.0),
+            &add(v, &k1v, dt / 2.0),
+            t + dt / 2.0,
+        );
+        let (k3r, k3v) = f(
+            &add(r, &k2r, dt / 2.0),
+            &add(v, &k2v, dt / 2.0),
+            t + dt / 2.0,
+        );
+        let (k4r, k4v) = f(&add(r, &k3r, dt), &add(v, &k3v, dt), t + dt);
+        let (mut rn, mut vn) = (*r, *v);
+        for i in 0..3 {
+            rn[i] += dt / 6.0 * (k1r[i] + 2.0 * k2r[i] + 2.0 * k3r[i] + k4r[i]);
+            vn[i] += dt / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]);
+        }
+        (rn, vn)
+    }
+}
+
+/// The manual rocket flown in 3-D: impact (north, east) relative to the launcher, ft.
+fn fly_3d(deck: &Deck, coriolis: bool, chutes: bool) -> (f64, f64) {
+    let rocket = Rocket3d::new(deck, coriolis, chutes);
+    let rail = rocket.rail_dir;
     let dt = 0.005;
     let (mut r, mut v) = ([0.0; 3], [0.0; 3]);
     let mut t: f64 = 0.0;
     let mut on_rail = true;
     let mut k: u64 = 0;
     loop {
-        let step = |r: &V3, v: &V3, t: f64| {
-            let f = |rr: &V3, vv: &V3, tt: f64| (*vv, accel(tt, rr, vv, on_rail));
-            let add = |a: &V3, b: &V3, s: f64| [a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2]];
-            let (k1r, k1v) = f(r, v, t);
-            let (k2r, k2v) = f(
-                &add(r, &k1r, dt / 2.0),
-                &add(v, &k1v, dt / 2.0),
-                t + dt / 2.0,
-            );
-            let (k3r, k3v) = f(
-                &add(r, &k2r, dt / 2.0),
-                &add(v, &k2v, dt / 2.0),
-                t + dt / 2.0,
-            );
-            let (k4r, k4v) = f(&add(r, &k3r, dt), &add(v, &k3v, dt), t + dt);
-            let mut rn = *r;
-            let mut vn = *v;
-            for i in 0..3 {
-                rn[i] += dt / 6.0 * (k1r[i] + 2.0 * k2r[i] + 2.0 * k3r[i] + k4r[i]);
-                vn[i] += dt / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]);
-            }
-            (rn, vn)
-        };
-        let (rn, vn) = step(&r, &v, t);
+        let (rn, vn) = rocket.step(&r, &v, t, dt, on_rail);
         k += 1;
         let tn = k as f64 * dt;
-        if on_rail && rn[0] * rail_dir[0] + rn[1] * rail_dir[1] + rn[2] * rail_dir[2] >= rail_len {
+        if on_rail && rn[0] * rail[0] + rn[1] * rail[1] + rn[2] * rail[2] >= rocket.rail_len_ft {
             on_rail = false;
         }
         if tn > 1.0 && rn[2] <= 0.0 {

@@ -1,0 +1,212 @@
+//! One segment of integration: a fixed step from the current time to an end or the first
+//! stopping event. The loop reads: take a step, check the stops (`stop`), accept and record.
+
+use super::engine::{nominal, Sim, Triggers};
+use super::events::StopReason;
+use super::fast::first_kink;
+use super::model::{Config, Eval, Model, State};
+use super::stepper::{find_crossing, rk4_step_from};
+use crate::deck::PhaseKind;
+
+/// How closely a crossing inside a step is located, s.
+pub(super) const CROSSING_TOLERANCE_S: f64 = 1e-10;
+
+/// What stays fixed over a segment: the configuration, the step and the end.
+pub(super) struct Segment<'m> {
+    pub model: &'m Model,
+    pub cfg: Config,
+    /// Start, s TALO.
+    t0: f64,
+    /// Step, s.
+    dt: f64,
+    /// End, s TALO.
+    t_end: f64,
+    /// End each step at the first kink of the right-hand side it crosses (`fast::first_kink`):
+    /// the fast path's long coast steps.
+    kinks: bool,
+    /// TALO of the burning motor's burnout, if one burns.
+    pub burn_end_s: Option<f64>,
+}
+
+impl<'m> Segment<'m> {
+    /// The segment from the run's current time to `t_end` with step `dt`.
+    fn new(sim: &Sim<'m>, dt: f64, t_end: f64) -> Segment<'m> {
+        let (model, cfg) = (sim.model, sim.cfg);
+        Segment {
+            model,
+            cfg,
+            t0: sim.t,
+            dt,
+            t_end,
+            kinks: sim.mode.steps.is_some()
+                && sim.timing.adapts_steps()
+                && cfg.rail.is_none()
+                && cfg.phase.kind() == PhaseKind::Coast,
+            burn_end_s: cfg
+                .burn
+                .and_then(|b| Some(b.ignition_s + model.motor(b)?.burn_time_s())),
+        }
+    }
+
+    /// The equations of motion at (t, y) in this segment's configuration.
+    #[inline]
+    pub fn evaluate(&self, t: f64, y: &State) -> Eval {
+        self.model.evaluate(&self.cfg, t, y)
+    }
+
+    /// One RK4 step of `h` from (t, y), whose derivative is `k1`.
+    #[inline]
+    fn rk4(&self, t: f64, y: &State, k1: &State, h: f64) -> State {
+        rk4_step_from(&|t, y: &State| self.evaluate(t, y).deriv, t, y, k1, h)
+    }
+}
+
+/// One step, as taken: from (t, y0) to (t_next, y1).
+pub(super) struct Step {
+    pub t: f64,
+    pub t_next: f64,
+    pub h: f64,
+    pub y0: State,
+    /// The evaluation at (t, y0).
+    pub e0: Eval,
+    pub y1: State,
+    /// The evaluation at (t_next, y1), when the step has already made it.
+    e1: Option<Eval>,
+    /// Set when this step ends the segment: at its end time, or at a kink.
+    end: Option<StopReason>,
+}
+
+impl Step {
+    /// The state τ (0 ≤ τ ≤ h) into the step, by an RK4 step of τ from its start: where a
+    /// crossing is looked for and an event lands.
+    #[inline]
+    pub fn at(&self, seg: &Segment, tau: f64) -> State {
+        seg.rk4(self.t, &self.y0, &self.e0.deriv, tau)
+    }
+
+    /// Whether the step's end state is finite.
+    pub fn is_finite(&self) -> bool {
+        self.y1.iter().all(|v| v.is_finite())
+    }
+
+    /// The root of `g` (negative at the step's start, ≥ 0 at its end) τ into the step.
+    #[inline]
+    pub fn locate(&self, seg: &Segment, g: impl Fn(&State) -> f64, g0: f64, g1: f64) -> f64 {
+        let g_at = |tau: f64| g(&self.at(seg, tau));
+        find_crossing(g_at, g0, self.h, g1, CROSSING_TOLERANCE_S)
+    }
+}
+
+/// An evaluation of the equations of motion and where it was made.
+#[derive(Clone, Copy)]
+pub(super) struct Memo {
+    cfg: Config,
+    t: f64,
+    y: State,
+    e: Eval,
+}
+
+impl Sim<'_> {
+    /// Integrate with step `dt` from the current time to `t_end` or the first stopping event.
+    pub(super) fn fly_segment(
+        &mut self,
+        dt: f64,
+        t_end: f64,
+        triggers: &Triggers,
+    ) -> Result<StopReason, super::engine::RunError> {
+        if t_end <= self.t {
+            return Ok(StopReason::Time);
+        }
+        let seg = Segment::new(self, dt, t_end);
+        let (t, y) = (self.t, self.y);
+        let mut e0 = self.evaluate(&seg.cfg, t, &y);
+        let mut n: u64 = 0;
+        loop {
+            let s = self.step(&seg, n, e0);
+            self.check_bounds(&seg, &s)?;
+            if let Some(reason) = self.stop_in_step(&seg, &s, triggers) {
+                return Ok(reason);
+            }
+            let e1 = self.accept(&seg, &s)?;
+            if let Some(end) = s.end {
+                self.remember(seg.cfg, s.t_next, s.y1, e1);
+                return Ok(end);
+            }
+            e0 = e1;
+            n += 1;
+        }
+    }
+
+    /// Step `n` of the segment from the current state, evaluated there as `e0`: RK4 to the
+    /// next grid time (or the segment's end), split at the first kink on the fast coast path.
+    #[inline]
+    fn step(&mut self, seg: &Segment, n: u64, e0: Eval) -> Step {
+        // Time from an integer step count, never by repeated addition (model §2).
+        let t = seg.t0 + n as f64 * seg.dt;
+        let mut t_next = seg.t0 + (n + 1) as f64 * seg.dt;
+        let last = t_next >= seg.t_end - 1e-9 * seg.dt;
+        if last {
+            t_next = self.timing.segment_end(t_next, seg.t_end);
+        }
+        let y0 = self.y;
+        self.coriolis
+            .sample(nominal(t, &y0, &e0, seg.cfg.rail.is_some()));
+        let h = t_next - t;
+        let y1 = seg.rk4(t, &y0, &e0.deriv, h);
+        let mut s = Step {
+            t,
+            t_next,
+            h,
+            y0,
+            e0,
+            y1,
+            e1: None,
+            end: last.then_some(StopReason::Time),
+        };
+        if seg.kinks && s.is_finite() {
+            split_at_kink(seg, &mut s);
+        }
+        s
+    }
+
+    /// Move the run to the step's end and record it (a Solution row when the print interval
+    /// says so, the maxima always); the evaluation there is returned for the next step.
+    #[inline]
+    fn accept(&mut self, seg: &Segment, s: &Step) -> Result<Eval, super::engine::RunError> {
+        self.t = s.t_next;
+        self.y = s.y1;
+        let e1 = s.e1.unwrap_or_else(|| seg.evaluate(s.t_next, &s.y1));
+        self.never_leaves_launcher(seg, s, &e1)?;
+        self.rec.row_eval(&seg.cfg, s.t_next, &s.y1, &e1, false);
+        Ok(e1)
+    }
+
+    /// The equations of motion at (t, y): the remembered evaluation when it was made there
+    /// (evaluation is pure, so this is bit for bit), else a new one.
+    pub(super) fn evaluate(&mut self, cfg: &Config, t: f64, y: &State) -> Eval {
+        match self.memo.take() {
+            Some(m) if m.cfg == *cfg && m.t == t && m.y == *y => m.e,
+            _ => self.model.evaluate(cfg, t, y),
+        }
+    }
+
+    /// Remember the evaluation at an accepted state for the next segment to start from.
+    fn remember(&mut self, cfg: Config, t: f64, y: State, e: Eval) {
+        self.memo = Some(Memo { cfg, t, y, e });
+    }
+}
+
+/// End the step at the first kink of the right-hand side it crosses, if any; otherwise keep
+/// the evaluation at its end, made to look for one.
+fn split_at_kink(seg: &Segment, s: &mut Step) {
+    let e1 = seg.evaluate(s.t_next, &s.y1);
+    match first_kink(seg.model, &seg.cfg, s.h, (&s.y0, &s.e0), (&s.y1, &e1)) {
+        Some(theta) => {
+            s.h *= theta;
+            s.t_next = s.t + s.h;
+            s.y1 = seg.rk4(s.t, &s.y0, &s.e0.deriv, s.h);
+            s.end = Some(StopReason::Kink);
+        }
+        None => s.e1 = Some(e1),
+    }
+}
