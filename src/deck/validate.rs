@@ -27,6 +27,11 @@ fn render(issues: &[Issue]) -> String {
     out
 }
 
+/// Most rows a thrust, drag or wind table may have. Measured curves have tens to thousands of
+/// points; a table past this is a generated or damaged file, and would cost its size in memory
+/// many times over in the output workbook's Input sheet.
+pub const MAX_TABLE_ROWS: usize = 1_000_000;
+
 /// Collects issues while walking the deck.
 struct Checker<'a> {
     deck: &'a Deck,
@@ -61,6 +66,22 @@ impl Checker<'_> {
         if !v.is_finite() || v < 0.0 {
             self.fail(field, format!("{what} must be a number ≥ 0, found {v}"));
         }
+    }
+
+    /// A table of at most [`MAX_TABLE_ROWS`] rows; a longer one is reported (once, not row by
+    /// row) and false returned.
+    fn table_length(&mut self, field: &str, rows: usize, what: &str) -> bool {
+        if rows <= MAX_TABLE_ROWS {
+            return true;
+        }
+        self.fail(
+            field,
+            format!(
+                "the {what} has {rows} rows, more than the {MAX_TABLE_ROWS} a table may have; \
+                 thin it out (a few thousand points describe any measured curve)"
+            ),
+        );
+        false
     }
 
     fn finite(&mut self, field: &str, v: f64, what: &str) {
@@ -335,12 +356,18 @@ fn check_stage(c: &mut Checker, i: usize, s: &Stage) {
         s.reference_area_ft2,
         &format!("stage {n} S_ref (ft²)"),
     );
+    let thrust_rows = c.table_length(
+        &f("thrust"),
+        s.thrust.len(),
+        &format!("stage {n} thrust table"),
+    );
     let mut last_t = f64::NEG_INFINITY;
-    for (k, p) in s.thrust.iter().enumerate() {
-        let field = format!("stages[{i}].thrust[{k}]");
+    for (k, p) in s.thrust.iter().enumerate().filter(|_| thrust_rows) {
+        // The field is only written out for a row in error: a table may have many rows.
+        let field = || format!("stages[{i}].thrust[{k}]");
         if !p.time_s.is_finite() || p.time_s < 0.0 || p.time_s <= last_t {
             c.fail(
-                &field,
+                &field(),
                 format!(
                     "thrust table time {} s must be ≥ 0 and increase row by row",
                     p.time_s
@@ -349,7 +376,7 @@ fn check_stage(c: &mut Checker, i: usize, s: &Stage) {
         }
         if !p.thrust_lbf.is_finite() || p.thrust_lbf < 0.0 {
             c.fail(
-                &field,
+                &field(),
                 format!("thrust {} lbf must be a number ≥ 0", p.thrust_lbf),
             );
         }
@@ -367,12 +394,13 @@ fn check_stage(c: &mut Checker, i: usize, s: &Stage) {
             format!("stage {n} drag table is empty: give at least one Mach, Cd row"),
         );
     }
+    let drag_rows = c.table_length(&f("drag"), s.drag.len(), &format!("stage {n} drag table"));
     let mut last_m = f64::NEG_INFINITY;
-    for (k, p) in s.drag.iter().enumerate() {
-        let field = format!("stages[{i}].drag[{k}]");
+    for (k, p) in s.drag.iter().enumerate().filter(|_| drag_rows) {
+        let field = || format!("stages[{i}].drag[{k}]");
         if !p.mach.is_finite() || p.mach < 0.0 || p.mach <= last_m {
             c.fail(
-                &field,
+                &field(),
                 format!(
                     "drag table Mach {} must be ≥ 0 and increase row by row",
                     p.mach
@@ -381,13 +409,13 @@ fn check_stage(c: &mut Checker, i: usize, s: &Stage) {
         }
         if !p.cd_power_on.is_finite() || p.cd_power_on < 0.0 {
             c.fail(
-                &field,
+                &field(),
                 format!("power-on Cd {} must be a number ≥ 0", p.cd_power_on),
             );
         }
         if !p.cp_base.is_finite() {
             c.fail(
-                &field,
+                &field(),
                 format!(
                     "base pressure coefficient {} must be a finite number",
                     p.cp_base
@@ -406,12 +434,13 @@ fn check_wind(c: &mut Checker) {
             "a wind component is selected but the wind table is empty",
         );
     }
+    let wind_rows = c.table_length("wind.profile", d.wind.profile.len(), "wind table");
     let mut last = f64::NEG_INFINITY;
-    for (k, p) in d.wind.profile.iter().enumerate() {
-        let field = format!("wind.profile[{k}]");
+    for (k, p) in d.wind.profile.iter().enumerate().filter(|_| wind_rows) {
+        let field = || format!("wind.profile[{k}]");
         if !p.altitude_agl_ft.is_finite() || p.altitude_agl_ft <= last {
             c.fail(
-                &field,
+                &field(),
                 format!(
                     "wind altitude {} ft must increase row by row",
                     p.altitude_agl_ft
@@ -419,7 +448,7 @@ fn check_wind(c: &mut Checker) {
             );
         }
         if !p.north_fps.is_finite() || !p.east_fps.is_finite() {
-            c.fail(&field, "wind components must be finite numbers (ft/s)");
+            c.fail(&field(), "wind components must be finite numbers (ft/s)");
         }
         last = p.altitude_agl_ft;
     }
@@ -482,6 +511,36 @@ mod tests {
         }
         let e = d.validate().unwrap_err();
         assert!(e.to_string().contains("no phase is enabled"), "{e}");
+    }
+
+    #[test]
+    fn a_table_beyond_the_row_limit_is_refused_once_by_name() {
+        let mut d = manual_single_stage();
+        let n = super::MAX_TABLE_ROWS + 1;
+        d.stages[0].thrust = (0..n)
+            .map(|k| crate::deck::ThrustPoint {
+                time_s: k as f64 * 1e-5,
+                thrust_lbf: 1.0,
+            })
+            .collect();
+        // A bad row is not reported row by row: the length is, once.
+        d.stages[0].thrust[1].time_s = 0.0;
+        d.origins
+            .insert("stages[0].thrust".into(), "Input!B40 (thrust table)".into());
+        let e = d.validate().unwrap_err();
+        assert_eq!(e.0.len(), 1, "{e}");
+        assert_eq!(e.0[0].field, "stages[0].thrust");
+        let text = e.to_string();
+        assert!(text.contains("Input!B40 (thrust table)"), "{text}");
+        assert!(
+            text.contains("stage 1 thrust table has 1000001 rows"),
+            "{text}"
+        );
+        // At the limit the table is checked row by row as usual.
+        d.stages[0].thrust.truncate(super::MAX_TABLE_ROWS);
+        let e = d.validate().unwrap_err();
+        assert_eq!(e.0.len(), 1, "{e}");
+        assert_eq!(e.0[0].field, "stages[0].thrust[1]");
     }
 
     #[test]

@@ -485,10 +485,12 @@ impl<'p> Sim<'p> {
             _ if self.t < fine_until => (self.step_of(p), fine_until),
             _ => (self.deck.steps.general_s, end),
         };
-        match self.next_thrust_point() {
-            Some(k) if self.timing.lands_on_thrust_points() => (dt, seg_end.min(k)),
-            _ => (dt, seg_end),
-        }
+        let thrust_point = self
+            .timing
+            .lands_on_thrust_points()
+            .then(|| self.next_thrust_point())
+            .flatten();
+        (dt, thrust_point.map_or(seg_end, |k| seg_end.min(k)))
     }
 
     /// TALO of the burning motor's next thrust table point after now, if any.

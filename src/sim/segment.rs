@@ -61,22 +61,22 @@ impl<'m> Segment<'m> {
     }
 }
 
-/// One step, as taken: from (t, y0) to (t_next, y1).
-pub(super) struct Step {
+/// One step, as taken: from (t, y0) to (t_next, y1). It borrows the evaluation at its start
+/// from the segment's loop, which keeps it in a local: an evaluation is 160 bytes, and copying
+/// one into a struct at every step costs a measurable share of the hot loop.
+pub(super) struct Step<'e> {
     pub t: f64,
     pub t_next: f64,
     pub h: f64,
     pub y0: State,
     /// The evaluation at (t, y0).
-    pub e0: Eval,
+    pub e0: &'e Eval,
     pub y1: State,
-    /// The evaluation at (t_next, y1), when the step has already made it.
-    e1: Option<Eval>,
     /// Set when this step ends the segment: at its end time, or at a kink.
     end: Option<StopReason>,
 }
 
-impl Step {
+impl Step<'_> {
     /// The state τ (0 ≤ τ ≤ h) into the step, by an RK4 step of τ from its start: where a
     /// crossing is looked for and an event lands.
     #[inline]
@@ -122,17 +122,20 @@ impl Sim<'_> {
         let mut e0 = self.evaluate(&seg.cfg, t, &y);
         let mut n: u64 = 0;
         loop {
-            let s = self.step(&seg, n, e0);
+            // The evaluation at the step's end when the step made it (to look for a kink).
+            let mut e1 = None;
+            let s = self.step(&seg, n, &e0, &mut e1);
             self.check_bounds(&seg, &s)?;
             if let Some(reason) = self.stop_in_step(&seg, &s, triggers) {
                 return Ok(reason);
             }
-            let e1 = self.accept(&seg, &s)?;
-            if let Some(end) = s.end {
-                self.remember(seg.cfg, s.t_next, s.y1, e1);
+            let end = s.end;
+            let next = self.accept(&seg, &s, e1)?;
+            e0 = next;
+            if let Some(end) = end {
+                self.remember(seg.cfg, self.t, self.y, e0);
                 return Ok(end);
             }
-            e0 = e1;
             n += 1;
         }
     }
@@ -140,42 +143,51 @@ impl Sim<'_> {
     /// Step `n` of the segment from the current state, evaluated there as `e0`: RK4 to the
     /// next grid time (or the segment's end), split at the first kink on the fast coast path.
     #[inline]
-    fn step(&mut self, seg: &Segment, n: u64, e0: Eval) -> Step {
+    fn step<'e>(&mut self, seg: &Segment, n: u64, e0: &'e Eval, e1: &mut Option<Eval>) -> Step<'e> {
         // Time from an integer step count, never by repeated addition (model §2).
         let t = seg.t0 + n as f64 * seg.dt;
-        let mut t_next = seg.t0 + (n + 1) as f64 * seg.dt;
-        let last = t_next >= seg.t_end - 1e-9 * seg.dt;
-        if last {
-            t_next = self.timing.segment_end(t_next, seg.t_end);
-        }
+        let on_grid = seg.t0 + (n + 1) as f64 * seg.dt;
+        let last = on_grid >= seg.t_end - 1e-9 * seg.dt;
+        let t_next = if last {
+            self.timing.segment_end(on_grid, seg.t_end)
+        } else {
+            on_grid
+        };
         let y0 = self.y;
         self.coriolis
-            .sample(nominal(t, &y0, &e0, seg.cfg.rail.is_some()));
+            .sample(nominal(t, &y0, e0, seg.cfg.rail.is_some()));
         let h = t_next - t;
-        let y1 = seg.rk4(t, &y0, &e0.deriv, h);
         let mut s = Step {
             t,
             t_next,
             h,
             y0,
             e0,
-            y1,
-            e1: None,
+            y1: seg.rk4(t, &y0, &e0.deriv, h),
             end: last.then_some(StopReason::Time),
         };
         if seg.kinks && s.is_finite() {
-            split_at_kink(seg, &mut s);
+            split_at_kink(seg, &mut s, e1);
         }
         s
     }
 
     /// Move the run to the step's end and record it (a Solution row when the print interval
-    /// says so, the maxima always); the evaluation there is returned for the next step.
+    /// says so, the maxima always); the evaluation there (`e1`, when the step made it) is
+    /// returned for the next step.
     #[inline]
-    fn accept(&mut self, seg: &Segment, s: &Step) -> Result<Eval, super::engine::RunError> {
+    fn accept(
+        &mut self,
+        seg: &Segment,
+        s: &Step,
+        e1: Option<Eval>,
+    ) -> Result<Eval, super::engine::RunError> {
         self.t = s.t_next;
         self.y = s.y1;
-        let e1 = s.e1.unwrap_or_else(|| seg.evaluate(s.t_next, &s.y1));
+        let e1 = match e1 {
+            Some(e) => e,
+            None => seg.evaluate(s.t_next, &s.y1),
+        };
         self.never_leaves_launcher(seg, s, &e1)?;
         self.rec.row_eval(&seg.cfg, s.t_next, &s.y1, &e1, false);
         Ok(e1)
@@ -197,16 +209,16 @@ impl Sim<'_> {
 }
 
 /// End the step at the first kink of the right-hand side it crosses, if any; otherwise keep
-/// the evaluation at its end, made to look for one.
-fn split_at_kink(seg: &Segment, s: &mut Step) {
-    let e1 = seg.evaluate(s.t_next, &s.y1);
-    match first_kink(seg.model, &seg.cfg, s.h, (&s.y0, &s.e0), (&s.y1, &e1)) {
+/// the evaluation at its end (`e1`), made to look for one.
+fn split_at_kink(seg: &Segment, s: &mut Step, e1: &mut Option<Eval>) {
+    let e = seg.evaluate(s.t_next, &s.y1);
+    match first_kink(seg.model, &seg.cfg, s.h, (&s.y0, s.e0), (&s.y1, &e)) {
         Some(theta) => {
             s.h *= theta;
             s.t_next = s.t + s.h;
             s.y1 = seg.rk4(s.t, &s.y0, &s.e0.deriv, s.h);
             s.end = Some(StopReason::Kink);
         }
-        None => s.e1 = Some(e1),
+        None => *e1 = Some(e),
     }
 }

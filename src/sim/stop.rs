@@ -33,22 +33,29 @@ impl Sim<'_> {
     /// The step's end state is finite and within the simulated-time bound.
     #[inline]
     pub(super) fn check_bounds(&self, seg: &Segment, s: &Step) -> Result<(), RunError> {
+        let past_bound = s.t_next > self.deck.options.max_time_s;
+        if s.is_finite() && !past_bound {
+            Ok(())
+        } else {
+            Err(self.out_of_bounds(seg, s))
+        }
+    }
+
+    /// Why step `s` is out of bounds: divergence first, then the time bound.
+    #[cold]
+    fn out_of_bounds(&self, seg: &Segment, s: &Step) -> RunError {
         if !s.is_finite() {
-            return Err(RunError::Diverged {
+            return RunError::Diverged {
                 time_s: s.t_next,
                 phase: seg.cfg.phase.0,
                 state: s.y1,
-            });
+            };
         }
-        let max_time = self.deck.options.max_time_s;
-        if s.t_next > max_time {
-            return Err(RunError::NoImpact {
-                max_time_s: max_time,
-                altitude_ft: s.y1[H],
-                impact_altitude_ft: self.deck.initial.impact_altitude_ft,
-            });
+        RunError::NoImpact {
+            max_time_s: self.deck.options.max_time_s,
+            altitude_ft: s.y1[H],
+            impact_altitude_ft: self.deck.initial.impact_altitude_ft,
         }
-        Ok(())
     }
 
     /// The adaptive events of step `s`: the first stop lands the run there (recorded) and is
@@ -110,6 +117,7 @@ impl Sim<'_> {
 
     /// Lift-off on the rail: when thrust overcomes weight at the step's start it is recorded
     /// there; inside the step it stops the step, or (VBA) is recorded at its end.
+    #[inline]
     fn liftoff(&mut self, seg: &Segment, s: &Step) -> Option<Stop> {
         if seg.cfg.rail.is_none() || self.rec.lifted {
             return None;
