@@ -14,7 +14,10 @@ pub mod model;
 mod plan;
 mod prepare;
 mod run;
+mod segment;
 pub mod stepper;
+mod stop;
+mod timing;
 
 pub use crate::physics::coriolis::CoriolisCorrections;
 pub use crate::physics::coriolis_online::OnlineCoriolis;
