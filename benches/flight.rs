@@ -3,7 +3,6 @@
 //! thrust table, prepared and flown.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use skyaero::deck::EventMode;
 use skyaero::deck::{EventMode, ThrustPoint};
 use skyaero::example::manual_single_stage;
 use skyaero::Deck;
@@ -51,7 +50,8 @@ fn large_table(c: &mut Criterion) {
     c.bench_function("200,000-row thrust table, prepare and fly", |b| {
         b.iter(|| {
             let p = std::hint::black_box(&deck).prepare().expect("prepares");
-            p.fly().expect("the inflated deck flies")
+            p.fly(skyaero::Fidelity::Full)
+                .expect("the inflated deck flies")
         })
     });
 }
