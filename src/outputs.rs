@@ -17,7 +17,12 @@
 //!   replaces anything without `--force`.
 //!
 //! The writers themselves stay atomic and refuse inputs again ([`crate::write_atomically`],
-//! [`crate::save_workbook`]); the plan only decides, up front, what may be written.
+//! [`crate::save_workbook`]); the plan only decides, up front, what may be written. A command
+//! with several outputs stages them in one [`OutputSet`] and renames them into place together,
+//! so a write that fails (a full disk) leaves none of them.
+//!
+//! A file is an input by identity, not only by spelling: a hard link to the input (the same
+//! device and inode) is the input.
 //!
 //! A new command calls it like this, before reading its inputs:
 //!
@@ -31,6 +36,8 @@
 //! assert_eq!(format, Format::Xlsx);
 //! # Ok::<(), skyaero::outputs::OutputError>(())
 //! ```
+
+pub use crate::workbook::atomic::{remove_leftovers, remove_temporaries, same_file, OutputSet};
 
 use std::fmt;
 use std::io::{BufRead, Read};
@@ -250,14 +257,18 @@ impl OutputPlan {
 
     fn claim_canonical(&mut self, path: &Path, target: PathBuf) -> Result<PathBuf, OutputError> {
         for input in &self.inputs {
-            if canonical(input).is_ok_and(|i| i == target) {
+            if canonical(input).is_ok_and(|i| i == target) || same_file(input, path) {
                 return Err(OutputError::IsInput {
                     path: path.display().to_string(),
                     input: input.display().to_string(),
                 });
             }
         }
-        if self.outputs.contains(&target) {
+        if self
+            .outputs
+            .iter()
+            .any(|o| *o == target || same_file(o, path))
+        {
             return Err(OutputError::Twice {
                 path: path.display().to_string(),
             });

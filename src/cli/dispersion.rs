@@ -8,9 +8,8 @@ use skyaero::dispersion::{
     order_statistics, percentile_ranks, read_dispersion_table, shard_range, Accumulator, RunRecord,
     RunsReader, RunsWriter, Statistics, Study, StudyHeader, Uncertainties, PERCENTILES,
 };
-use skyaero::outputs::{Format, Kind, OutputPlan};
+use skyaero::outputs::{Format, Kind, OutputPlan, OutputSet};
 use skyaero::read_deck;
-use skyaero::{write_atomically, write_atomically_with};
 use std::fs::File;
 use std::io::{BufReader, BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -223,8 +222,9 @@ fn study(a: StudyArgs) -> Result<()> {
     };
     let range = shard_range(runs, shard, shards);
     let progress = bar(range.end - range.start, "runs");
+    let mut set = OutputSet::new(&inputs);
     let stats = pool(a.jobs)?.install(|| {
-        write_outputs(&output, &inputs, &header, |sink| {
+        write_outputs(&mut set, &output, &inputs, &header, |sink| {
             study.fly_range(range.clone(), |r| {
                 progress.inc(1);
                 sink(r)
@@ -233,20 +233,22 @@ fn study(a: StudyArgs) -> Result<()> {
     })?;
     progress.finish_and_clear();
     finish(
+        set,
         &header,
         Some(study.flights_per_run()),
         &stats,
         &output,
         a.json.as_deref(),
-        &inputs,
         started,
     )
 }
 
 /// Stream the records `fly` produces into the runs CSV and the statistics, then find the apogee
 /// percentiles from the runs file and save the workbook with its Runs sheet streamed from the
-/// runs file: nothing per run is held in memory.
+/// runs file: nothing per run is held in memory. Both files are staged in `set`, to be renamed
+/// into place with the JSON report.
 fn write_outputs(
+    set: &mut OutputSet,
     output: &Path,
     inputs: &[&Path],
     header: &StudyHeader,
@@ -256,18 +258,18 @@ fn write_outputs(
     let mut acc = Accumulator::default();
     let book = DispersionWorkbook::new(header)?;
     let mut stats = None;
-    write_atomically_with(&csv_path, inputs, |temp| {
-        let file =
-            File::create(temp).with_context(|| format!("cannot create {}", temp.display()))?;
-        let mut runs = RunsWriter::new(BufWriter::new(file), header)?;
+    let cannot = || format!("cannot write {}", csv_path.display());
+    let csv_temp = set.stage_with(&csv_path, |temp| {
+        let file = File::create(temp).with_context(cannot)?;
+        let mut runs = RunsWriter::new(BufWriter::new(file), header).with_context(cannot)?;
         fly(&mut |r: RunRecord| {
-            runs.push(&r)?;
+            runs.push(&r).with_context(cannot)?;
             acc.push(r.run, &r.outcome);
             Ok(())
         })?;
-        let mut file = runs.finish()?;
-        file.flush()?;
-        file.get_ref().sync_all()?;
+        let mut file = runs.finish().with_context(cannot)?;
+        file.flush().with_context(cannot)?;
+        file.get_ref().sync_all().with_context(cannot)?;
         let ranks = percentile_ranks(&PERCENTILES, acc.apogee_count());
         let percentiles = if acc.apogee_count() > 0 {
             apogees(temp, &ranks)?
@@ -278,8 +280,10 @@ fn write_outputs(
         Ok::<(), anyhow::Error>(())
     })?;
     let stats = stats.context("no statistics")?;
-    book.save(&stats, open_runs(&csv_path)?, output, inputs)
-        .with_context(|| format!("cannot write {}", output.display()))?;
+    set.stage_with(output, |temp| {
+        book.save(&stats, open_runs(&csv_temp)?, temp, inputs)
+            .with_context(|| format!("cannot write {}", output.display()))
+    })?;
     Ok(stats)
 }
 
@@ -305,15 +309,15 @@ fn apogees(path: &Path, ranks: &[u64]) -> Result<Vec<f64>> {
     )
 }
 
-/// Write the JSON and print the summary; `flights_per_run` is given when the runs were flown
-/// (not merged), for the flights/s figure.
+/// Stage the JSON, rename every output into place, and print the summary; `flights_per_run` is
+/// given when the runs were flown (not merged), for the flights/s figure.
 fn finish(
+    mut set: OutputSet,
     header: &StudyHeader,
     flights_per_run: Option<u64>,
     stats: &Statistics,
     output: &Path,
     json: Option<&Path>,
-    inputs: &[&Path],
     started: Instant,
 ) -> Result<()> {
     let to_stdout = json == Some(Path::new("-"));
@@ -332,11 +336,15 @@ fn finish(
             runs_csv: runs_path(output).display().to_string(),
         };
         let text = serde_json::to_string_pretty(&report)?;
+        if !to_stdout {
+            set.stage(json, text.as_bytes())?;
+        }
+        set.commit()?;
         if to_stdout {
             writeln!(std::io::stdout().lock(), "{text}")?;
-        } else {
-            write_atomically(json, inputs, text.as_bytes())?;
         }
+    } else {
+        set.commit()?;
     }
     let mut out: Box<dyn Write> = if to_stdout {
         Box::new(std::io::stderr())
@@ -471,7 +479,8 @@ fn merge(m: MergeArgs) -> Result<()> {
         shards: 1,
         ..first.clone()
     };
-    let stats = write_outputs(&m.output, &inputs, &header, |sink| {
+    let mut set = OutputSet::new(&inputs);
+    let stats = write_outputs(&mut set, &m.output, &inputs, &header, |sink| {
         let mut next = 0u64;
         for (reader, f) in readers.into_iter().zip(&files) {
             for r in reader {
@@ -493,12 +502,12 @@ fn merge(m: MergeArgs) -> Result<()> {
         Ok(())
     })?;
     finish(
+        set,
         &header,
         None,
         &stats,
         &m.output,
         m.json.as_deref(),
-        &inputs,
         started,
     )
 }

@@ -1,6 +1,30 @@
 //! The `skyaero` command line (clap): thin subcommands that parse arguments, call the library and
 //! report. Every error reaches the user as one clear message and a non-zero exit status.
 
+/// The CLI's messages never panic: a standard error (or output) that is a closed pipe must not
+/// turn a command's exit status into a panic's 101. These shadow the standard macros in every
+/// subcommand and drop what cannot be written.
+macro_rules! eprintln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
+macro_rules! println {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
+macro_rules! print {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout(), $($arg)*);
+    }};
+}
+
 mod angles;
 mod batch;
 mod compare;
@@ -55,6 +79,7 @@ enum Command {
 /// Parse the command line and run it.
 pub fn main() -> ExitCode {
     skyaero::install_quiet_hook();
+    on_interrupt_remove_temporaries();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(a) => run::run(a),
@@ -76,6 +101,17 @@ pub fn main() -> ExitCode {
             ExitCode::from(errors::code(&e))
         }
     }
+}
+
+/// On Ctrl-C (SIGINT) or SIGTERM, remove the temporary files of the outputs being written (a
+/// long study's runs file is tens of MB) and exit with the shell's status for an interrupt,
+/// 130. A set of outputs being renamed into place finishes first, so none is left half-replaced.
+fn on_interrupt_remove_temporaries() {
+    let _ = ctrlc::set_handler(|| {
+        skyaero::outputs::remove_temporaries();
+        eprintln!("\ninterrupted: the unfinished outputs were removed");
+        std::process::exit(130);
+    });
 }
 
 fn is_broken_pipe(e: &anyhow::Error) -> bool {

@@ -1,9 +1,8 @@
 //! `skyaero run`: read a deck, fly it, write the output workbook (and JSON / CSV on request).
 
 use anyhow::{Context, Result};
-use skyaero::outputs::{Format, Kind, OutputPlan};
+use skyaero::outputs::{Format, Kind, OutputPlan, OutputSet};
 use skyaero::read_deck;
-use skyaero::write_atomically;
 use skyaero::{EventMode, WindComponent};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -117,19 +116,38 @@ pub fn run(args: Args) -> Result<()> {
     // Text outputs are assembled before the first file is written.
     let solution = skyaero::solution_csv(flight)?;
     let events = skyaero::events_csv(flight)?;
-    skyaero::write_wind_output(&output, &[&args.input], &deck, &winds)?;
-    if let Some(json) = &args.json {
-        let text = skyaero::winds_summary_json(&winds);
-        if to_stdout {
-            writeln!(std::io::stdout().lock(), "{text}")?;
-        } else {
-            write_atomically(json, &[&args.input], text.as_bytes())?;
+    // Every file is staged and renamed into place only when all are complete: a failure
+    // (a full disk) leaves none of them.
+    let mut set = OutputSet::new(&[&args.input]);
+    set.stage_with(&output, |temp| {
+        skyaero::write_wind_output(temp, &[&args.input], &deck, &winds)
+            .with_context(|| format!("cannot write {}", output.display()))
+    })?;
+    let summary = args.json.as_ref().map(|_| skyaero::winds_summary_json(&winds));
+    if let (Some(json), Some(text), false) = (&args.json, &summary, to_stdout) {
+        set.stage(json, text.as_bytes())?;
+    }
+    let mut created = None;
+    if let (Some(dir), Some(files)) = (&args.csv, &csv) {
+        if !dir.exists() {
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("cannot create the directory {}", dir.display()))?;
+            created = Some(dir);
+        }
+        let staged = set
+            .stage(&files[0], solution.as_bytes())
+            .and_then(|_| set.stage(&files[1], events.as_bytes()));
+        if let Err(e) = staged {
+            remove_created(created);
+            return Err(e.into());
         }
     }
-    if let (Some(dir), Some(files)) = (&args.csv, &csv) {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-        write_atomically(&files[0], &[&args.input], solution.as_bytes())?;
-        write_atomically(&files[1], &[&args.input], events.as_bytes())?;
+    if let Err(e) = set.commit() {
+        remove_created(created);
+        return Err(e.into());
+    }
+    if let (Some(text), true) = (&summary, to_stdout) {
+        writeln!(std::io::stdout().lock(), "{text}")?;
     }
     let mut out: Box<dyn Write> = if to_stdout {
         Box::new(std::io::stderr())
@@ -179,4 +197,12 @@ pub fn run(args: Args) -> Result<()> {
         started.elapsed().as_secs_f64() * 1e3
     )?;
     Ok(())
+}
+
+/// Remove the `--csv` directory this command created, when the outputs it was made for were not
+/// written (it is empty then: its files were only staged).
+fn remove_created(dir: Option<&PathBuf>) {
+    if let Some(d) = dir {
+        let _ = std::fs::remove_dir(d);
+    }
 }

@@ -151,13 +151,42 @@ pub(super) fn to_points(
                     }
                 }
             };
-            Ok(DragPoint {
-                mach: row.mach,
-                cd_power_on,
-                cp_base,
-            })
+            finite_point(
+                DragPoint {
+                    mach: row.mach,
+                    cd_power_on,
+                    cp_base,
+                },
+                source,
+                Some(row.line),
+            )
         })
         .collect()
+}
+
+/// `point`, unless a conversion overflowed (a Cd near 1e308 divided by a small area ratio):
+/// nothing non-finite leaves a converter.
+fn finite_point(
+    point: DragPoint,
+    source: &str,
+    line: Option<usize>,
+) -> Result<DragPoint, ConvertError> {
+    if point.cd_power_on.is_finite() && point.cp_base.is_finite() {
+        return Ok(point);
+    }
+    let at = match line {
+        Some(_) => String::new(),
+        None => format!(" at Mach {}", point.mach),
+    };
+    Err(ConvertError::value(
+        source,
+        line,
+        format!(
+            "the converted power-on Cd {} and Cp_base {}{at} are not finite numbers: the \
+             file's Cd is far beyond any real drag coefficient",
+            point.cd_power_on, point.cp_base
+        ),
+    ))
 }
 
 /// The geometry the conversion `purpose` needs, validated.
@@ -273,13 +302,14 @@ pub fn combine_power_on_off(
         .into_iter()
         .map(|mach| {
             let (cd_on, cd_off) = (cd(on, mach), cd(off, mach));
-            DragPoint {
+            let point = DragPoint {
                 mach,
                 cd_power_on: cd_on,
                 cp_base: (cd_off - cd_on) * g.sref_ft2 / g.exit_area_ft2,
-            }
+            };
+            finite_point(point, &source, None)
         })
-        .collect();
+        .collect::<Result<_, _>>()?;
     Ok(DragCurve { points, warnings })
 }
 

@@ -246,10 +246,18 @@ impl<'a> PointsBuilder<'a> {
         if thrust < 0.0 {
             self.negative.push((line, thrust));
         }
-        self.points.push(ThrustPoint {
+        let point = ThrustPoint {
             time_s: time * self.seconds_per_time_unit,
             thrust_lbf: thrust.max(0.0) * self.lbf_per_thrust_unit,
-        });
+        };
+        if !point.time_s.is_finite() || !point.thrust_lbf.is_finite() {
+            return fail(format!(
+                "time {time} and thrust {thrust} become {} s and {} lbf, not finite numbers: \
+                 the file's values are far beyond any real motor",
+                point.time_s, point.thrust_lbf
+            ));
+        }
+        self.points.push(point);
         Ok(())
     }
 
@@ -308,6 +316,16 @@ impl<'a> PointsBuilder<'a> {
         }
         if points.iter().all(|p| p.thrust_lbf == 0.0) {
             return fail(format!("motor {motor} has zero thrust at every point"));
+        }
+        let impulse = points
+            .windows(2)
+            .map(|w| 0.5 * (w[1].time_s - w[0].time_s) * (w[0].thrust_lbf + w[1].thrust_lbf))
+            .sum::<f64>();
+        if !impulse.is_finite() {
+            return fail(format!(
+                "motor {motor}'s total impulse is not a finite number: its thrusts are far \
+                 beyond any real motor"
+            ));
         }
         Ok((points, warnings))
     }

@@ -285,6 +285,40 @@ fn check_level(source: &str, line: usize, speed: f64, direction: f64) -> Result<
     Ok(())
 }
 
+/// The fastest wind a level may have, m/s: faster than any jet stream a sounding has measured
+/// (about 110 m/s), so a faster one is a missing-value marker (9999) or a unit mistake.
+pub const MAX_WIND_MPS: f64 = 300.0;
+
+/// A level in ft and ft/s must be finite (a speed near 1e308 kt overflows) and no faster than
+/// [`MAX_WIND_MPS`].
+fn check_converted(source: &str, l: &Level) -> Result<(), ConvertError> {
+    if !l.altitude_ft.is_finite() || !l.speed_fps.is_finite() {
+        return Err(ConvertError::value(
+            source,
+            Some(l.line),
+            format!(
+                "the level becomes {} ft at {} ft/s, not finite numbers: its values are far \
+                 beyond any sounding",
+                l.altitude_ft, l.speed_fps
+            ),
+        ));
+    }
+    let mps = l.speed_fps * METRES_PER_FOOT;
+    if mps > MAX_WIND_MPS {
+        return Err(ConvertError::value(
+            source,
+            Some(l.line),
+            format!(
+                "wind speed {:.0} ft/s ({mps:.0} m/s) is faster than any real wind ({MAX_WIND_MPS} \
+                 m/s): a missing-value marker such as 9999, or a wrong speed unit? Delete the \
+                 row or correct it",
+                l.speed_fps
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// AGL altitudes, components, sorted, repeated altitudes dropped.
 fn finish(
     source: &str,
@@ -296,6 +330,9 @@ fn finish(
         AltitudeDatum::Agl => 0.0,
         AltitudeDatum::Msl { site_altitude_ft } => site_altitude_ft,
     };
+    for l in &levels {
+        check_converted(source, l)?;
+    }
     let below: Vec<usize> = levels
         .iter()
         .filter(|l| l.altitude_ft - ground < -1e-9)

@@ -6,6 +6,8 @@ use rust_xlsxwriter::Workbook;
 use std::fs::{self, File};
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::{Mutex, MutexGuard};
+use std::time::Duration;
 
 /// Why an output could not be written. Every variant names the file; I/O and xlsx failures keep
 /// their source.
@@ -37,6 +39,12 @@ pub enum WriteError {
         /// Why it could not be resolved.
         #[source]
         source: std::io::Error,
+    },
+    /// Two outputs of one set name the same file.
+    #[error("{} is named for two outputs of this command; give each output its own file", path.display())]
+    Twice {
+        /// The output.
+        path: PathBuf,
     },
     /// rust_xlsxwriter rejected a sheet or the package.
     #[error("could not assemble the workbook for {}", path.display())]
@@ -82,35 +90,25 @@ pub fn write_atomically_with<E: From<WriteError>>(
     inputs: &[&Path],
     write: impl FnOnce(&Path) -> Result<(), E>,
 ) -> Result<(), E> {
-    refuse_inputs(output, inputs)?;
-    let temp = temp_path(output)?;
-    let result = write(&temp).and_then(|()| {
-        fs::rename(&temp, output).map_err(|source| {
-            E::from(WriteError::Io {
-                action: "move the temporary file into place as",
-                path: output.to_path_buf(),
-                source,
-            })
-        })
-    });
-    if result.is_err() {
-        let _ = fs::remove_file(&temp);
-    }
-    result
+    let mut set = OutputSet::new(inputs);
+    set.stage_with(output, write)?;
+    set.commit().map_err(E::from)
 }
 
 /// Write `bytes` to `output` atomically (temporary file in the same directory, then rename), for
 /// the text outputs (JSON, CSV). Refuses to overwrite any of `inputs`; on error the temporary
 /// file is removed and an existing `output` is left as it was.
 pub fn write_atomically(output: &Path, inputs: &[&Path], bytes: &[u8]) -> Result<(), WriteError> {
-    write_atomically_with(output, inputs, |temp| write_and_sync(temp, bytes))
+    let mut set = OutputSet::new(inputs);
+    set.stage(output, bytes)?;
+    set.commit()
 }
 
 /// Error if `output` names the same file as one of `inputs`.
 fn refuse_inputs(output: &Path, inputs: &[&Path]) -> Result<(), WriteError> {
     let target = canonical(output)?;
     for input in inputs {
-        if canonical(input)? == target {
+        if canonical(input)? == target || same_identity(output, input) {
             return Err(WriteError::WouldOverwriteInput {
                 output: output.to_path_buf(),
                 input: input.to_path_buf(),
@@ -170,6 +168,344 @@ fn write_and_sync(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
     file.write_all(bytes)
         .and_then(|()| file.sync_all())
         .map_err(io("write"))
+}
+
+/// The temporary files this process is writing, for [`remove_temporaries`] on an interrupt.
+static TEMPORARIES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Held while an [`OutputSet`] renames its files into place, so an interrupt waits for the set
+/// to be whole (all renamed or all rolled back) before it removes what is still temporary.
+static COMMITTING: Mutex<()> = Mutex::new(());
+
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+fn register(temp: &Path) {
+    lock(&TEMPORARIES).push(temp.to_path_buf());
+}
+
+fn unregister(temp: &Path) {
+    let mut temps = lock(&TEMPORARIES);
+    if let Some(i) = temps.iter().position(|t| t == temp) {
+        temps.swap_remove(i);
+    }
+}
+
+/// Remove every temporary file this process is still writing; for a signal handler, before the
+/// process exits. Waits for a set being renamed into place to finish, so an interrupt never
+/// leaves a mixed set of outputs. Returns how many files were removed.
+pub fn remove_temporaries() -> usize {
+    let _whole = lock(&COMMITTING);
+    let mut temps = lock(&TEMPORARIES);
+    let removed = temps.iter().filter(|t| fs::remove_file(t).is_ok()).count();
+    temps.clear();
+    removed
+}
+
+/// The outputs of one command, written together: each is staged in a temporary file beside it
+/// ([`OutputSet::stage_with`]), and [`OutputSet::commit`] renames them all into place once every
+/// one is complete. A failure before the commit removes every staged file and leaves the
+/// targets as they were; a rename that fails during the commit puts back the files already
+/// replaced. Dropping an uncommitted set removes its staged files.
+///
+/// The renames of a set hold an advisory lock on each output directory, so two commands writing
+/// the same outputs at once leave the whole set of one of them, never a mix.
+#[derive(Debug)]
+pub struct OutputSet {
+    inputs: Vec<PathBuf>,
+    staged: Vec<Staged>,
+}
+
+#[derive(Debug)]
+struct Staged {
+    temp: PathBuf,
+    target: PathBuf,
+}
+
+impl OutputSet {
+    /// A set for a command reading `inputs`, none of which it may replace.
+    pub fn new(inputs: &[&Path]) -> OutputSet {
+        OutputSet {
+            inputs: inputs.iter().map(|p| p.to_path_buf()).collect(),
+            staged: Vec::new(),
+        }
+    }
+
+    /// Let `write` create and fill the temporary file for `output` (its path is passed and
+    /// returned, so a later output can read it back before the commit). On error the
+    /// temporary file is removed, and so is every file staged before it.
+    pub fn stage_with<E: From<WriteError>>(
+        &mut self,
+        output: &Path,
+        write: impl FnOnce(&Path) -> Result<(), E>,
+    ) -> Result<PathBuf, E> {
+        let inputs: Vec<&Path> = self.inputs.iter().map(PathBuf::as_path).collect();
+        let staged = refuse_inputs(output, &inputs)
+            .and_then(|()| self.refuse_twice(output))
+            .and_then(|()| temp_path(output));
+        let temp = match staged {
+            Ok(t) => t,
+            Err(e) => {
+                self.roll_back();
+                return Err(E::from(e));
+            }
+        };
+        remove_leftovers(output);
+        register(&temp);
+        match write(&temp) {
+            Ok(()) => {
+                self.staged.push(Staged {
+                    temp: temp.clone(),
+                    target: output.to_path_buf(),
+                });
+                Ok(temp)
+            }
+            Err(e) => {
+                let _ = fs::remove_file(&temp);
+                unregister(&temp);
+                self.roll_back();
+                Err(e)
+            }
+        }
+    }
+
+    /// Stage `bytes` as `output` (written and flushed to the disk).
+    pub fn stage(&mut self, output: &Path, bytes: &[u8]) -> Result<PathBuf, WriteError> {
+        // The error names the output the user asked for, not its temporary name.
+        self.stage_with(output, |temp| {
+            write_and_sync(temp, bytes).map_err(|e| match e {
+                WriteError::Io { action, source, .. } => WriteError::Io {
+                    action,
+                    path: output.to_path_buf(),
+                    source,
+                },
+                other => other,
+            })
+        })
+    }
+
+    /// The temporary file staged for `output`, if any.
+    pub fn staged(&self, output: &Path) -> Option<&Path> {
+        self.staged
+            .iter()
+            .find(|s| s.target == output)
+            .map(|s| s.temp.as_path())
+    }
+
+    /// Rename every staged file into place; on a failure, put back what was replaced and remove
+    /// the rest, so the targets are as they were before the command.
+    pub fn commit(mut self) -> Result<(), WriteError> {
+        let _whole = lock(&COMMITTING);
+        let _locks = lock_directories(self.staged.iter().map(|s| s.target.as_path()));
+        let staged = std::mem::take(&mut self.staged);
+        // (target, its previous content kept under a second name, whether renamed yet)
+        let mut done: Vec<(PathBuf, Option<PathBuf>)> = Vec::new();
+        let mut failure = None;
+        for (i, s) in staged.iter().enumerate() {
+            let backup = keep_previous(&s.target);
+            match fs::rename(&s.temp, &s.target) {
+                Ok(()) => {
+                    unregister(&s.temp);
+                    done.push((s.target.clone(), backup));
+                }
+                Err(source) => {
+                    if let Some(b) = backup {
+                        let _ = fs::remove_file(&b);
+                        unregister(&b);
+                    }
+                    failure = Some((i, source));
+                    break;
+                }
+            }
+        }
+        let Some((failed, source)) = failure else {
+            for (_, backup) in done {
+                if let Some(b) = backup {
+                    let _ = fs::remove_file(&b);
+                    unregister(&b);
+                }
+            }
+            return Ok(());
+        };
+        for (target, backup) in done.into_iter().rev() {
+            match backup {
+                Some(b) => {
+                    let _ = fs::rename(&b, &target);
+                    unregister(&b);
+                }
+                None => {
+                    let _ = fs::remove_file(&target);
+                }
+            }
+        }
+        for s in &staged[failed..] {
+            let _ = fs::remove_file(&s.temp);
+            unregister(&s.temp);
+        }
+        Err(WriteError::Io {
+            action: "move the temporary file into place as",
+            path: staged[failed].target.clone(),
+            source,
+        })
+    }
+
+    fn refuse_twice(&self, output: &Path) -> Result<(), WriteError> {
+        match self.staged.iter().find(|s| same_file(&s.target, output)) {
+            Some(s) => Err(WriteError::Twice {
+                path: s.target.clone(),
+            }),
+            None => Ok(()),
+        }
+    }
+
+    fn roll_back(&mut self) {
+        for s in self.staged.drain(..) {
+            let _ = fs::remove_file(&s.temp);
+            unregister(&s.temp);
+        }
+    }
+}
+
+impl Drop for OutputSet {
+    fn drop(&mut self) {
+        self.roll_back();
+    }
+}
+
+/// A second name (a hard link `.name.old-<pid>`) for an existing target, so a failed commit can
+/// put it back after the rename replaced it; `None` when there is no target or the file system
+/// has no hard links (then a failed commit cannot restore it, but the rename that replaces it
+/// is the last step that can fail).
+fn keep_previous(target: &Path) -> Option<PathBuf> {
+    let name = target.file_name()?;
+    let backup = directory_of(target).join(format!(
+        ".{}.old-{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let _ = fs::remove_file(&backup);
+    register(&backup);
+    match fs::hard_link(target, &backup) {
+        Ok(()) => Some(backup),
+        Err(_) => {
+            unregister(&backup);
+            None
+        }
+    }
+}
+
+/// Advisory locks on the directories of `targets`, taken in one order (sorted) so two commands
+/// cannot deadlock; released when the files are dropped. A directory that cannot be locked
+/// (a platform or file system without directory locks) is left unlocked.
+fn lock_directories<'a>(targets: impl Iterator<Item = &'a Path>) -> Vec<File> {
+    let mut dirs: Vec<PathBuf> = targets
+        .filter_map(|t| directory_of(t).canonicalize().ok())
+        .collect();
+    dirs.sort();
+    dirs.dedup();
+    dirs.iter()
+        .filter_map(|d| {
+            let f = File::open(d).ok()?;
+            f.lock().ok()?;
+            Some(f)
+        })
+        .collect()
+}
+
+/// Whether `a` and `b` name one file: the same canonical path, or (on Unix) the same device and
+/// inode, so a hard link to an input is that input.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    match (canonical(a), canonical(b)) {
+        (Ok(x), Ok(y)) if x == y => return true,
+        _ => {}
+    }
+    same_identity(a, b)
+}
+
+#[cfg(unix)]
+fn same_identity(a: &Path, b: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (fs::metadata(a), fs::metadata(b)) {
+        (Ok(x), Ok(y)) => x.dev() == y.dev() && x.ino() == y.ino(),
+        _ => false,
+    }
+}
+
+#[cfg(not(unix))]
+fn same_identity(_: &Path, _: &Path) -> bool {
+    false
+}
+
+/// How long a leftover must have gone untouched before it is removed: a file another machine
+/// is still writing into a shared folder keeps changing.
+const LEFTOVER_AGE: Duration = Duration::from_secs(60);
+
+/// Remove the temporary files that an earlier skyaero, since ended, left for `output` (it was
+/// killed, or the machine stopped): `.name.tmp-<pid>`, `.name.old-<pid>` and the workbook
+/// writer's `..name.tmp-<pid>.tmp-<pid>`, whose process no longer runs on this machine and
+/// which nothing has touched for a minute. Where a process cannot be looked up, nothing is
+/// removed.
+pub fn remove_leftovers(output: &Path) {
+    let Some(name) = output.file_name().and_then(|n| n.to_str()) else {
+        return;
+    };
+    let Ok(entries) = fs::read_dir(directory_of(output)) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let file = entry.file_name();
+        let Some(file) = file.to_str() else { continue };
+        if !is_leftover_of(file, name) {
+            continue;
+        }
+        let old = entry
+            .metadata()
+            .ok()
+            .filter(|m| m.is_file())
+            .and_then(|m| m.modified().ok())
+            .and_then(|t| t.elapsed().ok())
+            .is_some_and(|age| age >= LEFTOVER_AGE);
+        if old {
+            let _ = fs::remove_file(entry.path());
+        }
+    }
+}
+
+/// Whether `file` is one of our temporary names for `name` whose every process has ended.
+fn is_leftover_of(file: &str, name: &str) -> bool {
+    let mut rest = file;
+    for _ in 0..3 {
+        let Some(inner) = rest.strip_prefix('.') else {
+            return false;
+        };
+        let at = [".tmp-", ".old-"]
+            .iter()
+            .filter_map(|m| inner.rfind(m))
+            .max();
+        let Some(at) = at else { return false };
+        let (base, pid) = (&inner[..at], &inner[at + 5..]);
+        let Ok(pid) = pid.parse::<u32>() else {
+            return false;
+        };
+        if pid == std::process::id() || process_runs(pid) != Some(false) {
+            return false;
+        }
+        if base == name {
+            return true;
+        }
+        rest = base;
+    }
+    false
+}
+
+/// Whether a process runs, where the system shows it (Linux's /proc); `None` elsewhere.
+fn process_runs(pid: u32) -> Option<bool> {
+    let proc = Path::new("/proc");
+    if !proc.join("self").exists() {
+        return None;
+    }
+    Some(proc.join(pid.to_string()).exists())
 }
 
 #[cfg(test)]
@@ -248,5 +584,141 @@ mod tests {
         let err = save_workbook(&mut wb, &out, &[&out]).unwrap_err();
         assert!(err.to_string().contains("refusing"), "{err}");
         assert!(leftovers(dir.path()).is_empty());
+    }
+
+    #[test]
+    fn a_failed_stage_removes_the_files_staged_before_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let first = dir.path().join("ok.xlsx");
+        let second = dir.path().join("o.json");
+        let mut set = OutputSet::new(&[]);
+        set.stage(&first, b"workbook").unwrap();
+        let failed = set.stage_with(&second, |_| {
+            Err(WriteError::NotAFile {
+                path: second.clone(),
+            })
+        });
+        assert!(failed.is_err());
+        assert!(set.commit().is_ok(), "nothing is left to commit");
+        assert!(!first.exists());
+        assert!(!second.exists());
+        assert!(leftovers(dir.path()).is_empty());
+    }
+
+    #[test]
+    fn nothing_is_visible_before_the_commit_and_a_dropped_set_leaves_nothing() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("a.csv");
+        let mut set = OutputSet::new(&[]);
+        let temp = set.stage(&out, b"a\n").unwrap();
+        assert!(temp.exists());
+        assert!(!out.exists());
+        assert_eq!(set.staged(&out), Some(temp.as_path()));
+        drop(set);
+        assert!(!out.exists());
+        assert!(leftovers(dir.path()).is_empty());
+    }
+
+    #[test]
+    fn a_failed_rename_puts_back_the_files_already_replaced() {
+        let dir = tempfile::tempdir().unwrap();
+        let first = dir.path().join("run.json");
+        fs::write(&first, b"old").unwrap();
+        let fresh = dir.path().join("new.csv");
+        // Renaming a file over a non-empty directory fails on every platform.
+        let taken = dir.path().join("taken");
+        fs::create_dir(&taken).unwrap();
+        fs::write(taken.join("keep"), b"x").unwrap();
+        let mut set = OutputSet::new(&[]);
+        set.stage(&first, b"new").unwrap();
+        set.stage(&fresh, b"new").unwrap();
+        set.stage(&taken, b"new").unwrap();
+        let err = set.commit().unwrap_err();
+        assert!(err.to_string().contains("taken"), "{err}");
+        assert_eq!(fs::read(&first).unwrap(), b"old");
+        assert!(!fresh.exists());
+        assert!(taken.join("keep").exists());
+        let left: Vec<String> = fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.starts_with('.'))
+            .collect();
+        assert!(left.is_empty(), "{left:?}");
+    }
+
+    #[test]
+    fn one_output_named_twice_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("a.csv");
+        let mut set = OutputSet::new(&[]);
+        set.stage(&out, b"1").unwrap();
+        let again = dir.path().join(".").join("a.csv");
+        assert!(matches!(
+            set.stage(&again, b"2"),
+            Err(WriteError::Twice { .. })
+        ));
+        assert!(leftovers(dir.path()).is_empty());
+    }
+
+    #[test]
+    fn a_staged_file_is_known_to_the_interrupt_cleanup_until_committed() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("study.runs.csv");
+        let mut set = OutputSet::new(&[]);
+        let temp = set.stage(&out, b"runs").unwrap();
+        assert!(lock(&TEMPORARIES).contains(&temp));
+        set.commit().unwrap();
+        assert!(!lock(&TEMPORARIES).contains(&temp));
+        assert!(out.exists());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_hard_link_to_an_input_is_that_input() {
+        let dir = tempfile::tempdir().unwrap();
+        let input = dir.path().join("deck.xlsx");
+        fs::write(&input, b"original").unwrap();
+        let link = dir.path().join("link.xlsx");
+        fs::hard_link(&input, &link).unwrap();
+        assert!(same_file(&input, &link));
+        let err = write_atomically(&link, &[&input], b"new").unwrap_err();
+        assert!(matches!(err, WriteError::WouldOverwriteInput { .. }), "{err}");
+        assert_eq!(fs::read(&input).unwrap(), b"original");
+        let copy = dir.path().join("copy.xlsx");
+        fs::copy(&input, &copy).unwrap();
+        assert!(!same_file(&input, &copy), "equal content is not identity");
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn a_commit_waits_for_another_commit_into_the_same_folder() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("study.xlsx");
+        // Another command's commit holds the folder's lock.
+        let held = File::open(dir.path()).unwrap();
+        held.lock().unwrap();
+        let path = out.clone();
+        let writer = std::thread::spawn(move || write_atomically(&path, &[], b"mine"));
+        std::thread::sleep(Duration::from_millis(300));
+        assert!(!out.exists(), "renamed while the other commit held the lock");
+        held.unlock().unwrap();
+        writer.join().unwrap().unwrap();
+        assert_eq!(fs::read(&out).unwrap(), b"mine");
+    }
+
+    #[test]
+    fn leftover_names_are_recognised_only_for_their_output() {
+        let dead = u32::MAX - 7;
+        assert!(is_leftover_of(&format!(".a.xlsx.tmp-{dead}"), "a.xlsx"));
+        assert!(is_leftover_of(&format!(".a.xlsx.old-{dead}"), "a.xlsx"));
+        assert!(is_leftover_of(
+            &format!("..a.xlsx.tmp-{dead}.tmp-{dead}"),
+            "a.xlsx"
+        ));
+        assert!(!is_leftover_of(&format!(".b.xlsx.tmp-{dead}"), "a.xlsx"));
+        assert!(!is_leftover_of("a.xlsx", "a.xlsx"));
+        assert!(!is_leftover_of(".a.xlsx.tmp-x", "a.xlsx"));
+        let mine = std::process::id();
+        assert!(!is_leftover_of(&format!(".a.xlsx.tmp-{mine}"), "a.xlsx"));
     }
 }
