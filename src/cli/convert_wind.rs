@@ -49,13 +49,13 @@ pub struct WindArgs {
     #[arg(long)]
     speed: Option<f64>,
     /// Power law: the reference height above ground, ft [default: 32.8084, the 10 m anemometer].
-    #[arg(long, value_name = "FT", default_value_t = 10.0 / 0.3048)]
+    #[arg(long, value_name = "FT", default_value_t = 10.0 / 0.3048, hide_default_value = true)]
     reference_height_ft: f64,
     /// Power law: the direction the wind comes from, degrees clockwise from north.
     #[arg(long, value_name = "DEG")]
     from_deg: Option<f64>,
     /// Power law: top of the boundary layer above ground, ft [default: 1000 m].
-    #[arg(long, value_name = "FT", default_value_t = 1000.0 / 0.3048)]
+    #[arg(long, value_name = "FT", default_value_t = 1000.0 / 0.3048, hide_default_value = true)]
     top_ft: f64,
     /// Put the table into this workbook (or deck) instead of printing CSV.
     #[arg(long, requires = "output")]
@@ -146,6 +146,22 @@ fn power_law(a: &WindArgs) -> Result<WindTable> {
     let unit = a.speed_unit.unwrap_or(SpeedUnit::Mph);
     if !(speed.is_finite() && speed >= 0.0) {
         bail!("--speed must be a non-negative number, got {speed}");
+    }
+    // Nothing non-finite leaves a converter, and no wind faster than any real one.
+    let fastest = skyaero::convert::MAX_WIND_MPS * SpeedUnit::Mps.to_fps();
+    if speed * unit.to_fps() > fastest {
+        bail!(
+            "--speed {speed} is {:.0} ft/s, faster than any real wind ({} m/s): check the \
+             number and --speed-unit",
+            speed * unit.to_fps(),
+            skyaero::convert::MAX_WIND_MPS
+        );
+    }
+    if !from_deg.is_finite() || !a.top_ft.is_finite() {
+        bail!(
+            "--from-deg and --top-ft must be finite numbers, got {from_deg} and {}",
+            a.top_ft
+        );
     }
     if !(a.reference_height_ft > 0.0 && a.top_ft >= a.reference_height_ft) {
         bail!(

@@ -318,7 +318,8 @@ pub fn combine_power_on_off(
 pub fn drag_table_csv(curve: &DragCurve) -> String {
     let mut out = String::from("mach,cd_power_on,cp_base\n");
     for p in &curve.points {
-        out.push_str(&format!("{},{},{}\n", p.mach, p.cd_power_on, p.cp_base));
+        let n = super::table::shortest;
+        out.push_str(&format!("{},{},{}\n", n(p.mach), n(p.cd_power_on), n(p.cp_base)));
     }
     out
 }

@@ -1,9 +1,11 @@
 //! Drag tables from CSV: plain Mach–Cd tables, RASAero II's aerodynamics export and
 //! OpenRocket's simulation export, told apart by their headers.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
-use super::drag::{to_points, CdKind, DragCurve, DragOptions, SourceCd, SourceRow};
+use super::drag::{
+    combine_power_on_off, to_points, CdKind, DragCurve, DragOptions, SourceCd, SourceRow,
+};
 use super::error::ConvertError;
 use super::table::{Row, Table};
 use super::template::{template_header, TemplateColumn};
@@ -49,6 +51,7 @@ pub fn parse_drag_csv(
     let mut rows = Vec::new();
     let mut bad = Vec::new();
     let mut apogee: Option<(f64, usize)> = None;
+    let mut burning = BTreeSet::new();
     for row in data {
         if row.fields.len() != layout.width {
             return Err(ConvertError::syntax(
@@ -63,6 +66,14 @@ pub fn parse_drag_csv(
             ));
         }
         if layout.format == Format::TimeSeries {
+            if let Some(index) = layout.thrust {
+                if table
+                    .optional_number(row, index, "thrust")?
+                    .is_some_and(|t| t > 0.0)
+                {
+                    burning.insert(row.line);
+                }
+            }
             if let Some(index) = layout.altitude {
                 if let Some(altitude) = table.optional_number(row, index, "altitude")? {
                     if apogee.is_none_or(|(highest, _)| altitude > highest) {
@@ -89,7 +100,32 @@ pub fn parse_drag_csv(
         Format::Plain | Format::Export => tidy(rows, &mut warnings),
         Format::TimeSeries => {
             let last_line = apogee.map_or(usize::MAX, |(_, line)| line);
-            binned(rows.into_iter().filter(|r| r.line <= last_line))
+            let (rows, descent): (Vec<SourceRow>, Vec<SourceRow>) =
+                rows.into_iter().partition(|r| r.line <= last_line);
+            if let Some(first) = descent.first() {
+                warnings.push(format!(
+                    "{} row(s) after apogee (line {last_line}) dropped, from line {}: the \
+                     descent under parachutes says nothing about the vehicle's drag",
+                    descent.len(),
+                    first.line
+                ));
+            }
+            note_order(&rows, &mut warnings);
+            let (burn, coast): (Vec<SourceRow>, Vec<SourceRow>) =
+                rows.into_iter().partition(|r| burning.contains(&r.line));
+            if layout.thrust.is_some() && !burn.is_empty() && !coast.is_empty() {
+                return split_burn_coast(burn, coast, options, source, warnings);
+            }
+            if layout.thrust.is_none() {
+                warnings.push(
+                    "the flight log has no Thrust column, so its burning and coasting rows are \
+                     averaged into one curve: export the Thrust column too to take the power-on \
+                     Cd from the burn and the power-off Cd from the coast"
+                        .to_string(),
+                );
+            }
+            let rows: Vec<SourceRow> = burn.into_iter().chain(coast).collect();
+            binned(rows, "", &mut warnings)
         }
     };
     if rows.is_empty() {
@@ -139,6 +175,8 @@ struct Layout {
     cp_base: Option<usize>,
     alpha: Option<usize>,
     altitude: Option<usize>,
+    /// A time series' thrust column: rows with thrust > 0 are the burn, the rest the coast.
+    thrust: Option<usize>,
 }
 
 impl Layout {
@@ -185,6 +223,7 @@ impl Layout {
             cp_base: (width == 3).then_some(2),
             alpha: None,
             altitude: None,
+            thrust: None,
         };
         Ok((layout, table.rows.as_slice()))
     }
@@ -197,6 +236,7 @@ impl Layout {
         let mut cp_base = None;
         let mut alpha = None;
         let mut altitude = None;
+        let mut thrust = None;
         let mut time = false;
         let mut other = false;
         let template = template_header("drag", &header.fields);
@@ -214,6 +254,7 @@ impl Layout {
                 "cpbase" | "cpb" | "basepressurecoefficient" => &mut cp_base,
                 "alpha" => &mut alpha,
                 "altitude" => &mut altitude,
+                "thrust" => &mut thrust,
                 "time" => {
                     time = true;
                     continue;
@@ -263,6 +304,11 @@ impl Layout {
             cp_base,
             alpha,
             altitude,
+            thrust: if format == Format::TimeSeries {
+                thrust
+            } else {
+                None
+            },
         })
     }
 
@@ -393,17 +439,114 @@ fn tidy(mut rows: Vec<SourceRow>, warnings: &mut Vec<String>) -> Vec<SourceRow> 
 }
 
 /// Rows averaged in Mach bins [`MACH_BIN`] wide, in increasing Mach; each bin's row carries the
-/// line of its first member.
-fn binned(rows: impl Iterator<Item = SourceRow>) -> Vec<SourceRow> {
+/// line of its first member. A warning says how many rows were averaged (`what` names them,
+/// e.g. "burn ").
+fn binned(rows: Vec<SourceRow>, what: &str, warnings: &mut Vec<String>) -> Vec<SourceRow> {
+    let total = rows.len();
     let mut bins: BTreeMap<i64, Vec<SourceRow>> = BTreeMap::new();
     for row in rows {
         // Mach is finite and not negative here, so the cast cannot saturate in practice.
         let key = (row.mach / MACH_BIN).round() as i64;
         bins.entry(key).or_default().push(row);
     }
+    let shared = bins.values().filter(|m| m.len() > 1).count();
+    if shared > 0 {
+        warnings.push(format!(
+            "{total} {what}rows averaged into {} Mach bins {MACH_BIN} wide ({shared} of them \
+             average several rows, as a time series passes nearly equal Mach numbers more than \
+             once)",
+            bins.len()
+        ));
+    }
     bins.into_values()
         .filter_map(|members| mean(&members))
         .collect()
+}
+
+/// The warning a table in time order gets when its Mach does not only increase.
+fn note_order(rows: &[SourceRow], warnings: &mut Vec<String>) {
+    if let Some(pair) = rows.windows(2).find(|w| w[1].mach < w[0].mach) {
+        warnings.push(format!(
+            "rows are not in increasing Mach order (line {} has Mach {} after Mach {} on line \
+             {}); sorted by Mach",
+            pair[1].line, pair[1].mach, pair[0].mach, pair[0].line
+        ));
+    }
+}
+
+/// A flight log that carries the thrust: the power-on Cd from the burn rows (thrust > 0) and
+/// the power-off Cd from the coast, each binned by Mach; Cp_base = (Cd_off − Cd_on)·S_ref/A_e
+/// from the pair, as for a power-on and a power-off file ([`combine_power_on_off`]). Without
+/// the geometry the coast rows cannot give Cp_base: the burn rows alone give the power-on Cd
+/// (with `--cp-base` or 0), and a warning says what to add.
+fn split_burn_coast(
+    burn: Vec<SourceRow>,
+    coast: Vec<SourceRow>,
+    options: &DragOptions,
+    source: &str,
+    mut warnings: Vec<String>,
+) -> Result<DragCurve, ConvertError> {
+    let as_power_on = |rows: Vec<SourceRow>| -> Vec<SourceRow> {
+        rows.into_iter()
+            .map(|r| SourceRow {
+                cd: SourceCd::Single(coefficients(r.cd).0, Some(CdKind::PowerOn)),
+                cp_base: None,
+                ..r
+            })
+            .collect()
+    };
+    let burn_lines = line_span(&burn);
+    let coast_lines = line_span(&coast);
+    warnings.push(format!(
+        "the flight log carries the thrust: its burn rows ({burn_lines}) give the power-on Cd, \
+         its coast rows ({coast_lines}) the power-off Cd"
+    ));
+    let burn = binned(as_power_on(burn), "burn ", &mut warnings);
+    let coast = binned(as_power_on(coast), "coast ", &mut warnings);
+    let plain = DragOptions::default();
+    let on = DragCurve {
+        points: to_points(&burn, &plain, source)?,
+        warnings: Vec::new(),
+    };
+    if options.geometry.is_none() {
+        let cp_base = options.cp_base.unwrap_or(0.0);
+        warnings.push(format!(
+            "the coast rows are not used: deriving Cp_base from them needs the nozzle exit area \
+             and the reference area (--exit-area-ft2 and --sref-ft2, or --into a deck with \
+             --stage); Cp_base is {cp_base} at every Mach"
+        ));
+        let points = on
+            .points
+            .into_iter()
+            .map(|p| super::drag::DragPoint { cp_base, ..p })
+            .collect();
+        return Ok(DragCurve { points, warnings });
+    }
+    let off = DragCurve {
+        points: to_points(&coast, &plain, source)?,
+        warnings: Vec::new(),
+    };
+    let combined = combine_power_on_off(
+        (&on, "the burn rows"),
+        (&off, "the coast rows"),
+        options.geometry,
+    )?;
+    warnings.extend(combined.warnings);
+    Ok(DragCurve {
+        points: combined.points,
+        warnings,
+    })
+}
+
+/// "lines 9–13" for rows in file order.
+fn line_span(rows: &[SourceRow]) -> String {
+    let first = rows.iter().map(|r| r.line).min().unwrap_or(0);
+    let last = rows.iter().map(|r| r.line).max().unwrap_or(0);
+    if first == last {
+        format!("line {first}")
+    } else {
+        format!("lines {first}–{last}")
+    }
 }
 
 /// The mean of rows of one layout (all `Single` of one kind, or all `Pair`).
@@ -578,12 +721,71 @@ mod tests {
     }
 
     #[test]
-    fn openrocket_export_is_cut_at_apogee_and_binned() {
+    fn openrocket_export_is_cut_at_apogee_and_its_burn_gives_the_power_on_cd() {
         let curve = parse(OPENROCKET, &DragOptions::default());
         assert!(strictly_increasing(&curve.points));
-        assert_eq!(curve.points.len(), 14, "{:?}", curve.points);
-        // The descent rows under the parachute (Cd 1.9) come after apogee.
+        // The burn rows (thrust 520 N, lines 9–13) alone, Cp_base 0 without the geometry.
+        let got: Vec<(f64, f64, f64)> = curve
+            .points
+            .iter()
+            .map(|p| (p.mach, p.cd_power_on, p.cp_base))
+            .collect();
+        assert_eq!(
+            got,
+            [
+                (0.041, 0.6701, 0.0),
+                (0.148, 0.4211, 0.0),
+                (0.303, 0.4246, 0.0),
+                (0.462, 0.4307, 0.0),
+                (0.618, 0.4391, 0.0)
+            ]
+        );
+        let said = curve.warnings.join("\n");
+        assert!(said.contains("after apogee"), "{said}");
+        assert!(said.contains("sorted by Mach"), "{said}");
+        assert!(said.contains("--exit-area-ft2"), "{said}");
+    }
+
+    #[test]
+    fn openrocket_export_with_the_geometry_takes_cp_base_from_the_coast() {
+        let options = DragOptions {
+            geometry: Some(GEOMETRY),
+            ..DragOptions::default()
+        };
+        let curve = parse(OPENROCKET, &options);
+        assert!(strictly_increasing(&curve.points));
+        // The parachute's Cd 1.9 (after apogee) is in neither curve.
         assert!(curve.points.iter().all(|p| p.cd_power_on < 1.0));
+        // Mach 0.4645 is a coast row (Cd 0.4309); the burn curve there is the line from
+        // (0.462, 0.4307) to (0.618, 0.4391); Cp_base = (Cd_off − Cd_on)·S_ref/A_e.
+        let p = curve
+            .points
+            .iter()
+            .find(|p| p.mach == 0.4645)
+            .expect("the coast Mach is on the grid");
+        let on = 0.4307 + (0.4645 - 0.462) / (0.618 - 0.462) * (0.4391 - 0.4307);
+        assert!((p.cd_power_on - on).abs() < 1e-12, "{p:?}");
+        let cp_base = (0.4309 - on) * GEOMETRY.sref_ft2 / GEOMETRY.exit_area_ft2;
+        assert!((p.cp_base - cp_base).abs() < 1e-12, "{p:?}");
+        // At a burn row's Mach the power-on Cd is the burn row's own.
+        let burn = curve.points.iter().find(|p| p.mach == 0.303).unwrap();
+        assert_eq!(burn.cd_power_on, 0.4246);
+        let said = curve.warnings.join("\n");
+        assert!(said.contains("burn rows (lines 9–13)"), "{said}");
+    }
+
+    #[test]
+    fn a_flight_log_without_thrust_is_averaged_with_warnings() {
+        // The same log without its Thrust column: burning and coasting rows share bins.
+        let text: String = OPENROCKET
+            .lines()
+            .map(|l| match l.rsplit_once(',') {
+                Some((rest, _)) if !l.starts_with("# Event") => format!("{rest}\n"),
+                _ => format!("{l}\n"),
+            })
+            .collect();
+        let curve = parse(&text, &DragOptions::default());
+        assert_eq!(curve.points.len(), 14, "{:?}", curve.points);
         // Mach 0.462 (boost) and 0.4645 (coast) share the 0.46 bin and are averaged.
         let bin = curve
             .points
@@ -592,7 +794,20 @@ mod tests {
             .unwrap();
         assert!((bin.mach - 0.46325).abs() < 1e-12, "{bin:?}");
         assert!((bin.cd_power_on - 0.4308).abs() < 1e-12, "{bin:?}");
-        assert_eq!(curve.points[0].mach, 0.032);
+        let said = curve.warnings.join("\n");
+        assert!(said.contains("no Thrust column"), "{said}");
+        assert!(said.contains("averaged into 14 Mach bins"), "{said}");
+        assert!(said.contains("sorted by Mach"), "{said}");
+        assert!(said.contains("after apogee"), "{said}");
+    }
+
+    #[test]
+    fn converted_tables_carry_no_float_noise() {
+        let curve = parse("Mach,Cd\n0.5,1.051\n0.5,1.0510000000000004\n", &DragOptions::default());
+        assert_eq!(
+            super::super::drag::drag_table_csv(&curve),
+            "mach,cd_power_on,cp_base\n0.5,1.051,0\n"
+        );
     }
 
     #[test]

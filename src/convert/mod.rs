@@ -42,5 +42,5 @@ pub use units::{
 };
 pub use wind::{
     components_from, is_sounding, parse_sounding, parse_wind_csv, wind_table_csv, AltitudeDatum,
-    AltitudeUnit, SpeedUnit, WindCsvOptions, WindTable,
+    AltitudeUnit, SpeedUnit, WindCsvOptions, WindTable, MAX_WIND_MPS,
 };

@@ -176,6 +176,21 @@ impl<'a> Table<'a> {
     }
 }
 
+/// `v` as a converter prints it: rounded to 12 significant digits, then in the shortest form
+/// that reads back as that value, so arithmetic noise (`1.0510000000000002`) does not reach a
+/// table, while every digit a measurement can hold is kept. Zero is `0`, never `-0`.
+pub fn shortest(v: f64) -> String {
+    if !v.is_finite() {
+        return v.to_string();
+    }
+    let rounded: f64 = format!("{v:.11e}").parse().unwrap_or(v);
+    if rounded == 0.0 {
+        "0".to_string()
+    } else {
+        rounded.to_string()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

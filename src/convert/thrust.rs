@@ -377,7 +377,11 @@ pub fn select_motor(
 pub fn thrust_table_csv(curve: &ThrustCurve) -> String {
     let mut out = String::from("time_s,thrust_lbf\n");
     for p in &curve.points {
-        out.push_str(&format!("{},{}\n", p.time_s, p.thrust_lbf));
+        out.push_str(&format!(
+            "{},{}\n",
+            super::table::shortest(p.time_s),
+            super::table::shortest(p.thrust_lbf)
+        ));
     }
     out
 }
