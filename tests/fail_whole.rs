@@ -114,7 +114,11 @@ fn run_csv_into_a_new_folder_on_a_full_disk_leaves_nothing() {
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(text(&o).contains("solution.csv"), "{}", text(&o));
     assert!(!ok.exists());
-    assert_eq!(names(&full.0), ["filler"], "the created folder is removed too");
+    assert_eq!(
+        names(&full.0),
+        ["filler"],
+        "the created folder is removed too"
+    );
 }
 
 #[test]
@@ -197,7 +201,10 @@ fn interrupt_a_study(signal: &str) {
     while temporaries(dir.path()).is_empty() && start.elapsed() < Duration::from_secs(60) {
         std::thread::sleep(Duration::from_millis(50));
     }
-    assert!(!temporaries(dir.path()).is_empty(), "the study never started");
+    assert!(
+        !temporaries(dir.path()).is_empty(),
+        "the study never started"
+    );
     let sent = Command::new("kill")
         .args([signal, &child.id().to_string()])
         .status()

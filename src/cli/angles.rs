@@ -3,9 +3,8 @@
 //! the full two-component flight lands within the tolerance of the target.
 
 use anyhow::{Context, Result};
-use skyaero::outputs::{Format, Kind, OutputPlan};
+use skyaero::outputs::{Format, Kind, OutputPlan, OutputSet};
 use skyaero::read_deck;
-use skyaero::write_atomically;
 use skyaero::{launcher_settings, AnglesRequest};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -58,6 +57,7 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(json) = args.json.as_deref().filter(|j| *j != Path::new("-")) {
         plan.file(json, Kind::Result, &[Format::Json])?;
     }
+    super::input_file(&args.input, "name a workbook or deck in it")?;
     let deck = read_deck(&args.input)
         .with_context(|| format!("cannot read {}", args.input.display()))?
         .deck;
@@ -73,17 +73,22 @@ pub fn run(args: Args) -> Result<()> {
     };
     let s = launcher_settings(&deck, &request)
         .with_context(|| format!("no launcher setting for {}", args.input.display()))?;
+    // Both outputs are renamed into place together, or neither is.
+    let mut set = OutputSet::new(&[&args.input]);
     if let Some(out) = &args.output {
-        skyaero::write_angles_output(out, &[&args.input], &deck, &s)?;
+        set.stage_with(out, |temp| {
+            skyaero::write_angles_output(temp, &[&args.input], &deck, &s)
+                .with_context(|| format!("cannot write {}", out.display()))
+        })?;
     }
     let to_stdout = args.json.as_deref() == Some(Path::new("-"));
-    if let Some(json) = &args.json {
-        let text = skyaero::angles_json(&s);
-        if to_stdout {
-            writeln!(std::io::stdout().lock(), "{text}")?;
-        } else {
-            write_atomically(json, &[&args.input], text.as_bytes())?;
-        }
+    let text = args.json.as_ref().map(|_| skyaero::angles_json(&s));
+    if let (Some(json), Some(text), false) = (&args.json, &text, to_stdout) {
+        set.stage(json, text.as_bytes())?;
+    }
+    set.commit()?;
+    if let (Some(text), true) = (&text, to_stdout) {
+        writeln!(std::io::stdout().lock(), "{text}")?;
     }
     let mut out: Box<dyn Write> = if to_stdout {
         Box::new(std::io::stderr())
@@ -125,9 +130,10 @@ pub fn run(args: Args) -> Result<()> {
         "  set the launcher to QE {:.4}° and azimuth {:.4}° (within {:.1} ft of the target)",
         last.qe_deg, last.launcher_azimuth_deg, last.miss_ft
     )?;
-    if let Some(o) = &args.output {
-        writeln!(out, "  wrote {}", o.display())?;
+    let ms = started.elapsed().as_secs_f64() * 1e3;
+    match &args.output {
+        Some(o) => writeln!(out, "  wrote {} in {ms:.0} ms", o.display())?,
+        None => writeln!(out, "  solved in {ms:.0} ms")?,
     }
-    writeln!(out, "  {:.0} ms", started.elapsed().as_secs_f64() * 1e3)?;
     Ok(())
 }

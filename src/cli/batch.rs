@@ -133,12 +133,20 @@ fn report(rows: &[BatchRow], to_stderr: bool) -> Result<()> {
     };
     let failed: Vec<&BatchRow> = rows.iter().filter(|r| !r.ok()).collect();
     for r in &failed {
-        writeln!(out, "failed: {}: {}", r.file, r.error)?;
+        writeln!(
+            out,
+            "failed: {}: {}",
+            r.file,
+            super::errors::capped(&r.error)
+        )?;
     }
+    let files = match rows.len() {
+        1 => "1 file".to_string(),
+        n => format!("{n} files"),
+    };
     writeln!(
         out,
-        "{} files: {} flew, {} failed",
-        rows.len(),
+        "{files}: {} flew, {} failed",
         rows.len() - failed.len(),
         failed.len()
     )?;

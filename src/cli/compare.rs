@@ -17,8 +17,8 @@ pub struct Args {
     /// Compare with this skyaero output instead of flying the inputs in VBA-compatible mode.
     #[arg(long)]
     ours: Option<PathBuf>,
-    /// Relative tolerance.
-    #[arg(long, default_value_t = 1e-3)]
+    /// Relative tolerance: a finite number ≥ 0.
+    #[arg(long, default_value_t = 1e-3, value_parser = tolerance)]
     tol_rel: f64,
     /// Print the comparison as JSON.
     #[arg(long)]
@@ -29,6 +29,18 @@ pub struct Args {
     /// Replace an existing -o file even when it is not a skyaero result.
     #[arg(long)]
     force: bool,
+}
+
+/// A tolerance that can be met: NaN is met by nothing (identical columns would fail) and a
+/// negative one by no difference at all.
+fn tolerance(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(t) if t.is_finite() && t >= 0.0 => Ok(t),
+        Ok(t) => Err(format!(
+            "{t} is no tolerance: give a finite number ≥ 0, e.g. 1e-3"
+        )),
+        Err(_) => Err(format!("expected a number, e.g. 1e-3, found {s:?}")),
+    }
 }
 
 /// Run the subcommand.

@@ -162,7 +162,7 @@ fn study(a: StudyArgs) -> Result<()> {
         .transpose()?
         .unwrap_or((0, 1));
     // A missing input is named as such, before its default output's directory is looked at.
-    std::fs::metadata(&input).with_context(|| format!("cannot read {}", input.display()))?;
+    super::input_file(&input, "name the workbook or deck of the study")?;
     let output = a.output.clone().unwrap_or_else(|| {
         let stem = input
             .file_stem()
@@ -198,7 +198,12 @@ fn study(a: StudyArgs) -> Result<()> {
                 )
             })?,
     };
-    uncertainties.check(deck.stages.len())?;
+    uncertainties.check(deck.stages.len()).with_context(|| {
+        format!(
+            "cannot use the uncertainties of {}",
+            a.uncertainties.as_deref().unwrap_or(&input).display()
+        )
+    })?;
     // The nominal flight must fly: a study of a deck that cannot is all failures.
     skyaero::fly_winds(&deck)
         .with_context(|| format!("the nominal deck {} does not fly", input.display()))?;
@@ -354,17 +359,22 @@ fn finish(
     let secs = started.elapsed().as_secs_f64();
     let s = stats;
     let rate = s.runs.total as f64 / secs;
-    let flights = flights_per_run.map_or(String::new(), |k| {
-        format!(
-            ", {:.0} flights/s ({k} per run: {})",
+    // A merge flew nothing: it reports no rate.
+    let done = match flights_per_run {
+        Some(k) => format!(
+            "in {secs:.2} s, {rate:.0} runs/s, {:.0} flights/s ({k} per run: {})",
             rate * k as f64,
             skyaero::dispersion::wind_runs(header.wind)
-        )
-    });
+        ),
+        None => format!("merged in {secs:.2} s"),
+    };
     writeln!(
         out,
-        "{}: {} runs ({} flew, {} failed) in {:.2} s, {rate:.0} runs/s{flights}",
-        header.title, s.runs.total, s.runs.ok, s.runs.failed, secs,
+        "{}: {} ({} flew, {} failed) {done}",
+        header.title,
+        count(s.runs.total, "run"),
+        s.runs.ok,
+        s.runs.failed,
     )?;
     writeln!(
         out,
@@ -404,6 +414,15 @@ fn finish(
     Ok(())
 }
 
+/// "1 run", "2 runs".
+fn count(n: u64, what: &str) -> String {
+    if n == 1 {
+        format!("1 {what}")
+    } else {
+        format!("{n} {what}s")
+    }
+}
+
 /// `v` to 0.1, with a value that rounds to zero shown as 0.0, never -0.0.
 fn tenths(v: f64) -> String {
     let s = format!("{v:.1}");
@@ -433,17 +452,19 @@ fn merge(m: MergeArgs) -> Result<()> {
     let mut inputs: Vec<&Path> = m.shards.iter().map(PathBuf::as_path).collect();
     inputs.extend(files.iter().map(PathBuf::as_path));
     plan_outputs(&inputs, &m.output, m.json.as_deref(), m.force)?;
+    // Each reader stays paired with its file, so every message names the shard it is about.
     let mut readers = Vec::new();
     for f in &files {
         let file =
             File::open(f).with_context(|| format!("cannot open the runs file {}", f.display()))?;
-        readers.push(
+        readers.push((
             RunsReader::new(BufReader::new(file), &f.display().to_string())
                 .map_err(anyhow::Error::msg)?,
-        );
+            f,
+        ));
     }
-    let first = readers[0].header.clone();
-    for (r, f) in readers.iter().zip(&files) {
+    let first = readers[0].0.header.clone();
+    for (r, f) in &readers {
         if !r.header.same_study(&first) {
             bail!(
                 "{} belongs to another study than {} (deck, seed, runs, shard count or uncertainties differ)",
@@ -452,8 +473,8 @@ fn merge(m: MergeArgs) -> Result<()> {
             );
         }
     }
-    readers.sort_by_key(|r| r.header.shard);
-    let have: Vec<u64> = readers.iter().map(|r| r.header.shard).collect();
+    readers.sort_by_key(|(r, _)| r.header.shard);
+    let have: Vec<u64> = readers.iter().map(|(r, _)| r.header.shard).collect();
     let missing: Vec<String> = (0..first.shards)
         .filter(|k| !have.contains(k))
         .map(|k| k.to_string())
@@ -482,18 +503,33 @@ fn merge(m: MergeArgs) -> Result<()> {
     let mut set = OutputSet::new(&inputs);
     let stats = write_outputs(&mut set, &m.output, &inputs, &header, |sink| {
         let mut next = 0u64;
-        for (reader, f) in readers.into_iter().zip(&files) {
+        for (reader, f) in readers {
+            let shard = reader.header.shard;
+            let range = shard_range(header.runs, shard, first.shards);
             for r in reader {
                 let r = r.map_err(anyhow::Error::msg)?;
-                if r.run != next {
+                if r.run != next || r.run >= range.end {
                     bail!(
-                        "{}: run {} where run {next} was expected",
+                        "{}: run {} where run {next} was expected (shard {shard} holds runs {} to {})",
                         f.display(),
-                        r.run
+                        r.run,
+                        range.start,
+                        range.end.saturating_sub(1)
                     );
                 }
                 next += 1;
                 sink(r)?;
+            }
+            if next != range.end {
+                bail!(
+                    "{} is short: shard {shard} holds {} of its {} runs (runs {} to {}); fly it \
+                     again, or copy it whole",
+                    f.display(),
+                    next - range.start,
+                    range.end - range.start,
+                    range.start,
+                    range.end.saturating_sub(1)
+                );
             }
         }
         if next != header.runs {

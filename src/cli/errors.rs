@@ -71,10 +71,39 @@ fn hint(e: &anyhow::Error, message: &str) -> Option<&'static str> {
     None
 }
 
+/// The longest line of a message echoed to the user, in characters: a parser quoting a line of
+/// random bytes (a binary file renamed .toml) would otherwise print kilobytes of it.
+pub const LINE_LIMIT: usize = 500;
+
+/// `text` with each line cut at [`LINE_LIMIT`] characters (saying how much was left out) and
+/// control characters shown as `�`, so junk from a file cannot fill or garble the terminal.
+pub fn capped(text: &str) -> String {
+    let lines: Vec<String> = text
+        .split('\n')
+        .map(|line| {
+            let clean = |c: char| {
+                if c.is_control() && c != '\t' {
+                    '\u{FFFD}'
+                } else {
+                    c
+                }
+            };
+            let total = line.chars().count();
+            if total <= LINE_LIMIT {
+                line.chars().map(clean).collect()
+            } else {
+                let kept: String = line.chars().take(LINE_LIMIT).map(clean).collect();
+                format!("{kept}… ({} more characters)", total - LINE_LIMIT)
+            }
+        })
+        .collect();
+    lines.join("\n")
+}
+
 /// The message: the error and its causes, each said once (`skyaero::error_with_causes`), and
 /// what to do where the causes do not say.
 pub fn render(e: &anyhow::Error) -> String {
-    let mut out = skyaero::error_with_causes(e.as_ref());
+    let mut out = capped(&skyaero::error_with_causes(e.as_ref()));
     if let Some(h) = hint(e, &out) {
         out.push_str("\n  what to do: ");
         out.push_str(h);
@@ -96,6 +125,22 @@ mod tests {
     #[derive(Debug, thiserror::Error)]
     #[error("the deck has 1 invalid input(s):\n  a: b")]
     struct Leaf;
+
+    #[test]
+    fn a_long_line_of_junk_is_cut_and_control_characters_hidden() {
+        let junk = format!(
+            "cannot read j.toml: parse error\n1 | {}\x1b[2J",
+            "x".repeat(20_000)
+        );
+        let shown = capped(&junk);
+        assert!(shown.len() < 700, "{}", shown.len());
+        assert!(shown.starts_with("cannot read j.toml: parse error\n1 | xxx"));
+        assert!(shown.contains("more characters"), "{shown}");
+        let control = capped("a\x1b[2Jb");
+        assert_eq!(control, "a\u{FFFD}[2Jb");
+        let short = "a short line\n  and another";
+        assert_eq!(capped(short), short);
+    }
 
     #[test]
     fn each_cause_is_said_once_and_the_file_named_once() {

@@ -25,6 +25,7 @@ pub struct Args {
 
 /// Run the subcommand.
 pub fn run(args: Args) -> Result<()> {
+    super::input_file(&args.input, "name a workbook or deck in it")?;
     let read =
         read_deck(&args.input).with_context(|| format!("cannot read {}", args.input.display()))?;
     let mut out = std::io::stdout().lock();

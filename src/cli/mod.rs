@@ -114,6 +114,21 @@ fn on_interrupt_remove_temporaries() {
     });
 }
 
+/// An input must be a file: a folder is said to be one (not "Invalid argument" from the zip
+/// reader), with `advice` on what to do instead.
+fn input_file(path: &std::path::Path, advice: &str) -> anyhow::Result<()> {
+    let meta = std::fs::metadata(path)
+        .map_err(anyhow::Error::new)
+        .map_err(|e| e.context(format!("cannot read {}", path.display())))?;
+    if meta.is_dir() {
+        anyhow::bail!(
+            "{} is a folder, not a workbook or deck: {advice}",
+            path.display()
+        );
+    }
+    Ok(())
+}
+
 fn is_broken_pipe(e: &anyhow::Error) -> bool {
     e.chain().any(|c| {
         c.downcast_ref::<std::io::Error>()

@@ -85,8 +85,13 @@ pub fn run(args: Args) -> Result<()> {
     let started = std::time::Instant::now();
     // Every output is checked before any work (issue 9): the command fails whole or succeeds whole.
     // A missing input is named as such, before its default output's directory is looked at.
-    std::fs::metadata(&args.input)
-        .with_context(|| format!("cannot read {}", args.input.display()))?;
+    super::input_file(
+        &args.input,
+        &format!(
+            "name a file in it, or fly every deck in it with `skyaero batch {}`",
+            args.input.display()
+        ),
+    )?;
     let mut plan = OutputPlan::new(&[&args.input], args.force);
     let output = args
         .output
@@ -123,7 +128,10 @@ pub fn run(args: Args) -> Result<()> {
         skyaero::write_wind_output(temp, &[&args.input], &deck, &winds)
             .with_context(|| format!("cannot write {}", output.display()))
     })?;
-    let summary = args.json.as_ref().map(|_| skyaero::winds_summary_json(&winds));
+    let summary = args
+        .json
+        .as_ref()
+        .map(|_| skyaero::winds_summary_json(&winds));
     if let (Some(json), Some(text), false) = (&args.json, &summary, to_stdout) {
         set.stage(json, text.as_bytes())?;
     }

@@ -319,7 +319,12 @@ pub fn drag_table_csv(curve: &DragCurve) -> String {
     let mut out = String::from("mach,cd_power_on,cp_base\n");
     for p in &curve.points {
         let n = super::table::shortest;
-        out.push_str(&format!("{},{},{}\n", n(p.mach), n(p.cd_power_on), n(p.cp_base)));
+        out.push_str(&format!(
+            "{},{},{}\n",
+            n(p.mach),
+            n(p.cd_power_on),
+            n(p.cp_base)
+        ));
     }
     out
 }

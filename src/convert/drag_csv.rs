@@ -803,7 +803,10 @@ mod tests {
 
     #[test]
     fn converted_tables_carry_no_float_noise() {
-        let curve = parse("Mach,Cd\n0.5,1.051\n0.5,1.0510000000000004\n", &DragOptions::default());
+        let curve = parse(
+            "Mach,Cd\n0.5,1.051\n0.5,1.0510000000000004\n",
+            &DragOptions::default(),
+        );
         assert_eq!(
             super::super::drag::drag_table_csv(&curve),
             "mach,cd_power_on,cp_base\n0.5,1.051,0\n"

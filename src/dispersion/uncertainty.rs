@@ -203,6 +203,13 @@ pub enum UncertaintyError {
         /// What the parser said.
         message: String,
     },
+    /// A model that varies nothing: every run would fly the nominal deck.
+    #[error(
+        "no uncertainty is given, so every run would fly the nominal deck and the ellipses \
+         would be 0 × 0 ft: add [[uncertainty]] entries (parameter and sigma, as in \
+         samples/manual-uncertainties.toml)"
+    )]
+    Empty,
     /// An entry that makes no sense for the deck.
     #[error("uncertainty {index} ({column}): {message}")]
     Entry {
@@ -230,8 +237,12 @@ impl Uncertainties {
     }
 
     /// Check every entry against the deck it will vary: σ finite and ≥ 0, a stage that exists,
-    /// a chute named where one is needed and nowhere else, no entry given twice.
+    /// a chute named where one is needed and nowhere else, no entry given twice; and at least
+    /// one entry.
     pub fn check(&self, stages: usize) -> Result<(), UncertaintyError> {
+        if self.uncertainty.is_empty() {
+            return Err(UncertaintyError::Empty);
+        }
         for (i, u) in self.uncertainty.iter().enumerate() {
             let fail = |message: String| UncertaintyError::Entry {
                 index: i + 1,
@@ -333,5 +344,7 @@ mod tests {
         assert!(bad("[[uncertainty]]\nparameter = \"azimuth\"\nsigma = 1\n\
              [[uncertainty]]\nparameter = \"azimuth\"\nsigma = 2")
         .contains("given twice"));
+        assert!(bad("").contains("no uncertainty is given"));
+        assert!(bad("{}").contains("no uncertainty is given"));
     }
 }

@@ -682,7 +682,10 @@ mod tests {
         fs::hard_link(&input, &link).unwrap();
         assert!(same_file(&input, &link));
         let err = write_atomically(&link, &[&input], b"new").unwrap_err();
-        assert!(matches!(err, WriteError::WouldOverwriteInput { .. }), "{err}");
+        assert!(
+            matches!(err, WriteError::WouldOverwriteInput { .. }),
+            "{err}"
+        );
         assert_eq!(fs::read(&input).unwrap(), b"original");
         let copy = dir.path().join("copy.xlsx");
         fs::copy(&input, &copy).unwrap();
@@ -700,7 +703,10 @@ mod tests {
         let path = out.clone();
         let writer = std::thread::spawn(move || write_atomically(&path, &[], b"mine"));
         std::thread::sleep(Duration::from_millis(300));
-        assert!(!out.exists(), "renamed while the other commit held the lock");
+        assert!(
+            !out.exists(),
+            "renamed while the other commit held the lock"
+        );
         held.unlock().unwrap();
         writer.join().unwrap().unwrap();
         assert_eq!(fs::read(&out).unwrap(), b"mine");
