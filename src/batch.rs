@@ -78,34 +78,181 @@ impl BatchRow {
 /// The input files of a batch: files as given, directories walked recursively for workbooks and
 /// decks (skyaero's own outputs, by name or by their result mark, and Office lock files
 /// skipped), sorted so the summary's order does not depend on the file system. A path that does
-/// not exist is kept: flying it reports it.
+/// not exist is kept: flying it reports it. [`collect`] also returns what a walk skipped.
 pub fn collect_inputs(paths: &[PathBuf]) -> Vec<PathBuf> {
-    let mut out = Vec::new();
+    collect(paths).files
+}
+
+/// What a batch flies, and what its walks left out and why.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Collected {
+    /// The files to fly, in order.
+    pub files: Vec<PathBuf>,
+    /// Entries a walk did not take that a user may have meant (an unreadable folder or link, a
+    /// special file named like a workbook, a .json/.toml that is not a deck), each with the
+    /// reason; the CLI prints one note per entry.
+    pub skipped: Vec<Skipped>,
+}
+
+/// One entry a walk left out.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Skipped {
+    /// The entry.
+    pub path: PathBuf,
+    /// Why, e.g. "cannot read the folder: Permission denied (os error 13)".
+    pub reason: String,
+}
+
+/// As [`collect_inputs`], with the entries the walks skipped. A walk follows a symbolic link to
+/// a folder once (folders are told apart by device and inode, so a link loop is walked once),
+/// takes only regular files (a FIFO would block the batch), and takes a .json or .toml file
+/// only when it holds a deck (its top level has a deck's `stages` or `phases`): an
+/// uncertainty model or a data file beside the decks is skipped with a note. A file named on
+/// the command line is always flown.
+pub fn collect(paths: &[PathBuf]) -> Collected {
+    let mut out = Collected::default();
+    let mut visited = Visited::default();
     for p in paths {
         if p.is_dir() {
             let mut found = Vec::new();
-            walk(p, &mut found);
+            walk(p, &mut found, &mut out.skipped, &mut visited);
             found.sort();
-            out.extend(found);
+            out.files.extend(found);
         } else {
-            out.push(p.clone());
+            out.files.push(p.clone());
         }
     }
     out
 }
 
-fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return;
-    };
-    for entry in entries.flatten() {
-        let path = entry.path();
-        if path.is_dir() {
-            walk(&path, out);
-        } else if is_input(&path) {
-            out.push(path);
+/// The folders a batch has walked, by identity.
+#[derive(Default)]
+struct Visited(std::collections::HashSet<(u64, u64)>, Vec<PathBuf>);
+
+impl Visited {
+    /// Whether `dir` is new (and now visited).
+    fn first_visit(&mut self, dir: &Path) -> bool {
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::MetadataExt;
+            if let Ok(m) = std::fs::metadata(dir) {
+                return self.0.insert((m.dev(), m.ino()));
+            }
+        }
+        match dir.canonicalize() {
+            Ok(c) if self.1.contains(&c) => false,
+            Ok(c) => {
+                self.1.push(c);
+                true
+            }
+            Err(_) => true,
         }
     }
+}
+
+fn walk(dir: &Path, out: &mut Vec<PathBuf>, skipped: &mut Vec<Skipped>, visited: &mut Visited) {
+    if !visited.first_visit(dir) {
+        return;
+    }
+    let mut skip = |path: PathBuf, reason: String| skipped.push(Skipped { path, reason });
+    let entries = match std::fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) => {
+            skip(dir.to_path_buf(), format!("cannot read the folder: {e}"));
+            return;
+        }
+    };
+    let mut subdirs = Vec::new();
+    for entry in entries {
+        let entry = match entry {
+            Ok(entry) => entry,
+            Err(e) => {
+                skip(
+                    dir.to_path_buf(),
+                    format!("cannot read an entry of the folder: {e}"),
+                );
+                continue;
+            }
+        };
+        let path = entry.path();
+        // A link is followed to what it names; a dangling or looping link cannot be.
+        let meta = match std::fs::metadata(&path) {
+            Ok(m) => m,
+            Err(e) => {
+                skip(path, format!("cannot read it: {e}"));
+                continue;
+            }
+        };
+        if meta.is_dir() {
+            subdirs.push(path);
+        } else if !meta.is_file() {
+            if has_input_extension(&path) {
+                skip(
+                    path,
+                    "not a regular file (a FIFO, socket or device): name a file".to_string(),
+                );
+            }
+        } else if is_input(&path) {
+            match not_a_deck(&path) {
+                Some(reason) => skip(path, reason),
+                None => out.push(path),
+            }
+        }
+    }
+    for sub in subdirs {
+        walk(&sub, out, skipped, visited);
+    }
+}
+
+/// A deck is far smaller than this; a larger .json/.toml is flown and its size reported there.
+const DECK_SNIFF_LIMIT: u64 = 64 << 20;
+
+/// Why a .json or .toml file found by a walk is not a deck, or `None` when it is one (or is not
+/// a .json/.toml, or is too large to look into here). A file that does not parse is taken, so
+/// the batch reports its error: it may be a deck with a typo.
+fn not_a_deck(path: &Path) -> Option<String> {
+    let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+    if ext != "json" && ext != "toml" {
+        return None;
+    }
+    if std::fs::metadata(path).ok()?.len() > DECK_SNIFF_LIMIT {
+        return None;
+    }
+    let text = std::fs::read_to_string(path).ok()?;
+    let keys: Vec<String> = if ext == "json" {
+        match serde_json::from_str::<serde_json::Value>(&text).ok()? {
+            serde_json::Value::Object(o) => o.keys().cloned().collect(),
+            _ => return Some("not a deck: its top level is not an object".to_string()),
+        }
+    } else {
+        toml::from_str::<toml::Table>(&text)
+            .ok()?
+            .keys()
+            .cloned()
+            .collect()
+    };
+    if keys.iter().any(|k| DECK_KEYS.contains(&k.as_str())) {
+        return None;
+    }
+    let shown: Vec<&str> = keys.iter().take(5).map(String::as_str).collect();
+    Some(format!(
+        "not a deck (its top level has {}, no \"stages\" or \"phases\"); name it on the \
+         command line to fly it anyway",
+        if shown.is_empty() {
+            "no keys".to_string()
+        } else {
+            shown.join(", ")
+        }
+    ))
+}
+
+/// The top-level keys that make a JSON/TOML file a deck (`Deck`'s stages and phases).
+const DECK_KEYS: [&str; 2] = ["stages", "phases"];
+
+fn has_input_extension(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| INPUT_EXTENSIONS.contains(&e.to_ascii_lowercase().as_str()))
 }
 
 fn is_input(path: &Path) -> bool {
@@ -113,11 +260,7 @@ fn is_input(path: &Path) -> bool {
         .file_name()
         .map(|n| n.to_string_lossy().to_ascii_lowercase())
         .unwrap_or_default();
-    let ext_ok = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| INPUT_EXTENSIONS.contains(&e.to_ascii_lowercase().as_str()));
-    ext_ok
+    has_input_extension(path)
         && !name.starts_with("~$")
         && !OUTPUT_SUFFIXES.iter().any(|s| name.ends_with(s))
         && !is_our_result(path)

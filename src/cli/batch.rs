@@ -4,7 +4,7 @@
 use super::progress::{bar, pool};
 use anyhow::{bail, Result};
 use rayon::prelude::*;
-use skyaero::batch::{collect_inputs, fly_file, summary_csv, summary_workbook, BatchRow};
+use skyaero::batch::{collect, fly_file, summary_csv, summary_workbook, BatchRow};
 use skyaero::outputs::{Format, Kind, OutputPlan};
 use skyaero::{save_workbook, write_atomically};
 use std::io::Write;
@@ -50,7 +50,15 @@ pub fn run(args: Args) -> ExitCode {
 }
 
 fn batch(args: &Args) -> Result<Vec<BatchRow>> {
-    let files = collect_inputs(&args.inputs);
+    let collected = collect(&args.inputs);
+    for skipped in &collected.skipped {
+        eprintln!(
+            "note: skipped {}: {}",
+            skipped.path.display(),
+            super::errors::capped(&skipped.reason)
+        );
+    }
+    let files = collected.files;
     if files.is_empty() {
         bail!("no workbooks or decks found in the given directories");
     }
