@@ -351,6 +351,119 @@ fn two_outputs_naming_one_file() {
     );
 }
 
+#[cfg(unix)]
+#[test]
+fn a_hard_link_to_the_input_as_the_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = deck_file(dir.path(), "deck", |_| {});
+    let link = dir.path().join("link.json");
+    std::fs::hard_link(&p, &link).unwrap();
+    let o = skyaero(&["run", s(&p), "--json", s(&link), "--force"]);
+    expect(&o, 2, &["refusing", "link.json", "input"]);
+}
+
+#[test]
+fn a_folder_given_as_the_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = skyaero(&["run", s(dir.path())]);
+    expect(&o, 2, &["is a folder", "skyaero batch"]);
+}
+
+#[test]
+fn a_converter_value_that_overflows() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("big.csv");
+    std::fs::write(&csv, "time (s),thrust (kgf)\n0,0\n0.5,1e308\n1,0\n").unwrap();
+    let o = skyaero(&["convert", "thrust", s(&csv)]);
+    expect(&o, 2, &["big.csv:3", "1e308", "not finite"]);
+    assert!(o.stdout.is_empty(), "no table is printed");
+}
+
+#[test]
+fn a_wind_faster_than_any_real_wind() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("w.csv");
+    std::fs::write(
+        &csv,
+        "altitude_m,speed_kt,direction_deg\n0,10,270\n500,9999,90\n",
+    )
+    .unwrap();
+    let o = skyaero(&["convert", "wind", s(&csv)]);
+    expect(&o, 2, &["w.csv:3", "faster than any real wind", "9999"]);
+}
+
+#[test]
+fn an_uncertainty_model_that_varies_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let u = dir.path().join("u.toml");
+    std::fs::write(&u, "").unwrap();
+    let o = skyaero(&[
+        "dispersion",
+        "samples/manual-single-stage.xlsx",
+        "--runs",
+        "2",
+        "--uncertainties",
+        s(&u),
+        "-o",
+        s(&dir.path().join("d.xlsx")),
+    ]);
+    expect(
+        &o,
+        2,
+        &["u.toml", "no uncertainty is given", "[[uncertainty]]"],
+    );
+}
+
+#[test]
+fn a_compare_tolerance_that_cannot_be_met() {
+    let o = skyaero(&[
+        "compare",
+        "samples/manual-single-stage.xlsx",
+        "--tol-rel",
+        "NaN",
+    ]);
+    expect(&o, 2, &["--tol-rel", "finite number ≥ 0"]);
+}
+
+#[test]
+fn a_shard_cut_short() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut parts = Vec::new();
+    for k in 0..2 {
+        let out = dir.path().join(format!("part{k}.xlsx"));
+        let o = skyaero(&[
+            "dispersion",
+            "samples/manual-single-stage.xlsx",
+            "--uncertainties",
+            "samples/manual-uncertainties.toml",
+            "--runs",
+            "4",
+            "--shard",
+            &format!("{k}/2"),
+            "-o",
+            s(&out),
+        ]);
+        assert!(o.status.success(), "{}", text(&o));
+        parts.push(dir.path().join(format!("part{k}.runs.csv")));
+    }
+    let runs = std::fs::read_to_string(&parts[0]).unwrap();
+    let kept: Vec<&str> = runs.lines().collect();
+    std::fs::write(&parts[0], kept[..kept.len() - 1].join("\n") + "\n").unwrap();
+    let o = skyaero(&[
+        "dispersion",
+        "merge",
+        s(&parts[0]),
+        s(&parts[1]),
+        "-o",
+        s(&dir.path().join("all.xlsx")),
+    ]);
+    expect(
+        &o,
+        2,
+        &["part0.runs.csv is short", "shard 0 holds 1 of its 2 runs"],
+    );
+}
+
 // ---- physical failures: exit 1 ----
 
 #[test]

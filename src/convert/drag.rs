@@ -182,7 +182,7 @@ fn finite_point(
         source,
         line,
         format!(
-            "the converted power-on Cd {} and Cp_base {}{at} are not finite numbers: the \
+            "the converted power-on Cd {:?} and Cp_base {:?}{at} are not finite numbers: the \
              file's Cd is far beyond any real drag coefficient",
             point.cd_power_on, point.cp_base
         ),

@@ -252,8 +252,8 @@ impl<'a> PointsBuilder<'a> {
         };
         if !point.time_s.is_finite() || !point.thrust_lbf.is_finite() {
             return fail(format!(
-                "time {time} and thrust {thrust} become {} s and {} lbf, not finite numbers: \
-                 the file's values are far beyond any real motor",
+                "time {time:?} and thrust {thrust:?} become {:?} s and {:?} lbf, not finite \
+                 numbers: the file's values are far beyond any real motor",
                 point.time_s, point.thrust_lbf
             ));
         }

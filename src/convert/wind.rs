@@ -297,8 +297,8 @@ fn check_converted(source: &str, l: &Level) -> Result<(), ConvertError> {
             source,
             Some(l.line),
             format!(
-                "the level becomes {} ft at {} ft/s, not finite numbers: its values are far \
-                 beyond any sounding",
+                "the level becomes {:?} ft at {:?} ft/s, not finite numbers: its values are \
+                 far beyond any sounding",
                 l.altitude_ft, l.speed_fps
             ),
         ));
