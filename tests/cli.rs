@@ -34,9 +34,10 @@ fn run_the_manual_sample_writes_every_sheet_json_and_csv() {
     assert!(o.status.success(), "{}", text(&o));
     let mut wb = open_workbook_auto(&out).unwrap();
     let names = wb.sheet_names();
+    // No launcher angles sheet: the run flew no angles procedure.
+    assert!(!names.iter().any(|n| n == "launcher angles"), "{names:?}");
     for s in [
         "Input",
-        "launcher angles",
         "Solution",
         "Critical Events",
         "Phases",

@@ -17,8 +17,8 @@ fn every_sheet_prints_one_page_wide_with_its_name_and_page() {
     let workbook = part(&path, "xl/workbook.xml");
     let sheets = workbook.matches("<sheet ").count();
     assert_eq!(
-        sheets, 7,
-        "Input, launcher angles, Solution, Critical Events, Phases, Chart Data, Charts"
+        sheets, 6,
+        "Input, Solution, Critical Events, Phases, Chart Data, Charts"
     );
     for k in 1..=sheets {
         let xml = part(&path, &format!("xl/worksheets/sheet{k}.xml"));
@@ -54,8 +54,8 @@ fn long_texts_are_wrapped_across_their_sheet() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("out.xlsx");
     skyaero::write_output(&path, &[], &deck, &flight).unwrap();
-    // Critical Events (sheet 4): each warning sits in a merged A:J row whose height fits it.
-    let xml = part(&path, "xl/worksheets/sheet4.xml");
+    // Critical Events (sheet 3): each warning sits in a merged A:J row whose height fits it.
+    let xml = part(&path, "xl/worksheets/sheet3.xml");
     let styles = part(&path, "xl/styles.xml");
     assert!(styles.contains("wrapText=\"1\""));
     let merged: Vec<&str> = xml

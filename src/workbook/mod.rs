@@ -23,8 +23,9 @@ use rust_xlsxwriter::Workbook;
 use std::path::Path;
 
 /// The output workbook of a run: Input (the deck in the template layout, so it runs again to
-/// the same flight), launcher angles, Solution, Critical Events, Phases, Chart Data and Charts;
-/// written atomically and never over one of `inputs`.
+/// the same flight), Solution, Critical Events, Phases, Chart Data and Charts; written
+/// atomically and never over one of `inputs`. It has no launcher angles sheet: the run flew no
+/// angles procedure (`skyaero angles` writes that sheet from its own flights).
 pub fn write_output(
     output: &Path,
     inputs: &[&Path],
@@ -33,7 +34,7 @@ pub fn write_output(
 ) -> Result<(), WriteError> {
     let mut wb = Workbook::new();
     wb.set_properties(&mark::result_properties(mark::ResultKind::Run));
-    let assembled = template::add_input_sheets(&mut wb, deck)
+    let assembled = template::add_run_input_sheet(&mut wb, deck)
         .and_then(|()| write::add_flight_sheets(&mut wb, deck, flight));
     assembled.map_err(|source| sheet_error(output, source))?;
     atomic::save_workbook(&mut wb, output, inputs)
@@ -51,7 +52,7 @@ pub fn write_wind_output(
 ) -> Result<(), WriteError> {
     let mut wb = Workbook::new();
     wb.set_properties(&mark::result_properties(mark::ResultKind::Run));
-    let assembled = template::add_input_sheets(&mut wb, deck)
+    let assembled = template::add_run_input_sheet(&mut wb, deck)
         .and_then(|()| write::add_wind_flight_sheets(&mut wb, deck, winds));
     assembled.map_err(|source| sheet_error(output, source))?;
     atomic::save_workbook(&mut wb, output, inputs)

@@ -53,7 +53,10 @@ fn the_input_sheet_prints_label_value_and_unit_on_at_most_three_portrait_pages()
 
 #[test]
 fn the_launcher_angles_guidance_is_wrapped_across_the_sheet() {
-    let (_d, path, _) = written();
+    // The template carries the sheet (a run's output does not).
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("template.xlsx");
+    crate::workbook::template::write_template(&path).unwrap();
     // Sheet 2: the guidance paragraph (row 2) was cut off at column A's edge.
     let xml = part(&path, "xl/worksheets/sheet2.xml");
     let widths = &layout().launcher_angles.widths;

@@ -50,6 +50,24 @@ pub fn add_angles_sheets(
     add_sheets(wb, deck, &solution.sheet, Some(solution))
 }
 
+/// Add only the "Input" sheet, for a run's output workbook: a launcher angles sheet there
+/// would show angles computed for no flight of the run (the template's worked example), which
+/// a crew could set a launcher from. `skyaero angles` writes that sheet as it flew it.
+pub fn add_run_input_sheet(wb: &mut Workbook, deck: &Deck) -> Result<(), XlsxError> {
+    let prepared = Prepared::unvalidated(deck.clone());
+    add_input_sheet(wb, &prepared)
+}
+
+fn add_input_sheet(wb: &mut Workbook, prepared: &Prepared) -> Result<(), XlsxError> {
+    let l = layout();
+    let values = values::Values::new(l, prepared)?;
+    let plan = input::InputSheet::new(l, &values);
+    let ws = wb.add_worksheet();
+    ws.set_name(&l.sheet)?;
+    plan.write_input(ws)?;
+    super::print::input_sheet(ws, l)
+}
+
 fn add_sheets(
     wb: &mut Workbook,
     deck: &Deck,
@@ -58,12 +76,7 @@ fn add_sheets(
 ) -> Result<(), XlsxError> {
     let l = layout();
     let prepared = Prepared::unvalidated(deck.clone());
-    let values = values::Values::new(l, &prepared)?;
-    let plan = input::InputSheet::new(l, &values);
-    let ws = wb.add_worksheet();
-    ws.set_name(&l.sheet)?;
-    plan.write_input(ws)?;
-    super::print::input_sheet(ws, l)?;
+    add_input_sheet(wb, &prepared)?;
     let ws = wb.add_worksheet();
     ws.set_name(&l.launcher_angles.sheet)?;
     angles::write_launcher_angles(ws, l, &prepared, sheet, refinement)?;
