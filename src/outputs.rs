@@ -37,7 +37,9 @@
 //! # Ok::<(), skyaero::outputs::OutputError>(())
 //! ```
 
-pub use crate::workbook::atomic::{remove_leftovers, remove_temporaries, same_file, OutputSet};
+pub use crate::workbook::atomic::{
+    file_id, remove_leftovers, remove_temporaries, same_file, FileId, OutputSet,
+};
 
 use std::fmt;
 use std::io::{BufRead, Read};
@@ -170,8 +172,11 @@ pub enum OutputError {
 #[derive(Debug, Clone)]
 pub struct OutputPlan {
     inputs: Vec<PathBuf>,
+    /// Each input's file identity (device, inode), where it exists and the platform has one.
+    input_ids: Vec<Option<FileId>>,
     force: bool,
     outputs: Vec<PathBuf>,
+    output_ids: Vec<FileId>,
 }
 
 impl OutputPlan {
@@ -179,8 +184,10 @@ impl OutputPlan {
     pub fn new<P: AsRef<Path>>(inputs: &[P], force: bool) -> OutputPlan {
         OutputPlan {
             inputs: inputs.iter().map(|p| p.as_ref().to_path_buf()).collect(),
+            input_ids: inputs.iter().map(|p| file_id(p.as_ref())).collect(),
             force,
             outputs: Vec::new(),
+            output_ids: Vec::new(),
         }
     }
 
@@ -256,24 +263,25 @@ impl OutputPlan {
     }
 
     fn claim_canonical(&mut self, path: &Path, target: PathBuf) -> Result<PathBuf, OutputError> {
-        for input in &self.inputs {
-            if canonical(input).is_ok_and(|i| i == target) || same_file(input, path) {
+        // A hard link to an input is that input: the same device and inode. An output that
+        // does not exist yet has no identity and can only match by path.
+        let id = file_id(path);
+        for (input, input_id) in self.inputs.iter().zip(&self.input_ids) {
+            let linked = id.is_some() && *input_id == id;
+            if linked || canonical(input).is_ok_and(|i| i == target) {
                 return Err(OutputError::IsInput {
                     path: path.display().to_string(),
                     input: input.display().to_string(),
                 });
             }
         }
-        if self
-            .outputs
-            .iter()
-            .any(|o| *o == target || same_file(o, path))
-        {
+        if self.outputs.contains(&target) || id.is_some_and(|i| self.output_ids.contains(&i)) {
             return Err(OutputError::Twice {
                 path: path.display().to_string(),
             });
         }
         self.outputs.push(target.clone());
+        self.output_ids.extend(id);
         Ok(target)
     }
 

@@ -423,18 +423,26 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
     same_identity(a, b)
 }
 
-#[cfg(unix)]
 fn same_identity(a: &Path, b: &Path) -> bool {
-    use std::os::unix::fs::MetadataExt;
-    match (fs::metadata(a), fs::metadata(b)) {
-        (Ok(x), Ok(y)) => x.dev() == y.dev() && x.ino() == y.ino(),
-        _ => false,
-    }
+    matches!((file_id(a), file_id(b)), (Some(x), Some(y)) if x == y)
 }
 
-#[cfg(not(unix))]
-fn same_identity(_: &Path, _: &Path) -> bool {
-    false
+/// A file's identity: its device and inode.
+pub type FileId = (u64, u64);
+
+/// The identity of the file `path` names (links followed), on Unix; `None` when it does not
+/// exist, or on a platform without inodes (where paths are compared instead).
+pub fn file_id(path: &Path) -> Option<FileId> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        fs::metadata(path).ok().map(|m| (m.dev(), m.ino()))
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = path;
+        None
+    }
 }
 
 /// How long a leftover must have gone untouched before it is removed: a file another machine
