@@ -57,4 +57,25 @@ for name in templates/skyaero-template.xlsx "$work/hand-edits.xlsx"; do
     lo "$fmt" "$out" "$name"
   done
 done
+# * typed-number.{xls,xlsx,ods}: the template after a user types 60 over the FALSE of DT_MC (C70,
+#   a number-or-FALSE cell), saved by LibreOffice: the number must stay a number in every format
+#   (with a TRUE/FALSE number format LibreOffice saved it as an .ods boolean, shown as TRUE).
+python3 - templates/skyaero-template.xlsx "$work/typed-number.xlsx" <<'PY'
+import re, sys, zipfile
+src, dst = sys.argv[1], sys.argv[2]
+zin = zipfile.ZipFile(src)
+with zipfile.ZipFile(dst, "w", zipfile.ZIP_DEFLATED) as zout:
+    for item in zin.infolist():
+        data = zin.read(item.filename)
+        if item.filename == "xl/worksheets/sheet1.xml":
+            s = data.decode()
+            m = re.search(r'<c r="C70" (s="\d+") t="b"><v>0</v></c>', s)
+            assert m, "C70 is no longer DT_MC's FALSE"
+            s = s.replace(m.group(0), '<c r="C70" %s><v>60</v></c>' % m.group(1))
+            data = s.encode()
+        zout.writestr(item, data)
+PY
+for fmt in xls xlsx ods; do
+  lo "$fmt" "$out" "$work/typed-number.xlsx"
+done
 ls -l "$out"

@@ -118,3 +118,32 @@ fn hand_edited_cells_are_found_where_the_user_typed_them() {
         assert_eq!(flags, [false, false, true, true, true], "{ext}");
     }
 }
+
+#[test]
+fn a_number_typed_over_a_false_stays_a_number_in_every_format() {
+    // DT_MC (C70) held FALSE; a user typed 60 over it and LibreOffice saved the workbook. Under
+    // a TRUE/FALSE number format LibreOffice kept it as an .ods boolean shown as TRUE, and the
+    // schedule was flown instead of a 60 s main deployment.
+    let mut want = manual_single_stage();
+    want.chutes.main.deploy_time_s = Some(60.0);
+    let reference = skyaero::run(&want).unwrap();
+    let schedule = skyaero::run(&manual_single_stage()).unwrap();
+    assert!(
+        (reference.impact.time_s - schedule.impact.time_s).abs() > 1.0,
+        "the case must tell a 60 s main deployment from the schedule"
+    );
+    for ext in ["xls", "xlsx", "ods"] {
+        let path = fixture("typed-number", ext);
+        let read = read_deck(&path).unwrap_or_else(|e| panic!("typed-number.{ext}: {e}"));
+        assert_eq!(read.deck.chutes.main.deploy_time_s, Some(60.0), "{ext}");
+        close(&bare(read.deck.clone()), &bare(want.clone()), 1e-14, ext)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let f = skyaero::run(&read.deck).unwrap();
+        assert!(
+            (f.impact.time_s - reference.impact.time_s).abs() < 1e-6,
+            "{ext}: impact at {} s, not {} s",
+            f.impact.time_s,
+            reference.impact.time_s
+        );
+    }
+}

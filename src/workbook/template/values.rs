@@ -40,7 +40,7 @@ impl<'a> Values<'a> {
         };
         let v = json_path(node, &r.key);
         match (r.kind, v) {
-            (Kind::NumberOrFalse, None | Some(Json::Null)) => CellValue::Bool(false),
+            (Kind::NumberOrFalse, None | Some(Json::Null)) => CellValue::FalseOrNumber,
             (Kind::WindSelector, Some(Json::String(s))) => match s.as_str() {
                 "in_plane" => CellValue::Bool(true),
                 "cross_plane" => CellValue::Bool(false),
