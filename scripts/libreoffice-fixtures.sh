@@ -78,4 +78,20 @@ PY
 for fmt in xls xlsx ods; do
   lo "$fmt" "$out" "$work/typed-number.xlsx"
 done
+# * typed-number-boolean-format.ods: the same under the TRUE/FALSE number format older
+#   templates had: LibreOffice saves C70 as `boolean-value="60"`, which the reader reads as 60.
+python3 - "$work/typed-number.xlsx" "$work/typed-number-boolean-format.xlsx" <<'PY'
+import sys, zipfile
+src, dst = sys.argv[1], sys.argv[2]
+zin = zipfile.ZipFile(src)
+with zipfile.ZipFile(dst, "w", zipfile.ZIP_DEFLATED) as zout:
+    for item in zin.infolist():
+        data = zin.read(item.filename)
+        if item.filename == "xl/styles.xml":
+            new = 'formatCode="General;-General;&quot;FALSE&quot;"'
+            assert new.encode() in data
+            data = data.replace(new.encode(), b'formatCode="&quot;TRUE&quot;;&quot;TRUE&quot;;&quot;FALSE&quot;"')
+        zout.writestr(item, data)
+PY
+lo ods "$out" "$work/typed-number-boolean-format.xlsx"
 ls -l "$out"

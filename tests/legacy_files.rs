@@ -132,9 +132,16 @@ fn a_number_typed_over_a_false_stays_a_number_in_every_format() {
         (reference.impact.time_s - schedule.impact.time_s).abs() > 1.0,
         "the case must tell a 60 s main deployment from the schedule"
     );
-    for ext in ["xls", "xlsx", "ods"] {
-        let path = fixture("typed-number", ext);
-        let read = read_deck(&path).unwrap_or_else(|e| panic!("typed-number.{ext}: {e}"));
+    // The last: an .ods LibreOffice saved under the TRUE/FALSE format, whose C70 is
+    // `boolean-value="60"`; the reader takes the number the cell holds.
+    for (name, ext) in [
+        ("typed-number", "xls"),
+        ("typed-number", "xlsx"),
+        ("typed-number", "ods"),
+        ("typed-number-boolean-format", "ods"),
+    ] {
+        let path = fixture(name, ext);
+        let read = read_deck(&path).unwrap_or_else(|e| panic!("{name}.{ext}: {e}"));
         assert_eq!(read.deck.chutes.main.deploy_time_s, Some(60.0), "{ext}");
         close(&bare(read.deck.clone()), &bare(want.clone()), 1e-14, ext)
             .unwrap_or_else(|e| panic!("{e}"));

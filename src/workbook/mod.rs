@@ -8,6 +8,7 @@ pub mod charts;
 pub mod guard;
 pub mod limits;
 pub mod mark;
+mod ods;
 pub mod open;
 pub mod print;
 pub mod range;

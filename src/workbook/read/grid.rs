@@ -19,7 +19,9 @@ pub(super) fn input_sheet(path: &Path, shown: &str) -> Result<Grid, ReadError> {
     let l = layout();
     let names = wb.sheet_names();
     if let Some(name) = find_sheet(&names, &l.sheet) {
-        return load_grid(&mut wb, name).map_err(|e| OpenError::sheet(path, name, e).into());
+        return load_grid(&mut wb, name)
+            .map(|g| with_ods_numbers(g, &wb, path))
+            .map_err(|e| OpenError::sheet(path, name, e).into());
     }
     let labels = known_labels(l);
     let mut best: Option<(usize, Grid)> = None;
@@ -32,10 +34,22 @@ pub(super) fn input_sheet(path: &Path, shown: &str) -> Result<Grid, ReadError> {
             best = Some((score, grid));
         }
     }
-    best.map(|(_, g)| g).ok_or_else(|| ReadError::NoInputSheet {
-        path: shown.to_string(),
-        sheets: names.join(", "),
-    })
+    best.map(|(_, g)| with_ods_numbers(g, &wb, path))
+        .ok_or_else(|| ReadError::NoInputSheet {
+            path: shown.to_string(),
+            sheets: names.join(", "),
+        })
+}
+
+/// An .ods sheet's cells with the numbers LibreOffice saved as booleans put back (see
+/// `workbook::ods`); other formats as they are.
+fn with_ods_numbers<RS: Read + Seek>(mut grid: Grid, wb: &Sheets<RS>, path: &Path) -> Grid {
+    if matches!(wb, Sheets::Ods(_)) {
+        for (row, col, v) in super::super::ods::boolean_numbers(path, &grid.name) {
+            grid.insert(row, col, Data::Float(v));
+        }
+    }
+    grid
 }
 
 /// One sheet's cells. An .xlsx/.xlsm sheet is streamed cell by cell, so a file with two cells
