@@ -8,8 +8,7 @@ use skyaero::dispersion::{
     order_statistics, percentile_ranks, read_dispersion_table, shard_range, Accumulator, RunRecord,
     RunsReader, RunsWriter, Statistics, Study, StudyHeader, Uncertainties, PERCENTILES,
 };
-use skyaero::files::{write_atomically, write_atomically_with};
-use skyaero::outputs::{Format, Kind, OutputPlan};
+use skyaero::outputs::{Format, Kind, OutputPlan, OutputSet};
 use skyaero::{read_deck, Run};
 use std::fs::File;
 use std::io::{BufReader, BufWriter, Write};
@@ -197,7 +196,7 @@ fn study(a: StudyArgs) -> Result<u64> {
         .transpose()?
         .unwrap_or((0, 1));
     // A missing input is named as such, before its default output's directory is looked at.
-    std::fs::metadata(&input).with_context(|| format!("cannot read {}", input.display()))?;
+    super::input_file(&input, "name the workbook or deck of the study")?;
     let output = a.output.clone().unwrap_or_else(|| {
         let stem = input
             .file_stem()
@@ -232,7 +231,12 @@ fn study(a: StudyArgs) -> Result<u64> {
                 )
             })?,
     };
-    uncertainties.check(deck.stages.len())?;
+    uncertainties.check(deck.stages.len()).with_context(|| {
+        format!(
+            "cannot use the uncertainties of {}",
+            a.uncertainties.as_deref().unwrap_or(&input).display()
+        )
+    })?;
     let header = StudyHeader {
         title: deck.title.clone(),
         deck_hash: skyaero::dispersion::deck_hash(&deck),
@@ -263,8 +267,9 @@ fn study(a: StudyArgs) -> Result<u64> {
     })?;
     let range = shard_range(runs, shard, shards);
     let progress = bar(range.end - range.start, "runs");
+    let mut set = OutputSet::new(&inputs);
     let stats = pool(a.jobs)?.install(|| {
-        write_outputs(&output, &inputs, &header, |sink| {
+        write_outputs(&mut set, &output, &inputs, &header, |sink| {
             study.fly_range(range.clone(), |r| {
                 progress.inc(1);
                 sink(r)
@@ -273,20 +278,22 @@ fn study(a: StudyArgs) -> Result<u64> {
     })?;
     progress.finish_and_clear();
     finish(
+        set,
         &header,
         Some((study.flights_per_run(), &nominal)),
         &stats,
         &output,
         a.json.as_deref(),
-        &inputs,
         started,
     )
 }
 
 /// Stream the records `fly` produces into the runs CSV and the statistics, then find the apogee
 /// percentiles from the runs file and save the workbook with its Runs sheet streamed from the
-/// runs file: nothing per run is held in memory.
+/// runs file: nothing per run is held in memory. Both files are staged in `set`, to be renamed
+/// into place with the JSON report.
 fn write_outputs(
+    set: &mut OutputSet,
     output: &Path,
     inputs: &[&Path],
     header: &StudyHeader,
@@ -296,18 +303,18 @@ fn write_outputs(
     let mut acc = Accumulator::default();
     let book = DispersionWorkbook::new(header)?;
     let mut stats = None;
-    write_atomically_with(&csv_path, inputs, |temp| {
-        let file =
-            File::create(temp).with_context(|| format!("cannot create {}", temp.display()))?;
-        let mut runs = RunsWriter::new(BufWriter::new(file), header)?;
+    let cannot = || format!("cannot write {}", csv_path.display());
+    let csv_temp = set.stage_with(&csv_path, |temp| {
+        let file = File::create(temp).with_context(cannot)?;
+        let mut runs = RunsWriter::new(BufWriter::new(file), header).with_context(cannot)?;
         fly(&mut |r: RunRecord| {
-            runs.push(&r)?;
+            runs.push(&r).with_context(cannot)?;
             acc.push(r.run, &r.outcome);
             Ok(())
         })?;
-        let mut file = runs.finish()?;
-        file.flush()?;
-        file.get_ref().sync_all()?;
+        let mut file = runs.finish().with_context(cannot)?;
+        file.flush().with_context(cannot)?;
+        file.get_ref().sync_all().with_context(cannot)?;
         let ranks = percentile_ranks(&PERCENTILES, acc.apogee_count());
         let percentiles = if acc.apogee_count() > 0 {
             apogees(temp, &ranks)?
@@ -318,8 +325,10 @@ fn write_outputs(
         Ok::<(), anyhow::Error>(())
     })?;
     let stats = stats.context("no statistics")?;
-    book.save(&stats, open_runs(&csv_path)?, output, inputs)
-        .with_context(|| format!("cannot write {}", output.display()))?;
+    set.stage_with(output, |temp| {
+        book.save(&stats, open_runs(&csv_temp)?, temp, inputs)
+            .with_context(|| format!("cannot write {}", output.display()))
+    })?;
     Ok(stats)
 }
 
@@ -345,15 +354,16 @@ fn apogees(path: &Path, ranks: &[u64]) -> Result<Vec<f64>> {
     )
 }
 
-/// Write the JSON and print the summary; `flown` (the flights per run and the nominal run) is
-/// given when the runs were flown, not merged. Returns how many runs failed.
+/// Stage the JSON, rename every output into place, and print the summary; `flown` (the
+/// flights per run and the nominal run) is given when the runs were flown, not merged. Returns
+/// how many runs failed.
 fn finish(
+    mut set: OutputSet,
     header: &StudyHeader,
     flown: Option<(u64, &Run)>,
     stats: &Statistics,
     output: &Path,
     json: Option<&Path>,
-    inputs: &[&Path],
     started: Instant,
 ) -> Result<u64> {
     let flights_per_run = flown.map(|(k, _)| k);
@@ -375,11 +385,15 @@ fn finish(
             runs_csv: runs_path(output).display().to_string(),
         };
         let text = serde_json::to_string_pretty(&report)?;
+        if !to_stdout {
+            set.stage(json, text.as_bytes())?;
+        }
+        set.commit()?;
         if to_stdout {
             writeln!(std::io::stdout().lock(), "{text}")?;
-        } else {
-            write_atomically(json, inputs, text.as_bytes())?;
         }
+    } else {
+        set.commit()?;
     }
     let mut out: Box<dyn Write> = if to_stdout {
         Box::new(std::io::stderr())
@@ -389,17 +403,22 @@ fn finish(
     let secs = started.elapsed().as_secs_f64();
     let s = stats;
     let rate = s.runs.total as f64 / secs;
-    let flights = flights_per_run.map_or(String::new(), |k| {
-        format!(
-            ", {:.0} flights/s ({k} per run: {})",
+    // A merge flew nothing: it reports no rate.
+    let done = match flights_per_run {
+        Some(k) => format!(
+            "in {secs:.2} s, {rate:.0} runs/s, {:.0} flights/s ({k} per run: {})",
             rate * k as f64,
             skyaero::dispersion::wind_runs(header.wind)
-        )
-    });
+        ),
+        None => format!("merged in {secs:.2} s"),
+    };
     writeln!(
         out,
-        "{}: {} runs ({} flew, {} failed) in {:.2} s, {rate:.0} runs/s{flights}",
-        header.title, s.runs.total, s.runs.ok, s.runs.failed, secs,
+        "{}: {} ({} flew, {} failed) {done}",
+        header.title,
+        count(s.runs.total, "run"),
+        s.runs.ok,
+        s.runs.failed,
     )?;
     if let Some(n) = nominal {
         let p = n.impact().point;
@@ -462,6 +481,15 @@ fn finish(
     Ok(s.runs.failed)
 }
 
+/// "1 run", "2 runs".
+fn count(n: u64, what: &str) -> String {
+    if n == 1 {
+        format!("1 {what}")
+    } else {
+        format!("{n} {what}s")
+    }
+}
+
 /// `v` to 0.1, with a value that rounds to zero shown as 0.0, never -0.0.
 fn tenths(v: f64) -> String {
     let s = format!("{v:.1}");
@@ -492,17 +520,19 @@ fn merge(m: MergeArgs) -> Result<u64> {
     let mut inputs: Vec<&Path> = m.shards.iter().map(PathBuf::as_path).collect();
     inputs.extend(files.iter().map(PathBuf::as_path));
     plan_outputs(&inputs, &m.output, m.json.as_deref(), m.force)?;
+    // Each reader stays paired with its file, so every message names the shard it is about.
     let mut readers = Vec::new();
     for f in &files {
         let file =
             File::open(f).with_context(|| format!("cannot open the runs file {}", f.display()))?;
-        readers.push(
+        readers.push((
             RunsReader::new(BufReader::new(file), &f.display().to_string())
                 .map_err(anyhow::Error::msg)?,
-        );
+            f,
+        ));
     }
-    let first = readers[0].header.clone();
-    for (r, f) in readers.iter().zip(&files) {
+    let first = readers[0].0.header.clone();
+    for (r, f) in &readers {
         if !r.header.same_study(&first) {
             bail!(
                 "{} belongs to another study than {} (deck, seed, runs, shard count or uncertainties differ)",
@@ -511,8 +541,8 @@ fn merge(m: MergeArgs) -> Result<u64> {
             );
         }
     }
-    readers.sort_by_key(|r| r.header.shard);
-    let have: Vec<u64> = readers.iter().map(|r| r.header.shard).collect();
+    readers.sort_by_key(|(r, _)| r.header.shard);
+    let have: Vec<u64> = readers.iter().map(|(r, _)| r.header.shard).collect();
     let missing: Vec<String> = (0..first.shards)
         .filter(|k| !have.contains(k))
         .map(|k| k.to_string())
@@ -538,20 +568,36 @@ fn merge(m: MergeArgs) -> Result<u64> {
         shards: 1,
         ..first.clone()
     };
-    let stats = write_outputs(&m.output, &inputs, &header, |sink| {
+    let mut set = OutputSet::new(&inputs);
+    let stats = write_outputs(&mut set, &m.output, &inputs, &header, |sink| {
         let mut next = 0u64;
-        for (reader, f) in readers.into_iter().zip(&files) {
+        for (reader, f) in readers {
+            let shard = reader.header.shard;
+            let range = shard_range(header.runs, shard, first.shards);
             for r in reader {
                 let r = r.map_err(anyhow::Error::msg)?;
-                if r.run != next {
+                if r.run != next || r.run >= range.end {
                     bail!(
-                        "{}: run {} where run {next} was expected",
+                        "{}: run {} where run {next} was expected (shard {shard} holds runs {} to {})",
                         f.display(),
-                        r.run
+                        r.run,
+                        range.start,
+                        range.end.saturating_sub(1)
                     );
                 }
                 next += 1;
                 sink(r)?;
+            }
+            if next != range.end {
+                bail!(
+                    "{} is short: shard {shard} holds {} of its {} runs (runs {} to {}); fly it \
+                     again, or copy it whole",
+                    f.display(),
+                    next - range.start,
+                    range.end - range.start,
+                    range.start,
+                    range.end.saturating_sub(1)
+                );
             }
         }
         if next != header.runs {
@@ -560,12 +606,12 @@ fn merge(m: MergeArgs) -> Result<u64> {
         Ok(())
     })?;
     finish(
+        set,
         &header,
         None,
         &stats,
         &m.output,
         m.json.as_deref(),
-        &inputs,
         started,
     )
 }

@@ -42,6 +42,7 @@ pub fn label_map(path: Option<&Path>) -> Result<LabelMap> {
 
 /// Run the subcommand.
 pub fn run(args: Args) -> Result<()> {
+    super::input_file(&args.input, "name a workbook or deck in it")?;
     let map = label_map(args.labels.as_deref())?;
     let read = skyaero::read_deck_with_labels(&args.input, &map)
         .with_context(|| format!("cannot read {}", args.input.display()))?;

@@ -1,6 +1,30 @@
 //! The `skyaero` command line (clap): thin subcommands that parse arguments, call the library and
 //! report. Every error reaches the user as one clear message and a non-zero exit status.
 
+/// The CLI's messages never panic: a standard error (or output) that is a closed pipe must not
+/// turn a command's exit status into a panic's 101. These shadow the standard macros in every
+/// subcommand and drop what cannot be written.
+macro_rules! eprintln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
+macro_rules! println {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
+macro_rules! print {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout(), $($arg)*);
+    }};
+}
+
 mod angles;
 mod batch;
 mod compare;
@@ -55,6 +79,7 @@ enum Command {
 /// Parse the command line and run it.
 pub fn main() -> ExitCode {
     skyaero::files::install_quiet_hook();
+    on_interrupt_remove_temporaries();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(a) => run::run(a),
@@ -79,6 +104,32 @@ pub fn main() -> ExitCode {
             ExitCode::from(errors::code(&e))
         }
     }
+}
+
+/// On Ctrl-C (SIGINT) or SIGTERM, remove the temporary files of the outputs being written (a
+/// long study's runs file is tens of MB) and exit with the shell's status for an interrupt,
+/// 130. A set of outputs being renamed into place finishes first, so none is left half-replaced.
+fn on_interrupt_remove_temporaries() {
+    let _ = ctrlc::set_handler(|| {
+        skyaero::outputs::remove_temporaries();
+        eprintln!("\ninterrupted: the unfinished outputs were removed");
+        std::process::exit(130);
+    });
+}
+
+/// An input must be a file: a folder is said to be one (not "Invalid argument" from the zip
+/// reader), with `advice` on what to do instead.
+fn input_file(path: &std::path::Path, advice: &str) -> anyhow::Result<()> {
+    let meta = std::fs::metadata(path)
+        .map_err(anyhow::Error::new)
+        .map_err(|e| e.context(format!("cannot read {}", path.display())))?;
+    if meta.is_dir() {
+        anyhow::bail!(
+            "{} is a folder, not a workbook or deck: {advice}",
+            path.display()
+        );
+    }
+    Ok(())
 }
 
 fn is_broken_pipe(e: &anyhow::Error) -> bool {

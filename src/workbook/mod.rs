@@ -8,6 +8,7 @@ pub mod charts;
 pub mod guard;
 pub mod limits;
 pub mod mark;
+mod ods;
 pub mod open;
 pub mod print;
 pub mod range;
@@ -22,9 +23,10 @@ use rust_xlsxwriter::Workbook;
 use std::path::Path;
 
 /// The output workbook of a run: Input (the deck in the template layout, so it runs again to
-/// the same flight), launcher angles, Solution (and the cross-plane run's beside it when both
-/// wind components were flown), Critical Events with the predicted impact point, Phases, Chart
-/// Data and Charts; written atomically and never over one of `inputs`.
+/// the same flight), Solution (and the cross-plane run's beside it when both wind components
+/// were flown), Critical Events with the predicted impact point, Phases, Chart Data and Charts;
+/// written atomically and never over one of `inputs`. It has no launcher angles sheet: the run
+/// flew no angles procedure (`skyaero angles` writes that sheet from its own flights).
 pub fn write_output(output: &Path, inputs: &[&Path], run: &Run) -> Result<(), WriteError> {
     let mut wb = output_workbook(run).map_err(|source| sheet_error(output, source))?;
     atomic::save_workbook(&mut wb, output, inputs)
@@ -34,7 +36,7 @@ pub fn write_output(output: &Path, inputs: &[&Path], run: &Run) -> Result<(), Wr
 pub fn output_workbook(run: &Run) -> Result<Workbook, rust_xlsxwriter::XlsxError> {
     let mut wb = Workbook::new();
     wb.set_properties(&mark::result_properties(mark::ResultKind::Run));
-    template::add_input_sheets(&mut wb, run.prepared())?;
+    template::add_run_input_sheet(&mut wb, run.prepared())?;
     write::add_run_sheets(&mut wb, run)?;
     Ok(wb)
 }

@@ -118,3 +118,39 @@ fn hand_edited_cells_are_found_where_the_user_typed_them() {
         assert_eq!(flags, [false, false, true, true, true], "{ext}");
     }
 }
+
+#[test]
+fn a_number_typed_over_a_false_stays_a_number_in_every_format() {
+    // DT_MC (C70) held FALSE; a user typed 60 over it and LibreOffice saved the workbook. Under
+    // a TRUE/FALSE number format LibreOffice kept it as an .ods boolean shown as TRUE, and the
+    // schedule was flown instead of a 60 s main deployment.
+    let mut want = manual_single_stage();
+    want.chutes.main.deploy_time_s = Some(60.0);
+    let reference = fly_deck(&want).unwrap();
+    let schedule = fly_deck(&manual_single_stage()).unwrap();
+    assert!(
+        (reference.impact.time_s - schedule.impact.time_s).abs() > 1.0,
+        "the case must tell a 60 s main deployment from the schedule"
+    );
+    // The last: an .ods LibreOffice saved under the TRUE/FALSE format, whose C70 is
+    // `boolean-value="60"`; the reader takes the number the cell holds.
+    for (name, ext) in [
+        ("typed-number", "xls"),
+        ("typed-number", "xlsx"),
+        ("typed-number", "ods"),
+        ("typed-number-boolean-format", "ods"),
+    ] {
+        let path = fixture(name, ext);
+        let read = read_deck(&path).unwrap_or_else(|e| panic!("{name}.{ext}: {e}"));
+        assert_eq!(read.deck.chutes.main.deploy_time_s, Some(60.0), "{ext}");
+        close(&bare(read.deck.clone()), &bare(want.clone()), 1e-14, ext)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let f = fly_deck(&read.deck).unwrap();
+        assert!(
+            (f.impact.time_s - reference.impact.time_s).abs() < 1e-6,
+            "{ext}: impact at {} s, not {} s",
+            f.impact.time_s,
+            reference.impact.time_s
+        );
+    }
+}
