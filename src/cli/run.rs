@@ -137,10 +137,7 @@ pub fn run(args: Args) -> Result<()> {
         skyaero::write_output(temp, &[&args.input], &run)
             .with_context(|| format!("cannot write {}", output.display()))
     })?;
-    let summary = args
-        .json
-        .as_ref()
-        .map(|_| skyaero::summary_json(&run));
+    let summary = args.json.as_ref().map(|_| skyaero::summary_json(&run));
     if let (Some(json), Some(text), false) = (&args.json, &summary, to_stdout) {
         set.stage(json, text.as_bytes())?;
     }

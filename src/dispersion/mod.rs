@@ -11,10 +11,10 @@ mod uncertainty;
 mod workbook;
 
 pub use crate::sim::flights_per_impact;
-pub use runs_file::{RunsReader, RunsWriter, StudyHeader};
+pub use runs_file::{RunsFileError, RunsReader, RunsWriter, StudyHeader};
 use sample::apply_to;
-pub use sample::{apply, draw};
-pub use sheet::read_dispersion_table;
+pub use sample::{apply, draw, ApplyError};
+pub use sheet::{read_dispersion_table, DispersionTableError};
 pub use stats::{
     order_statistics, percentile_ranks, Accumulator, ApogeePercentiles, Covariance, Ellipse,
     Failure, FarthestImpact, ImpactExtent, ImpactPoint, RunCounts, RunOutcome, Statistics,
@@ -106,7 +106,8 @@ impl Study {
     /// the nominal's provenance (a copy of a hundred-odd strings per run would cost more than
     /// the rest of the copy); an invalid deck's error names the nominal's cells instead.
     fn outcome(&self, deltas: &[f64]) -> Result<RunOutcome, String> {
-        let deck = apply_to(self.nominal.clone(), &self.uncertainties, deltas)?;
+        let deck = apply_to(self.nominal.clone(), &self.uncertainties, deltas)
+            .map_err(|e| e.to_string())?;
         let fidelity = if self.exact {
             Fidelity::Full
         } else {

@@ -148,10 +148,57 @@ pub(super) fn columns(header: &StudyHeader) -> Vec<String> {
         .collect()
 }
 
-/// " line N" of a row, N counted in the file (the study line comes before the CSV), or nothing.
-fn at_line(r: &csv::StringRecord) -> String {
-    r.position()
-        .map_or(String::new(), |p| format!(" line {}", p.line() + 1))
+/// Why a runs file cannot be read back, naming the file (and the line of a bad row).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum RunsFileError {
+    /// The file or its CSV could not be read.
+    #[error("{file}: {reason}")]
+    Unreadable {
+        /// The file, as the messages name it.
+        file: String,
+        /// The reader's reason.
+        reason: String,
+    },
+    /// The first line is not a study line.
+    #[error("{file}: not a skyaero dispersion runs file (no \"{MARKER}\" first line)")]
+    NotARunsFile {
+        /// The file.
+        file: String,
+    },
+    /// The study line does not parse.
+    #[error("{file}: study line: {reason}")]
+    StudyLine {
+        /// The file.
+        file: String,
+        /// What the JSON parser said.
+        reason: String,
+    },
+    /// The header has the wrong number of columns for the study's uncertainties.
+    #[error("{file}: {found} columns, expected {expected} for its uncertainties")]
+    Columns {
+        /// The file.
+        file: String,
+        /// Columns found.
+        found: usize,
+        /// Columns the study needs.
+        expected: usize,
+    },
+    /// A row whose field cannot be read.
+    #[error("{file}{}: bad {field}", line.map_or(String::new(), |l| format!(" line {l}")))]
+    BadField {
+        /// The file.
+        file: String,
+        /// The row's line in the file.
+        line: Option<u64>,
+        /// The column.
+        field: &'static str,
+    },
+}
+
+/// The line of a row in the file (the study line comes before the CSV).
+fn line_of(r: &csv::StringRecord) -> Option<u64> {
+    r.position().map(|p| p.line() + 1)
 }
 
 /// Reads a runs file back.
@@ -166,24 +213,30 @@ pub struct RunsReader<R: Read> {
 
 impl<R: Read> RunsReader<R> {
     /// Open a runs file; `shown` names it in errors.
-    pub fn new(r: R, shown: &str) -> Result<RunsReader<R>, String> {
+    pub fn new(r: R, shown: &str) -> Result<RunsReader<R>, RunsFileError> {
+        let file = || shown.to_string();
+        let unreadable = |e: &dyn std::fmt::Display| RunsFileError::Unreadable {
+            file: file(),
+            reason: e.to_string(),
+        };
         let mut buf = BufReader::new(r);
         let mut first = String::new();
-        buf.read_line(&mut first)
-            .map_err(|e| format!("{shown}: {e}"))?;
+        buf.read_line(&mut first).map_err(|e| unreadable(&e))?;
         let header = StudyHeader::from_line(&first)
-            .ok_or_else(|| {
-                format!("{shown}: not a skyaero dispersion runs file (no \"{MARKER}\" first line)")
-            })?
-            .map_err(|e| format!("{shown}: study line: {e}"))?;
+            .ok_or_else(|| RunsFileError::NotARunsFile { file: file() })?
+            .map_err(|e| RunsFileError::StudyLine {
+                file: file(),
+                reason: e.to_string(),
+            })?;
         let mut csv = csv::ReaderBuilder::new().from_reader(buf);
         let draws = header.uncertainties.uncertainty.len();
-        let columns = csv.headers().map_err(|e| format!("{shown}: {e}"))?.len();
+        let columns = csv.headers().map_err(|e| unreadable(&e))?.len();
         if columns != FIXED.len() + draws + 1 {
-            return Err(format!(
-                "{shown}: {columns} columns, expected {} for its uncertainties",
-                FIXED.len() + draws + 1
-            ));
+            return Err(RunsFileError::Columns {
+                file: file(),
+                found: columns,
+                expected: FIXED.len() + draws + 1,
+            });
         }
         Ok(RunsReader {
             header,
@@ -197,11 +250,18 @@ impl<R: Read> RunsReader<R> {
 impl<R: Read> RunsReader<R> {
     /// The apogee of every run in order, `None` for a failed run: what the percentile passes
     /// read, four times over, without parsing the rest of each row.
-    pub fn apogees(self) -> impl Iterator<Item = Result<Option<f64>, String>> {
+    pub fn apogees(self) -> impl Iterator<Item = Result<Option<f64>, RunsFileError>> {
         let shown = self.shown;
         self.records.map(move |rec| {
-            let r = rec.map_err(|e| format!("{shown}: {e}"))?;
-            let bad = |what: &str| format!("{shown}{}: bad {what}", at_line(&r));
+            let r = rec.map_err(|e| RunsFileError::Unreadable {
+                file: shown.clone(),
+                reason: e.to_string(),
+            })?;
+            let bad = |field: &'static str| RunsFileError::BadField {
+                file: shown.clone(),
+                line: line_of(&r),
+                field,
+            };
             match r.get(1) {
                 Some("ok") => r
                     .get(2)
@@ -216,46 +276,53 @@ impl<R: Read> RunsReader<R> {
 }
 
 impl<R: Read> Iterator for RunsReader<R> {
-    type Item = Result<RunRecord, String>;
+    type Item = Result<RunRecord, RunsFileError>;
 
     fn next(&mut self) -> Option<Self::Item> {
         let rec = self.records.next()?;
         Some(
-            rec.map_err(|e| format!("{}: {e}", self.shown))
-                .and_then(|r| {
-                    let bad = |what: &str| format!("{}{}: bad {what}", self.shown, at_line(&r));
-                    let num = |i: usize| -> Result<f64, String> {
-                        r.get(i)
-                            .and_then(|s| s.parse().ok())
-                            .ok_or_else(|| bad(FIXED.get(i).copied().unwrap_or("draw")))
-                    };
-                    let run: u64 = r
-                        .get(0)
+            rec.map_err(|e| RunsFileError::Unreadable {
+                file: self.shown.clone(),
+                reason: e.to_string(),
+            })
+            .and_then(|r| {
+                let bad = |field: &'static str| RunsFileError::BadField {
+                    file: self.shown.clone(),
+                    line: line_of(&r),
+                    field,
+                };
+                let num = |i: usize| -> Result<f64, RunsFileError> {
+                    r.get(i)
                         .and_then(|s| s.parse().ok())
-                        .ok_or_else(|| bad("run"))?;
-                    let deltas = (0..self.draws)
-                        .map(|j| num(FIXED.len() + j))
-                        .collect::<Result<Vec<f64>, String>>()?;
-                    let outcome = match r.get(1) {
-                        Some("ok") => Ok(RunOutcome {
-                            apogee_ft: num(2)?,
-                            apogee_time_s: num(3)?,
-                            downrange_ft: num(4)?,
-                            crossrange_ft: num(5)?,
-                            impact_time_s: num(6)?,
-                            impact_speed_fps: num(7)?,
-                        }),
-                        Some("failed") => {
-                            Err(r.get(FIXED.len() + self.draws).unwrap_or("").to_string())
-                        }
-                        _ => return Err(bad("status")),
-                    };
-                    Ok(RunRecord {
-                        run,
-                        deltas,
-                        outcome,
-                    })
-                }),
+                        .ok_or_else(|| bad(FIXED.get(i).copied().unwrap_or("draw")))
+                };
+                let run: u64 = r
+                    .get(0)
+                    .and_then(|s| s.parse().ok())
+                    .ok_or_else(|| bad("run"))?;
+                let deltas = (0..self.draws)
+                    .map(|j| num(FIXED.len() + j))
+                    .collect::<Result<Vec<f64>, RunsFileError>>()?;
+                let outcome = match r.get(1) {
+                    Some("ok") => Ok(RunOutcome {
+                        apogee_ft: num(2)?,
+                        apogee_time_s: num(3)?,
+                        downrange_ft: num(4)?,
+                        crossrange_ft: num(5)?,
+                        impact_time_s: num(6)?,
+                        impact_speed_fps: num(7)?,
+                    }),
+                    Some("failed") => {
+                        Err(r.get(FIXED.len() + self.draws).unwrap_or("").to_string())
+                    }
+                    _ => return Err(bad("status")),
+                };
+                Ok(RunRecord {
+                    run,
+                    deltas,
+                    outcome,
+                })
+            }),
         )
     }
 }
@@ -345,8 +412,8 @@ mod tests {
             error
         };
         let e = first_error("17324.561199258154", "17x24");
-        assert!(e.contains("x.csv line 3: bad apogee_ft"), "{e}");
+        assert!(e.to_string().contains("x.csv line 3: bad apogee_ft"), "{e}");
         let e = first_error(",ok,", ",maybe,");
-        assert!(e.contains("x.csv line 3: bad status"), "{e}");
+        assert!(e.to_string().contains("x.csv line 3: bad status"), "{e}");
     }
 }

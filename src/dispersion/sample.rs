@@ -31,9 +31,35 @@ pub fn draw(model: &Uncertainties, seed: u64, index: u64) -> Vec<f64> {
         .collect()
 }
 
+/// Why a draw cannot be applied to a deck.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ApplyError {
+    /// A burn-time scale that would reverse time.
+    #[error("burn time scale 1 + δ = {scale} is not positive")]
+    BurnTimeScale {
+        /// 1 + δ.
+        scale: f64,
+    },
+    /// A chute parameter whose uncertainty names no chute.
+    #[error("a chute parameter without a chute")]
+    NoChute,
+    /// A deployment delay for a chute that opens on a trigger.
+    #[error(
+        "the {chute} opens on a trigger ({trigger}): a deployment delay needs a deployment \
+         time or the phase schedule"
+    )]
+    TriggeredChute {
+        /// The chute.
+        chute: &'static str,
+        /// Its trigger, as the deck names it.
+        trigger: String,
+    },
+}
+
 /// The nominal deck with the perturbations applied (`deltas` as [`draw`] returns them). A δ of
 /// zero leaves its input bit for bit as it was.
-pub fn apply(nominal: &Deck, model: &Uncertainties, deltas: &[f64]) -> Result<Deck, String> {
+pub fn apply(nominal: &Deck, model: &Uncertainties, deltas: &[f64]) -> Result<Deck, ApplyError> {
     apply_to(nominal.clone(), model, deltas)
 }
 
@@ -42,7 +68,7 @@ pub(super) fn apply_to(
     mut deck: Deck,
     model: &Uncertainties,
     deltas: &[f64],
-) -> Result<Deck, String> {
+) -> Result<Deck, ApplyError> {
     for (u, &d) in model.uncertainty.iter().zip(deltas) {
         if d != 0.0 {
             apply_one(&mut deck, u, d)?;
@@ -51,7 +77,7 @@ pub(super) fn apply_to(
     Ok(deck)
 }
 
-fn apply_one(deck: &mut Deck, u: &Uncertainty, d: f64) -> Result<(), String> {
+fn apply_one(deck: &mut Deck, u: &Uncertainty, d: f64) -> Result<(), ApplyError> {
     let stages: Vec<usize> = match u.stage {
         Some(n) => vec![n - 1],
         None => (0..deck.stages.len()).collect(),
@@ -67,7 +93,7 @@ fn apply_one(deck: &mut Deck, u: &Uncertainty, d: f64) -> Result<(), String> {
         Parameter::BurnTimeScale => {
             let k = 1.0 + d;
             if k <= 0.0 {
-                return Err(format!("burn time scale 1 + δ = {k} is not positive"));
+                return Err(ApplyError::BurnTimeScale { scale: k });
             }
             for &i in &stages {
                 if !deck.stages[i].has_motor() {
@@ -130,13 +156,16 @@ fn apply_one(deck: &mut Deck, u: &Uncertainty, d: f64) -> Result<(), String> {
     Ok(())
 }
 
-fn chute_mut(deck: &mut Deck, chute: Option<ChuteId>) -> Result<&mut crate::deck::Chute, String> {
+fn chute_mut(
+    deck: &mut Deck,
+    chute: Option<ChuteId>,
+) -> Result<&mut crate::deck::Chute, ApplyError> {
     let c = &mut deck.chutes;
     match chute {
         Some(ChuteId::Drogue) => Ok(&mut c.drogue),
         Some(ChuteId::Main) => Ok(&mut c.main),
         Some(ChuteId::PreIgnition) => Ok(&mut c.pre_ignition),
-        None => Err("a chute parameter without a chute".into()),
+        None => Err(ApplyError::NoChute),
     }
 }
 
@@ -166,19 +195,18 @@ fn lengthen(deck: &mut Deck, p: PhaseId, d: f64) {
 /// The chute opens `d` s later: its deployment time moves, or (scheduled from the phase table)
 /// the phase before it lasts `d` longer and the chute phase `d` shorter, so what follows keeps
 /// its time. An adaptive trigger (apogee, altitude) has no time to shift: an error.
-fn delay_deployment(deck: &mut Deck, chute: Option<ChuteId>, d: f64) -> Result<(), String> {
+fn delay_deployment(deck: &mut Deck, chute: Option<ChuteId>, d: f64) -> Result<(), ApplyError> {
     let (kind, trigger) = match chute {
         Some(ChuteId::Drogue) => (PhaseKind::Drogue, deck.chutes.drogue_trigger),
         Some(ChuteId::Main) => (PhaseKind::Main, deck.chutes.main_trigger),
         Some(ChuteId::PreIgnition) => (PhaseKind::PreIgnitionChute, DeployTrigger::Schedule),
-        None => return Err("a chute parameter without a chute".into()),
+        None => return Err(ApplyError::NoChute),
     };
     if trigger != DeployTrigger::Schedule {
-        return Err(format!(
-            "the {} opens on a trigger ({trigger:?}): a deployment delay needs a deployment \
-             time or the phase schedule",
-            chute.map_or("", ChuteId::name)
-        ));
+        return Err(ApplyError::TriggeredChute {
+            chute: chute.map_or("", ChuteId::name),
+            trigger: format!("{trigger:?}"),
+        });
     }
     let c = chute_mut(deck, chute)?;
     if let Some(t) = c.deploy_time_s.as_mut() {
@@ -295,6 +323,6 @@ mod tests {
         let mut deck = manual_single_stage();
         deck.chutes.drogue_trigger = DeployTrigger::Apogee;
         let err = apply(&deck, &one(Parameter::DeploymentDelay, 1.0), &[1.0]).unwrap_err();
-        assert!(err.contains("trigger"), "{err}");
+        assert!(err.to_string().contains("trigger"), "{err}");
     }
 }

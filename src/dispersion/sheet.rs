@@ -55,12 +55,27 @@ fn load(wb: &mut Sheets<std::io::BufReader<std::fs::File>>, name: &str) -> Optio
     Some(cells)
 }
 
+/// Why a workbook's Dispersion table cannot be read: the problem names the sheet and cell.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{problem}")]
+#[non_exhaustive]
+pub struct DispersionTableError {
+    /// The workbook, as the message names it.
+    pub file: String,
+    /// What is wrong, with the file, sheet and cell.
+    pub problem: String,
+}
+
 /// The uncertainties of the workbook's Dispersion table; `Ok(None)` when it has none.
-pub fn read_dispersion_table(path: &Path) -> Result<Option<Uncertainties>, String> {
+pub fn read_dispersion_table(path: &Path) -> Result<Option<Uncertainties>, DispersionTableError> {
     let shown = path.display().to_string();
     // calamine parses untrusted bytes: a panic on a corrupted file becomes an error.
     std::panic::catch_unwind(|| read(path, &shown))
         .unwrap_or_else(|_| Err(format!("{shown}: the workbook reader failed (corrupted?)")))
+        .map_err(|problem| DispersionTableError {
+            file: shown.clone(),
+            problem,
+        })
 }
 
 fn read(path: &Path, shown: &str) -> Result<Option<Uncertainties>, String> {

@@ -6,6 +6,7 @@
 //! any number of runs.
 
 // The `Runs` sheet's columns before the draws are the runs file's.
+use super::runs_file::RunsFileError;
 use super::runs_file::FIXED as RUN_COLUMNS;
 use super::{RunRecord, Statistics, StudyHeader};
 use crate::deck::WindComponent;
@@ -37,9 +38,17 @@ pub enum SaveError {
     /// The impact chart rust_xlsxwriter saved is not as `widen_impact_series` expects.
     #[error("the workbook package's {0} is not as expected")]
     Edit(String),
-    /// The rows could not be produced (their source failed).
-    #[error("{0}")]
-    Rows(String),
+    /// The rows could not be read from the runs file.
+    #[error(transparent)]
+    Rows(#[from] RunsFileError),
+    /// The runs file holds another number of runs than the statistics counted.
+    #[error("the runs file holds {written} runs where the statistics counted {counted}")]
+    RunCount {
+        /// Runs read from the file.
+        written: u32,
+        /// Runs the statistics counted.
+        counted: u32,
+    },
 }
 
 /// Excel's last row: runs beyond it are only in the runs CSV.
@@ -102,7 +111,7 @@ impl DispersionWorkbook {
         inputs: &[&Path],
     ) -> Result<(), SaveError>
     where
-        I: IntoIterator<Item = Result<RunRecord, String>>,
+        I: IntoIterator<Item = Result<RunRecord, RunsFileError>>,
     {
         let total = stats.runs.total;
         let rows = u32::try_from(total).unwrap_or(u32::MAX).min(MAX_SHEET_RUNS);
@@ -126,9 +135,10 @@ impl DispersionWorkbook {
         write_runs_header(runs_ws, &columns)?;
         let written = write_runs(runs_ws, runs.into_iter().take(rows as usize))?;
         if written != rows {
-            return Err(SaveError::Rows(format!(
-                "the runs file holds {written} runs where the statistics counted {rows}"
-            )));
+            return Err(SaveError::RunCount {
+                written,
+                counted: rows,
+            });
         }
         crate::workbook::print::whole_sheet(runs_ws, true, Some((0, 0)))?;
         let ws = self.wb.worksheet_from_index(0)?;
@@ -176,7 +186,7 @@ fn write_runs_header(runs: &mut Worksheet, columns: &[String]) -> Result<(), Xls
 /// format has no NaN).
 fn write_runs(
     ws: &mut Worksheet,
-    runs: impl Iterator<Item = Result<RunRecord, String>>,
+    runs: impl Iterator<Item = Result<RunRecord, RunsFileError>>,
 ) -> Result<u32, SaveError> {
     let mut written = 0u32;
     let number = |ws: &mut Worksheet, row: u32, col: u16, v: f64| -> Result<(), XlsxError> {
@@ -186,7 +196,7 @@ fn write_runs(
         Ok(())
     };
     for r in runs {
-        let r = r.map_err(SaveError::Rows)?;
+        let r = r?;
         let row = 1 + written;
         number(ws, row, 0, r.run as f64)?;
         match &r.outcome {

@@ -2,7 +2,6 @@
 //! once, special files never opened, every entry it could not read reported, and a .json/.toml
 //! beside the decks flown only when it is a deck.
 
-
 use crate::support::{s, skyaero, text};
 
 use skyaero::batch::collect;

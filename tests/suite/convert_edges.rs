@@ -2,7 +2,6 @@
 //! near the largest double overflow in the unit conversion, and a sounding's 9999 is a
 //! missing-value marker, not a 16,000 ft/s wind.
 
-
 use crate::support::{s, skyaero, text};
 
 use skyaero::convert::{

@@ -456,7 +456,9 @@ fn a_dispersion_table_on_the_input_sheet_is_the_uncertainty_model() {
     ws.write_string(r0 + 4, c0, "colour").unwrap();
     ws.write_number(r0 + 4, c0 + 3, 1.0).unwrap();
     wb.save(&path).unwrap();
-    let err = skyaero::dispersion::read_dispersion_table(&path).unwrap_err();
+    let err = skyaero::dispersion::read_dispersion_table(&path)
+        .unwrap_err()
+        .to_string();
     assert!(
         err.contains("Input!B305") && err.contains("colour"),
         "{err}"

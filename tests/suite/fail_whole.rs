@@ -2,7 +2,6 @@
 //! interrupt leaves no temporary file, a hard link to the input is the input, and the exit
 //! status holds when standard error is a closed pipe.
 
-
 use crate::support::{s, skyaero, text};
 
 use std::path::{Path, PathBuf};

@@ -2,7 +2,6 @@
 //! change, and the small things a user reads are right: counts, the last line, the shard that
 //! is to blame.
 
-
 use crate::support::{s, skyaero, text};
 
 use std::path::Path;
