@@ -35,6 +35,8 @@ pub enum WarningCode {
     VelocityConstrained,
     /// The vertical velocity never changed sign in free flight.
     NoApogee,
+    /// The desired impact altitude lies well below the launch site, or above the apogee.
+    ImpactAltitude,
 }
 
 impl WarningCode {
@@ -53,6 +55,7 @@ impl WarningCode {
             WarningCode::ChuteOpeningLoad => "chute-opening-load",
             WarningCode::VelocityConstrained => "velocity-constrained",
             WarningCode::NoApogee => "no-apogee",
+            WarningCode::ImpactAltitude => "impact-altitude",
         }
     }
 }
@@ -128,6 +131,7 @@ mod tests {
             WarningCode::ChuteOpeningLoad,
             WarningCode::VelocityConstrained,
             WarningCode::NoApogee,
+            WarningCode::ImpactAltitude,
         ];
         let mut codes: Vec<&str> = all.iter().map(|c| c.as_str()).collect();
         assert!(codes

@@ -56,6 +56,7 @@ pub fn before_flight(deck: &Checked) -> Vec<Warning> {
         }
     }
     out.extend(title_motors(deck));
+    out.extend(impact_below_site(deck));
     out
 }
 
@@ -67,7 +68,58 @@ pub fn after_flight(deck: &Checked, flight: &Flight) -> Vec<Warning> {
     out.extend(wind_range(deck, flight));
     out.extend(chute_descent(deck, flight));
     out.extend(chute_openings(deck, flight));
+    out.extend(impact_above_apogee(deck, flight));
     out
+}
+
+/// How far below the launch site a ground launch's impact altitude may lie before it is said
+/// to be one left behind when the site moved, ft (a range's impact area may lie a little lower).
+const IMPACT_BELOW_SITE_FT: f64 = 100.0;
+
+/// A rocket launched from the ground whose desired impact altitude lies well below the launch
+/// site: a flight to it lasts longer than one to the ground it left (often the site was moved
+/// and the impact altitude left as it was).
+fn impact_below_site(deck: &Checked) -> Option<Warning> {
+    let first = PhaseId::all().find(|&p| deck.phase(p).enabled)?;
+    if first.kind() != PhaseKind::Launcher {
+        return None;
+    }
+    let site = deck.initial.altitude_ft;
+    let impact = deck.initial.impact_altitude_ft;
+    (impact < site - IMPACT_BELOW_SITE_FT).then(|| {
+        let (s, i) = (
+            cell_of(deck, "initial.altitude_ft"),
+            cell_of(deck, "initial.impact_altitude_ft"),
+        );
+        Warning::at(
+            WarningCode::ImpactAltitude,
+            vec![i.clone(), s.clone()],
+            format!(
+                "the desired impact altitude ({i}: {impact:.0} ft MSL) is {:.0} ft below the \
+                 launch site ({s}: {site:.0} ft MSL): the flight is flown down to it, past the \
+                 ground it left; set the impact altitude to the ground at the impact point",
+                site - impact
+            ),
+        )
+    })
+}
+
+/// A desired impact altitude above the apogee: the flight never comes down to it.
+fn impact_above_apogee(deck: &Checked, flight: &Flight) -> Option<Warning> {
+    let impact = deck.initial.impact_altitude_ft;
+    let apogee = flight.apogee.altitude_ft;
+    (apogee.is_finite() && impact > apogee).then(|| {
+        let i = cell_of(deck, "initial.impact_altitude_ft");
+        Warning::at(
+            WarningCode::ImpactAltitude,
+            vec![i.clone()],
+            format!(
+                "the desired impact altitude ({i}: {impact:.0} ft MSL) is above the apogee \
+                 ({apogee:.0} ft MSL): the flight never comes down to it; set it to the ground at \
+                 the impact point"
+            ),
+        )
+    })
 }
 
 /// The last enabled phase runs until impact whatever its duration.

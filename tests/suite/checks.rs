@@ -383,3 +383,32 @@ fn deck_with_carried(mut deck: skyaero::Deck, read: &skyaero::Deck) -> skyaero::
     deck.initial.workbook_launcher_length_ft = read.initial.workbook_launcher_length_ft;
     deck
 }
+
+#[test]
+fn an_impact_altitude_below_a_moved_launch_site_is_named_with_both_cells() {
+    let mut deck = manual_single_stage();
+    // The site moved up to 2,700 ft; the impact altitude stayed at the old site's 1,898 ft.
+    deck.initial.altitude_ft = 2_700.0;
+    let found = before_flight(&deck);
+    let w = found
+        .iter()
+        .find(|w| w.code == skyaero::WarningCode::ImpactAltitude)
+        .expect("an impact-altitude warning");
+    assert!(w.message.contains("802 ft below"), "{}", w.message);
+    assert!(w.cells.contains(&"initial.altitude_ft".to_string()));
+    assert!(w.cells.contains(&"initial.impact_altitude_ft".to_string()));
+    // The sample itself, impact at its own site, says nothing of the kind.
+    assert!(!before_flight(&manual_single_stage())
+        .iter()
+        .any(|w| w.code == skyaero::WarningCode::ImpactAltitude));
+    // An impact altitude above the apogee is never reached.
+    let mut high = manual_single_stage();
+    high.initial.impact_altitude_ft = 30_000.0;
+    if let Ok(run) = high.prepare().unwrap().fly(skyaero::Fidelity::Full) {
+        assert!(
+            has(run.warnings(), &["above the apogee"]),
+            "{:#?}",
+            run.warnings()
+        );
+    }
+}

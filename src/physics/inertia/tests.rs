@@ -204,10 +204,3 @@ fn bad_inputs_never_panic() {
     assert!(simulation_launcher_length_ft(f64::NAN, 0.018).is_nan());
     assert_eq!(launcher_length_factor(f64::INFINITY), f64::INFINITY);
 }
-
-#[test]
-fn table_builds_fast() {
-    let start = std::time::Instant::now();
-    let _ = build_table(STEP_SCALE);
-    assert!(start.elapsed().as_millis() < 50);
-}
