@@ -35,7 +35,7 @@ pub enum WarningCode {
     VelocityConstrained,
     /// The vertical velocity never changed sign in free flight.
     NoApogee,
-    /// The desired impact altitude lies well below the launch site, or above the apogee.
+    /// The desired impact altitude lies well below a ground launch's site.
     ImpactAltitude,
 }
 

@@ -6,7 +6,7 @@
 //! and correct the launcher by Newton steps on the tilt vector (T_I, T_C) — a finite-difference
 //! Jacobian, then Broyden's updates — until the miss is within the tolerance.
 
-use super::engine::RunError;
+use super::error::RunError;
 use super::prepare::Prepared;
 use super::run::{Fidelity, Run};
 use crate::deck::{Deck, WindComponent};

@@ -68,7 +68,6 @@ pub fn after_flight(deck: &Checked, flight: &Flight) -> Vec<Warning> {
     out.extend(wind_range(deck, flight));
     out.extend(chute_descent(deck, flight));
     out.extend(chute_openings(deck, flight));
-    out.extend(impact_above_apogee(deck, flight));
     out
 }
 
@@ -99,24 +98,6 @@ fn impact_below_site(deck: &Checked) -> Option<Warning> {
                  launch site ({s}: {site:.0} ft MSL): the flight is flown down to it, past the \
                  ground it left; set the impact altitude to the ground at the impact point",
                 site - impact
-            ),
-        )
-    })
-}
-
-/// A desired impact altitude above the apogee: the flight never comes down to it.
-fn impact_above_apogee(deck: &Checked, flight: &Flight) -> Option<Warning> {
-    let impact = deck.initial.impact_altitude_ft;
-    let apogee = flight.apogee.altitude_ft;
-    (apogee.is_finite() && impact > apogee).then(|| {
-        let i = cell_of(deck, "initial.impact_altitude_ft");
-        Warning::at(
-            WarningCode::ImpactAltitude,
-            vec![i.clone()],
-            format!(
-                "the desired impact altitude ({i}: {impact:.0} ft MSL) is above the apogee \
-                 ({apogee:.0} ft MSL): the flight never comes down to it; set it to the ground at \
-                 the impact point"
             ),
         )
     })

@@ -3,66 +3,17 @@
 //! timing them to the end of the step as SKYAERO's VBA does.
 
 use super::assemble::assemble;
+use super::error::RunError;
 use super::event::Event;
 use super::events::{Recorder, StopReason};
 use super::fast::FlyMode;
 use super::flight::Flight;
-use super::model::{Burn, Config, Eval, Model, OpenChute, Rail, State, H, VX, VZ, X};
+use super::machine::{Sim, Triggers};
+use super::model::{Burn, Config, Model, OpenChute, Rail, H, VX, VZ, X};
 use super::prepare::Prepared;
-use super::segment::Memo;
 use super::timing::EventTiming;
-use crate::deck::{
-    Deck, DeckError, DeployTrigger, PhaseId, PhaseKind, StepKind, Warning, WarningCode,
-};
-use crate::physics::coriolis_online::{CoriolisPerturbation, NominalSample};
-
-/// Why a run could not produce a flight.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum RunError {
-    /// The deck failed validation.
-    #[error(transparent)]
-    Deck(#[from] DeckError),
-    /// Thrust never overcame weight on the rail, or the motor stopped before launcher exit.
-    #[error(
-        "the rocket never left the launcher: after {time_s:.3} s TALO it had travelled \
-         {travelled_ft:.3} ft of the {length_ft:.3} ft simulation launcher length and the motor \
-         has burnt out (thrust never exceeded weight·sin QE long enough); check the thrust \
-         table, the weights and QE"
-    )]
-    NeverLeftLauncher {
-        /// TALO at which the run gave up, s.
-        time_s: f64,
-        /// Distance travelled along the rail, ft.
-        travelled_ft: f64,
-        /// Simulation launcher length, ft.
-        length_ft: f64,
-    },
-    /// The flight did not reach the impact altitude within the simulated-time bound.
-    #[error(
-        "no impact within {max_time_s} s of simulated flight (altitude {altitude_ft:.1} ft, \
-         impact altitude {impact_altitude_ft:.1} ft): the last phase never returns to the \
-         desired impact altitude; check it and the phase durations, or raise options.max_time_s"
-    )]
-    NoImpact {
-        /// The bound, s.
-        max_time_s: f64,
-        /// Altitude when the run stopped, ft.
-        altitude_ft: f64,
-        /// Desired impact altitude, ft.
-        impact_altitude_ft: f64,
-    },
-    /// The state became non-finite.
-    #[error("the integration diverged at {time_s:.3} s TALO in phase {phase} (state {state:?}); a time step may be too large for a parachute phase")]
-    Diverged {
-        /// TALO, s.
-        time_s: f64,
-        /// Phase number.
-        phase: u8,
-        /// The offending state.
-        state: State,
-    },
-}
+use crate::deck::{DeployTrigger, PhaseId, PhaseKind, StepKind, Warning, WarningCode};
+use crate::physics::coriolis_online::CoriolisPerturbation;
 
 impl Prepared {
     /// Fly this deck's one wind component with `model` (this run's, or a variant of it) the way
@@ -88,22 +39,6 @@ impl Prepared {
     }
 }
 
-/// The nominal flight at (t, y) as the on-line Coriolis perturbation needs it.
-pub(super) fn nominal(t: f64, y: &State, e: &Eval, on_rail: bool) -> NominalSample {
-    NominalSample {
-        time_s: t,
-        vx_fps: y[VX],
-        vz_fps: y[VZ],
-        thrust_lbf: e.thrust_lbf,
-        drag_lbf: e.drag_lbf,
-        mass_slug: e.mass_slug,
-        velocity_fps: e.velocity_fps,
-        cos_gamma: e.cos_gamma,
-        sin_gamma: e.sin_gamma,
-        on_rail,
-    }
-}
-
 /// How a phase ended.
 enum PhaseEnd {
     /// At its scheduled time (or a later phase's deployment time): go to `next`.
@@ -114,27 +49,6 @@ enum PhaseEnd {
     Trigger(usize),
     /// Impact: the flight is over.
     Impact,
-}
-
-/// The adaptive triggers of the later chute phases: (index in the enabled list, trigger).
-pub(super) type Triggers = [(usize, DeployTrigger)];
-
-/// The mutable state of one run.
-pub(super) struct Sim<'p> {
-    pub p: &'p Prepared,
-    pub deck: &'p Deck,
-    pub model: &'p Model,
-    pub mode: &'p FlyMode,
-    /// When events happen inside a step: precisely, or as SKYAERO's VBA times them.
-    pub timing: EventTiming,
-    pub rec: Recorder,
-    pub cfg: Config,
-    /// The on-line Coriolis perturbation carried with the flight.
-    pub coriolis: CoriolisPerturbation,
-    pub t: f64,
-    pub y: State,
-    /// The evaluation at the end of the last segment, for the next one to start from.
-    pub memo: Option<Memo>,
 }
 
 impl<'p> Sim<'p> {

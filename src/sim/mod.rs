@@ -6,15 +6,18 @@ mod assemble;
 pub mod checks;
 mod derived;
 mod engine;
+mod error;
 mod event;
 mod events;
 mod fast;
 pub mod flight;
+mod machine;
 pub mod model;
 mod plan;
 mod prepare;
 mod run;
 mod segment;
+mod step;
 pub mod stepper;
 mod stop;
 mod timing;
@@ -24,7 +27,7 @@ pub use crate::physics::coriolis_online::OnlineCoriolis;
 pub use crate::physics::launcher_angles::{LauncherAngles, LauncherAnglesInput};
 pub use crate::physics::wind::ResolvedWind;
 pub use angles::{launcher_settings, AnglesError, AnglesIteration, AnglesRequest, AnglesSolution};
-pub use engine::RunError;
+pub use error::RunError;
 pub use event::Event;
 pub use flight::{
     CriticalEvent, Derived, EventPoint, Flight, PhaseSummary, Quantity, SolutionRow, StageDerived,

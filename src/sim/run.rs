@@ -11,7 +11,7 @@
 //! count as crossrange (at QE = 90° the reference lands at the launcher and this is SKYAERO's
 //! D_c, Figure 15). The in-plane run gives the downrange and carries the Coriolis correction.
 
-use super::engine::RunError;
+use super::error::RunError;
 use super::fast::{FAST, FULL};
 use super::flight::{Flight, SolutionRow};
 use super::prepare::Prepared;

@@ -4,11 +4,12 @@
 //! then, once the step is accepted, a rocket that will never leave the launcher. The segment's
 //! end time and the fast path's kinks end the step itself (`segment`).
 
-use super::engine::{nominal, RunError, Sim, Triggers};
+use super::error::RunError;
 use super::event::Event;
 use super::events::StopReason;
+use super::machine::{nominal, Sim, Triggers};
 use super::model::{Eval, State, H, VX, VZ};
-use super::segment::{Segment, Step, CROSSING_TOLERANCE_S};
+use super::step::{Segment, Step, CROSSING_TOLERANCE_S};
 use super::stepper::find_crossing;
 use crate::deck::DeployTrigger;
 

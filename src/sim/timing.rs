@@ -9,7 +9,7 @@
 use super::events::Recorder;
 use super::flight::CriticalEvent;
 use super::model::{Config, Model, State, H, VX, VZ, X};
-use super::segment::{Segment, Step};
+use super::step::{Segment, Step};
 use super::Event;
 
 /// How events are timed (see the module documentation).

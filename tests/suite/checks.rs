@@ -401,14 +401,8 @@ fn an_impact_altitude_below_a_moved_launch_site_is_named_with_both_cells() {
     assert!(!before_flight(&manual_single_stage())
         .iter()
         .any(|w| w.code == skyaero::WarningCode::ImpactAltitude));
-    // An impact altitude above the apogee is never reached.
+    // An impact altitude above a ground launch's site is refused outright, not flown.
     let mut high = manual_single_stage();
     high.initial.impact_altitude_ft = 30_000.0;
-    if let Ok(run) = high.prepare().unwrap().fly(skyaero::Fidelity::Full) {
-        assert!(
-            has(run.warnings(), &["above the apogee"]),
-            "{:#?}",
-            run.warnings()
-        );
-    }
+    assert!(high.prepare().is_err());
 }

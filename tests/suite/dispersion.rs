@@ -272,6 +272,8 @@ fn statistics(json: &Path) -> serde_json::Value {
     o.remove("workbook");
     o.remove("runs_csv");
     o.remove("study");
+    // Only a study that flew its runs flew its nominal deck; a merge did not.
+    o.remove("nominal");
     v
 }
 
