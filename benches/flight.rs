@@ -1,5 +1,5 @@
 //! The manual's single-stage rocket (AeroTech M1939, drogue and main) at the manual's default
-//! steps, whole flight. Target (issue 2): median under 2 ms.
+//! steps, whole flight. Target: median under 2 ms.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use skyaero::deck::EventMode;

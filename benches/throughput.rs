@@ -1,4 +1,4 @@
-//! Issue 12's benchmarks: one flight of each sample deck, the xlsx write of a full Solution,
+//! Throughput benchmarks: one flight of each sample deck, the xlsx write of a full Solution,
 //! `run` end to end (read the workbook, fly, write the output workbook), and dispersion
 //! throughput (the manual rocket, drogue and main, every uncertainty on, all cores).
 

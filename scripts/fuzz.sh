@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Coverage-guided fuzzing of every parser that reads a user's file (issue 9):
+# Coverage-guided fuzzing of every parser that reads a user's file:
 #   scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]
 # Targets: workbook (bytes → open → deck), eng, rse, thrust_csv, drag_csv, deck (JSON/TOML).
 # Default: 60 s for each target, one after the other, under `nice -n 19`.

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates tests/data/workbooks/libreoffice/: files LibreOffice itself wrote from our template
-# (issue 9: legacy files read as they are). The tests never call LibreOffice.
+# (legacy files read as they are). The tests never call LibreOffice.
 #   scripts/libreoffice-fixtures.sh
 # * skyaero-template.{xls,xlsx,xlsm,ods}: templates/skyaero-template.xlsx saved by LibreOffice in
 #   each format. Our TRUE()/FALSE() formula booleans come back as 1/0 numbers with cached

@@ -1,4 +1,4 @@
-//! The output policy (issue 9): no command ever destroys a file the user made.
+//! The output policy: no command ever destroys a file the user made.
 //!
 //! Every command declares all the files it will write in one [`OutputPlan`] before it does any
 //! work, so it fails whole (nothing written, exit 2) or succeeds whole. Each declaration is

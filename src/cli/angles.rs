@@ -50,7 +50,7 @@ pub struct Args {
 /// Run the subcommand.
 pub fn run(args: Args) -> Result<()> {
     let started = std::time::Instant::now();
-    // Every output is checked before any work (issue 9).
+    // Every output is checked before any work.
     let mut plan = OutputPlan::new(&[&args.input], args.force);
     if let Some(out) = &args.output {
         plan.file(out, Kind::Result, &[Format::Xlsx])?;

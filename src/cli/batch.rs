@@ -55,7 +55,7 @@ fn batch(args: &Args) -> Result<Vec<BatchRow>> {
         bail!("no workbooks or decks found in the given directories");
     }
     // Every output — the summary, the JSON, each file's workbook — is declared before the first
-    // flight (issue 9), so the batch fails whole (nothing written) or succeeds whole.
+    // flight, so the batch fails whole (nothing written) or succeeds whole.
     let mut plan = OutputPlan::new(&files, args.force);
     let summary = match &args.summary {
         Some(path) => Some((

@@ -1,4 +1,4 @@
-//! `skyaero compare`: exit 0 within tolerance, 1 outside, 2 on unreadable input (issue 4).
+//! `skyaero compare`: exit 0 within tolerance, 1 outside, 2 on unreadable input.
 
 use skyaero::compare::compare_workbook;
 use skyaero::outputs::{Format, Kind, OutputPlan};
@@ -37,7 +37,7 @@ pub fn run(a: Args) -> ExitCode {
     if let Some(o) = &a.ours {
         inputs.push(o);
     }
-    // The output is checked before anything is compared or printed (issue 9).
+    // The output is checked before anything is compared or printed.
     if let Some(out) = &a.output {
         if let Err(e) = OutputPlan::new(&inputs, a.force).file(out, Kind::Result, &[Format::Xlsx]) {
             eprintln!("error: {}", super::errors::render(&e.into()));

@@ -322,7 +322,7 @@ fn report_motor(c: &ThrustCurve, vacuum: bool) {
     }
 }
 
-/// With --into: the stage, the output and its format, checked before any work (issue 9). The
+/// With --into: the stage, the output and its format, checked before any work. The
 /// output is a deck the user goes on to edit, so an existing file is never replaced without
 /// --force; its format follows its extension (a .json --into target may become a .json deck).
 fn plan_output(files: &[&Path], t: &Target) -> Result<Option<(usize, PathBuf, Format)>> {

@@ -71,7 +71,7 @@ pub struct WindArgs {
 
 /// Run `convert wind`.
 pub fn run(a: WindArgs) -> Result<()> {
-    // The output is a deck the user goes on to edit: checked before any work (issue 9).
+    // The output is a deck the user goes on to edit: checked before any work.
     let format = match (&a.into, &a.output) {
         (Some(into), Some(output)) => {
             let inputs = [into.as_path(), a.file.as_deref().unwrap_or(into)];

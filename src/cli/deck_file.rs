@@ -1,4 +1,4 @@
-//! Writing a deck in the format its file name asks for (issue 9): an .xlsx input workbook in the
+//! Writing a deck in the format its file name asks for: an .xlsx input workbook in the
 //! template layout, or a .json / .toml deck. `template` and `convert --into` share it.
 
 use anyhow::{Context, Result};

@@ -35,6 +35,8 @@ pub struct Args {
 #[derive(Debug, clap::Subcommand)]
 enum Merge {
     /// Combine shard outputs (their .xlsx or .runs.csv) into the whole study's statistics.
+    #[command(after_help = "Examples:\n  skyaero dispersion merge shard-*.xlsx -o study.xlsx\n  \
+skyaero dispersion merge shard-1.runs.csv shard-2.runs.csv -o study.xlsx --json study.json")]
     Merge(MergeArgs),
 }
 
@@ -157,7 +159,7 @@ fn runs_path(output: &Path) -> PathBuf {
 }
 
 /// Every output of a study or merge — the workbook, its runs CSV, the JSON report — checked
-/// before any run is flown or read (issue 9), so the command fails whole or succeeds whole.
+/// before any run is flown or read, so the command fails whole or succeeds whole.
 fn plan_outputs(inputs: &[&Path], output: &Path, json: Option<&Path>, force: bool) -> Result<()> {
     let mut plan = OutputPlan::new(inputs, force);
     plan.file(output, Kind::Result, &[Format::Xlsx])?;

@@ -1,4 +1,4 @@
-//! How an error reaches the user (issue 9): one message that says what, where and what to do,
+//! How an error reaches the user: one message that says what, where and what to do,
 //! in one or two lines (no backtrace), and an exit status by class — 2 for input that cannot be
 //! used or an output that was refused, 1 for a run that fails physically (never leaves the
 //! launcher, no impact within the time bound, diverges). Questionable-but-usable input is not an

@@ -37,8 +37,10 @@ enum Command {
     Inspect(inspect::Args),
     /// Write the input template pre-filled with the manual's example rocket.
     Template(template::Args),
-    /// Convert motor thrust curves and drag curves into SKYAERO tables.
+    /// Convert motor thrust curves, drag curves and wind tables into SKYAERO tables.
     #[command(subcommand)]
+    #[command(after_help = "Examples:\n  skyaero convert thrust AeroTech_M1939W.eng\n  \
+skyaero convert drag rasaero-export.csv\n  skyaero convert wind winds.csv --msl --site-altitude-ft 1898")]
     Convert(convert::Command),
     /// Cross-check against a workbook SKYAERO's VBA has already run.
     Compare(compare::Args),

@@ -88,7 +88,7 @@ pub fn default_output(input: &Path) -> PathBuf {
 /// Run the subcommand.
 pub fn run(args: Args) -> Result<()> {
     let started = std::time::Instant::now();
-    // Every output is checked before any work (issue 9): the command fails whole or succeeds whole.
+    // Every output is checked before any work: the command fails whole or succeeds whole.
     // A missing input is named as such, before its default output's directory is looked at.
     std::fs::metadata(&args.input)
         .with_context(|| format!("cannot read {}", args.input.display()))?;

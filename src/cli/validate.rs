@@ -13,9 +13,10 @@ use std::path::PathBuf;
 #[command(after_help = "Examples:\n  skyaero validate\n  \
 skyaero validate samples/validation -o validation-report.xlsx --markdown table.md --plot altitude.png")]
 pub struct Args {
-    /// Folder of validation workbooks (input workbooks with a Validation sheet).
-    #[arg(default_value = "samples/validation")]
-    dir: PathBuf,
+    /// Folder of validation workbooks (input workbooks with a Validation sheet). Default:
+    /// samples/validation in the current folder, else the one in the source tree skyaero was
+    /// built from.
+    dir: Option<PathBuf>,
     /// Write the report workbook (Summary, History and Charts sheets).
     #[arg(short, long, value_name = "REPORT.xlsx")]
     output: Option<PathBuf>,
@@ -32,8 +33,9 @@ pub struct Args {
 
 /// Run the validation set and report.
 pub fn run(a: Args) -> Result<()> {
-    // Every output is checked before any work (issue 9); the inputs are the set's workbooks.
-    let workbooks = case_files(&a.dir)?;
+    let dir = set_folder(a.dir)?;
+    // Every output is checked before any work; the inputs are the set's workbooks.
+    let workbooks = case_files(&dir)?;
     let mut plan = OutputPlan::new(&workbooks, a.force);
     if let Some(out) = &a.output {
         plan.file(out, Kind::Result, &[Format::Xlsx])?;
@@ -44,14 +46,14 @@ pub fn run(a: Args) -> Result<()> {
     if let Some(png) = &a.plot {
         plan.file(png, Kind::Result, &[Format::Png])?;
     }
-    let results = validate(&a.dir)?;
+    let results = validate(&dir)?;
     let table = markdown(&results);
     print!("{table}");
     let (ours, rocketpy) = mean_absolute_errors(&results);
     eprintln!(
         "{} cases from {}; mean absolute apogee error over the flights {ours:.1} % (RocketPy {rocketpy:.1} %)",
         results.len(),
-        a.dir.display()
+        dir.display()
     );
     let inputs: Vec<PathBuf> = results.iter().map(|r| r.file.clone()).collect();
     let inputs: Vec<&std::path::Path> = inputs.iter().map(PathBuf::as_path).collect();
@@ -69,4 +71,27 @@ pub fn run(a: Args) -> Result<()> {
         eprintln!("wrote {}", png.display());
     }
     Ok(())
+}
+
+/// The validation set is part of the source tree, not of the binary: without a folder, the one
+/// under the current folder, else the one of the tree the binary was built from; if neither
+/// exists, the message says where the set lives and how to name it.
+fn set_folder(dir: Option<PathBuf>) -> Result<PathBuf> {
+    if let Some(dir) = dir {
+        return Ok(dir);
+    }
+    let here = PathBuf::from("samples/validation");
+    if here.is_dir() {
+        return Ok(here);
+    }
+    let built_from = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/samples/validation"));
+    if built_from.is_dir() {
+        return Ok(built_from);
+    }
+    anyhow::bail!(
+        "no validation set: there is no samples/validation here, nor at {} where skyaero was \
+         built; the set is the samples/validation folder of the skyaero source tree: give it as \
+         `skyaero validate PATH/TO/skyaero/samples/validation`",
+        built_from.display()
+    )
 }

@@ -1,4 +1,4 @@
-//! `skyaero compare`: cross-check against a workbook SKYAERO's VBA has already run (issue 4):
+//! `skyaero compare`: cross-check against a workbook SKYAERO's VBA has already run:
 //! align the two Solution histories on TALO, report per column the largest absolute and
 //! relative differences and where they occur, per event the differences in time, altitude and
 //! range, and the derived constants side by side.

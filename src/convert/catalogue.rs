@@ -1,5 +1,5 @@
 //! The motors skyaero knows by name: the RASP files shipped in `samples/motors/`, built into the
-//! library so a run can check a stage against the motor its name cell names (issue 10: the
+//! library so a run can check a stage against the motor its name cell names (the
 //! propellant weight and the thrust table of a motor whose name is known).
 //!
 //! A motor is recognised by its designation's class letter and average thrust in newtons

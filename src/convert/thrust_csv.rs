@@ -413,7 +413,7 @@ mod tests {
             },
         );
         assert_eq!(c.points[1].thrust_lbf, 100.0);
-        // `time,thrust` without units: refused too (issue 10: it was read as newtons).
+        // `time,thrust` without units: refused too (it was read as newtons).
         let e = parse_thrust_csv("time,thrust\n0,100\n1,0\n", "u.csv", &NONE).unwrap_err();
         assert!(e.to_string().contains("units are never guessed"), "{e}");
         // Only the missing unit is asked for.

@@ -233,8 +233,8 @@ const SOUNDING_ROCKET_CD: [(f64, f64); 11] = [
     (5.0, 0.18),
 ];
 
-/// The LAPAN RX-450 (seeds/003: 1201 kg, 450 mm, 16 s burn at about 95 kN, Isp 240 s, about 90 km
-/// apogee). Propellant 95 kN·16 s/(240 s·g0) = 646 kg = 1423.7 lb; motor case 834 − 646 = 188 kg
+/// The LAPAN RX-450 (from the thesis "Numerical analysis of the RX450 free-motion flight":
+/// 1201 kg, 450 mm, 16 s burn at about 95 kN, Isp 240 s, about 90 km apogee). Propellant 95 kN·16 s/(240 s·g0) = 646 kg = 1423.7 lb; motor case 834 − 646 = 188 kg
 /// and structure 186.5 kg give W_s = 825.6 lb; the remaining 180.5 kg (398 lb) is payload. The
 /// thrust is given as vacuum thrust; the drag curve is assumed (`SOUNDING_ROCKET_CD`).
 pub fn rx450() -> Deck {
@@ -248,7 +248,7 @@ pub fn rx450() -> Deck {
         .sum();
     let scale = f * 16.0 / impulse;
     Deck {
-        title: "LAPAN RX-450 sounding rocket (seeds/003); drag curve assumed".into(),
+        title: "LAPAN RX-450 sounding rocket; drag curve assumed".into(),
         site: Site {
             launch_temperature_f: 86.0,
             latitude_deg: -7.65,

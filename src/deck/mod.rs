@@ -382,7 +382,7 @@ pub struct Options {
     /// chute opens (model §2); 0 keeps the chute step throughout, as VBA does.
     #[serde(default = "default_fine_window")]
     pub chute_fine_step_time_constants: f64,
-    /// A chute opening at a dynamic pressure above this, lbf/ft², is warned about (issue 10);
+    /// A chute opening at a dynamic pressure above this, lbf/ft², is warned about;
     /// state the chute's rated opening load here.
     #[serde(default = "default_opening_limit")]
     pub chute_opening_limit_psf: f64,

@@ -1,6 +1,6 @@
 //! On-line Coriolis correction: the first-order effect of the Coriolis acceleration −2Ω×v along
-//! the trajectory actually flown, with thrust and drag acting on the perturbation (issue 8;
-//! compare the off-line parabola formulas of model §10).
+//! the trajectory actually flown, with thrust and drag acting on the perturbation
+//! (compare the off-line parabola formulas of model §10).
 //!
 //! The planar flight is the nominal solution; the perturbation δr, δv (downrange x, crossrange
 //! y to the right of the trajectory plane, up z) obeys the 3-D zero-lift point-mass equations

@@ -10,7 +10,7 @@ use std::path::Path;
 pub enum CaseKind {
     /// A real flight with a measured apogee: counts towards the acceptance bounds.
     Flight,
-    /// A published simulation or design case (seeds 002, 003): reported, not bounded.
+    /// A published simulation or design case (the Aerobee-like sustainer and RX-450 theses): reported, not bounded.
     Published,
 }
 

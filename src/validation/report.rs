@@ -203,8 +203,7 @@ fn signed(v: Option<f64>) -> String {
     v.map_or("—".to_owned(), |v| format!("{v:+.1}"))
 }
 
-/// The start of [`markdown`]'s table, by which the output policy knows an earlier one
-/// (issue 9).
+/// The start of [`markdown`]'s table, by which the output policy knows an earlier one.
 pub const MARKDOWN_HEADER: &str = "| Case | Measured apogee, m |";
 
 /// The report as a Markdown table (docs/validation.md), one row per case and the means.

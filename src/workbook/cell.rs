@@ -118,7 +118,7 @@ pub fn number_text(t: &str, expected: &str) -> Result<f64, CellProblem> {
 
 /// TRUE/FALSE from an Excel boolean, the text in any case, or the numbers 1 and 0: BIFF .xls
 /// files from LibreOffice and old Excel, and LibreOffice's .xlsx, store TRUE()/FALSE() results
-/// as 1/0 (issue 9); `None` for a blank.
+/// as 1/0; `None` for a blank.
 pub fn boolean(cell: &Cell) -> Result<Option<bool>, CellProblem> {
     match cell {
         Cell::Blank => Ok(None),

@@ -263,7 +263,7 @@ const ROWS_PER_PAGE: usize = 2;
 
 /// Add the `Charts` sheet with one chart per `PLOTS` entry, each reading `Chart Data`, and then
 /// `extra` charts in the same grid and at the same size (the wind runs' ground track and wind
-/// components, issue 8).
+/// components).
 pub fn add_charts_sheet(
     wb: &mut Workbook,
     data: &ChartData,

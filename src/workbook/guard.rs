@@ -1,4 +1,4 @@
-//! The guard around calamine (issue 9): calamine parses untrusted bytes and can panic on a
+//! The guard around calamine: calamine parses untrusted bytes and can panic on a
 //! corrupted file; [`catch`] turns such a panic into `None`, which the reader reports as an
 //! error with the file's name. A panic hook prints its message before anything catches it, so a
 //! caught panic would still look like a crash ("thread 'main' panicked at …") above the clean

@@ -1,4 +1,4 @@
-//! Size and cell-count limits checked before calamine loads a workbook (issue 9).
+//! Size and cell-count limits checked before calamine loads a workbook.
 //!
 //! calamine trusts what a file says about itself: an .xls DIMENSIONS record or two cells at
 //! opposite corners make it allocate rows × columns cells at once, an .ods

@@ -1,6 +1,6 @@
 //! The mark that makes a workbook recognisable as a skyaero result: a custom document property
 //! (`docProps/custom.xml`) on every result workbook (`run`, `compare`, `angles`, `validate`,
-//! `dispersion`, `batch --summary`). The output policy (issue 9, [`crate::outputs`]) lets a
+//! `dispersion`, `batch --summary`). The output policy ([`crate::outputs`]) lets a
 //! result replace a file only when that file carries it, so re-running a deck replaces its last
 //! result but never a workbook a user made. Templates and `convert --into` workbooks are
 //! deliberately left unmarked: they are the user's once written.

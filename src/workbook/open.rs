@@ -38,7 +38,7 @@ pub enum OpenError {
         #[source]
         source: Arc<calamine::Error>,
     },
-    /// The file is over the size or cell-count limits (issue 9), refused before calamine
+    /// The file is over the size or cell-count limits, refused before calamine
     /// allocates for it.
     #[error("cannot open {} as a workbook", path.display())]
     TooLarge {

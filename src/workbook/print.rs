@@ -1,4 +1,4 @@
-//! Print setup of the sheets skyaero writes (issue 10: "output a user can read at a glance"):
+//! Print setup of the sheets skyaero writes, so the output reads at a glance:
 //! every sheet prints one page wide, in the orientation its shape needs, with its header rows
 //! repeated and the sheet name and page number in the margins.
 //!

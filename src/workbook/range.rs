@@ -1,5 +1,5 @@
 //! A table taken from any workbook calamine opens — `Sheet!A1:C40` or a whole sheet — as rows of
-//! text, so the converters can read thrust and drag sheets inside old workbooks (issue 4).
+//! text, so the converters can read thrust and drag sheets inside old workbooks.
 
 use super::open::{find_sheet, guarded, open_workbook, OpenError};
 use calamine::{Data, Reader};

@@ -1,5 +1,5 @@
-//! `skyaero convert` on files as they come (issue 11) and on our own template's tables
-//! (issue 10): what a user types, what they get.
+//! `skyaero convert` on files as they come and on our own template's tables: what a user
+//! types, what they get.
 
 use crate::support::skyaero;
 
@@ -176,7 +176,7 @@ fn an_unsorted_flight_log_drag_export_converts_with_warnings() {
 
 #[test]
 fn our_own_template_tables_round_trip_with_from() {
-    // Issue 10: these were refused ("unknown time unit in header \"Time+ignition\"").
+    // The template's own headers ("Time+ignition") are time columns, not unknown units.
     let o = skyaero(&[
         "convert",
         "thrust",

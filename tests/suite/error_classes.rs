@@ -1,4 +1,4 @@
-//! One test per row of the README's error table (issue 9): every class of bad input or refused
+//! One test per row of the README's error table: every class of bad input or refused
 //! output gets a message that says what, where and what to do, in one or two lines, and its
 //! exit status — 2 unusable input or refused output, 1 a run that fails physically, 0 with
 //! warnings for questionable-but-usable input.

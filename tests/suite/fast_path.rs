@@ -1,7 +1,7 @@
 //! The dispersion fast path (`Prepared::fly_fast`) against `run`: on every sample deck, and on
 //! windy and VBA-compatible variants, apogee within 1e-6 relative and impact within 1 ft (range)
 //! and 0.05 s (time); the events it keeps are the same ones, and it carries the on-line Coriolis
-//! perturbation (issue 8) to the same impact correction within 1 ft + 1 %.
+//! perturbation to the same impact correction within 1 ft + 1 %.
 
 use crate::support::fly_deck;
 use skyaero::deck::{EventMode, WindPoint};

@@ -1,4 +1,4 @@
-//! Output a user can read at a glance (issue 10): the maxima users design with are the ascent's,
+//! Output a user can read at a glance: the maxima users design with are the ascent's,
 //! a descent that exceeds them is reported too, the charts cover what the table reports, and
 //! the altitude and velocity charts mark the critical events with labelled markers.
 

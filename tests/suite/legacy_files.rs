@@ -1,4 +1,4 @@
-//! Legacy files read as they are (issue 9): workbooks LibreOffice itself wrote from our template,
+//! Legacy files read as they are: workbooks LibreOffice itself wrote from our template,
 //! as .xls, .xlsx, .xlsm and .ods (tests/data/workbooks/libreoffice, made by
 //! scripts/libreoffice-fixtures.sh), straight and after the hand edits users make — booleans as
 //! 1/0 numbers and as TRUE/FALSE text, numbers typed as text, an input given as a formula with its

@@ -1,4 +1,4 @@
-//! The output policy end to end (issue 9): what a new user met, each as a test. No command
+//! The output policy end to end: what a new user met, each as a test. No command
 //! destroys a user's file; every output's format follows its extension; a command fails whole
 //! (exit 2, nothing written) or succeeds whole.
 

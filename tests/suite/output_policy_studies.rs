@@ -1,4 +1,4 @@
-//! The output policy (issue 9) on the many-run commands: `dispersion`, `dispersion merge` and
+//! The output policy on the many-run commands: `dispersion`, `dispersion merge` and
 //! `batch`. Every output — workbook, runs CSV, summary, JSON, per-file workbooks — is checked
 //! before the first flight: a user's file at any of them is refused (exit 2) and left byte for
 //! byte, and nothing else is written; `--force` replaces it; the command's own earlier results

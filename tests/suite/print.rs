@@ -1,4 +1,4 @@
-//! Print setup (issue 10): every sheet of the output workbook prints one page wide with its
+//! Print setup: every sheet of the output workbook prints one page wide with its
 //! sheet name and page in the margins; the Input sheet's label, value and unit columns print
 //! portrait on at most three pages; long texts are wrapped across their sheet. The pages
 //! themselves are looked at with `scripts/render.sh` (LibreOffice). The checks against the Input

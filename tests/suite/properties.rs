@@ -1,4 +1,4 @@
-//! Property tests over generated plausible decks (issue 9): whatever the deck, the engine does not
+//! Property tests over generated plausible decks: whatever the deck, the engine does not
 //! panic, returns within the simulated-time bound, never gains mass, stays above the impact
 //! altitude until impact and reports its events in time order; and with no thrust and no drag
 //! it conserves the total energy v²/2 − g₀R²/(R+h) of the model's inverse-square gravity

@@ -1,6 +1,6 @@
 //! A refactoring guard, not a physics check: `skyaero run` on every bundled sample gives the
 //! JSON summary, events CSV, Solution CSV and output-workbook cell values recorded in
-//! `tests/data/snapshots/` (issue 7: "behaviour unchanged"). The physics is checked elsewhere
+//! `tests/data/snapshots/`. The physics is checked elsewhere
 //! against closed forms, the model document and independent tools; this test only says that a
 //! change meant to move code did not move a number.
 //!

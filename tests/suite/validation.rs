@@ -1,10 +1,10 @@
-//! The validation set (issue 11): the builder of `samples/validation/*.xlsx` and the acceptance
+//! The validation set: the builder of `samples/validation/*.xlsx` and the acceptance
 //! test that flies them.
 //!
 //! The builder makes one input workbook per flight of `samples/validation/data/flights.json`
 //! (extracted from RocketPy's example notebooks; the copies of its motor and drag files and the
 //! decimated flight logs sit beside it, see scripts/validation-data.py) and one per published
-//! case of the seeds, using our own converters and template writer. The committed workbooks must
+//! case (two theses), using our own converters and template writer. The committed workbooks must
 //! be exactly what it writes; `SKYAERO_BLESS=1 cargo test --release --test suite validation::`
 //! regenerates them. Every judgement an input needed is written into the workbook's
 //! `Validation` sheet.
@@ -382,11 +382,12 @@ fn flight_case(f: &Value) -> (Deck, Case) {
     (deck, case)
 }
 
-/// The Aerobee 150A-like sustainer of seeds/002 (Table 2.1).
+/// The Aerobee 150A-like sustainer of the thesis "Analysis of a launch vehicle motion"
+/// (Table 2.1).
 fn aerobee() -> (Deck, Case) {
     let mut deck = rx450();
     let thrust_lbf = 18_237.708 / NEWTONS_PER_LBF;
-    deck.title = "Aerobee 150A-like sustainer (seeds/002, Table 2.1): published case".into();
+    deck.title = "Aerobee 150A-like sustainer: published case".into();
     deck.site = Site {
         launch_temperature_f: 59.0,
         latitude_deg: 32.4,
@@ -418,7 +419,7 @@ fn aerobee() -> (Deck, Case) {
     let case = Case {
         name: "Aerobee 150A".into(),
         kind: CaseKind::Published,
-        source: "seeds/002, Table 2.1 (thesis: 2-DOF MATLAB, US1976, flat non-rotating Earth)"
+        source: "Analysis of a launch vehicle motion, Table 2.1 (thesis: 2-DOF MATLAB, US1976, flat non-rotating Earth)"
             .into(),
         measured_apogee_agl_m: None,
         rocketpy_apogee_agl_m: None,
@@ -443,12 +444,13 @@ fn aerobee() -> (Deck, Case) {
     (deck, case)
 }
 
-/// The LAPAN RX-450 of seeds/003: the committed sample's deck.
+/// The LAPAN RX-450 of the thesis "Numerical analysis of the RX450 free-motion flight": the
+/// committed sample's deck.
 fn rx450_case() -> (Deck, Case) {
     let case = Case {
         name: "RX-450".into(),
         kind: CaseKind::Published,
-        source: "seeds/003 (thesis: 6-DOF free flight, COESA atmosphere, WGS84 gravity)".into(),
+        source: "Numerical analysis of the RX450 free-motion flight (thesis: 6-DOF free flight, COESA atmosphere, WGS84 gravity)".into(),
         measured_apogee_agl_m: Some(84_000.0),
         rocketpy_apogee_agl_m: None,
         reference_apogee_agl_m: Some(92_000.0),
@@ -459,7 +461,7 @@ fn rx450_case() -> (Deck, Case) {
              site instead of the sample's 86 °F, because the thesis flies the COESA (1976 \
              standard) atmosphere."
                 .into(),
-            "The measured apogee is LAPAN's stated 84 km for its RX-450 flights (seeds/003 §1): \
+            "The measured apogee is LAPAN's stated 84 km for its RX-450 flights (RX-450 thesis §1): \
              'about', not a logged value."
                 .into(),
             "Drag ASSUMED (the thesis' Missile DATCOM curve is not published): Cd 0.24 subsonic, \
@@ -472,7 +474,7 @@ fn rx450_case() -> (Deck, Case) {
         log: Vec::new(),
     };
     let mut deck = rx450();
-    deck.title = "LAPAN RX-450 (seeds/003), standard day: published case".into();
+    deck.title = "LAPAN RX-450, standard day: published case".into();
     deck.site.launch_temperature_f = standard_day_f(deck.initial.altitude_ft);
     (deck, case)
 }

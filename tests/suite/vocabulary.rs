@@ -1,4 +1,4 @@
-//! One vocabulary (issue 10): event names identical in the JSON, the sheets and `compare`;
+//! One vocabulary: event names identical in the JSON, the sheets and `compare`;
 //! totals that say which thrust they integrate; `inspect --json` values typed.
 
 use calamine::{open_workbook, Data, Reader, Xlsx};

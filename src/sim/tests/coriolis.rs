@@ -1,4 +1,4 @@
-//! Coriolis, checked against independent integrations (issue 8 acceptance):
+//! Coriolis, checked against independent integrations:
 //!
 //! - the off-line corrections (model §10) against a direct integration of −2Ω×v along the
 //!   drag-free parabola, for launches north, east and west at 30° and 60° latitude;

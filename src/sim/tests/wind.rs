@@ -1,4 +1,4 @@
-//! Wind (model §8–§9) and the combined impact point (issue 8 acceptance): resolution at several
+//! Wind (model §8–§9) and the combined impact point: resolution at several
 //! azimuths, zero wind equals no wind, F = 1 on descent, tail and head winds, weathercocking and
 //! drift, the combined impact point against direct checks, and `skyaero angles` closing on its
 //! targets.

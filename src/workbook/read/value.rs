@@ -40,7 +40,7 @@ pub(super) fn parse_value(
             None => Err(CellProblem::new(&Cell::Blank, want)),
         },
         // 0 is FALSE too: .xls files keep FALSE() as 0, and SKYAERO's VBA, comparing the cell
-        // with False (= 0 in VBA), reads a 0 there as "not given" as well (issue 9).
+        // with False (= 0 in VBA), reads a 0 there as "not given" as well.
         Kind::NumberOrFalse => match cell {
             Cell::Bool(false) => Ok(None),
             Cell::Number(v) if *v == 0.0 => Ok(None),

@@ -1,4 +1,4 @@
-//! The wind runs on the output sheets (issue 8, model §9): the predicted impact point on
+//! The wind runs on the output sheets (model §9): the predicted impact point on
 //! Critical Events (before Coriolis, the correction applied, after), and on Chart Data the
 //! ground track (east vs north), the predicted impact point and the cross-plane run's wind,
 //! with their charts.
