@@ -1,4 +1,4 @@
-//! The cluster files of docs/cluster.md work as written: the Slurm array script run as four
+//! The cluster files of docs/guide/cluster.md work as written: the Slurm array script run as four
 //! parallel "array tasks" plus the merge script, and the Kubernetes Indexed Job's command run as
 //! four "pods", give exactly the statistics of one single-machine run.
 
