@@ -149,3 +149,35 @@ fn the_readme_stays_a_readme() {
         assert!(readme.contains(command), "README.md lost `{command}`");
     }
 }
+
+/// A Rust code block's lines, trimmed, without rustdoc's hidden `# ` lines or the `fn main`
+/// wrapper a page shows in their place.
+fn code_lines<'a>(lines: impl Iterator<Item = &'a str>) -> Vec<String> {
+    lines
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with("# ") && *l != "#")
+        .filter(|l| !l.starts_with("fn main()") && *l != "Ok(())" && *l != "}")
+        .map(str::to_string)
+        .collect()
+}
+
+#[test]
+fn the_library_guide_shows_the_crate_doc_example() {
+    let lib = fs::read_to_string("src/lib.rs").unwrap();
+    let doc: Vec<&str> = lib
+        .lines()
+        .filter_map(|l| l.strip_prefix("//!"))
+        .map(|l| l.strip_prefix(' ').unwrap_or(l))
+        .collect();
+    let start = doc.iter().position(|l| l.starts_with("```")).unwrap() + 1;
+    let end = start + doc[start..].iter().position(|l| l.starts_with("```")).unwrap();
+    let guide = fs::read_to_string("docs/guide/library.md").unwrap();
+    let g: Vec<&str> = guide.lines().collect();
+    let gs = g.iter().position(|l| *l == "```rust").unwrap() + 1;
+    let ge = gs + g[gs..].iter().position(|l| *l == "```").unwrap();
+    assert_eq!(
+        code_lines(g[gs..ge].iter().copied()),
+        code_lines(doc[start..end].iter().copied()),
+        "docs/guide/library.md's first example differs from src/lib.rs's"
+    );
+}
