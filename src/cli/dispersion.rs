@@ -35,8 +35,10 @@ pub struct Args {
 #[derive(Debug, clap::Subcommand)]
 enum Merge {
     /// Combine shard outputs (their .xlsx or .runs.csv) into the whole study's statistics.
-    #[command(after_help = "Examples:\n  skyaero dispersion merge shard-*.xlsx -o study.xlsx\n  \
-skyaero dispersion merge shard-1.runs.csv shard-2.runs.csv -o study.xlsx --json study.json")]
+    #[command(
+        after_help = "Examples:\n  skyaero dispersion merge shard-*.xlsx -o study.xlsx\n  \
+skyaero dispersion merge shard-1.runs.csv shard-2.runs.csv -o study.xlsx --json study.json"
+    )]
     Merge(MergeArgs),
 }
 

@@ -39,8 +39,10 @@ enum Command {
     Template(template::Args),
     /// Convert motor thrust curves, drag curves and wind tables into SKYAERO tables.
     #[command(subcommand)]
-    #[command(after_help = "Examples:\n  skyaero convert thrust AeroTech_M1939W.eng\n  \
-skyaero convert drag rasaero-export.csv\n  skyaero convert wind winds.csv --msl --site-altitude-ft 1898")]
+    #[command(
+        after_help = "Examples:\n  skyaero convert thrust AeroTech_M1939W.eng\n  \
+skyaero convert drag rasaero-export.csv\n  skyaero convert wind winds.csv --msl --site-altitude-ft 1898"
+    )]
     Convert(convert::Command),
     /// Cross-check against a workbook SKYAERO's VBA has already run.
     Compare(compare::Args),

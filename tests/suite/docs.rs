@@ -67,7 +67,10 @@ fn every_model_section_the_code_cites_exists() {
     rust_files(Path::new("src"), &mut files);
     rust_files(Path::new("tests"), &mut files);
     let sections = model_sections();
-    assert!(!sections.is_empty(), "docs/model.md has no \"## §N\" headings");
+    assert!(
+        !sections.is_empty(),
+        "docs/model.md has no \"## §N\" headings"
+    );
     let mut missing = Vec::new();
     let mut cited_anywhere = BTreeSet::new();
     for file in &files {
@@ -117,7 +120,10 @@ fn every_link_of_the_readme_and_the_guides_resolves() {
             pages.push(path);
         }
     }
-    assert!(pages.len() >= 8, "README and at least seven guides, found {pages:?}");
+    assert!(
+        pages.len() >= 8,
+        "README and at least seven guides, found {pages:?}"
+    );
     let mut broken = Vec::new();
     for page in &pages {
         let text = fs::read_to_string(page).unwrap();
@@ -133,14 +139,21 @@ fn every_link_of_the_readme_and_the_guides_resolves() {
             }
         }
     }
-    assert!(broken.is_empty(), "links to missing files:\n{}", broken.join("\n"));
+    assert!(
+        broken.is_empty(),
+        "links to missing files:\n{}",
+        broken.join("\n")
+    );
 }
 
 #[test]
 fn the_readme_stays_a_readme() {
     let readme = fs::read_to_string("README.md").unwrap();
     let lines = readme.lines().count();
-    assert!(lines < 200, "README.md has {lines} lines; move detail into docs/");
+    assert!(
+        lines < 200,
+        "README.md has {lines} lines; move detail into docs/"
+    );
     for command in [
         "cargo run --release -- run samples/manual-single-stage.xlsx",
         "cargo test --release",
@@ -170,7 +183,11 @@ fn the_library_guide_shows_the_crate_doc_example() {
         .map(|l| l.strip_prefix(' ').unwrap_or(l))
         .collect();
     let start = doc.iter().position(|l| l.starts_with("```")).unwrap() + 1;
-    let end = start + doc[start..].iter().position(|l| l.starts_with("```")).unwrap();
+    let end = start
+        + doc[start..]
+            .iter()
+            .position(|l| l.starts_with("```"))
+            .unwrap();
     let guide = fs::read_to_string("docs/guide/library.md").unwrap();
     let g: Vec<&str> = guide.lines().collect();
     let gs = g.iter().position(|l| *l == "```rust").unwrap() + 1;

@@ -36,7 +36,13 @@ fn every_command_in_the_tree_has_an_example() {
         }
         seen.push(path.join(" "));
     }
-    for expected in ["run", "convert thrust", "convert wind", "dispersion merge", "validate"] {
+    for expected in [
+        "run",
+        "convert thrust",
+        "convert wind",
+        "dispersion merge",
+        "validate",
+    ] {
         assert!(
             seen.iter().any(|s| s == expected),
             "the walk did not reach `skyaero {expected}`: {seen:?}"
