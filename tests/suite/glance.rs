@@ -54,7 +54,8 @@ fn row_max(f: &Flight, from: f64, to: f64, value: fn(&skyaero::flight::SolutionR
 #[test]
 fn max_q_and_max_mach_are_the_ascents_and_a_faster_descent_is_reported_too() {
     // RX-450: the body falls ballistically into dense air and impacts at a higher q than the
-    // ascent's peak; the table used to report the impact as max q.
+    // ascent's peak: max q stays the ascent's (what structures are sized by) and the descent's
+    // is reported beside it.
     let f = fly_deck(&rx450()).unwrap();
     let apogee = f.apogee.time_s;
     let max_q = f.event("max_q").unwrap();
