@@ -392,7 +392,7 @@ mod tests {
 
     #[test]
     fn header_words_are_hints_and_a_missing_unit_names_the_options() {
-        // The issue's `date,thrust`: the first column is time whatever its name.
+        // A `date,thrust` header: the first column is time whatever its name.
         let text = "date,thrust\n0,0\n1,100\n2,0\n";
         let e = parse_thrust_csv(text, "d.csv", &NONE).unwrap_err();
         assert!(
@@ -453,7 +453,7 @@ mod tests {
 
     #[test]
     fn an_exact_repeated_row_is_dropped_with_one_warning() {
-        // The case: "time 1.015 does not increase past 1.015 (line 57)".
+        // A logger that wrote one sample twice: the copy is dropped, not an increasing-time error.
         let c = parse("Time (s),Thrust (N)\n0,0\n1.015,20\n1.015,20\n2,0\n", &NONE);
         assert_eq!(c.points.len(), 3);
         assert_eq!(c.warnings.len(), 1);

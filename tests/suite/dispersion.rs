@@ -22,7 +22,7 @@ fn u(parameter: Parameter, sigma: f64, chute: Option<ChuteId>) -> Uncertainty {
     }
 }
 
-/// Every uncertainty the issue lists.
+/// Every uncertainty parameter a study can vary.
 fn all_uncertainties() -> Uncertainties {
     use Parameter::*;
     let d = Some(ChuteId::Drogue);

@@ -534,8 +534,9 @@ fn validation_workbooks_are_what_the_builder_writes() {
 }
 
 #[test]
-fn rocketpys_published_errors_are_the_issues() {
-    // The issue quotes RocketPy's errors; they follow from flights.json's (simulated, measured).
+fn rocketpys_published_errors_follow_from_its_simulated_and_measured_apogees() {
+    // RocketPy's published errors, as its validation reports them, from flights.json's
+    // (simulated, measured) pairs.
     let want = [
         ("Valetudo", -4.0),
         ("Bella Lui", 0.3),
