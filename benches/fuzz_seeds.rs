@@ -78,7 +78,7 @@ type Entry<'a> = Box<dyn Fn(&[u8]) + 'a>;
 
 fn seeds(c: &mut Criterion) {
     // The reader catches a panic inside calamine; keep its message off the bench's output.
-    skyaero::install_quiet_hook();
+    skyaero::files::install_quiet_hook();
     let dir = tempfile::tempdir().unwrap();
     let targets: [(&str, Entry); 6] = [
         ("workbook", Box::new(|d| workbook(dir.path(), d))),

@@ -51,9 +51,7 @@ fn run_json_and_inspect_json_carry_the_readers_warnings() {
     let summary: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
     let warnings = summary["warnings"].as_array().unwrap();
     assert!(
-        warnings
-            .iter()
-            .any(|w| w["message"] == serde_json::Value::from(warning.clone())),
+        warnings.iter().any(|w| w["message"] == warning.as_str()),
         "{summary}"
     );
     let inspect = skyaero(&["inspect", input.to_str().unwrap(), "--json"]);
@@ -63,7 +61,7 @@ fn run_json_and_inspect_json_carry_the_readers_warnings() {
             .as_array()
             .unwrap()
             .iter()
-            .any(|w| w["message"] == serde_json::Value::from(warning.clone())),
+            .any(|w| w["message"] == warning.as_str()),
         "{doc}"
     );
 }
