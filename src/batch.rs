@@ -293,7 +293,9 @@ mod tests {
     fn walking_skips_our_results_under_any_name_but_keeps_the_users_files() {
         let dir = tempfile::tempdir().unwrap();
         let d = dir.path();
-        let rows = vec![fly_file(&d.join("missing.json"), |_| Ok::<(), std::convert::Infallible>(()))];
+        let rows = vec![fly_file(&d.join("missing.json"), |_| {
+            Ok::<(), std::convert::Infallible>(())
+        })];
         summary_workbook(&rows)
             .unwrap()
             .save(d.join("my-summary.xlsx"))
@@ -312,7 +314,9 @@ mod tests {
     fn the_summary_csv_has_its_columns_even_without_rows() {
         let text = summary_csv(&[]).unwrap();
         assert_eq!(text.trim_end(), SUMMARY_COLUMNS.join(","));
-        let row = fly_file(Path::new("missing.json"), |_| Ok::<(), std::convert::Infallible>(()));
+        let row = fly_file(Path::new("missing.json"), |_| {
+            Ok::<(), std::convert::Infallible>(())
+        });
         let text = summary_csv(&[row]).unwrap();
         assert_eq!(
             text.lines().next(),

@@ -89,9 +89,7 @@ pub fn check_workbook(path: &Path, dense: bool) -> Result<(), LimitError> {
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase)
         .unwrap_or_default();
-    let len = std::fs::metadata(path)
-        .map_err(unreadable)?
-        .len();
+    let len = std::fs::metadata(path).map_err(unreadable)?.len();
     if len > MAX_FILE_BYTES {
         return Err(LimitError::FileTooLarge { mib: len >> 20 });
     }
