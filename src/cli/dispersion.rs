@@ -447,7 +447,7 @@ fn finish(
     for e in &s.ellipses {
         writeln!(
             out,
-            "  {}σ ellipse: {:.1} × {:.1} ft at {:.1}°",
+            "  {}σ ellipse: semi-axes {:.1} × {:.1} ft, major axis {:.1}° clockwise from downrange",
             e.sigma, e.semi_major_ft, e.semi_minor_ft, e.orientation_deg
         )?;
     }
