@@ -2,6 +2,7 @@
 //! §3.3), by the manual's procedure with runs of its own, then refined in a closed loop until
 //! the full two-component flight lands within the tolerance of the target.
 
+use super::directions::bearing;
 use anyhow::{Context, Result};
 use skyaero::angles::{launcher_settings, AnglesRequest};
 use skyaero::outputs::{Format, Kind, OutputPlan, OutputSet};
@@ -100,8 +101,11 @@ pub fn run(args: Args) -> Result<()> {
     writeln!(out, "{}: {}", args.input.display(), deck.title)?;
     writeln!(
         out,
-        "  target {:.1} ft downrange, {:.1} ft crossrange (trajectory azimuth {}°)",
-        args.downrange, args.crossrange, deck.initial.azimuth_deg
+        "  target {:.1} ft downrange, {:.1} ft crossrange (trajectory azimuth {:.1}° clockwise \
+         from north); launcher azimuths below are true bearings, clockwise from north",
+        args.downrange,
+        args.crossrange,
+        bearing(deck.initial.azimuth_deg)
     )?;
     writeln!(
         out,
@@ -111,7 +115,7 @@ pub fn run(args: Args) -> Result<()> {
         m.in_plane_tilt_deg,
         m.total_tilt_deg,
         m.quadrant_elevation_deg,
-        m.launcher_azimuth_deg
+        bearing(m.launcher_azimuth_deg)
     )?;
     for it in &s.iterations {
         writeln!(
@@ -119,7 +123,7 @@ pub fn run(args: Args) -> Result<()> {
             "  flight {}: QE {:.4}°, azimuth {:.4}° -> {:.1} ft downrange, {:.1} ft crossrange, miss {:.1} ft",
             it.iteration,
             it.qe_deg,
-            it.launcher_azimuth_deg,
+            bearing(it.launcher_azimuth_deg),
             it.achieved_downrange_ft,
             it.achieved_crossrange_ft,
             it.miss_ft
@@ -129,7 +133,9 @@ pub fn run(args: Args) -> Result<()> {
     writeln!(
         out,
         "  set the launcher to QE {:.4}° and azimuth {:.4}° (within {:.1} ft of the target)",
-        last.qe_deg, last.launcher_azimuth_deg, last.miss_ft
+        last.qe_deg,
+        bearing(last.launcher_azimuth_deg),
+        last.miss_ft
     )?;
     let ms = started.elapsed().as_secs_f64() * 1e3;
     match &args.output {

@@ -31,6 +31,7 @@ mod compare;
 mod convert;
 mod convert_wind;
 mod deck_file;
+mod directions;
 mod dispersion;
 mod errors;
 mod inspect;

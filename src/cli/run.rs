@@ -186,18 +186,18 @@ pub fn run(args: Args) -> Result<()> {
         writeln!(
             out,
             "  predicted impact ({} wind, Coriolis applied): {:.1} ft downrange, {:.1} ft \
-             crossrange; {:.1} ft north, {:.1} ft east of the launcher",
+             crossrange (trajectory azimuth {:.1}° clockwise from north); {} of the launcher",
             wind_name(p.wind),
             p.point.downrange_ft,
             p.point.crossrange_ft,
-            p.point.north_ft,
-            p.point.east_ft
+            super::directions::bearing(p.azimuth_deg),
+            super::directions::compass(p.point.north_ft, p.point.east_ft)
         )?;
     } else {
         writeln!(
             out,
-            "  predicted impact (Coriolis applied): {:.1} ft north, {:.1} ft east of the launcher",
-            p.point.north_ft, p.point.east_ft
+            "  predicted impact (Coriolis applied): {} of the launcher",
+            super::directions::compass(p.point.north_ft, p.point.east_ft)
         )?;
     }
     for w in run.warnings() {
