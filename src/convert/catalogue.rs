@@ -46,6 +46,15 @@ pub struct KnownMotor {
     pub file: &'static str,
 }
 
+impl KnownMotor {
+    /// How a message names the motor's source: its file in skyaero's motor catalogue, by name
+    /// (a user has the catalogue built in, not the repository's folders).
+    pub fn source(&self) -> String {
+        let name = self.file.rsplit('/').next().unwrap_or(self.file);
+        format!("{name} in skyaero's motor catalogue")
+    }
+}
+
 /// The motor designations a text carries: class letter (A–O) and the average thrust's digits,
 /// uppercase ("M1939"), one per word that starts so.
 pub fn designations(text: &str) -> Vec<String> {

@@ -213,7 +213,9 @@ fn named_motor(deck: &Checked, i: usize, stage: &Stage) -> Option<Warning> {
                 "stage {n}'s thrust table ({table}: {our_impulse:.1} lbf·s over {our_end:.3} s) \
                  is not the {} its motor name ({name_cell}: \"{}\") names ({their_impulse:.1} \
                  lbf·s over {their_end:.3} s, {}): change the motor name or the table",
-                theirs.motor_name, stage.motor_name, known.file
+                theirs.motor_name,
+                stage.motor_name,
+                known.source()
             ),
             cells: vec![table, name_cell],
         });
@@ -228,7 +230,8 @@ fn named_motor(deck: &Checked, i: usize, stage: &Stage) -> Option<Warning> {
                 "stage {n}'s propellant weight W_p ({cell}) is {wp:.3} lb but the motor file of \
                  the {} named in {name_cell} ({}) states {stated:.3} lb: the Isp is ∫T dt / W_p and the mass falls by W_p over the \
                  burn (model §5), so check W_p",
-                theirs.motor_name, known.file
+                theirs.motor_name,
+                known.source()
             ),
             cells: vec![cell, name_cell],
         }
