@@ -226,9 +226,7 @@ fn study(a: StudyArgs) -> Result<u64> {
                 .with_context(|| format!("cannot read {}", path.display()))?;
             Uncertainties::parse(&text, &path.display().to_string())?
         }
-        None => read_dispersion_table(&input)
-            .map_err(anyhow::Error::msg)?
-            .with_context(|| {
+        None => read_dispersion_table(&input)?.with_context(|| {
                 format!(
                     "{} has no Dispersion table on its input sheet: add one or give --uncertainties FILE",
                     input.display()
@@ -339,7 +337,7 @@ fn write_outputs(
 /// The runs file at `path`, read back.
 fn open_runs(path: &Path) -> Result<RunsReader<BufReader<File>>> {
     let file = File::open(path).with_context(|| format!("cannot reopen {}", path.display()))?;
-    RunsReader::new(BufReader::new(file), &path.display().to_string()).map_err(anyhow::Error::msg)
+    RunsReader::new(BufReader::new(file), &path.display().to_string()).map_err(Into::into)
 }
 
 /// The apogee order statistics of a runs file: exact, in fixed memory, by four passes over the
@@ -348,7 +346,7 @@ fn apogees(path: &Path, ranks: &[u64]) -> Result<Vec<f64>> {
     order_statistics(
         |f: &mut dyn FnMut(f64)| -> Result<()> {
             for apogee in open_runs(path)?.apogees() {
-                if let Some(a) = apogee.map_err(anyhow::Error::msg)? {
+                if let Some(a) = apogee? {
                     f(a);
                 }
             }
@@ -530,8 +528,7 @@ fn merge(m: MergeArgs) -> Result<u64> {
         let file =
             File::open(f).with_context(|| format!("cannot open the runs file {}", f.display()))?;
         readers.push((
-            RunsReader::new(BufReader::new(file), &f.display().to_string())
-                .map_err(anyhow::Error::msg)?,
+            RunsReader::new(BufReader::new(file), &f.display().to_string())?,
             f,
         ));
     }
@@ -579,7 +576,7 @@ fn merge(m: MergeArgs) -> Result<u64> {
             let shard = reader.header.shard;
             let range = shard_range(header.runs, shard, first.shards);
             for r in reader {
-                let r = r.map_err(anyhow::Error::msg)?;
+                let r = r?;
                 if r.run != next || r.run >= range.end {
                     bail!(
                         "{}: run {} where run {next} was expected (shard {shard} holds runs {} to {})",

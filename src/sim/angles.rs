@@ -68,10 +68,9 @@ pub struct AnglesSolution {
     pub manual: LauncherAngles,
     /// Every closed-loop flight, the manual's setting first.
     pub iterations: Vec<AnglesIteration>,
-    /// The refined setting's flights.
+    /// The refined setting's flights (their deck: QE and azimuth set, the wind both
+    /// components).
     pub flights: Run,
-    /// The deck at the refined setting (QE and azimuth set; the wind both components).
-    pub deck: Deck,
 }
 
 impl AnglesSolution {
@@ -167,12 +166,6 @@ pub fn launcher_settings(
         manual,
         iterations,
         flights,
-        deck: setting(
-            deck,
-            last.qe_deg,
-            last.launcher_azimuth_deg,
-            wind.flown(WindComponent::Both),
-        ),
     })
 }
 

@@ -211,6 +211,21 @@ impl Prepared {
     }
 }
 
+/// Which runs give the downrange (the in-plane or the no-wind run) and the cross displacement
+/// (the cross-plane run, measured from the reference) for a selector: the one rule `combine`
+/// and the ground track share.
+fn legs<'a>(
+    mode: WindComponent,
+    primary: &'a Flight,
+    cross: Option<&'a Flight>,
+    reference: Option<&'a Flight>,
+) -> (&'a Flight, Option<&'a Flight>) {
+    match mode {
+        WindComponent::CrossPlane => (reference.unwrap_or(primary), Some(primary)),
+        _ => (primary, cross),
+    }
+}
+
 /// The impact point of the runs of a selector: downrange from the in-plane (or no-wind) run,
 /// crossrange from the cross-plane run less the reference, Coriolis from the downrange run.
 fn combine(
@@ -222,10 +237,7 @@ fn combine(
     let mode = deck.wind.component;
     let x0 = deck.initial.range_ft;
     let az = deck.initial.azimuth_deg;
-    let (downrange_run, cross_run) = match mode {
-        WindComponent::CrossPlane => (reference.unwrap_or(primary), Some(primary)),
-        _ => (primary, cross),
-    };
+    let (downrange_run, cross_run) = legs(mode, primary, cross, reference);
     let downrange = downrange_run.impact.range_ft - x0;
     let crossrange = match (cross_run, reference) {
         (Some(c), Some(r)) => c.impact.range_ft - r.impact.range_ft,
@@ -303,10 +315,16 @@ impl Run {
 
     /// The run whose range is the downrange (the in-plane or the no-wind run).
     pub fn downrange_run(&self) -> &Flight {
-        match self.impact.wind {
-            WindComponent::CrossPlane => self.reference.as_ref().unwrap_or(&self.primary),
-            _ => &self.primary,
-        }
+        self.legs().0
+    }
+
+    fn legs(&self) -> (&Flight, Option<&Flight>) {
+        legs(
+            self.impact.wind,
+            &self.primary,
+            self.cross.as_ref(),
+            self.reference.as_ref(),
+        )
     }
 
     /// The ground track at the TALO of each of `rows` of the downrange run (before Coriolis):
@@ -315,10 +333,7 @@ impl Run {
     pub fn ground_track(&self, rows: &[SolutionRow]) -> Vec<GroundPoint> {
         let deck = self.deck();
         let x0 = deck.initial.range_ft;
-        let cross_run = match self.impact.wind {
-            WindComponent::CrossPlane => Some(&self.primary),
-            _ => self.cross.as_ref(),
-        };
+        let cross_run = self.legs().1;
         rows.iter()
             .map(|r| {
                 let cross = match (cross_run, &self.reference) {

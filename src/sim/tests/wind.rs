@@ -192,13 +192,16 @@ fn angles_close_on_each_wind_sample() {
             let last = s.last();
             assert!(last.miss_ft <= 10.0, "{}: {last:?}", d.title);
             // Independently: fly the refined setting and measure where it lands.
-            let i = crate::sim::fly_run(&s.deck).unwrap().impact().point;
+            let i = crate::sim::fly_run(s.flights.deck())
+                .unwrap()
+                .impact()
+                .point;
             let (sa, ca) = d.initial.azimuth_deg.to_radians().sin_cos();
             let achieved_down = i.north_ft * ca + i.east_ft * sa;
             let achieved_cross = -i.north_ft * sa + i.east_ft * ca;
             let miss = (achieved_down - down).hypot(achieved_cross - cross);
             assert!(miss <= 10.0, "{}: {miss}", d.title);
-            assert!(s.deck.initial.quadrant_elevation_deg < 90.0);
+            assert!(s.flights.deck().initial.quadrant_elevation_deg < 90.0);
         }
     }
 }
