@@ -125,6 +125,18 @@ impl Motor {
         self.thrust_from_vacuum(self.vacuum_thrust_at(t), pressure_psf)
     }
 
+    /// Tvac − p·A_e before it is clipped at zero: the motor thrusts exactly where this is
+    /// positive (p·A_e ≥ 0), so its sign change inside a table segment is the back-pressure
+    /// cut-off the precise engine lands a step on (model §5).
+    pub fn thrust_margin_lbf(&self, t: f64, pressure_psf: f64) -> f64 {
+        self.vacuum_thrust_at(t) - pressure_psf * self.exit_area_ft2
+    }
+
+    /// Nozzle exit area A_e, ft²: without it there is no back-pressure cut-off.
+    pub fn exit_area_ft2(&self) -> f64 {
+        self.exit_area_ft2
+    }
+
     /// T = Tvac − p·A_e, never negative, and none without vacuum thrust.
     fn thrust_from_vacuum(&self, tvac: f64, pressure_psf: f64) -> f64 {
         if tvac <= 0.0 {

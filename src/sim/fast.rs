@@ -18,10 +18,9 @@
 //!   relative and 0.2 s steps by 3e-6; with it the 0.2 s steps agree with 0.05 s ones to 5e-8,
 //!   more closely than `run`'s own 0.05 s steps, which straddle the kinks, agree with either.
 //!
-//! Launcher and powered flight are flown exactly as `run` flies them: the thrust's fall to zero
-//! by back-pressure, with Cd jumping from power-on to power-off there, is a step of the
-//! right-hand side that `run` straddles wherever its grid puts it, and moving the grid moved
-//! the apogee by up to 3e-5.
+//! Launcher and powered flight are flown exactly as `run` flies them, steps landing on the
+//! thrust table's points and on the back-pressure cut-off, where the thrust at altitude falls
+//! to zero and Cd jumps from power-on to power-off (`segment`).
 //!
 //! The apogee moves by up to 2e-7 relative, the impact by a few hundredths of a foot (tested on
 //! every sample, windy and VBA-compatible variants, and perturbed runs of the manual rocket,

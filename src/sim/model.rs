@@ -181,6 +181,15 @@ impl Model {
             .unwrap_or(0.0)
     }
 
+    /// Tvac − p(h)·A_e of the configuration's burning motor at TALO `t` and altitude `h`, if a
+    /// motor burns: positive exactly while it thrusts (model §5).
+    pub fn thrust_margin_lbf(&self, cfg: &Config, t: f64, h: f64) -> Option<f64> {
+        let b = cfg.burn?;
+        let motor = self.motor(b)?;
+        let p = self.atmosphere.at(h).pressure_psf;
+        Some(motor.thrust_margin_lbf(t - b.ignition_s, p))
+    }
+
     /// The equations of motion at (t, y) (model §2, §5, §6, §8).
     pub fn evaluate(&self, cfg: &Config, t: f64, y: &State) -> Eval {
         let h = y[H];

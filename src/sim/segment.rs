@@ -5,8 +5,9 @@ use super::error::RunError;
 use super::events::StopReason;
 use super::fast::first_kink;
 use super::machine::{nominal, Memo, Sim, Triggers};
-use super::model::{Config, Eval, State};
-use super::step::{Segment, Step};
+use super::model::{Config, Eval, State, H};
+use super::step::{Segment, Step, CROSSING_TOLERANCE_S};
+use super::stepper::find_crossing;
 use crate::deck::PhaseKind;
 
 impl<'m> Segment<'m> {
@@ -23,6 +24,11 @@ impl<'m> Segment<'m> {
                 && sim.timing.adapts_steps()
                 && cfg.rail.is_none()
                 && cfg.phase.kind() == PhaseKind::Coast,
+            cutoff: sim.timing.lands_on_thrust_points()
+                && cfg
+                    .burn
+                    .and_then(|b| model.motor(b))
+                    .is_some_and(|m| m.exit_area_ft2() > 0.0),
             burn_end_s: cfg
                 .burn
                 .and_then(|b| Some(b.ignition_s + model.motor(b)?.burn_time_s())),
@@ -93,6 +99,9 @@ impl Sim<'_> {
         if seg.kinks && s.is_finite() {
             split_at_kink(seg, &mut s, e1);
         }
+        if seg.cutoff && s.is_finite() {
+            split_at_cutoff(seg, &mut s, e1);
+        }
         s
     }
 
@@ -140,4 +149,46 @@ fn split_at_kink(seg: &Segment, s: &mut Step, e1: &mut Option<Eval>) {
         }
         None => *e1 = Some(e),
     }
+}
+
+/// The shortest step the cut-off ends, s: a crossing closer than that to the step's start
+/// leaves a negligible straddle, and a step of a few ulps of t would never move on.
+const MIN_CUTOFF_STEP_S: f64 = 1e-9;
+
+/// End the step where the thrust at altitude, T = Tvac − p·A_e, reaches zero inside it (or
+/// rises from zero), if it does: there Cd switches between its power-on and power-off values
+/// and the thrust has a kink, both of which cost RK4 its order if a step straddles them
+/// (model §5, §6). The root is located in time and state together, since Tvac depends on t
+/// and p on the altitude the step reaches; the step ends on the far side, thrust off (or on).
+/// Otherwise keep the evaluation at the step's end (`e1`), made to look for the crossing.
+fn split_at_cutoff(seg: &Segment, s: &mut Step, e1: &mut Option<Eval>) {
+    let e = match e1.take() {
+        Some(e) => e,
+        None => seg.evaluate(s.t_next, &s.y1),
+    };
+    let on0 = s.e0.thrust_lbf > 0.0;
+    if on0 != (e.thrust_lbf > 0.0) {
+        let sign = if on0 { -1.0 } else { 1.0 };
+        let g = |tau: f64| {
+            let h = if tau == s.h {
+                s.y1[H]
+            } else {
+                s.at(seg, tau)[H]
+            };
+            let margin = seg.model.thrust_margin_lbf(&seg.cfg, s.t + tau, h);
+            sign * margin.unwrap_or(0.0)
+        };
+        let (g0, g1) = (g(0.0), g(s.h));
+        if g0 < 0.0 && g1 >= 0.0 {
+            let tau = find_crossing(g, g0, s.h, g1, CROSSING_TOLERANCE_S);
+            if tau >= MIN_CUTOFF_STEP_S && tau < s.h {
+                s.h = tau;
+                s.t_next = s.t + tau;
+                s.y1 = s.at(seg, tau);
+                s.end = Some(StopReason::Kink);
+                return;
+            }
+        }
+    }
+    *e1 = Some(e);
 }

@@ -22,6 +22,9 @@ pub(super) struct Segment<'m> {
     /// End each step at the first kink of the right-hand side it crosses (`fast::first_kink`):
     /// the fast path's long coast steps.
     pub kinks: bool,
+    /// End each step at the burning motor's back-pressure cut-off (T = Tvac − p·A_e reaching
+    /// zero) when it crosses one: precise mode, a motor with a nozzle exit area.
+    pub cutoff: bool,
     /// TALO of the burning motor's burnout, if one burns.
     pub burn_end_s: Option<f64>,
 }

@@ -3,7 +3,8 @@
 //! event to the end of the step that crosses it, estimates apogee and impact from the rows
 //! around them with the slides' formulas, and flies a chute phase at its own step throughout.
 //! The precise engine locates each crossing inside the step, lands steps on the kinks of the
-//! right-hand side it knows of (a segment's end, the thrust table's points, lift-off) and, on
+//! right-hand side it knows of (a segment's end, the thrust table's points, the back-pressure
+//! cut-off, lift-off) and, on
 //! the fast path, sizes steps by the dynamics.
 
 use super::events::Recorder;

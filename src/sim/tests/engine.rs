@@ -512,3 +512,87 @@ fn decks_round_trip_through_json_and_toml() {
         assert_eq!(toml, deck, "{name} via TOML");
     }
 }
+
+/// The manual rocket flown with a Solution row at every step.
+fn manual_every_step() -> Deck {
+    let mut d = manual_single_stage();
+    d.options.print_interval_s = 0.0;
+    d
+}
+
+#[test]
+fn a_step_ends_at_the_back_pressure_cut_off_between_thrust_points() {
+    let d = manual_every_step();
+    let f = run(&d).unwrap();
+    // The first row without thrust after thrust began: where the step landed.
+    let first_on = f.rows.iter().position(|r| r.thrust_lbf > 0.0).unwrap();
+    let off = first_on
+        + f.rows[first_on..]
+            .iter()
+            .position(|r| r.thrust_lbf == 0.0)
+            .unwrap();
+    let row = &f.rows[off];
+    // Independently: the sea-level table's vacuum thrust is T + p0·A_e where T > 0 (model §5);
+    // on the segment holding the cut-off, Tvac(t) is linear, and the cut-off is where it
+    // equals p(h)·A_e with h the flight's altitude there (ignition at TALO 0).
+    let stage = &d.stages[0];
+    let ae = stage.nozzle_exit_area_ft2;
+    let p0 = crate::physics::atmosphere::SEA_LEVEL_PRESSURE_PSF;
+    let tvac = |t: f64| if t > 0.0 { t + p0 * ae } else { 0.0 };
+    let site = AtmosphereSite {
+        launch_temperature_f: d.site.launch_temperature_f,
+        site_altitude_ft: d.initial.altitude_ft,
+        latitude_deg: d.site.latitude_deg,
+    };
+    let p = Atmosphere::new(d.options.atmosphere, site)
+        .at(row.altitude_ft)
+        .pressure_psf;
+    let target = p * ae;
+    let seg = stage
+        .thrust
+        .windows(2)
+        .find(|w| tvac(w[0].thrust_lbf) > target && tvac(w[1].thrust_lbf) <= target)
+        .unwrap();
+    let (t0, v0) = (seg[0].time_s, tvac(seg[0].thrust_lbf));
+    let (t1, v1) = (seg[1].time_s, tvac(seg[1].thrust_lbf));
+    let crossing = t0 + (v0 - target) / (v0 - v1) * (t1 - t0);
+    assert!(
+        crossing - t0 > 0.01 && t1 - crossing > 0.01,
+        "the cut-off {crossing} s is not between table points {t0}..{t1}"
+    );
+    assert!(
+        (row.talo_s - crossing).abs() < 1e-6,
+        "the step landed at {} s, the cut-off is at {crossing} s",
+        row.talo_s
+    );
+    // The row before still thrusts: the step did not land early either.
+    assert!(f.rows[off - 1].thrust_lbf > 0.0);
+    assert!(f.rows[off - 1].talo_s < crossing);
+}
+
+#[test]
+fn the_apogee_converges_at_fourth_order_across_the_back_pressure_cut_off() {
+    // One Cd at every Mach (no drag-table kinks) and no chutes: the cut-off, where Cd jumps
+    // from power-on to power-off, is the only kink of the right-hand side in free flight that
+    // no step already lands on. Straddling it costs RK4 its order (an error of O(h) per
+    // straddle); landing on it keeps the apogee's error falling about 16-fold per halving.
+    let apogee = |dt: f64| {
+        let mut d = manual_single_stage();
+        d.phases = phase_table(&[(3, 0.0), (4, 6.95), (5, 9999.0)]);
+        d.stages[0].drag = vec![DragPoint {
+            mach: 0.0,
+            cd_power_on: 0.45,
+            cp_base: 0.5,
+        }];
+        d.steps.general_s = dt;
+        run(&d).unwrap().event("apogee").unwrap().altitude_ft
+    };
+    let (a1, a2, a3) = (apogee(0.05), apogee(0.025), apogee(0.0125));
+    let (d1, d2) = ((a1 - a2).abs(), (a2 - a3).abs());
+    assert!(d1 < 1e-3, "halving 0.05 s moved the apogee {d1} ft");
+    assert!(
+        d1 > 8.0 * d2 || d1 < 1e-9,
+        "the apogee's change fell only {:.2}-fold per halving ({d1} ft, then {d2} ft)",
+        d1 / d2
+    );
+}
