@@ -74,6 +74,7 @@ pub mod flight {
         OnlineCoriolis, PhaseSummary, Quantity, ResolvedWind, SolutionRow, StageDerived,
         SOLUTION_COLUMNS,
     };
+    pub use crate::sim::{booster_deck, BoosterImpact, Separation};
 }
 
 /// Launcher settings for a desired impact point: the manual's Figure 15 procedure with its own

@@ -5,8 +5,9 @@ use super::progress::{bar, pool};
 use anyhow::{bail, Context, Result};
 use skyaero::dispersion::DispersionWorkbook;
 use skyaero::dispersion::{
-    order_statistics, percentile_ranks, read_dispersion_table, shard_range, Accumulator, RunRecord,
-    RunsReader, RunsWriter, Statistics, Study, StudyHeader, Uncertainties, PERCENTILES,
+    read_dispersion_table, runs_for_bound, shard_range, Exceedance, HazardOptions, RunRecord,
+    RunsReader, RunsWriter, Scenario, Statistics, Study, StudyAccumulator, StudyHeader,
+    StudyStatistics, Uncertainties,
 };
 use skyaero::outputs::{Format, Kind, OutputPlan, OutputSet};
 use skyaero::{read_deck, Run};
@@ -22,6 +23,7 @@ use std::time::Instant;
 #[command(
     after_help = "Examples:\n  skyaero dispersion rocket.xlsx --runs 20000 --seed 7\n  \
 skyaero dispersion rocket.xlsx --uncertainties u.toml --runs 100000 --shard 3/8 -o shard-3.xlsx\n  \
+skyaero dispersion rocket.xlsx --runs 40000 --scenario nominal,ballistic --radius 5000,2km --ceiling-ft 49000\n  \
 skyaero dispersion merge shard-*.xlsx -o study.xlsx --json -"
 )]
 pub struct Args {
@@ -79,6 +81,95 @@ struct StudyArgs {
     /// does), in-plane, cross or none.
     #[arg(long, value_name = "WIND")]
     wind: Option<super::run::WindArg>,
+    /// The failure cases each run flies with the same draws, each with its own statistics:
+    /// nominal, drogue-fails, main-fails, ballistic (no chute opens); repeat or separate by
+    /// commas [default: nominal].
+    #[arg(long, value_name = "CASE", value_delimiter = ',')]
+    scenario: Vec<String>,
+    #[command(flatten)]
+    hazard: HazardArgs,
+}
+
+/// The hazard figures asked of a study or merge.
+#[derive(Debug, clap::Args)]
+struct HazardArgs {
+    /// The share of impacts the keep-out radius holds.
+    #[arg(long, value_name = "SHARE", default_value_t = 0.997)]
+    containment: f64,
+    /// Report P(landing beyond R) from the launcher, with its 95 % interval, for each radius:
+    /// feet, or with a unit (ft, m, km, mi, nmi), e.g. --radius 3000,1.5km.
+    #[arg(long, value_name = "R,...", value_delimiter = ',')]
+    radius: Vec<String>,
+    /// Report P(apogee above H ft MSL), with its 95 % interval.
+    #[arg(long, value_name = "H")]
+    ceiling_ft: Option<f64>,
+}
+
+impl HazardArgs {
+    fn options(&self) -> Result<HazardOptions> {
+        if !(self.containment > 0.0 && self.containment <= 1.0) {
+            bail!(
+                "--containment {}: expected a share of the impacts in (0, 1], e.g. 0.997",
+                self.containment
+            );
+        }
+        let radii_ft = self
+            .radius
+            .iter()
+            .map(|r| parse_length_ft(r))
+            .collect::<Result<Vec<f64>>>()?;
+        if let Some(h) = self.ceiling_ft.filter(|h| !h.is_finite()) {
+            bail!("--ceiling-ft {h}: expected an altitude in ft MSL, e.g. 49000");
+        }
+        Ok(HazardOptions {
+            containment: self.containment,
+            radii_ft,
+            ceiling_ft: self.ceiling_ft,
+            ..HazardOptions::default()
+        })
+    }
+}
+
+/// A distance in feet from "3000", "3000ft", "900 m", "1.5km", "2mi" or "1nmi".
+fn parse_length_ft(s: &str) -> Result<f64> {
+    let t = s.trim();
+    let split = t
+        .find(|c: char| c.is_ascii_alphabetic())
+        .unwrap_or(t.len());
+    let (number, unit) = t.split_at(split);
+    let factor = match unit.trim().to_ascii_lowercase().as_str() {
+        "" | "ft" => 1.0,
+        "m" => 1.0 / 0.3048,
+        "km" => 1000.0 / 0.3048,
+        "mi" => 5280.0,
+        "nmi" => 1852.0 / 0.3048,
+        other => bail!("--radius {s:?}: unknown unit {other:?} (use ft, m, km, mi or nmi)"),
+    };
+    let v: f64 = number
+        .trim()
+        .parse()
+        .map_err(|_| anyhow::anyhow!("--radius {s:?}: expected a distance such as 3000 or 1.5km"))?;
+    if !(v.is_finite() && v >= 0.0) {
+        bail!("--radius {s:?}: expected a distance ≥ 0");
+    }
+    Ok(v * factor)
+}
+
+/// The scenarios named on the command line, in order, each once.
+fn parse_scenarios(names: &[String]) -> Result<Vec<Scenario>> {
+    let mut out = Vec::new();
+    for n in names.iter().filter(|n| !n.trim().is_empty()) {
+        let s = Scenario::from_name(n).with_context(|| {
+            format!(
+                "--scenario {n:?}: expected one of {}",
+                Scenario::ALL.map(Scenario::name).join(", ")
+            )
+        })?;
+        if !out.contains(&s) {
+            out.push(s);
+        }
+    }
+    Ok(out)
 }
 
 #[derive(Debug, clap::Args)]
@@ -95,6 +186,8 @@ struct MergeArgs {
     /// Replace existing output files even when they are not skyaero results.
     #[arg(long)]
     force: bool,
+    #[command(flatten)]
+    hazard: HazardArgs,
 }
 
 /// The `--json` document.
@@ -104,8 +197,12 @@ struct Report<'a> {
     /// The nominal deck flown as `run` flies it (a study that flew its runs; not a merge).
     #[serde(skip_serializing_if = "Option::is_none")]
     nominal: Option<Nominal<'a>>,
+    /// The first scenario's flight statistics, at the top level as a one-scenario study has
+    /// always had them.
     #[serde(flatten)]
     statistics: &'a Statistics,
+    /// Every scenario's statistics, each with its boosters'.
+    scenarios: &'a [skyaero::dispersion::ScenarioStatistics],
     workbook: String,
     runs_csv: String,
 }
@@ -117,15 +214,19 @@ struct Nominal<'a> {
     impact: &'a skyaero::ImpactPoint,
     impact_speed_fps: f64,
     warnings: &'a [skyaero::Warning],
+    /// The stages the nominal flight drops, each flown to the ground.
+    #[serde(skip_serializing_if = "<[_]>::is_empty")]
+    boosters: &'a [skyaero::flight::BoosterImpact],
 }
 
 impl<'a> Nominal<'a> {
-    fn of(run: &'a Run) -> Nominal<'a> {
+    fn of(run: &'a Run, boosters: &'a [skyaero::flight::BoosterImpact]) -> Nominal<'a> {
         Nominal {
             apogee: run.apogee(),
             impact: run.impact(),
             impact_speed_fps: run.primary().impact.velocity_fps,
             warnings: run.warnings(),
+            boosters,
         }
     }
 }
@@ -138,6 +239,9 @@ struct StudyInfo<'a> {
     shard: u64,
     shards: u64,
     wind: skyaero::WindComponent,
+    scenarios: Vec<Scenario>,
+    boosters: &'a [u8],
+    hazard: &'a HazardOptions,
 }
 
 /// Run the subcommand: exit 1 when any run of the study failed (the runs are listed), 0 when
@@ -239,24 +343,17 @@ fn study(a: StudyArgs) -> Result<u64> {
             a.uncertainties.as_deref().unwrap_or(&input).display()
         )
     })?;
-    let header = StudyHeader {
-        title: deck.title.clone(),
-        deck_hash: skyaero::dispersion::deck_hash(&deck),
-        seed: a.seed,
-        runs,
-        shard,
-        shards,
-        exact: a.exact,
-        wind: deck.wind.component,
-        uncertainties: uncertainties.clone(),
-    };
-    let study = Study {
+    let hazard = a.hazard.options()?;
+    let scenarios = parse_scenarios(&a.scenario)?;
+    let mut study = Study {
         nominal: deck,
         provenance: read.provenance,
         uncertainties,
         seed: a.seed,
         runs,
         exact: a.exact,
+        scenarios,
+        boosters: Vec::new(),
     };
     // Every run starts from the nominal deck: one that cannot fly is refused before any run
     // (its error is the deck's, not a flight's, so the exit status says "unusable input").
@@ -267,11 +364,33 @@ fn study(a: StudyArgs) -> Result<u64> {
             skyaero::files::error_with_causes(&e)
         )
     })?;
+    let nominal_boosters = nominal.boosters().map_err(|e| {
+        anyhow::anyhow!(
+            "{}: a stage the nominal flight drops does not fly to the ground: {}",
+            input.display(),
+            skyaero::files::error_with_causes(&e)
+        )
+    })?;
+    study.boosters = Study::boosters_of(&nominal);
+    let header = StudyHeader {
+        title: study.nominal.title.clone(),
+        deck_hash: skyaero::dispersion::deck_hash(&study.nominal),
+        seed: a.seed,
+        runs,
+        shard,
+        shards,
+        exact: a.exact,
+        wind: study.nominal.wind.component,
+        uncertainties: study.uncertainties.clone(),
+        scenarios: study.scenarios.clone(),
+        boosters: study.boosters.clone(),
+    };
     let range = shard_range(runs, shard, shards);
-    let progress = bar(range.end - range.start, "runs");
+    let per_run = study.scenarios().len() as u64;
+    let progress = bar((range.end - range.start) * per_run, "runs");
     let mut set = OutputSet::new(&inputs);
     let stats = pool(a.jobs)?.install(|| {
-        write_outputs(&mut set, &output, &inputs, &header, |sink| {
+        write_outputs(&mut set, &output, &inputs, &header, &hazard, |sink| {
             study.fly_range(range.clone(), |r| {
                 progress.inc(1);
                 sink(r)
@@ -282,7 +401,8 @@ fn study(a: StudyArgs) -> Result<u64> {
     finish(
         set,
         &header,
-        Some((study.flights_per_run(), &nominal)),
+        &hazard,
+        Some((study.flights_per_run(), &nominal, &nominal_boosters)),
         &stats,
         &output,
         a.json.as_deref(),
@@ -299,11 +419,12 @@ fn write_outputs(
     output: &Path,
     inputs: &[&Path],
     header: &StudyHeader,
+    hazard: &HazardOptions,
     fly: impl FnOnce(&mut (dyn FnMut(RunRecord) -> Result<()> + Send)) -> Result<()>,
-) -> Result<Statistics> {
+) -> Result<StudyStatistics> {
     let csv_path = runs_path(output);
-    let mut acc = Accumulator::default();
-    let book = DispersionWorkbook::new(header)?;
+    let mut acc = StudyAccumulator::new(header, hazard);
+    let mut book = DispersionWorkbook::new(header)?;
     let mut stats = None;
     let cannot = || format!("cannot write {}", csv_path.display());
     let csv_temp = set.stage_with(&csv_path, |temp| {
@@ -311,24 +432,25 @@ fn write_outputs(
         let mut runs = RunsWriter::new(BufWriter::new(file), header).with_context(cannot)?;
         fly(&mut |r: RunRecord| {
             runs.push(&r).with_context(cannot)?;
-            acc.push(r.run, &r.outcome);
+            acc.push(&r);
             Ok(())
         })?;
         let mut file = runs.finish().with_context(cannot)?;
         file.flush().with_context(cannot)?;
         file.get_ref().sync_all().with_context(cannot)?;
-        let ranks = percentile_ranks(&PERCENTILES, acc.apogee_count());
-        let percentiles = if acc.apogee_count() > 0 {
-            apogees(temp, &ranks)?
-        } else {
-            Vec::new()
-        };
-        stats = Some(acc.statistics(&percentiles));
+        stats = Some(acc.finish(|f: &mut dyn FnMut(&RunRecord)| -> Result<()> {
+            for r in open_runs(temp)? {
+                f(&r?);
+            }
+            Ok(())
+        })?);
         Ok::<(), anyhow::Error>(())
     })?;
     let stats = stats.context("no statistics")?;
+    let first = stats.first().context("no scenario")?.clone();
+    book.set_study(stats.clone());
     set.stage_with(output, |temp| {
-        book.save(&stats, open_runs(&csv_temp)?, temp, inputs)
+        book.save(&first, open_runs(&csv_temp)?, temp, inputs)
             .with_context(|| format!("cannot write {}", output.display()))
     })?;
     Ok(stats)
@@ -340,36 +462,24 @@ fn open_runs(path: &Path) -> Result<RunsReader<BufReader<File>>> {
     RunsReader::new(BufReader::new(file), &path.display().to_string()).map_err(Into::into)
 }
 
-/// The apogee order statistics of a runs file: exact, in fixed memory, by four passes over the
-/// file (see `order_statistics`).
-fn apogees(path: &Path, ranks: &[u64]) -> Result<Vec<f64>> {
-    order_statistics(
-        |f: &mut dyn FnMut(f64)| -> Result<()> {
-            for apogee in open_runs(path)?.apogees() {
-                if let Some(a) = apogee? {
-                    f(a);
-                }
-            }
-            Ok(())
-        },
-        ranks,
-    )
-}
 
 /// Stage the JSON, rename every output into place, and print the summary; `flown` (the
-/// flights per run and the nominal run) is given when the runs were flown, not merged. Returns
-/// how many runs failed.
+/// flights per run, the nominal run and its boosters) is given when the runs were flown, not
+/// merged. Returns how many runs failed (over every scenario).
+#[allow(clippy::too_many_arguments)]
 fn finish(
     mut set: OutputSet,
     header: &StudyHeader,
-    flown: Option<(u64, &Run)>,
-    stats: &Statistics,
+    hazard: &HazardOptions,
+    flown: Option<(u64, &Run, &[skyaero::flight::BoosterImpact])>,
+    study: &StudyStatistics,
     output: &Path,
     json: Option<&Path>,
     started: Instant,
 ) -> Result<u64> {
-    let flights_per_run = flown.map(|(k, _)| k);
-    let nominal = flown.map(|(_, run)| run);
+    let flights_per_run = flown.map(|(k, _, _)| k);
+    let nominal = flown.map(|(_, run, b)| (run, b));
+    let stats = study.first().context("no scenario")?;
     let to_stdout = json == Some(Path::new("-"));
     if let Some(json) = json {
         let report = Report {
@@ -380,9 +490,13 @@ fn finish(
                 shard: header.shard,
                 shards: header.shards,
                 wind: header.wind,
+                scenarios: header.scenarios(),
+                boosters: &header.boosters,
+                hazard,
             },
-            nominal: nominal.map(Nominal::of),
+            nominal: nominal.map(|(run, b)| Nominal::of(run, b)),
             statistics: stats,
+            scenarios: &study.scenarios,
             workbook: output.display().to_string(),
             runs_csv: runs_path(output).display().to_string(),
         };
@@ -422,7 +536,7 @@ fn finish(
         s.runs.ok,
         s.runs.failed,
     )?;
-    if let Some(n) = nominal {
+    if let Some((n, boosters)) = nominal {
         let p = n.impact().point;
         writeln!(
             out,
@@ -432,45 +546,75 @@ fn finish(
             tenths(p.crossrange_ft),
             n.primary().impact.velocity_fps
         )?;
+        for b in boosters {
+            let q = b.impact.point;
+            writeln!(
+                out,
+                "  nominal stage {} booster ({:.1} lb, dropped at {:.2} s): impact {} ft downrange, {} ft crossrange at {:.1} s, {:.1} ft/s",
+                b.stage,
+                b.weight_lb,
+                b.separation_time_s,
+                tenths(q.downrange_ft),
+                tenths(q.crossrange_ft),
+                b.impact.predicted_time_s,
+                b.impact_speed_fps
+            )?;
+        }
         for w in n.warnings() {
             writeln!(out, "  nominal warning: {w}")?;
         }
     }
-    writeln!(
-        out,
-        "  mean impact {} ft downrange, {} ft crossrange",
-        tenths(s.mean_impact.downrange_ft),
-        tenths(s.mean_impact.crossrange_ft)
-    )?;
-    for e in &s.ellipses {
+    let several = study.scenarios.len() > 1;
+    for sc in &study.scenarios {
+        let indent = if several {
+            writeln!(
+                out,
+                "  scenario {}: {} flew, {} failed",
+                sc.scenario, sc.statistics.runs.ok, sc.statistics.runs.failed
+            )?;
+            "    "
+        } else {
+            "  "
+        };
+        body(&mut out, indent, &sc.statistics, true)?;
+        for b in &sc.boosters {
+            writeln!(
+                out,
+                "{indent}stage {} booster: {} landed, {} failed",
+                b.stage, b.statistics.runs.ok, b.statistics.runs.failed
+            )?;
+            body(&mut out, &format!("{indent}  "), &b.statistics, false)?;
+        }
+    }
+    let n = s.runs.ok;
+    if n > 0 && !hazard.radii_ft.is_empty() || hazard.ceiling_ft.is_some() {
         writeln!(
             out,
-            "  {}σ ellipse: semi-axes {:.1} × {:.1} ft, major axis {:.1}° clockwise from downrange",
-            e.sigma, e.semi_major_ft, e.semi_minor_ft, e.orientation_deg
+            "  intervals are exact (Clopper–Pearson) at 95 %; with none of {n} runs beyond, the upper bound is {}: a bound of 1e-4 needs {} runs",
+            sig(s.hazard.upper_bound_with_none_beyond),
+            thousands(runs_for_bound(1e-4, hazard.confidence))
         )?;
     }
-    if let Some(f) = s.farthest_impact {
-        writeln!(
-            out,
-            "  farthest impact: run {} at {:.1} ft",
-            f.run, f.distance_ft
-        )?;
+    let failed = study.failed();
+    for sc in &study.scenarios {
+        for f in &sc.statistics.failures {
+            if several {
+                writeln!(out, "  failed run {} ({}): {}", f.run, sc.scenario, f.error)?;
+            } else {
+                writeln!(out, "  failed run {}: {}", f.run, f.error)?;
+            }
+        }
     }
-    let p = s.apogee_percentiles;
-    writeln!(
-        out,
-        "  apogee p1 {:.1}, p50 {:.1}, p99 {:.1} ft",
-        p.p1_ft, p.p50_ft, p.p99_ft
-    )?;
-    for f in &s.failures {
-        writeln!(out, "  failed run {}: {}", f.run, f.error)?;
-    }
-    let listed = s.failures.len() as u64;
-    if s.runs.failed > listed {
+    let listed: u64 = study
+        .scenarios
+        .iter()
+        .map(|sc| sc.statistics.failures.len() as u64)
+        .sum();
+    if failed > listed {
         writeln!(
             out,
             "  … and {} more failed runs (status \"failed\" in {})",
-            s.runs.failed - listed,
+            failed - listed,
             runs_path(output).display()
         )?;
     }
@@ -480,7 +624,118 @@ fn finish(
         output.display(),
         runs_path(output).display()
     )?;
-    Ok(s.runs.failed)
+    Ok(failed)
+}
+
+/// The statistics of one body of one scenario, each line after `indent`; `flight` adds the
+/// apogee, which a dropped stage's report leaves out.
+fn body(out: &mut dyn Write, indent: &str, s: &Statistics, flight: bool) -> Result<()> {
+    writeln!(
+        out,
+        "{indent}mean impact {} ft downrange, {} ft crossrange",
+        tenths(s.mean_impact.downrange_ft),
+        tenths(s.mean_impact.crossrange_ft)
+    )?;
+    for e in &s.ellipses {
+        writeln!(
+            out,
+            "{indent}{}σ ellipse: semi-axes {:.1} × {:.1} ft, major axis {:.1}° clockwise from downrange",
+            e.sigma, e.semi_major_ft, e.semi_minor_ft, e.orientation_deg
+        )?;
+    }
+    if let Some(f) = s.farthest_impact {
+        writeln!(
+            out,
+            "{indent}farthest impact: run {} at {:.1} ft",
+            f.run, f.distance_ft
+        )?;
+    }
+    if flight {
+        let p = s.apogee_percentiles;
+        writeln!(
+            out,
+            "{indent}apogee p1 {:.1}, p50 {:.1}, p99 {:.1} ft",
+            p.p1_ft, p.p50_ft, p.p99_ft
+        )?;
+    }
+    let h = &s.hazard;
+    let d = h.impact_distance;
+    writeln!(
+        out,
+        "{indent}impact distance from the launcher p50 {:.1}, p90 {:.1}, p99 {:.1}, p99.9 {:.1}, max {:.1} ft; keep-out radius {:.1} ft holds {} % of impacts",
+        d.p50_ft,
+        d.p90_ft,
+        d.p99_ft,
+        d.p99_9_ft,
+        d.max_ft,
+        h.containment.radius_ft,
+        100.0 * h.containment.share
+    )?;
+    for e in &h.beyond_radius {
+        writeln!(
+            out,
+            "{indent}P(beyond {:.0} ft) = {}",
+            e.limit_ft,
+            exceedance(e)
+        )?;
+    }
+    if let Some(e) = &h.above_ceiling {
+        writeln!(
+            out,
+            "{indent}P(apogee above {:.0} ft) = {}",
+            e.limit_ft,
+            exceedance(e)
+        )?;
+    }
+    let v = h.impact_speed;
+    let k = h.impact_energy;
+    writeln!(
+        out,
+        "{indent}impact speed p50 {:.1}, p99 {:.1}, max {:.1} ft/s ({:.1}, {:.1}, {:.1} m/s); energy p50 {}, p99 {}, max {} ft·lbf ({}, {}, {} J)",
+        v.p50_fps, v.p99_fps, v.max_fps, v.p50_mps, v.p99_mps, v.max_mps,
+        sig(k.p50_ftlbf), sig(k.p99_ftlbf), sig(k.max_ftlbf),
+        sig(k.p50_j), sig(k.p99_j), sig(k.max_j)
+    )?;
+    Ok(())
+}
+
+/// "k/n = p (95 % CI lo – hi)".
+fn exceedance(e: &Exceedance) -> String {
+    format!(
+        "{}/{} = {} (95 % interval {} – {})",
+        e.runs_beyond,
+        e.runs,
+        sig(e.probability),
+        sig(e.lower),
+        sig(e.upper)
+    )
+}
+
+/// A number to four significant figures, in scientific notation when small or large.
+fn sig(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let a = v.abs();
+    if (1e-3..1e6).contains(&a) {
+        let decimals = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
+        format!("{v:.decimals$}")
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
+/// 36887 → "36,887".
+fn thousands(n: u64) -> String {
+    let s = n.to_string();
+    let mut out = String::new();
+    for (i, ch) in s.chars().enumerate() {
+        if i > 0 && (s.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(ch);
+    }
+    out
 }
 
 /// "1 run", "2 runs".
@@ -569,24 +824,34 @@ fn merge(m: MergeArgs) -> Result<u64> {
         shards: 1,
         ..first.clone()
     };
+    let hazard = m.hazard.options()?;
     let mut set = OutputSet::new(&inputs);
-    let stats = write_outputs(&mut set, &m.output, &inputs, &header, |sink| {
+    let stats = write_outputs(&mut set, &m.output, &inputs, &header, &hazard, |sink| {
         let mut next = 0u64;
+        // Each run has a row per scenario, in the study's order.
+        let scenarios = header.scenarios();
+        let mut k = 0usize;
         for (reader, f) in readers {
             let shard = reader.header.shard;
             let range = shard_range(header.runs, shard, first.shards);
             for r in reader {
                 let r = r?;
-                if r.run != next || r.run >= range.end {
+                if r.run != next || r.run >= range.end || r.scenario != scenarios[k] {
                     bail!(
-                        "{}: run {} where run {next} was expected (shard {shard} holds runs {} to {})",
+                        "{}: run {} ({}) where run {next} ({}) was expected (shard {shard} holds runs {} to {})",
                         f.display(),
                         r.run,
+                        r.scenario,
+                        scenarios[k],
                         range.start,
                         range.end.saturating_sub(1)
                     );
                 }
-                next += 1;
+                k += 1;
+                if k == scenarios.len() {
+                    k = 0;
+                    next += 1;
+                }
                 sink(r)?;
             }
             if next != range.end {
@@ -609,6 +874,7 @@ fn merge(m: MergeArgs) -> Result<u64> {
     finish(
         set,
         &header,
+        &hazard,
         None,
         &stats,
         &m.output,

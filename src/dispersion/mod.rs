@@ -3,10 +3,14 @@
 //! fixed-size chunks and streamed in index order into the statistics and the runs file, so the
 //! results do not depend on thread count or sharding and memory does not grow with N.
 
+mod hazard;
+mod hazard_sheet;
 mod runs_file;
 mod sample;
+mod scenario;
 mod sheet;
 mod stats;
+mod study_stats;
 mod uncertainty;
 mod workbook;
 
@@ -15,11 +19,18 @@ pub use runs_file::{RunsFileError, RunsReader, RunsWriter, StudyHeader};
 use sample::apply_to;
 pub use sample::{apply, draw, ApplyError};
 pub use sheet::{read_dispersion_table, DispersionTableError};
-pub use stats::{
-    order_statistics, percentile_ranks, Accumulator, ApogeePercentiles, Covariance, Ellipse,
-    Failure, FarthestImpact, ImpactExtent, ImpactPoint, RunCounts, RunOutcome, Statistics,
-    PERCENTILES,
+pub use hazard::{
+    clopper_pearson, joules, kinetic_energy_ftlbf, mps, runs_for_bound, Containment,
+    DistancePercentiles, Exceedance, Hazard, HazardOptions, ImpactEnergy, ImpactSpeed,
+    DISTANCE_PERCENTILES, IMPACT_PERCENTILES,
 };
+pub use scenario::Scenario;
+pub use stats::{
+    order_statistics, order_statistics_many, percentile_ranks, Accumulator, ApogeePercentiles,
+    Covariance, Ellipse, Failure, FarthestImpact, ImpactExtent, ImpactPoint, RunCounts,
+    RunOutcome, Statistics, PERCENTILES, STREAMS,
+};
+pub use study_stats::{BoosterStatistics, ScenarioStatistics, StudyAccumulator, StudyStatistics};
 pub use uncertainty::{
     ChuteId, Distribution, Parameter, Uncertainties, Uncertainty, UncertaintyError,
 };
@@ -52,6 +63,12 @@ pub struct Study {
     /// 0) instead of [`Fidelity::Fast`] (no Solution rows, tabulated troposphere, descent steps
     /// sized by the dynamics; within 1e-6 relative on apogee and 1 ft on impact of `run`).
     pub exact: bool,
+    /// The failure cases each run flies with the same draws, in order (empty: the nominal
+    /// deck alone).
+    pub scenarios: Vec<Scenario>,
+    /// The dropped stages (1-based) each run also flies to the ground (`Run::boosters`): those
+    /// the nominal flight drops ([`Study::boosters_of`]); empty flies none.
+    pub boosters: Vec<u8>,
 }
 
 /// One run's result: its draws and what it gave.
@@ -64,6 +81,46 @@ pub struct RunRecord {
     pub deltas: Vec<f64>,
     /// Apogee and impact, or why the run failed.
     pub outcome: Result<RunOutcome, String>,
+    /// The scenario flown.
+    pub scenario: Scenario,
+    /// Each of the study's boosters (in [`Study::boosters`] order): its impact (in the nominal
+    /// launcher frame, `apogee_ft` its apogee after separation), or why it has none.
+    pub boosters: Vec<Result<RunOutcome, String>>,
+}
+
+impl RunRecord {
+    /// The impact point of a run that flew.
+    pub fn impact(&self) -> Option<ImpactPoint> {
+        self.outcome.as_ref().ok().map(|o| ImpactPoint {
+            downrange_ft: o.downrange_ft,
+            crossrange_ft: o.crossrange_ft,
+        })
+    }
+
+    /// The impact point of booster `j` (in [`Study::boosters`] order), when it landed.
+    pub fn booster_impact(&self, j: usize) -> Option<ImpactPoint> {
+        self.boosters.get(j)?.as_ref().ok().map(|o| ImpactPoint {
+            downrange_ft: o.downrange_ft,
+            crossrange_ft: o.crossrange_ft,
+        })
+    }
+}
+
+/// The impacts of one scenario's runs from a study's records (a runs file read back, say),
+/// in run order: (run, the flight's impact, each booster's impact) — what a map draws as the
+/// scenario's layer.
+pub fn scenario_impacts<E>(
+    records: impl IntoIterator<Item = Result<RunRecord, E>>,
+    scenario: Scenario,
+) -> impl Iterator<Item = Result<(u64, Option<ImpactPoint>, Vec<Option<ImpactPoint>>), E>> {
+    records.into_iter().filter_map(move |r| match r {
+        Ok(r) if r.scenario == scenario => {
+            let boosters = (0..r.boosters.len()).map(|j| r.booster_impact(j)).collect();
+            Some(Ok((r.run, r.impact(), boosters)))
+        }
+        Ok(_) => None,
+        Err(e) => Some(Err(e)),
+    })
 }
 
 /// The impact of one run in the nominal launcher frame: the combined impact point of the runs
@@ -71,7 +128,11 @@ pub struct RunRecord {
 /// run's own azimuth, turned by that azimuth's error from the nominal. With no azimuth error the
 /// point is the run's own, bit for bit.
 pub fn impact_point(nominal: &Deck, run: &Run) -> ImpactPoint {
-    let impact = run.impact();
+    in_nominal_frame(nominal, run.impact())
+}
+
+/// An impact point in the frame of its own azimuth, turned into the nominal launcher frame.
+fn in_nominal_frame(nominal: &Deck, impact: &crate::sim::ImpactPoint) -> ImpactPoint {
     let p = impact.point;
     let error_deg = impact.azimuth_deg - nominal.initial.azimuth_deg;
     let (s, c) = error_deg.to_radians().sin_cos();
@@ -90,48 +151,123 @@ impl Study {
             .fly(Fidelity::Full)
     }
 
-    /// Fly run `index` (a pure function of the study and the index): every run the deck's wind
-    /// selector asks for, combined into one impact point as `run` combines them.
+    /// Fly run `index` (a pure function of the study and the index) in the study's first
+    /// scenario: every run the deck's wind selector asks for, combined into one impact point as
+    /// `run` combines them.
     pub fn fly(&self, index: u64) -> RunRecord {
+        let scenario = self.scenarios().first().copied().unwrap_or_default();
+        self.fly_scenario(index, scenario)
+    }
+
+    /// Fly run `index` in `scenario`: the same draws in every scenario.
+    pub fn fly_scenario(&self, index: u64, scenario: Scenario) -> RunRecord {
         let deltas = draw(&self.uncertainties, self.seed, index);
-        let outcome = self.outcome(&deltas);
+        let (outcome, boosters) = self.outcome(&deltas, scenario);
         RunRecord {
             run: index,
             deltas,
             outcome,
+            scenario,
+            boosters,
         }
     }
 
-    /// The outcome of the run with perturbations `deltas`. The run's deck is prepared without
-    /// the nominal's provenance (a copy of a hundred-odd strings per run would cost more than
-    /// the rest of the copy); an invalid deck's error names the nominal's cells instead.
-    fn outcome(&self, deltas: &[f64]) -> Result<RunOutcome, String> {
-        let deck = apply_to(self.nominal.clone(), &self.uncertainties, deltas)
-            .map_err(|e| e.to_string())?;
-        let fidelity = if self.exact {
-            Fidelity::Full
+    /// The scenarios each run flies: the nominal deck alone when none is named.
+    pub fn scenarios(&self) -> Vec<Scenario> {
+        if self.scenarios.is_empty() {
+            vec![Scenario::Nominal]
         } else {
-            Fidelity::Fast
+            self.scenarios.clone()
+        }
+    }
+
+    /// The stages a run drops (1-based): those the study flies to the ground.
+    pub fn boosters_of(run: &Run) -> Vec<u8> {
+        run.primary().separations.iter().map(|s| s.stage).collect()
+    }
+
+    /// The outcome of the run with perturbations `deltas` in `scenario`, and its boosters'.
+    /// The run's deck is prepared without the nominal's provenance (a copy of a hundred-odd
+    /// strings per run would cost more than the rest of the copy); an invalid deck's error
+    /// names the nominal's cells instead. A booster that does not land carries the run's error,
+    /// or the first booster's (as the runs file keeps one error per row).
+    fn outcome(
+        &self,
+        deltas: &[f64],
+        scenario: Scenario,
+    ) -> (Result<RunOutcome, String>, Vec<Result<RunOutcome, String>>) {
+        let run = self.run_of(deltas, scenario);
+        let run = match run {
+            Ok(run) => run,
+            Err(e) => return (Err(e.clone()), vec![Err(e); self.boosters.len()]),
         };
-        let run = Prepared::new(deck)
-            .map_err(|e| RunError::Deck(e.locate(&self.provenance)))
-            .and_then(|p| p.fly(fidelity))
-            .map_err(|e| e.to_string())?;
         let impact = impact_point(&self.nominal, &run);
         let primary = run.primary();
-        Ok(RunOutcome {
+        let outcome = RunOutcome {
             apogee_ft: primary.apogee.altitude_ft,
             apogee_time_s: primary.apogee.time_s,
             downrange_ft: impact.downrange_ft,
             crossrange_ft: impact.crossrange_ft,
             impact_time_s: run.impact().predicted_time_s,
             impact_speed_fps: primary.impact.velocity_fps,
-        })
+            impact_weight_lb: landing_weight_lb(primary),
+        };
+        let mut boosters = Vec::with_capacity(self.boosters.len());
+        if !self.boosters.is_empty() {
+            let flown = run.boosters().map_err(|e| e.to_string());
+            for &n in &self.boosters {
+                let b = match &flown {
+                    Ok(all) => all
+                        .iter()
+                        .find(|b| b.stage == n)
+                        .map(|b| {
+                            let p = in_nominal_frame(&self.nominal, &b.impact);
+                            RunOutcome {
+                                apogee_ft: b.apogee_ft,
+                                apogee_time_s: f64::NAN,
+                                downrange_ft: p.downrange_ft,
+                                crossrange_ft: p.crossrange_ft,
+                                impact_time_s: b.impact.predicted_time_s,
+                                impact_speed_fps: b.impact_speed_fps,
+                                impact_weight_lb: b.weight_lb,
+                            }
+                        })
+                        .ok_or_else(|| format!("stage {n} booster: the stage did not separate")),
+                    Err(e) => Err(format!("stage {n} booster: {e}")),
+                };
+                boosters.push(b);
+            }
+            let first = boosters.iter().find_map(|b| b.as_ref().err()).cloned();
+            if let Some(first) = first {
+                for b in boosters.iter_mut().filter(|b| b.is_err()) {
+                    *b = Err(first.clone());
+                }
+            }
+        }
+        (Ok(outcome), boosters)
     }
 
-    /// Flights per run: the runs the nominal deck's wind selector asks for.
+    fn run_of(&self, deltas: &[f64], scenario: Scenario) -> Result<Run, String> {
+        let mut deck = apply_to(self.nominal.clone(), &self.uncertainties, deltas)
+            .map_err(|e| e.to_string())?;
+        scenario.apply(&mut deck);
+        let fidelity = if self.exact {
+            Fidelity::Full
+        } else {
+            Fidelity::Fast
+        };
+        Prepared::new(deck)
+            .map_err(|e| RunError::Deck(e.locate(&self.provenance)))
+            .and_then(|p| p.fly(fidelity))
+            .map_err(|e| e.to_string())
+    }
+
+    /// Flights per run: the runs the nominal deck's wind selector asks for, for each scenario
+    /// and for the vehicle and each booster.
     pub fn flights_per_run(&self) -> u64 {
         crate::sim::flights_per_impact(self.nominal.wind.component)
+            * self.scenarios().len() as u64
+            * (1 + self.boosters.len() as u64)
     }
 
     /// Fly the runs of `range` on the current rayon pool, handing each record to `sink` in index
@@ -143,8 +279,11 @@ impl Study {
         range: Range<u64>,
         mut sink: impl FnMut(RunRecord) -> Result<(), E> + Send,
     ) -> Result<(), E> {
+        let scenarios = self.scenarios();
         let fly = |runs: Range<u64>| -> Vec<RunRecord> {
-            runs.into_par_iter().map(|i| self.fly(i)).collect()
+            runs.into_par_iter()
+                .flat_map_iter(|i| scenarios.iter().map(move |&s| self.fly_scenario(i, s)))
+                .collect()
         };
         let mut start = range.start;
         let mut flown = Vec::new();
@@ -166,6 +305,17 @@ impl Study {
 
 /// Runs per parallel chunk: enough to keep every core busy, few enough to bound memory.
 const CHUNK: u64 = 1024;
+
+/// The weight that lands: the last flown phase's final weight (Figure 12), lb.
+fn landing_weight_lb(flight: &crate::sim::Flight) -> f64 {
+    flight
+        .phases
+        .iter()
+        .filter(|p| p.start_s.is_some())
+        .last()
+        .and_then(|p| p.final_weight_lb)
+        .unwrap_or(f64::NAN)
+}
 
 /// The run indices of shard `k` of `m` (0-based k): contiguous blocks, so the shards of a study
 /// concatenate in index order.

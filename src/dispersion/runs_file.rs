@@ -4,6 +4,7 @@
 //! reads: numbers are written in Rust's shortest round-trip form, so a merge re-reads exactly
 //! the values a single run accumulated and reproduces its statistics bit for bit.
 
+use super::scenario::Scenario;
 use super::stats::RunOutcome;
 use super::uncertainty::Uncertainties;
 use super::RunRecord;
@@ -15,7 +16,7 @@ use std::io::{BufRead, BufReader, Read, Write};
 const MARKER: &str = "# skyaero-dispersion ";
 
 /// The fixed columns of a run, before the draws: the runs file's and the `Runs` sheet's.
-pub(super) const FIXED: [&str; 8] = [
+pub(super) const FIXED: [&str; 13] = [
     "run",
     "status",
     "apogee_ft",
@@ -24,7 +25,58 @@ pub(super) const FIXED: [&str; 8] = [
     "impact_crossrange_ft",
     "impact_time_s",
     "impact_speed_fps",
+    "impact_weight_lb",
+    "impact_energy_ftlbf",
+    "impact_speed_mps",
+    "impact_energy_j",
+    "scenario",
 ];
+
+/// The columns of a run's outcome (after run and status, before the scenario).
+pub(super) const OUTCOME: std::ops::Range<usize> = 2..12;
+
+/// The scenario's column.
+const SCENARIO: usize = 12;
+
+/// The columns of each dropped stage, after the draws: `stageN_booster_` and these.
+pub(super) const BOOSTER: [&str; 6] = [
+    "downrange_ft",
+    "crossrange_ft",
+    "time_s",
+    "speed_fps",
+    "weight_lb",
+    "apogee_ft",
+];
+
+/// The values of a run's outcome columns ([`OUTCOME`]), the derived ones computed from the
+/// others (so a file read back gives them bit for bit).
+pub(super) fn outcome_values(o: &RunOutcome) -> [f64; 10] {
+    let energy = o.impact_energy_ftlbf();
+    [
+        o.apogee_ft,
+        o.apogee_time_s,
+        o.downrange_ft,
+        o.crossrange_ft,
+        o.impact_time_s,
+        o.impact_speed_fps,
+        o.impact_weight_lb,
+        energy,
+        super::hazard::mps(o.impact_speed_fps),
+        super::hazard::joules(energy),
+    ]
+}
+
+/// The values of a booster's columns ([`BOOSTER`]).
+pub(super) fn booster_values(o: &RunOutcome) -> [f64; 6] {
+    [
+        o.downrange_ft,
+        o.crossrange_ft,
+        o.impact_time_s,
+        o.impact_speed_fps,
+        o.impact_weight_lb,
+        o.apogee_ft,
+    ]
+}
 
 /// What identifies a study and which part of it a file holds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -49,6 +101,13 @@ pub struct StudyHeader {
     pub wind: WindComponent,
     /// The uncertainty model.
     pub uncertainties: Uncertainties,
+    /// The scenarios each run flies, in the order of its rows (none named: the nominal deck).
+    #[serde(default)]
+    pub scenarios: Vec<Scenario>,
+    /// The stages each run drops and flies to the ground, 1-based (their columns follow the
+    /// draws).
+    #[serde(default)]
+    pub boosters: Vec<u8>,
 }
 
 impl StudyHeader {
@@ -69,6 +128,17 @@ impl StudyHeader {
             && self.exact == other.exact
             && self.wind == other.wind
             && self.uncertainties == other.uncertainties
+            && self.scenarios() == other.scenarios()
+            && self.boosters == other.boosters
+    }
+
+    /// The scenarios each run flies: the nominal deck alone when none is named.
+    pub fn scenarios(&self) -> Vec<Scenario> {
+        if self.scenarios.is_empty() {
+            vec![Scenario::Nominal]
+        } else {
+            self.scenarios.clone()
+        }
     }
 }
 
@@ -86,6 +156,7 @@ pub fn fnv_hex(text: &str) -> String {
 pub struct RunsWriter<W: Write> {
     out: csv::Writer<W>,
     draws: usize,
+    boosters: usize,
 }
 
 impl<W: Write> RunsWriter<W> {
@@ -98,35 +169,44 @@ impl<W: Write> RunsWriter<W> {
         Ok(RunsWriter {
             out,
             draws: header.uncertainties.uncertainty.len(),
+            boosters: header.boosters.len(),
         })
     }
 
     /// One run.
     pub fn push(&mut self, r: &RunRecord) -> std::io::Result<()> {
         let num = |v: f64| format!("{v}");
-        let mut fields: Vec<String> = Vec::with_capacity(FIXED.len() + self.draws + 1);
+        let mut fields: Vec<String> =
+            Vec::with_capacity(FIXED.len() + self.draws + BOOSTER.len() * self.boosters + 1);
         fields.push(r.run.to_string());
         match &r.outcome {
             Ok(o) => {
                 fields.push("ok".into());
-                for v in [
-                    o.apogee_ft,
-                    o.apogee_time_s,
-                    o.downrange_ft,
-                    o.crossrange_ft,
-                    o.impact_time_s,
-                    o.impact_speed_fps,
-                ] {
-                    fields.push(num(v));
-                }
+                fields.extend(outcome_values(o).map(num));
             }
             Err(_) => {
                 fields.push("failed".into());
-                fields.extend(std::iter::repeat_n(String::new(), FIXED.len() - 2));
+                fields.extend(std::iter::repeat_n(String::new(), OUTCOME.len()));
             }
         }
+        fields.push(r.scenario.name().into());
         fields.extend(r.deltas.iter().map(|&d| num(d)));
-        fields.push(r.outcome.as_ref().err().cloned().unwrap_or_default());
+        for j in 0..self.boosters {
+            match r.boosters.get(j) {
+                Some(Ok(b)) => fields.extend(booster_values(b).map(num)),
+                _ => fields.extend(std::iter::repeat_n(String::new(), BOOSTER.len())),
+            }
+        }
+        // The error of a run that failed, or of the first booster of a run that flew.
+        let booster_error = r.boosters.iter().find_map(|b| b.as_ref().err());
+        fields.push(
+            r.outcome
+                .as_ref()
+                .err()
+                .or(booster_error)
+                .cloned()
+                .unwrap_or_default(),
+        );
         self.out.write_record(&fields)?;
         Ok(())
     }
@@ -144,6 +224,11 @@ pub(super) fn columns(header: &StudyHeader) -> Vec<String> {
         .iter()
         .map(|s| s.to_string())
         .chain(header.uncertainties.uncertainty.iter().map(|u| u.column()))
+        .chain(header.boosters.iter().flat_map(|n| {
+            BOOSTER
+                .iter()
+                .map(move |c| format!("stage{n}_booster_{c}"))
+        }))
         .chain(["error".to_string()])
         .collect()
 }
@@ -208,6 +293,7 @@ pub struct RunsReader<R: Read> {
     /// The rows after the study line: their CSV line numbers are the file's less one.
     records: csv::StringRecordsIntoIter<BufReader<R>>,
     draws: usize,
+    boosters: usize,
     shown: String,
 }
 
@@ -230,18 +316,21 @@ impl<R: Read> RunsReader<R> {
             })?;
         let mut csv = csv::ReaderBuilder::new().from_reader(buf);
         let draws = header.uncertainties.uncertainty.len();
+        let boosters = header.boosters.len();
+        let expected = FIXED.len() + draws + BOOSTER.len() * boosters + 1;
         let columns = csv.headers().map_err(|e| unreadable(&e))?.len();
-        if columns != FIXED.len() + draws + 1 {
+        if columns != expected {
             return Err(RunsFileError::Columns {
                 file: file(),
                 found: columns,
-                expected: FIXED.len() + draws + 1,
+                expected,
             });
         }
         Ok(RunsReader {
             header,
             records: csv.into_records(),
             draws,
+            boosters,
             shown: shown.to_string(),
         })
     }
@@ -303,6 +392,12 @@ impl<R: Read> Iterator for RunsReader<R> {
                 let deltas = (0..self.draws)
                     .map(|j| num(FIXED.len() + j))
                     .collect::<Result<Vec<f64>, RunsFileError>>()?;
+                let scenario = r
+                    .get(SCENARIO)
+                    .and_then(Scenario::from_name)
+                    .ok_or_else(|| bad("scenario"))?;
+                let error_col = FIXED.len() + self.draws + BOOSTER.len() * self.boosters;
+                let error = || r.get(error_col).unwrap_or("").to_string();
                 let outcome = match r.get(1) {
                     Some("ok") => Ok(RunOutcome {
                         apogee_ft: num(2)?,
@@ -311,16 +406,39 @@ impl<R: Read> Iterator for RunsReader<R> {
                         crossrange_ft: num(5)?,
                         impact_time_s: num(6)?,
                         impact_speed_fps: num(7)?,
+                        impact_weight_lb: num(8)?,
                     }),
-                    Some("failed") => {
-                        Err(r.get(FIXED.len() + self.draws).unwrap_or("").to_string())
-                    }
+                    Some("failed") => Err(error()),
                     _ => return Err(bad("status")),
                 };
+                let boosters = (0..self.boosters)
+                    .map(|j| {
+                        let at = FIXED.len() + self.draws + BOOSTER.len() * j;
+                        if r.get(at).is_none_or(str::is_empty) {
+                            return Ok(Err(error()));
+                        }
+                        let v = |k: usize| -> Result<f64, RunsFileError> {
+                            r.get(at + k)
+                                .and_then(|s| s.parse().ok())
+                                .ok_or_else(|| bad("booster"))
+                        };
+                        Ok(Ok(RunOutcome {
+                            downrange_ft: v(0)?,
+                            crossrange_ft: v(1)?,
+                            impact_time_s: v(2)?,
+                            impact_speed_fps: v(3)?,
+                            impact_weight_lb: v(4)?,
+                            apogee_ft: v(5)?,
+                            apogee_time_s: f64::NAN,
+                        }))
+                    })
+                    .collect::<Result<Vec<_>, RunsFileError>>()?;
                 Ok(RunRecord {
                     run,
                     deltas,
                     outcome,
+                    scenario,
+                    boosters,
                 })
             }),
         )
@@ -352,6 +470,8 @@ mod tests {
                     chute: None,
                 }],
             },
+            scenarios: vec![Scenario::Nominal, Scenario::Ballistic],
+            boosters: vec![1],
         };
         let records = vec![
             RunRecord {
@@ -364,12 +484,25 @@ mod tests {
                     crossrange_ft: 2.5e17,
                     impact_time_s: f64::NAN,
                     impact_speed_fps: 1e-7,
+                    impact_weight_lb: 12.5,
                 }),
+                scenario: Scenario::Nominal,
+                boosters: vec![Ok(RunOutcome {
+                    apogee_ft: f64::NAN,
+                    apogee_time_s: f64::NAN,
+                    downrange_ft: 1.0 / 7.0,
+                    crossrange_ft: -2.0,
+                    impact_time_s: 30.25,
+                    impact_speed_fps: 250.0,
+                    impact_weight_lb: 3.0,
+                })],
             },
             RunRecord {
                 run: 1,
                 deltas: vec![-0.0],
                 outcome: Err("no impact, \"quoted\",\nnew line".into()),
+                scenario: Scenario::Ballistic,
+                boosters: vec![Err("no impact, \"quoted\",\nnew line".into())],
             },
         ];
         let mut w = RunsWriter::new(Vec::new(), &header).unwrap();
@@ -391,6 +524,15 @@ mod tests {
         assert!(a.impact_time_s.is_nan());
         assert_eq!(back[0].deltas[0].to_bits(), (0.1f64 + 0.2).to_bits());
         assert_eq!(back[1], records[1]);
+        assert_eq!(back[0].scenario, Scenario::Nominal);
+        let (ba, bb) = (
+            back[0].boosters[0].as_ref().unwrap(),
+            records[0].boosters[0].as_ref().unwrap(),
+        );
+        assert_eq!(ba.downrange_ft.to_bits(), bb.downrange_ft.to_bits());
+        assert_eq!(ba.impact_weight_lb, 3.0);
+        assert_eq!(a.impact_weight_lb, 12.5);
+        assert_eq!(a.impact_energy_ftlbf().to_bits(), b.impact_energy_ftlbf().to_bits());
         assert!(RunsReader::new(&b"run,status\n"[..], "y.csv").is_err());
         // The apogee-only pass reads the same apogees, and None for the failed run.
         let apogees: Vec<Option<f64>> = RunsReader::new(bytes.as_slice(), "x.csv")

@@ -7,6 +7,10 @@
 //! per-run apogees back from the runs files in four passes of 16 bits each (see
 //! [`order_statistics`]): memory stays fixed while the runs files carry the O(N) numbers.
 
+use super::hazard::{
+    kinetic_energy_ftlbf, Hazard, HazardCounts, HazardOptions, DISTANCE_PERCENTILES,
+    IMPACT_PERCENTILES,
+};
 use nalgebra::{Matrix2, SymmetricEigen};
 use serde::Serialize;
 
@@ -25,7 +29,35 @@ pub struct RunOutcome {
     pub impact_time_s: f64,
     /// Speed at impact of the primary run, ft/s.
     pub impact_speed_fps: f64,
+    /// Weight at impact of the primary run (the stack that lands), lb.
+    pub impact_weight_lb: f64,
 }
+
+impl RunOutcome {
+    /// Distance of the impact from the launcher, ft.
+    pub fn distance_ft(&self) -> f64 {
+        self.downrange_ft.hypot(self.crossrange_ft)
+    }
+
+    /// Kinetic energy at impact ½(W/g₀)V², ft·lbf.
+    pub fn impact_energy_ftlbf(&self) -> f64 {
+        kinetic_energy_ftlbf(self.impact_weight_lb, self.impact_speed_fps)
+    }
+
+    /// What the run gives each order-statistic stream: apogee, impact distance, impact speed,
+    /// impact energy.
+    fn streams(&self) -> [f64; STREAMS] {
+        [
+            self.apogee_ft,
+            self.distance_ft(),
+            self.impact_speed_fps,
+            self.impact_energy_ftlbf(),
+        ]
+    }
+}
+
+/// The order-statistic streams of an accumulator: apogee, impact distance, speed, energy.
+pub const STREAMS: usize = 4;
 
 /// The running sums (Welford) of a study.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -44,12 +76,25 @@ pub struct Accumulator {
     apogee_max_ft: f64,
     apogee_count: u64,
     failures: Vec<(u64, String)>,
+    options: HazardOptions,
+    hazard: HazardCounts,
+    /// Finite values of each order-statistic stream.
+    finite: [u64; STREAMS],
 }
 
 /// How many failed runs the summary lists (all are in the runs file).
 const LISTED_FAILURES: usize = 20;
 
 impl Accumulator {
+    /// An empty accumulator that also counts the hazard figures `options` asks for.
+    pub fn with_hazard(options: HazardOptions) -> Accumulator {
+        Accumulator {
+            hazard: HazardCounts::new(&options),
+            options,
+            ..Accumulator::default()
+        }
+    }
+
     /// Add run `index`'s outcome; call in increasing index order.
     pub fn push(&mut self, index: u64, outcome: &Result<RunOutcome, String>) {
         let o = match outcome {
@@ -63,6 +108,19 @@ impl Accumulator {
             }
         };
         self.ok += 1;
+        if self.hazard.beyond.len() != self.options.radii_ft.len() {
+            self.hazard = HazardCounts::new(&self.options);
+        }
+        self.hazard.push(
+            &self.options,
+            o.distance_ft(),
+            o.apogee_ft,
+            o.impact_speed_fps,
+            o.impact_energy_ftlbf(),
+        );
+        for (f, v) in self.finite.iter_mut().zip(o.streams()) {
+            *f += u64::from(v.is_finite());
+        }
         let n = self.ok as f64;
         let (x, y) = (o.downrange_ft, o.crossrange_ft);
         let dx = x - self.mean[0];
@@ -104,8 +162,65 @@ impl Accumulator {
         self.apogee_count
     }
 
+    /// The 0-based ranks each order-statistic stream needs: the apogee at [`PERCENTILES`], the
+    /// impact distance at [`DISTANCE_PERCENTILES`] and the containment share, the impact speed
+    /// and energy at [`IMPACT_PERCENTILES`].
+    pub fn ranks(&self) -> [Vec<u64>; STREAMS] {
+        let mut distance = DISTANCE_PERCENTILES.to_vec();
+        distance.push(100.0 * self.options.containment);
+        let ranks = |ps: &[f64], n: u64| {
+            if n > 0 {
+                percentile_ranks(ps, n)
+            } else {
+                Vec::new()
+            }
+        };
+        [
+            ranks(&PERCENTILES, self.finite[0]),
+            ranks(&distance, self.finite[1]),
+            ranks(&IMPACT_PERCENTILES, self.finite[2]),
+            ranks(&IMPACT_PERCENTILES, self.finite[3]),
+        ]
+    }
+
+    /// Feed run `outcome`'s values to `f` as (stream, value): what a pass of
+    /// [`order_statistics_many`] over the runs gives for this accumulator's streams, whose
+    /// first index is `first`.
+    pub fn feed(outcome: &Result<RunOutcome, String>, first: usize, f: &mut dyn FnMut(usize, f64)) {
+        if let Ok(o) = outcome {
+            for (i, v) in o.streams().into_iter().enumerate() {
+                f(first + i, v);
+            }
+        }
+    }
+
+    /// The statistics with every stream's order statistics (at [`Accumulator::ranks`]).
+    pub fn statistics_with(&self, values: &[Vec<f64>]) -> Statistics {
+        let get = |i: usize| values.get(i).map_or(&[][..], |v| v.as_slice());
+        let mut s = self.statistics(get(0));
+        s.hazard = Hazard::new(
+            &self.options,
+            &self.hazard_counts(),
+            self.ok,
+            self.farthest.map_or(f64::NAN, |(_, x, y)| x.hypot(y)),
+            get(1),
+            get(2),
+            get(3),
+        );
+        s
+    }
+
+    fn hazard_counts(&self) -> HazardCounts {
+        if self.hazard.beyond.len() == self.options.radii_ft.len() {
+            self.hazard.clone()
+        } else {
+            HazardCounts::new(&self.options)
+        }
+    }
+
     /// The statistics, with the apogee order statistics found by the caller (see
-    /// [`order_statistics`] and [`PERCENTILES`]).
+    /// [`order_statistics`] and [`PERCENTILES`]); the hazard percentiles are NaN (see
+    /// [`Accumulator::statistics_with`]).
     pub fn statistics(&self, apogee_percentiles_ft: &[f64]) -> Statistics {
         let covariance = if self.ok > 1 {
             let k = 1.0 / (self.ok - 1) as f64;
@@ -184,6 +299,15 @@ impl Accumulator {
                     error: error.clone(),
                 })
                 .collect(),
+            hazard: Hazard::new(
+                &self.options,
+                &self.hazard_counts(),
+                self.ok,
+                self.farthest.map_or(f64::NAN, |(_, x, y)| x.hypot(y)),
+                &[],
+                &[],
+                &[],
+            ),
         }
     }
 }
@@ -255,6 +379,78 @@ pub fn order_statistics<E>(
         }
     }
     Ok(prefix.into_iter().map(from_key).collect())
+}
+
+/// Bits of the order key fixed per pass of [`order_statistics_many`]: eight passes of 256
+/// buckets, so a rank costs 2 KiB however many streams a study has.
+const DIGIT_BITS: u32 = 8;
+
+/// [`order_statistics`] for many streams in the same passes: `pass` yields (stream, value) for
+/// every value of every stream, and `ranks[s]` are the 0-based ranks wanted of stream `s`
+/// (among its finite values). Returns each stream's values at its ranks, exactly, in fixed
+/// memory (eight passes of eight bits each).
+pub fn order_statistics_many<E>(
+    mut pass: impl FnMut(&mut dyn FnMut(usize, f64)) -> Result<(), E>,
+    ranks: &[Vec<u64>],
+) -> Result<Vec<Vec<f64>>, E> {
+    const BUCKETS: usize = 1 << DIGIT_BITS;
+    // Each wanted rank: its stream, the key prefix fixed so far and the rank within it.
+    let mut wanted: Vec<(usize, u64, u64)> = ranks
+        .iter()
+        .enumerate()
+        .flat_map(|(s, rs)| rs.iter().map(move |&r| (s, 0u64, r)))
+        .collect();
+    // The wanted ranks of each stream.
+    let mut of_stream: Vec<Vec<usize>> = vec![Vec::new(); ranks.len()];
+    for (w, (s, _, _)) in wanted.iter().enumerate() {
+        of_stream[*s].push(w);
+    }
+    let mut counts = vec![0u64; wanted.len() * BUCKETS];
+    if !wanted.is_empty() {
+        for digit in 0..64 / DIGIT_BITS {
+            counts.iter_mut().for_each(|c| *c = 0);
+            let shift = 64 - DIGIT_BITS * (digit + 1);
+            pass(&mut |s: usize, v: f64| {
+                if !v.is_finite() {
+                    return;
+                }
+                let Some(ws) = of_stream.get(s) else {
+                    return;
+                };
+                let k = key(v);
+                let high = if digit == 0 {
+                    0
+                } else {
+                    k >> (shift + DIGIT_BITS)
+                };
+                let bucket = ((k >> shift) as usize) & (BUCKETS - 1);
+                for &w in ws {
+                    if wanted[w].1 == high {
+                        counts[w * BUCKETS + bucket] += 1;
+                    }
+                }
+            })?;
+            for (w, (_, prefix, rest)) in wanted.iter_mut().enumerate() {
+                let row = &counts[w * BUCKETS..(w + 1) * BUCKETS];
+                let mut below = 0;
+                let mut chosen = BUCKETS - 1;
+                for (b, &c) in row.iter().enumerate() {
+                    if below + c > *rest {
+                        chosen = b;
+                        break;
+                    }
+                    below += c;
+                }
+                *rest -= below.min(*rest);
+                *prefix = (*prefix << DIGIT_BITS) | chosen as u64;
+            }
+        }
+    }
+    let mut out: Vec<Vec<f64>> = ranks.iter().map(|r| Vec::with_capacity(r.len())).collect();
+    for (s, prefix, _) in wanted {
+        out[s].push(from_key(prefix));
+    }
+    Ok(out)
 }
 
 /// The k-σ ellipse of a covariance [xx, xy, yy]: semi-axes k·√λ along the eigenvectors.
@@ -437,6 +633,9 @@ pub struct Statistics {
     pub apogee_percentiles: ApogeePercentiles,
     /// The first failed runs.
     pub failures: Vec<Failure>,
+    /// The hazard figures: distance percentiles, keep-out radius, exceedance probabilities,
+    /// impact speed and energy.
+    pub hazard: Hazard,
 }
 
 #[cfg(test)]
@@ -451,6 +650,7 @@ mod tests {
             crossrange_ft: y,
             impact_time_s: 2.0,
             impact_speed_fps: 20.0,
+            impact_weight_lb: 1.0,
         })
     }
 
@@ -533,5 +733,90 @@ mod tests {
         }
         assert_eq!(percentile_ranks(&[50.0], 4), [1]);
         assert_eq!(percentile_ranks(&[1.0, 100.0], 4), [0, 3]);
+    }
+
+    #[test]
+    fn many_streams_give_each_its_exact_order_statistics() {
+        let a: Vec<f64> = (0..5_003).map(|i| ((i * 7919) % 5_003) as f64 * -0.25 + 1e-9 * i as f64).collect();
+        let b: Vec<f64> = (0..777).map(|i| (i as f64).sin() * 1e5).chain([f64::INFINITY, -0.0]).collect();
+        let ranks = vec![vec![0, 17, 2_500, 5_002], vec![], vec![3, 776, 777]];
+        let got = order_statistics_many::<()>(
+            |f| {
+                a.iter().for_each(|&v| f(0, v));
+                b.iter().for_each(|&v| f(2, v));
+                Ok(())
+            },
+            &ranks,
+        )
+        .unwrap();
+        for (s, data) in [(0usize, &a), (2, &b)] {
+            let mut sorted: Vec<f64> = data.iter().copied().filter(|v| v.is_finite()).collect();
+            sorted.sort_by(f64::total_cmp);
+            for (r, g) in ranks[s].iter().zip(&got[s]) {
+                assert_eq!(g.to_bits(), sorted[*r as usize].to_bits(), "stream {s} rank {r}");
+            }
+        }
+        assert!(got[1].is_empty());
+    }
+
+    /// Impacts drawn from a known 2-D normal: the share beyond R estimates the closed form
+    /// P(|X| > R) = exp(−R²/2σ²) of a circular normal about the launcher, and its 95 %
+    /// Clopper–Pearson interval holds the true value in at least 95 % of 200 seeded studies
+    /// (the exact interval's coverage is never below its confidence).
+    #[test]
+    fn beyond_radius_intervals_cover_the_closed_form() {
+        use rand_chacha::rand_core::SeedableRng;
+        use rand_distr::{Distribution as _, StandardNormal};
+        let sigma = 300.0;
+        let radius = 600.0;
+        let truth = (-(radius * radius) / (2.0 * sigma * sigma)).exp();
+        let n = 2_000;
+        let mut covered = 0;
+        for seed in 0..200u64 {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let mut acc = Accumulator::with_hazard(HazardOptions {
+                radii_ft: vec![radius],
+                ..HazardOptions::default()
+            });
+            for i in 0..n {
+                let x: f64 = StandardNormal.sample(&mut rng);
+                let y: f64 = StandardNormal.sample(&mut rng);
+                acc.push(i, &ok(sigma * x, sigma * y, 1.0));
+            }
+            let e = acc.statistics(&[]).hazard.beyond_radius[0];
+            assert_eq!(e.runs, n);
+            if e.lower <= truth && truth <= e.upper {
+                covered += 1;
+            }
+        }
+        assert!(covered >= 190, "covered {covered} of 200");
+    }
+
+    #[test]
+    fn containment_and_distance_percentiles_are_nearest_rank() {
+        let mut acc = Accumulator::with_hazard(HazardOptions {
+            containment: 0.9,
+            radii_ft: vec![5.5],
+            ceiling_ft: Some(2.5),
+            ..HazardOptions::default()
+        });
+        // Distances 1..=10 ft along downrange, apogees 1..=10 ft.
+        for i in 1..=10u64 {
+            acc.push(i, &ok(i as f64, 0.0, i as f64));
+        }
+        let ranks = acc.ranks();
+        let values: Vec<Vec<f64>> = ranks
+            .iter()
+            .enumerate()
+            .map(|(s, rs)| rs.iter().map(|&r| if s == 3 { f64::NAN } else { (r + 1) as f64 }).collect())
+            .collect();
+        let h = acc.statistics_with(&values).hazard;
+        assert_eq!(h.containment.radius_ft, 9.0);
+        assert_eq!(h.impact_distance.p50_ft, 5.0);
+        assert_eq!(h.impact_distance.max_ft, 10.0);
+        assert_eq!(h.beyond_radius[0].runs_beyond, 5);
+        let c = h.above_ceiling.unwrap();
+        assert_eq!((c.runs_beyond, c.runs), (8, 10));
+        assert!(c.lower < 0.8 && 0.8 < c.upper);
     }
 }

@@ -61,8 +61,8 @@ const CHART_PART: &str = "xl/charts/chart1.xml";
 const CHART_X_COL: u16 = 5;
 const CHART_Y_COL: u16 = 4;
 
-/// The outcome columns (apogee to impact time), shown to 0.001.
-const OUTCOME_COLUMNS: std::ops::RangeInclusive<u16> = 2..=7;
+/// The outcome columns (apogee to impact energy in J), shown to 0.001.
+const OUTCOME_COLUMNS: std::ops::RangeInclusive<u16> = 2..=11;
 
 /// Points per ellipse outline.
 const OUTLINE_POINTS: usize = 72;
@@ -83,6 +83,7 @@ const COMPRESSION_LEVEL: u8 = 3;
 pub struct DispersionWorkbook {
     wb: Workbook,
     header: StudyHeader,
+    study: Option<super::StudyStatistics>,
 }
 
 impl DispersionWorkbook {
@@ -97,7 +98,14 @@ impl DispersionWorkbook {
         Ok(DispersionWorkbook {
             wb,
             header: header.clone(),
+            study: None,
         })
+    }
+
+    /// Give the statistics of every scenario and booster: the sheet's hazard table shows them,
+    /// and the Runs sheet holds every scenario's rows.
+    pub fn set_study(&mut self, study: super::StudyStatistics) {
+        self.study = Some(study);
     }
 
     /// Fill in the runs, the statistics and the chart, and save the workbook atomically to
@@ -113,7 +121,7 @@ impl DispersionWorkbook {
     where
         I: IntoIterator<Item = Result<RunRecord, RunsFileError>>,
     {
-        let total = stats.runs.total;
+        let total = self.study.as_ref().map_or(stats.runs.total, |s| s.rows());
         let rows = u32::try_from(total).unwrap_or(u32::MAX).min(MAX_SHEET_RUNS);
         let header = self.header.clone();
         let columns = super::runs_file::columns(&header);
@@ -143,6 +151,14 @@ impl DispersionWorkbook {
         crate::workbook::print::whole_sheet(runs_ws, true, Some((0, 0)))?;
         let ws = self.wb.worksheet_from_index(0)?;
         let (summary_rows, outline_col) = write_summary(ws, &header, stats, total, rows)?;
+        let summary_rows = match &self.study {
+            Some(study) => super::hazard_sheet::write_hazard(
+                ws,
+                summary_rows.max(CHART_ROWS) + 2,
+                study,
+            )?,
+            None => summary_rows,
+        };
         let chart = impact_chart(stats, outline_col);
         ws.insert_chart(1, CHART_COL, &chart)?;
         // The statistics and the chart on one landscape page; the outline data to the right
@@ -202,14 +218,7 @@ fn write_runs(
         match &r.outcome {
             Ok(o) => {
                 ws.write_string(row, 1, "ok")?;
-                for (c, v) in OUTCOME_COLUMNS.zip([
-                    o.apogee_ft,
-                    o.apogee_time_s,
-                    o.downrange_ft,
-                    o.crossrange_ft,
-                    o.impact_time_s,
-                    o.impact_speed_fps,
-                ]) {
+                for (c, v) in OUTCOME_COLUMNS.zip(super::runs_file::outcome_values(o)) {
                     number(ws, row, c, v)?;
                 }
             }
@@ -217,12 +226,27 @@ fn write_runs(
                 ws.write_string(row, 1, "failed")?;
             }
         }
+        ws.write_string(row, *OUTCOME_COLUMNS.end() + 1, r.scenario.name())?;
         let draws = RUN_COLUMNS.len() as u16;
         for (j, d) in r.deltas.iter().enumerate() {
             number(ws, row, draws + j as u16, *d)?;
         }
-        if let Err(e) = &r.outcome {
-            ws.write_string(row, draws + r.deltas.len() as u16, e)?;
+        let mut c = draws + r.deltas.len() as u16;
+        for b in &r.boosters {
+            if let Ok(b) = b {
+                for (k, v) in super::runs_file::booster_values(b).into_iter().enumerate() {
+                    number(ws, row, c + k as u16, v)?;
+                }
+            }
+            c += super::runs_file::BOOSTER.len() as u16;
+        }
+        let error = r
+            .outcome
+            .as_ref()
+            .err()
+            .or(r.boosters.iter().find_map(|b| b.as_ref().err()));
+        if let Some(e) = error {
+            ws.write_string(row, c, e)?;
         }
         written += 1;
     }

@@ -51,6 +51,7 @@ pub fn assemble(prepared: &Prepared, record: Record, with_warnings: bool) -> Fli
         coriolis,
         coriolis_online: Default::default(),
         warnings,
+        separations: record.separations,
     }
 }
 

@@ -7,7 +7,7 @@ use super::error::RunError;
 use super::event::Event;
 use super::events::{Recorder, StopReason};
 use super::fast::FlyMode;
-use super::flight::Flight;
+use super::flight::{Flight, Separation};
 use super::machine::{Sim, Triggers};
 use super::model::{Burn, Config, Model, OpenChute, Rail, H, VX, VZ, X};
 use super::prepare::Prepared;
@@ -18,14 +18,26 @@ use crate::physics::coriolis_online::CoriolisPerturbation;
 impl Prepared {
     /// Fly this deck's one wind component with `model` (this run's, or a variant of it) the way
     /// `mode` says: a pure, deterministic function of the deck. `Prepared::fly` flies every
-    /// component the deck's selector asks for through here (`sim::run`).
-    pub(super) fn fly_in(&self, model: &Model, mode: &FlyMode) -> Result<Flight, RunError> {
+    /// component the deck's selector asks for through here (`sim::run`). A `start` (a dropped
+    /// stage's separation) replaces the deck's initial state at TALO 0: the one entry point a
+    /// body released in flight needs (`sim::booster`).
+    pub(super) fn fly_from(
+        &self,
+        model: &Model,
+        mode: &FlyMode,
+        start: Option<&Separation>,
+    ) -> Result<Flight, RunError> {
         if !self.is_validated() {
             self.deck()
                 .validate()
                 .map_err(|e| e.locate(self.provenance()))?;
         }
         let mut sim = Sim::new(self, model, mode);
+        if let Some(s) = start {
+            sim.t = s.time_s;
+            sim.y = s.state;
+            sim.coriolis = s.coriolis;
+        }
         sim.fly()?;
         let coriolis_online = sim.coriolis.impact_correction();
         let mut flight = assemble(self, sim.rec.finish(), mode.warnings);
@@ -231,7 +243,15 @@ impl<'p> Sim<'p> {
             }
         }
         if !first && stage_index != prev.stage_index {
-            weight_lb = self.p.stack_weight_lb(stage_index + 1);
+            let flying_on = self.p.stack_weight_lb(stage_index + 1);
+            self.rec.separations.push(Separation {
+                stage: stage_number(prev.stage_index),
+                time_s: t,
+                state: self.y,
+                weight_lb: weight_lb - flying_on,
+                coriolis: self.coriolis,
+            });
+            weight_lb = flying_on;
             let separation = Event::Separation(stage_number(prev.stage_index));
             self.rec.event(separation, self.model, prev, t, &self.y);
         }

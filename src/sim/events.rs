@@ -59,6 +59,8 @@ pub struct Record {
     pub warnings: Vec<Warning>,
     /// Start and end TALO of every flown phase.
     pub phase_times: [Option<(f64, f64)>; PHASE_COUNT],
+    /// Every separation's state.
+    pub separations: Vec<super::flight::Separation>,
 }
 
 /// Collects the output of a run while it flies; it only records, deciding nothing.
@@ -68,6 +70,7 @@ pub struct Recorder {
     pub(crate) warnings: Vec<Warning>,
     pub(crate) lifted: bool,
     pub(crate) phase_times: [Option<(f64, f64)>; PHASE_COUNT],
+    pub(crate) separations: Vec<super::flight::Separation>,
     apogee: Option<CriticalEvent>,
     impact: Option<CriticalEvent>,
     max_q: Option<Moment>,
@@ -98,6 +101,7 @@ impl Recorder {
             warnings: Vec::new(),
             lifted: false,
             phase_times: [None; PHASE_COUNT],
+            separations: Vec::new(),
             apogee: None,
             impact: None,
             max_q: None,
@@ -252,6 +256,7 @@ impl Recorder {
             impact: self.impact,
             warnings: self.warnings,
             phase_times: self.phase_times,
+            separations: self.separations,
         }
     }
 }

@@ -5,7 +5,7 @@
 use super::event::Event;
 use crate::deck::{EventMode, Warning};
 use crate::physics::coriolis::CoriolisCorrections;
-use crate::physics::coriolis_online::OnlineCoriolis;
+use crate::physics::coriolis_online::{CoriolisPerturbation, OnlineCoriolis};
 use crate::physics::wind::ResolvedWind;
 use serde::Serialize;
 
@@ -335,6 +335,28 @@ pub struct Flight {
     pub coriolis_online: OnlineCoriolis,
     /// Everything the user should know about the run.
     pub warnings: Vec<Warning>,
+    /// The state of every separation, where the dropped stage's own flight starts
+    /// (`Run::boosters`); not part of the summaries.
+    #[serde(skip)]
+    pub separations: Vec<Separation>,
+}
+
+/// A stage dropped in flight: when, the state of the flight then and the weight it dropped.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct Separation {
+    /// The stage dropped, 1-based.
+    pub stage: u8,
+    /// TALO, s.
+    pub time_s: f64,
+    /// Altitude h (ft MSL), vertical velocity Vz (ft/s), range x (ft) and inertial horizontal
+    /// velocity Vx (ft/s) at separation.
+    pub state: [f64; 4],
+    /// The weight dropped: the stack's weight then less the stack that flies on, lb (the
+    /// stage's structure, its payload and any propellant left).
+    pub weight_lb: f64,
+    /// The on-line Coriolis perturbation carried to separation.
+    pub coriolis: CoriolisPerturbation,
 }
 
 impl Flight {

@@ -3,6 +3,7 @@
 
 mod angles;
 mod assemble;
+mod booster;
 pub mod checks;
 mod derived;
 mod engine;
@@ -26,11 +27,13 @@ pub use crate::physics::coriolis::CoriolisCorrections;
 pub use crate::physics::coriolis_online::OnlineCoriolis;
 pub use crate::physics::launcher_angles::{LauncherAngles, LauncherAnglesInput};
 pub use crate::physics::wind::ResolvedWind;
+pub use booster::{booster_deck, BoosterImpact};
 pub use angles::{launcher_settings, AnglesError, AnglesIteration, AnglesRequest, AnglesSolution};
 pub use error::RunError;
 pub use event::Event;
 pub use flight::{
-    CriticalEvent, Derived, EventPoint, Flight, PhaseSummary, Quantity, SolutionRow, StageDerived,
+    CriticalEvent, Derived, EventPoint, Flight, PhaseSummary, Quantity, Separation, SolutionRow,
+    StageDerived,
     SOLUTION_COLUMNS,
 };
 pub use prepare::Prepared;

@@ -13,7 +13,7 @@
 
 use super::error::RunError;
 use super::fast::{FAST, FULL};
-use super::flight::{Flight, SolutionRow};
+use super::flight::{Flight, Separation, SolutionRow};
 use super::prepare::Prepared;
 use crate::deck::{Deck, Warning, WindComponent};
 use crate::physics::coriolis_online::OnlineCoriolis;
@@ -190,22 +190,32 @@ impl Prepared {
     /// One wind component of this deck: this prepared run's own model when the deck flies it,
     /// else a variant for it; the fast path tabulates the troposphere in its own copy.
     fn fly_component(&self, c: WindComponent, fidelity: Fidelity) -> Result<Flight, RunError> {
+        self.fly_component_from(c, fidelity, None)
+    }
+
+    /// [`Prepared::fly_component`] from a separation's state instead of the launcher.
+    pub(super) fn fly_component_from(
+        &self,
+        c: WindComponent,
+        fidelity: Fidelity,
+        start: Option<&Separation>,
+    ) -> Result<Flight, RunError> {
         let own = c == self.deck().wind.component;
         match (fidelity, own) {
-            (Fidelity::Full, true) => self.fly_in(self.model(), &FULL),
+            (Fidelity::Full, true) => self.fly_from(self.model(), &FULL, start),
             (Fidelity::Full, false) => {
                 let variant = self.for_component(c);
-                variant.fly_in(variant.model(), &FULL)
+                variant.fly_from(variant.model(), &FULL, start)
             }
             (Fidelity::Fast, true) => {
                 let mut model = self.model().clone();
                 model.atmosphere.tabulate_troposphere();
-                self.fly_in(&model, &FAST)
+                self.fly_from(&model, &FAST, start)
             }
             (Fidelity::Fast, false) => {
                 let mut variant = self.for_component(c);
                 variant.model_mut().atmosphere.tabulate_troposphere();
-                variant.fly_in(variant.model(), &FAST)
+                variant.fly_from(variant.model(), &FAST, start)
             }
         }
     }
@@ -228,7 +238,7 @@ fn legs<'a>(
 
 /// The impact point of the runs of a selector: downrange from the in-plane (or no-wind) run,
 /// crossrange from the cross-plane run less the reference, Coriolis from the downrange run.
-fn combine(
+pub(super) fn combine(
     deck: &Deck,
     primary: &Flight,
     cross: Option<&Flight>,
