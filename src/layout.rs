@@ -154,6 +154,8 @@ pub enum Kind {
     Bool,
     /// A number, or FALSE (or a blank cell) for "not given", e.g. the chute deployment times.
     NumberOrFalse,
+    /// A number, or a blank cell for "not given" (0 is a number here, e.g. a longitude).
+    OptionalNumber,
     /// Free text.
     Text,
     /// The wind selector: TRUE (in-plane), FALSE (cross-wind) or none (manual Figure 3a).

@@ -58,8 +58,12 @@ pub enum Format {
     Csv,
     /// `.md`: a Markdown table (`validate --markdown`).
     Markdown,
-    /// `.png`: a plot (`validate --plot`).
+    /// `.png`: a plot (`validate --plot`, `dispersion --plot`).
     Png,
+    /// `.kml`: a map for Google Earth (`--map`).
+    Kml,
+    /// `.geojson`: a map for QGIS and web maps (`--map`).
+    GeoJson,
 }
 
 impl Format {
@@ -73,6 +77,8 @@ impl Format {
             "csv" => Some(Format::Csv),
             "md" => Some(Format::Markdown),
             "png" => Some(Format::Png),
+            "kml" => Some(Format::Kml),
+            "geojson" => Some(Format::GeoJson),
             _ => None,
         }
     }
@@ -86,6 +92,8 @@ impl Format {
             Format::Csv => ".csv",
             Format::Markdown => ".md",
             Format::Png => ".png",
+            Format::Kml => ".kml",
+            Format::GeoJson => ".geojson",
         }
     }
 }
@@ -310,6 +318,8 @@ fn what(format: Format) -> &'static str {
         Format::Toml => "(skyaero writes no TOML results)",
         Format::Markdown => "(not a skyaero validation table)",
         Format::Png => "(a PNG carries no skyaero mark)",
+        Format::Kml => "(not a skyaero KML map)",
+        Format::GeoJson => "(not a skyaero GeoJSON map)",
     }
 }
 
@@ -321,6 +331,8 @@ pub fn is_skyaero_result(path: &Path, format: Format) -> bool {
         Format::Csv => is_result_csv(path),
         Format::Toml | Format::Png => false,
         Format::Markdown => is_validation_markdown(path),
+        Format::Kml => crate::map::is_skyaero_kml(path),
+        Format::GeoJson => crate::map::is_skyaero_geojson(path),
     }
 }
 

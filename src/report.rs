@@ -7,6 +7,7 @@ use crate::sim::{
     AnglesIteration, AnglesSolution, CoriolisCorrections, CriticalEvent, Derived, EventPoint,
     ImpactPoint, PhaseSummary, Run,
 };
+use crate::geodesy::{GeoPoint, LaunchSite};
 use serde::Serialize;
 
 /// The `run --json` document. Key names are a stable interface for scripts.
@@ -43,6 +44,10 @@ pub struct ImpactSummary {
     /// The predicted impact point of the wind runs, Coriolis applied.
     #[serde(flatten)]
     pub predicted: ImpactPoint,
+    /// The predicted impact point's latitude and longitude (`latitude_deg`, `longitude_deg`),
+    /// when the deck gives the launch site's longitude.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub position: Option<GeoPoint>,
 }
 
 /// The summary of a run: the primary flight's, with the predicted impact point.
@@ -56,6 +61,8 @@ pub fn summary(run: &Run) -> Summary {
         impact: ImpactSummary {
             event: flight.impact,
             predicted: *run.impact(),
+            position: LaunchSite::of(run.deck())
+                .map(|site| site.place(run.impact().point.north_ft, run.impact().point.east_ft)),
         },
         cross_plane_impact: run.cross().map(|c| c.impact),
         coriolis: flight.coriolis,

@@ -45,6 +45,8 @@ pub struct Args {
     /// Replace existing output files even when they are not skyaero results.
     #[arg(long)]
     force: bool,
+    #[arg(long, value_name = "FILE", help = super::maps::HELP)]
+    map: Vec<PathBuf>,
 }
 
 /// Run the subcommand.
@@ -58,11 +60,13 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(json) = args.json.as_deref().filter(|j| *j != Path::new("-")) {
         plan.file(json, Kind::Result, &[Format::Json])?;
     }
+    super::maps::plan(&mut plan, &args.map)?;
     super::input_file(&args.input, "name a workbook or deck in it")?;
     let prepared = read_deck(&args.input)
         .and_then(|r| r.prepare())
         .with_context(|| format!("cannot read {}", args.input.display()))?;
     let deck = prepared.deck();
+    super::maps::need_site(&args.map, deck, &args.input)?;
     if deck.wind.profile.is_empty() {
         eprintln!("note: the deck has no wind table; the procedure flies without wind");
     }
@@ -81,6 +85,11 @@ pub fn run(args: Args) -> Result<()> {
         set.stage_with(out, |temp| {
             skyaero::angles::write_angles_output(temp, &[&args.input], &s)
                 .with_context(|| format!("cannot write {}", out.display()))
+        })?;
+    }
+    for m in &args.map {
+        super::maps::stage(&mut set, m, |w, f| {
+            skyaero::map::write_angles_map(w, f, &s, args.downrange, args.crossrange)
         })?;
     }
     let to_stdout = args.json.as_deref() == Some(Path::new("-"));
@@ -137,6 +146,9 @@ pub fn run(args: Args) -> Result<()> {
         bearing(last.launcher_azimuth_deg),
         last.miss_ft
     )?;
+    for m in &args.map {
+        writeln!(out, "  wrote the map {}", m.display())?;
+    }
     let ms = started.elapsed().as_secs_f64() * 1e3;
     match &args.output {
         Some(o) => writeln!(out, "  wrote {} in {ms:.0} ms", o.display())?,

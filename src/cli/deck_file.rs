@@ -18,7 +18,7 @@ pub fn write(path: &Path, format: Format, inputs: &[&Path], deck: &Deck) -> Resu
             .to_toml()
             .with_context(|| format!("could not write the deck as TOML for {}", path.display()))?
             .into_bytes(),
-        Format::Csv | Format::Markdown | Format::Png => {
+        Format::Csv | Format::Markdown | Format::Png | Format::Kml | Format::GeoJson => {
             anyhow::bail!(
                 "{}: a deck is written as .xlsx, .json or .toml",
                 path.display()

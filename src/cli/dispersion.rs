@@ -79,6 +79,15 @@ struct StudyArgs {
     /// does), in-plane, cross or none.
     #[arg(long, value_name = "WIND")]
     wind: Option<super::run::WindArg>,
+    #[arg(long, value_name = "FILE", help = super::maps::HELP)]
+    map: Vec<PathBuf>,
+    /// The range as GeoJSON polygons (longitude, latitude): count the impacts outside it and
+    /// show them on the map and the plot. Needs the launch site's longitude.
+    #[arg(long, value_name = "FILE.geojson")]
+    boundary: Option<PathBuf>,
+    /// Also draw a map of the study as a PNG (impacts, ellipses, mean, launcher, boundary).
+    #[arg(long, value_name = "FILE.png")]
+    plot: Option<PathBuf>,
 }
 
 #[derive(Debug, clap::Args)]
@@ -108,6 +117,18 @@ struct Report<'a> {
     statistics: &'a Statistics,
     workbook: String,
     runs_csv: String,
+    /// The impacts outside `--boundary`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    boundary: Option<&'a BoundaryReport>,
+}
+
+/// How many impacts landed outside the range boundary.
+#[derive(serde::Serialize)]
+struct BoundaryReport {
+    file: String,
+    outside: u64,
+    runs: u64,
+    share_outside: f64,
 }
 
 /// The nominal flight in the study's JSON: what `run --json` reports for the deck.
@@ -161,14 +182,19 @@ fn runs_path(output: &Path) -> PathBuf {
 
 /// Every output of a study or merge — the workbook, its runs CSV, the JSON report — checked
 /// before any run is flown or read, so the command fails whole or succeeds whole.
-fn plan_outputs(inputs: &[&Path], output: &Path, json: Option<&Path>, force: bool) -> Result<()> {
+fn plan_outputs(
+    inputs: &[&Path],
+    output: &Path,
+    json: Option<&Path>,
+    force: bool,
+) -> Result<OutputPlan> {
     let mut plan = OutputPlan::new(inputs, force);
     plan.file(output, Kind::Result, &[Format::Xlsx])?;
     plan.file(&runs_path(output), Kind::Result, &[Format::Csv])?;
     if let Some(json) = json.filter(|j| *j != Path::new("-")) {
         plan.file(json, Kind::Result, &[Format::Json])?;
     }
-    Ok(())
+    Ok(plan)
 }
 
 fn parse_shard(s: &str) -> Result<(u64, u64)> {
@@ -214,8 +240,21 @@ fn study(a: StudyArgs) -> Result<u64> {
     });
     let mut inputs = vec![input.as_path()];
     inputs.extend(a.uncertainties.as_deref());
-    plan_outputs(&inputs, &output, a.json.as_deref(), a.force)?;
+    inputs.extend(a.boundary.as_deref());
+    let mut plan = plan_outputs(&inputs, &output, a.json.as_deref(), a.force)?;
+    super::maps::plan(&mut plan, &a.map)?;
+    if let Some(png) = &a.plot {
+        plan.file(png, Kind::Result, &[Format::Png])?;
+    }
+    let boundary = a
+        .boundary
+        .as_deref()
+        .map(skyaero::geodesy::boundary::Boundary::read)
+        .transpose()?;
     let read = read_deck(&input).with_context(|| format!("cannot read {}", input.display()))?;
+    let mut need_site = a.map.clone();
+    need_site.extend(a.boundary.clone());
+    super::maps::need_site(&need_site, &read.deck, &input)?;
     let mut deck = read.deck;
     if let Some(w) = a.wind {
         deck.wind.component = w.into();
@@ -271,7 +310,8 @@ fn study(a: StudyArgs) -> Result<u64> {
     let progress = bar(range.end - range.start, "runs");
     let mut set = OutputSet::new(&inputs);
     let stats = pool(a.jobs)?.install(|| {
-        write_outputs(&mut set, &output, &inputs, &header, |sink| {
+        let outlines = skyaero::map::chart_outlines(&study.nominal, boundary.as_ref(), &[]);
+        write_outputs(&mut set, &output, &inputs, &header, outlines, |sink| {
             study.fly_range(range.clone(), |r| {
                 progress.inc(1);
                 sink(r)
@@ -279,6 +319,33 @@ fn study(a: StudyArgs) -> Result<u64> {
         })
     })?;
     progress.finish_and_clear();
+    let csv_temp = set
+        .staged(&runs_path(&output))
+        .map(Path::to_path_buf)
+        .context("the runs file was not staged")?;
+    let outside = match (&boundary, &a.boundary) {
+        (Some(b), Some(path)) => Some(count_outside(&study.nominal, b, &csv_temp, path)?),
+        _ => None,
+    };
+    let view = skyaero::map::DispersionMap {
+        nominal: &study.nominal,
+        statistics: &stats,
+        keep_out_ft: &[],
+        boundary: boundary.as_ref(),
+    };
+    for m in &a.map {
+        let runs = open_runs(&csv_temp)?;
+        super::maps::stage(&mut set, m, |w, f| {
+            skyaero::map::write_dispersion_map(w, f, &view, runs)
+        })?;
+    }
+    if let Some(png) = &a.plot {
+        let runs = open_runs(&csv_temp)?;
+        set.stage_with(png, |temp| {
+            skyaero::map::plot::write_dispersion_png(temp, &view, runs)
+                .with_context(|| format!("cannot draw {}", png.display()))
+        })?;
+    }
     finish(
         set,
         &header,
@@ -287,7 +354,45 @@ fn study(a: StudyArgs) -> Result<u64> {
         &output,
         a.json.as_deref(),
         started,
-    )
+        outside.as_ref(),
+    )?;
+    let mut out: Box<dyn Write> = if a.json.as_deref() == Some(Path::new("-")) {
+        Box::new(std::io::stderr())
+    } else {
+        Box::new(std::io::stdout())
+    };
+    for m in a.map.iter().chain(&a.plot) {
+        writeln!(out, "  wrote {}", m.display())?;
+    }
+    Ok(stats.runs.failed)
+}
+
+/// The impacts of a study's runs file outside the boundary.
+fn count_outside(
+    nominal: &skyaero::Deck,
+    boundary: &skyaero::geodesy::boundary::Boundary,
+    runs: &Path,
+    shown: &Path,
+) -> Result<BoundaryReport> {
+    let site = skyaero::geodesy::site_of(nominal)?;
+    let mut count = skyaero::geodesy::boundary::OutsideCount::default();
+    for r in open_runs(runs)? {
+        if let Ok(o) = r?.outcome {
+            count.push(skyaero::map::outside(
+                site,
+                nominal.initial.azimuth_deg,
+                boundary,
+                o.downrange_ft,
+                o.crossrange_ft,
+            ));
+        }
+    }
+    Ok(BoundaryReport {
+        file: shown.display().to_string(),
+        outside: count.outside,
+        runs: count.n,
+        share_outside: count.share(),
+    })
 }
 
 /// Stream the records `fly` produces into the runs CSV and the statistics, then find the apogee
@@ -299,11 +404,15 @@ fn write_outputs(
     output: &Path,
     inputs: &[&Path],
     header: &StudyHeader,
+    outlines: Vec<skyaero::dispersion::Outline>,
     fly: impl FnOnce(&mut (dyn FnMut(RunRecord) -> Result<()> + Send)) -> Result<()>,
 ) -> Result<Statistics> {
     let csv_path = runs_path(output);
     let mut acc = Accumulator::default();
-    let book = DispersionWorkbook::new(header)?;
+    let mut book = DispersionWorkbook::new(header)?;
+    for o in outlines {
+        book.add_outline(o);
+    }
     let mut stats = None;
     let cannot = || format!("cannot write {}", csv_path.display());
     let csv_temp = set.stage_with(&csv_path, |temp| {
@@ -367,6 +476,7 @@ fn finish(
     output: &Path,
     json: Option<&Path>,
     started: Instant,
+    boundary: Option<&BoundaryReport>,
 ) -> Result<u64> {
     let flights_per_run = flown.map(|(k, _)| k);
     let nominal = flown.map(|(_, run)| run);
@@ -385,6 +495,7 @@ fn finish(
             statistics: stats,
             workbook: output.display().to_string(),
             runs_csv: runs_path(output).display().to_string(),
+            boundary,
         };
         let text = serde_json::to_string_pretty(&report)?;
         if !to_stdout {
@@ -454,6 +565,16 @@ fn finish(
             out,
             "  farthest impact: run {} at {:.1} ft",
             f.run, f.distance_ft
+        )?;
+    }
+    if let Some(b) = boundary {
+        writeln!(
+            out,
+            "  outside the boundary {}: {} of {} impacts ({:.2} %)",
+            b.file,
+            b.outside,
+            b.runs,
+            100.0 * b.share_outside
         )?;
     }
     let p = s.apogee_percentiles;
@@ -570,7 +691,7 @@ fn merge(m: MergeArgs) -> Result<u64> {
         ..first.clone()
     };
     let mut set = OutputSet::new(&inputs);
-    let stats = write_outputs(&mut set, &m.output, &inputs, &header, |sink| {
+    let stats = write_outputs(&mut set, &m.output, &inputs, &header, Vec::new(), |sink| {
         let mut next = 0u64;
         for (reader, f) in readers {
             let shard = reader.header.shard;
@@ -614,5 +735,6 @@ fn merge(m: MergeArgs) -> Result<u64> {
         &m.output,
         m.json.as_deref(),
         started,
+        None,
     )
 }

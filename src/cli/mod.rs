@@ -35,6 +35,7 @@ mod directions;
 mod dispersion;
 mod errors;
 mod inspect;
+mod maps;
 mod progress;
 mod run;
 mod template;

@@ -40,6 +40,8 @@ pub struct Args {
     /// workbook; `skyaero inspect WORKBOOK --labels-template` writes a starting one.
     #[arg(long, value_name = "FILE")]
     labels: Option<PathBuf>,
+    #[arg(long, value_name = "FILE", help = super::maps::HELP)]
+    map: Vec<PathBuf>,
 }
 
 /// The `--wind` choices.
@@ -110,6 +112,7 @@ pub fn run(args: Args) -> Result<()> {
         Some(dir) => Some(plan.directory(dir, &["solution.csv", "events.csv"], Kind::Result)?),
         None => None,
     };
+    super::maps::plan(&mut plan, &args.map)?;
     let map = super::inspect::label_map(args.labels.as_deref())?;
     let read = skyaero::read_deck_with_labels(&args.input, &map)
         .with_context(|| format!("cannot read {}", args.input.display()))?;
@@ -120,6 +123,7 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(w) = args.wind {
         deck.wind.component = w.into();
     }
+    super::maps::need_site(&args.map, &deck, &args.input)?;
     let prepared = skyaero::Prepared::with_provenance(deck, read.provenance)
         .with_context(|| format!("cannot read {}", args.input.display()))?;
     let run = prepared
@@ -140,6 +144,9 @@ pub fn run(args: Args) -> Result<()> {
     let summary = args.json.as_ref().map(|_| skyaero::summary_json(&run));
     if let (Some(json), Some(text), false) = (&args.json, &summary, to_stdout) {
         set.stage(json, text.as_bytes())?;
+    }
+    for m in &args.map {
+        super::maps::stage(&mut set, m, |w, f| skyaero::map::write_run_map(w, f, &run))?;
     }
     let mut created = None;
     if let (Some(dir), Some(files)) = (&args.csv, &csv) {
@@ -200,8 +207,22 @@ pub fn run(args: Args) -> Result<()> {
             super::directions::compass(p.point.north_ft, p.point.east_ft)
         )?;
     }
+    if let Some(site) = skyaero::geodesy::LaunchSite::of(deck) {
+        let g = site.place(p.point.north_ft, p.point.east_ft);
+        writeln!(
+            out,
+            "  predicted impact at {:.6}° {}, {:.6}° {} (WGS-84)",
+            g.latitude_deg.abs(),
+            if g.latitude_deg < 0.0 { "S" } else { "N" },
+            g.longitude_deg.abs(),
+            if g.longitude_deg < 0.0 { "W" } else { "E" }
+        )?;
+    }
     for w in run.warnings() {
         writeln!(out, "  warning: {w}")?;
+    }
+    for m in &args.map {
+        writeln!(out, "  wrote the map {}", m.display())?;
     }
     writeln!(
         out,

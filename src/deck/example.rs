@@ -112,6 +112,7 @@ pub fn manual_single_stage() -> Deck {
         site: Site {
             launch_temperature_f: 100.0,
             latitude_deg: 34.0,
+            longitude_deg: None,
         },
         initial: InitialConditions {
             altitude_ft: 1898.0,
@@ -252,6 +253,7 @@ pub fn rx450() -> Deck {
         site: Site {
             launch_temperature_f: 86.0,
             latitude_deg: -7.65,
+            longitude_deg: None,
         },
         initial: InitialConditions {
             altitude_ft: 30.0,

@@ -65,6 +65,10 @@ pub struct Site {
     pub launch_temperature_f: f64,
     /// Geodetic latitude, degrees north.
     pub latitude_deg: f64,
+    /// Longitude of the launcher, degrees east (WGS-84); only the map outputs use it, so it
+    /// may be left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub longitude_deg: Option<f64>,
 }
 
 /// Initial and final conditions (manual Figure 5).

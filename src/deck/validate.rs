@@ -158,6 +158,15 @@ fn check_site(c: &mut Checker) {
         90.0,
         "geodetic latitude (deg)",
     );
+    if let Some(lon) = d.site.longitude_deg {
+        c.range(
+            "site.longitude_deg",
+            lon,
+            -180.0,
+            180.0,
+            "longitude (deg, east positive)",
+        );
+    }
     let i = &d.initial;
     c.range(
         "initial.altitude_ft",

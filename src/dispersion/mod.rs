@@ -23,7 +23,7 @@ pub use stats::{
 pub use uncertainty::{
     ChuteId, Distribution, Parameter, Uncertainties, Uncertainty, UncertaintyError,
 };
-pub use workbook::{wind_runs, DispersionWorkbook, SaveError};
+pub use workbook::{wind_runs, DispersionWorkbook, Outline, SaveError};
 
 use crate::deck::{Deck, Provenance};
 use crate::sim::{Fidelity, Prepared, Run, RunError};

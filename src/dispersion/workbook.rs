@@ -83,7 +83,23 @@ const COMPRESSION_LEVEL: u8 = 3;
 pub struct DispersionWorkbook {
     wb: Workbook,
     header: StudyHeader,
+    outlines: Vec<Outline>,
 }
+
+/// A closed line drawn on the impact chart besides the ellipses (a range boundary, a keep-out
+/// circle): its name and its (downrange, crossrange) points, ft, in the nominal launcher frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outline {
+    /// The legend's name.
+    pub name: String,
+    /// (downrange, crossrange), ft.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// The Dispersion sheet's columns of the launcher point and the first outline, after the mean
+/// and the three ellipses' columns (from the outline column `c0`).
+const LAUNCHER_OFFSET: u16 = 8;
+const OUTLINES_OFFSET: u16 = 10;
 
 impl DispersionWorkbook {
     /// Start the workbook of a study (or shard, or merge).
@@ -97,7 +113,13 @@ impl DispersionWorkbook {
         Ok(DispersionWorkbook {
             wb,
             header: header.clone(),
+            outlines: Vec::new(),
         })
+    }
+
+    /// Draw an outline (a range boundary, a keep-out circle) on the impact chart.
+    pub fn add_outline(&mut self, outline: Outline) {
+        self.outlines.push(outline);
     }
 
     /// Fill in the runs, the statistics and the chart, and save the workbook atomically to
@@ -143,7 +165,8 @@ impl DispersionWorkbook {
         crate::workbook::print::whole_sheet(runs_ws, true, Some((0, 0)))?;
         let ws = self.wb.worksheet_from_index(0)?;
         let (summary_rows, outline_col) = write_summary(ws, &header, stats, total, rows)?;
-        let chart = impact_chart(stats, outline_col);
+        write_chart_extras(ws, outline_col, &self.outlines)?;
+        let chart = impact_chart(stats, outline_col, &self.outlines);
         ws.insert_chart(1, CHART_COL, &chart)?;
         // The statistics and the chart on one landscape page; the outline data to the right
         // of the chart stay on screen.
@@ -251,8 +274,9 @@ fn copy_widening_chart(
         drop(entry);
         let mut old = String::new();
         zip.by_index(i)?.read_to_string(&mut old)?;
-        let new =
-            widen_impact_series(&old, last).ok_or_else(|| SaveError::Edit(CHART_PART.into()))?;
+        let new = widen_impact_series(&old, last)
+            .and_then(|x| impacts_drawn_first(&x))
+            .ok_or_else(|| SaveError::Edit(CHART_PART.into()))?;
         let options = zip::write::SimpleFileOptions::default()
             .compression_method(zip::CompressionMethod::Deflated);
         out.start_file(CHART_PART, options)?;
@@ -454,6 +478,29 @@ pub fn wind_runs(w: WindComponent) -> &'static str {
     }
 }
 
+/// The launcher (the frame's origin) and the outlines' points, in columns to the right of the
+/// ellipses, for the chart.
+fn write_chart_extras(ws: &mut Worksheet, c0: u16, outlines: &[Outline]) -> Result<(), XlsxError> {
+    let bold = Format::new().set_bold();
+    let c = c0 + LAUNCHER_OFFSET;
+    ws.write_string_with_format(0, c, "launcher downrange_ft", &bold)?;
+    ws.write_string_with_format(0, c + 1, "launcher crossrange_ft", &bold)?;
+    ws.write_number(1, c, 0.0)?;
+    ws.write_number(1, c + 1, 0.0)?;
+    for (k, o) in outlines.iter().enumerate() {
+        let c = c0 + OUTLINES_OFFSET + 2 * k as u16;
+        ws.write_string_with_format(0, c, format!("{} downrange_ft", o.name), &bold)?;
+        ws.write_string_with_format(0, c + 1, format!("{} crossrange_ft", o.name), &bold)?;
+        for (i, (d, x)) in o.points.iter().enumerate() {
+            if d.is_finite() && x.is_finite() {
+                ws.write_number(1 + i as u32, c, *d)?;
+                ws.write_number(1 + i as u32, c + 1, *x)?;
+            }
+        }
+    }
+    Ok(())
+}
+
 /// The chart's axes: crossrange and downrange (min, max) and the tick, ft.
 struct Axes {
     crossrange_ft: (f64, f64),
@@ -463,10 +510,17 @@ struct Axes {
 
 /// Equal spans for both axes, in whole ticks, holding every impact and the 3σ ellipse, so the
 /// ellipses keep their shape.
-fn square_axes(s: &Statistics) -> Option<Axes> {
+fn square_axes(s: &Statistics, outlines: &[Outline]) -> Option<Axes> {
     let e = s.impact_extent?;
-    let (mut x0, mut x1) = (e.min_crossrange_ft, e.max_crossrange_ft);
-    let (mut y0, mut y1) = (e.min_downrange_ft, e.max_downrange_ft);
+    // The launcher (0, 0) is on the chart too.
+    let (mut x0, mut x1) = (e.min_crossrange_ft.min(0.0), e.max_crossrange_ft.max(0.0));
+    let (mut y0, mut y1) = (e.min_downrange_ft.min(0.0), e.max_downrange_ft.max(0.0));
+    for &(d, c) in outlines.iter().flat_map(|o| &o.points) {
+        if d.is_finite() && c.is_finite() {
+            (x0, x1) = (x0.min(c), x1.max(c));
+            (y0, y1) = (y0.min(d), y1.max(d));
+        }
+    }
     if let Some(outer) = s.ellipses.last().filter(|o| o.semi_major_ft.is_finite()) {
         for (d, c) in outer.outline(s.mean_impact, OUTLINE_POINTS) {
             (x0, x1) = (x0.min(c), x1.max(c));
@@ -528,10 +582,31 @@ fn widen_impact_series(xml: &str, last: u32) -> Option<String> {
     Some(out)
 }
 
+/// The chart's XML with the impact series (its `c:order` still 0, so first in the legend and,
+/// in Excel, painted first) moved after every other series: LibreOffice paints the series in
+/// the reverse of their order in the file, so only there last it lies under the ellipses, the
+/// mean and the launcher in both. `None` unless the series is found exactly once.
+fn impacts_drawn_first(xml: &str) -> Option<String> {
+    let name = "<c:tx><c:v>impacts</c:v></c:tx>";
+    if xml.matches(name).count() != 1 {
+        return None;
+    }
+    let at = xml.find(name)?;
+    let start = xml[..at].rfind("<c:ser>")?;
+    let end = start + xml[start..].find("</c:ser>")? + "</c:ser>".len();
+    let series = &xml[start..end];
+    let mut out = String::with_capacity(xml.len());
+    out.push_str(&xml[..start]);
+    out.push_str(&xml[end..]);
+    let last = out.rfind("</c:ser>")? + "</c:ser>".len();
+    out.insert_str(last, series);
+    Some(out)
+}
+
 /// Impacts as markers (crossrange across, downrange up, as seen from above looking down the
 /// azimuth), the ellipses as lines and the mean impact. The impact series cover the first run;
 /// [`widen_impact_series`] gives them every run when the package is copied into the output.
-fn impact_chart(s: &Statistics, c0: u16) -> Chart {
+fn impact_chart(s: &Statistics, c0: u16, outlines: &[Outline]) -> Chart {
     let mut chart = Chart::new(ChartType::Scatter);
     chart
         .title()
@@ -547,7 +622,7 @@ fn impact_chart(s: &Statistics, c0: u16) -> Chart {
             .set_crossing(ChartAxisCrossing::Min)
             .set_num_format("#,##0");
     }
-    if let Some(a) = square_axes(s) {
+    if let Some(a) = square_axes(s, outlines) {
         let (x0, x1) = a.crossrange_ft;
         let (y0, y1) = a.downrange_ft;
         chart
@@ -579,6 +654,21 @@ fn impact_chart(s: &Statistics, c0: u16) -> Chart {
                 ),
         )
         .set_format(ChartFormat::new().set_line(ChartLine::new().set_hidden(true)));
+    // The outlines, the ellipses, the mean and the launcher come after the impacts, so that
+    // they are drawn above them.
+    for (k, o) in outlines.iter().enumerate() {
+        let c = c0 + OUTLINES_OFFSET + 2 * k as u16;
+        let last = o.points.len().max(1) as u32;
+        chart
+            .add_series()
+            .set_name(&o.name)
+            .set_categories(("Dispersion", 1, c + 1, last, c + 1))
+            .set_values(("Dispersion", 1, c, last, c))
+            .set_marker(ChartMarker::new().set_none())
+            .set_format(
+                ChartFormat::new().set_line(ChartLine::new().set_color("#00A040").set_width(2.0)),
+            );
+    }
     let colours = ["#C00000", "#ED7D31", "#7F6000"];
     for (k, e) in s.ellipses.iter().enumerate() {
         let c = c0 + 2 + 2 * k as u16;
@@ -602,6 +692,23 @@ fn impact_chart(s: &Statistics, c0: u16) -> Chart {
             ChartMarker::new()
                 .set_type(ChartMarkerType::Diamond)
                 .set_size(10)
+                .set_format(
+                    ChartFormat::new()
+                        .set_solid_fill(ChartSolidFill::new().set_color("#000000"))
+                        .set_border(ChartLine::new().set_color("#FFFFFF")),
+                ),
+        )
+        .set_format(ChartFormat::new().set_line(ChartLine::new().set_hidden(true)));
+    let l = c0 + LAUNCHER_OFFSET;
+    chart
+        .add_series()
+        .set_name("launcher")
+        .set_categories(("Dispersion", 1, l + 1, 1, l + 1))
+        .set_values(("Dispersion", 1, l, 1, l))
+        .set_marker(
+            ChartMarker::new()
+                .set_type(ChartMarkerType::Triangle)
+                .set_size(11)
                 .set_format(
                     ChartFormat::new()
                         .set_solid_fill(ChartSolidFill::new().set_color("#000000"))
@@ -636,6 +743,30 @@ mod tests {
             "<c:xVal><c:numRef><c:f>Runs!$F$2:$F$100001</c:f></c:numRef></c:xVal>\
              <c:yVal><c:numRef><c:f>Runs!$E$2:$E$100001</c:f></c:numRef></c:yVal>"
         );
+    }
+
+    #[test]
+    fn the_impacts_move_after_every_other_series_keeping_their_order() {
+        let ser = |order: u32, name: &str| {
+            format!("<c:ser><c:idx val=\"{order}\"/><c:order val=\"{order}\"/><c:tx><c:v>{name}</c:v></c:tx></c:ser>")
+        };
+        let xml = format!(
+            "<c:scatterChart>{}{}{}<c:axId/></c:scatterChart>",
+            ser(0, "impacts"),
+            ser(1, "1σ ellipse"),
+            ser(2, "mean impact")
+        );
+        let moved = impacts_drawn_first(&xml).unwrap();
+        assert_eq!(
+            moved,
+            format!(
+                "<c:scatterChart>{}{}{}<c:axId/></c:scatterChart>",
+                ser(1, "1σ ellipse"),
+                ser(2, "mean impact"),
+                ser(0, "impacts")
+            )
+        );
+        assert_eq!(impacts_drawn_first(&ser(1, "mean impact")), None);
     }
 
     #[test]

@@ -245,8 +245,8 @@ const PLOTS: [Plot; 7] = [
 
 /// Chart size, px: 6 × 3.65 inches on screen, large enough for axis titles and tick labels, and
 /// small enough that two rows of two fit a landscape A4 or Letter page at about 80 %.
-const CHART_WIDTH: u32 = 576;
-const CHART_HEIGHT: u32 = 350;
+pub(crate) const CHART_WIDTH: u32 = 576;
+pub(crate) const CHART_HEIGHT: u32 = 350;
 /// Gaps between charts, px. The vertical gap is two rows, so a page break can fall in its
 /// middle with a clear row on either side (a frame anchored on the break row bleeds onto the
 /// page above in LibreOffice).

@@ -14,11 +14,12 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 /// The layers, lowest first (docs/architecture.md "Layers").
-const LAYERS: [&str; 16] = [
+const LAYERS: [&str; 18] = [
     "label",
     "message",
     "deck",
     "layout",
+    "geodesy",
     "physics",
     "convert",
     "sim",
@@ -27,6 +28,7 @@ const LAYERS: [&str; 16] = [
     "compare",
     "validation",
     "dispersion",
+    "map",
     "outputs",
     "batch",
     "cli",

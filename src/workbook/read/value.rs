@@ -17,6 +17,7 @@ pub(super) fn expected(r: &Row) -> String {
         Kind::Number => format!("a number{units}"),
         Kind::Bool => "TRUE or FALSE".into(),
         Kind::NumberOrFalse => format!("a number{units} or FALSE"),
+        Kind::OptionalNumber => format!("a number{units}, or a blank cell"),
         Kind::Text => "text".into(),
         Kind::WindSelector => "TRUE (in-plane), FALSE (cross-wind), none or both".into(),
         Kind::Choice => format!("one of {}", r.choices.join(", ")),
@@ -47,6 +48,7 @@ pub(super) fn parse_value(
             Cell::Text(t) if squash(t) == "false" => Ok(None),
             _ => Ok(number(cell, &want)?.map(Json::from)),
         },
+        Kind::OptionalNumber => Ok(number(cell, &want)?.map(Json::from)),
         Kind::Text => Ok(Some(Json::String(match cell {
             Cell::Blank => String::new(),
             Cell::Number(v) => v.to_string(),

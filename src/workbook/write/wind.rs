@@ -8,7 +8,8 @@ use super::{CHART_DATA_COLUMNS, EVENTS_VALUE_COL};
 use crate::deck::WindComponent;
 use crate::sim::{GroundPoint, Run};
 use rust_xlsxwriter::{
-    Chart, ChartAxisLabelPosition, ChartFormat, ChartLegendPosition, ChartLine, ChartLineDashType,
+    Chart, ChartAxisLabelPosition, ChartFormat, ChartLayout, ChartLegendPosition, ChartLine,
+    ChartLineDashType,
     ChartMarker, ChartMarkerType, ChartSolidFill, ChartType, ColNum, Color, RowNum, Worksheet,
     XlsxError,
 };
@@ -169,7 +170,13 @@ pub(super) fn write_chart_columns(
     }
     put(ws, 1, IMPACT_NORTH, winds.impact().point.north_ft)?;
     put(ws, 1, IMPACT_EAST, winds.impact().point.east_ft)?;
-    let mut charts = vec![ground_track_chart(track.len() as RowNum)];
+    let mut extent: Vec<(f64, f64)> = track.iter().map(|g| (g.east_ft, g.north_ft)).collect();
+    extent.push((winds.impact().point.east_ft, winds.impact().point.north_ft));
+    extent.push((0.0, 0.0));
+    let mut charts = vec![ground_track_chart(
+        track.len() as RowNum,
+        equal_axes(&extent),
+    )];
     if let Some(cross) = winds.cross() {
         let apogee = cross.apogee.time_s;
         let ascent: Vec<_> = cross
@@ -229,9 +236,62 @@ fn line(dashed: bool, color: Option<u32>) -> ChartFormat {
     f
 }
 
-/// East (x) vs north (y): the track and the predicted impact point.
-fn ground_track_chart(rows: RowNum) -> Chart {
+/// Axes of equal span, (east min, north min, span, tick) ft, in whole 1-2-5 ticks, holding every
+/// point (east, north) with the data centred; `None` without a finite point.
+fn equal_axes(points: &[(f64, f64)]) -> Option<(f64, f64, f64, f64)> {
+    let finite = points.iter().filter(|(x, y)| x.is_finite() && y.is_finite());
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for &(x, y) in finite {
+        (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+    }
+    if x0 > x1 {
+        return None;
+    }
+    let span = (x1 - x0).max(y1 - y0).max(10.0);
+    let raw = span / 5.0;
+    let decade = 10f64.powf(raw.log10().floor());
+    let tick = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|k| k * decade)
+        .find(|&t| t >= raw)
+        .unwrap_or(10.0 * decade);
+    let ticks = ((x1 / tick).ceil() - (x0 / tick).floor())
+        .max((y1 / tick).ceil() - (y0 / tick).floor())
+        .max(1.0);
+    let start = |lo: f64, hi: f64| {
+        let n = (hi / tick).ceil() - (lo / tick).floor();
+        ((lo / tick).floor() - ((ticks - n) / 2.0).floor()) * tick
+    };
+    Some((start(x0, x1), start(y0, y1), ticks * tick, tick))
+}
+
+/// East (x) vs north (y): the track and the predicted impact point, at equal scales (equal
+/// axis spans over a square plot area), so that directions and distances read true.
+fn ground_track_chart(rows: RowNum, axes: Option<(f64, f64, f64, f64)>) -> Chart {
     let mut chart = Chart::new(ChartType::ScatterStraight);
+    if let Some((x0, y0, span, tick)) = axes {
+        chart
+            .x_axis()
+            .set_min(x0)
+            .set_max(x0 + span)
+            .set_major_unit(tick);
+        chart
+            .y_axis()
+            .set_min(y0)
+            .set_max(y0 + span)
+            .set_major_unit(tick);
+        let (w, h) = (
+            f64::from(crate::workbook::charts::CHART_WIDTH),
+            f64::from(crate::workbook::charts::CHART_HEIGHT),
+        );
+        let side = 0.55;
+        let width = side * h / w;
+        chart.plot_area().set_layout(
+            &ChartLayout::new()
+                .set_offset((1.0 - width) / 2.0, 0.19)
+                .set_dimensions(width, side),
+        );
+    }
     chart
         .add_series()
         .set_name((CHART_DATA_SHEET, 0, TRACK_NORTH))
