@@ -88,6 +88,15 @@ struct StudyArgs {
     scenario: Vec<String>,
     #[command(flatten)]
     hazard: HazardArgs,
+    #[arg(long, value_name = "FILE", help = super::maps::HELP)]
+    map: Vec<PathBuf>,
+    /// The range as GeoJSON polygons (longitude, latitude): count the impacts outside it and
+    /// show them on the map and the plot. Needs the launch site's longitude.
+    #[arg(long, value_name = "FILE.geojson")]
+    boundary: Option<PathBuf>,
+    /// Also draw a map of the study as a PNG (impacts, ellipses, mean, launcher, boundary).
+    #[arg(long, value_name = "FILE.png")]
+    plot: Option<PathBuf>,
 }
 
 /// The hazard figures asked of a study or merge.
@@ -133,9 +142,7 @@ impl HazardArgs {
 /// A distance in feet from "3000", "3000ft", "900 m", "1.5km", "2mi" or "1nmi".
 fn parse_length_ft(s: &str) -> Result<f64> {
     let t = s.trim();
-    let split = t
-        .find(|c: char| c.is_ascii_alphabetic())
-        .unwrap_or(t.len());
+    let split = t.find(|c: char| c.is_ascii_alphabetic()).unwrap_or(t.len());
     let (number, unit) = t.split_at(split);
     let factor = match unit.trim().to_ascii_lowercase().as_str() {
         "" | "ft" => 1.0,
@@ -145,10 +152,9 @@ fn parse_length_ft(s: &str) -> Result<f64> {
         "nmi" => 1852.0 / 0.3048,
         other => bail!("--radius {s:?}: unknown unit {other:?} (use ft, m, km, mi or nmi)"),
     };
-    let v: f64 = number
-        .trim()
-        .parse()
-        .map_err(|_| anyhow::anyhow!("--radius {s:?}: expected a distance such as 3000 or 1.5km"))?;
+    let v: f64 = number.trim().parse().map_err(|_| {
+        anyhow::anyhow!("--radius {s:?}: expected a distance such as 3000 or 1.5km")
+    })?;
     if !(v.is_finite() && v >= 0.0) {
         bail!("--radius {s:?}: expected a distance ≥ 0");
     }
@@ -205,6 +211,18 @@ struct Report<'a> {
     scenarios: &'a [skyaero::dispersion::ScenarioStatistics],
     workbook: String,
     runs_csv: String,
+    /// The impacts outside `--boundary`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    boundary: Option<&'a BoundaryReport>,
+}
+
+/// How many impacts landed outside the range boundary.
+#[derive(serde::Serialize)]
+struct BoundaryReport {
+    file: String,
+    outside: u64,
+    runs: u64,
+    share_outside: f64,
 }
 
 /// The nominal flight in the study's JSON: what `run --json` reports for the deck.
@@ -265,14 +283,19 @@ fn runs_path(output: &Path) -> PathBuf {
 
 /// Every output of a study or merge — the workbook, its runs CSV, the JSON report — checked
 /// before any run is flown or read, so the command fails whole or succeeds whole.
-fn plan_outputs(inputs: &[&Path], output: &Path, json: Option<&Path>, force: bool) -> Result<()> {
+fn plan_outputs(
+    inputs: &[&Path],
+    output: &Path,
+    json: Option<&Path>,
+    force: bool,
+) -> Result<OutputPlan> {
     let mut plan = OutputPlan::new(inputs, force);
     plan.file(output, Kind::Result, &[Format::Xlsx])?;
     plan.file(&runs_path(output), Kind::Result, &[Format::Csv])?;
     if let Some(json) = json.filter(|j| *j != Path::new("-")) {
         plan.file(json, Kind::Result, &[Format::Json])?;
     }
-    Ok(())
+    Ok(plan)
 }
 
 fn parse_shard(s: &str) -> Result<(u64, u64)> {
@@ -318,8 +341,21 @@ fn study(a: StudyArgs) -> Result<u64> {
     });
     let mut inputs = vec![input.as_path()];
     inputs.extend(a.uncertainties.as_deref());
-    plan_outputs(&inputs, &output, a.json.as_deref(), a.force)?;
+    inputs.extend(a.boundary.as_deref());
+    let mut plan = plan_outputs(&inputs, &output, a.json.as_deref(), a.force)?;
+    super::maps::plan(&mut plan, &a.map)?;
+    if let Some(png) = &a.plot {
+        plan.file(png, Kind::Result, &[Format::Png])?;
+    }
+    let boundary = a
+        .boundary
+        .as_deref()
+        .map(skyaero::geodesy::boundary::Boundary::read)
+        .transpose()?;
     let read = read_deck(&input).with_context(|| format!("cannot read {}", input.display()))?;
+    let mut need_site = a.map.clone();
+    need_site.extend(a.boundary.clone());
+    super::maps::need_site(&need_site, &read.deck, &input)?;
     let mut deck = read.deck;
     if let Some(w) = a.wind {
         deck.wind.component = w.into();
@@ -390,14 +426,52 @@ fn study(a: StudyArgs) -> Result<u64> {
     let progress = bar((range.end - range.start) * per_run, "runs");
     let mut set = OutputSet::new(&inputs);
     let stats = pool(a.jobs)?.install(|| {
-        write_outputs(&mut set, &output, &inputs, &header, &hazard, |sink| {
-            study.fly_range(range.clone(), |r| {
-                progress.inc(1);
-                sink(r)
-            })
-        })
+        let outlines = skyaero::map::chart_outlines(&study.nominal, boundary.as_ref(), &[]);
+        write_outputs(
+            &mut set,
+            &output,
+            &inputs,
+            &header,
+            &hazard,
+            outlines,
+            |sink| {
+                study.fly_range(range.clone(), |r| {
+                    progress.inc(1);
+                    sink(r)
+                })
+            },
+        )
     })?;
     progress.finish_and_clear();
+    let csv_temp = set
+        .staged(&runs_path(&output))
+        .map(Path::to_path_buf)
+        .context("the runs file was not staged")?;
+    let outside = match (&boundary, &a.boundary) {
+        (Some(b), Some(path)) => Some(count_outside(&study.nominal, b, &csv_temp, path)?),
+        _ => None,
+    };
+    let first = stats.first().context("the study has no scenario")?;
+    let keep_out_ft = [first.hazard.containment.radius_ft];
+    let view = skyaero::map::DispersionMap {
+        nominal: &study.nominal,
+        statistics: first,
+        keep_out_ft: &keep_out_ft,
+        boundary: boundary.as_ref(),
+    };
+    for m in &a.map {
+        let runs = open_runs(&csv_temp)?;
+        super::maps::stage(&mut set, m, |w, f| {
+            skyaero::map::write_dispersion_map(w, f, &view, runs)
+        })?;
+    }
+    if let Some(png) = &a.plot {
+        let runs = open_runs(&csv_temp)?;
+        set.stage_with(png, |temp| {
+            skyaero::map::plot::write_dispersion_png(temp, &view, runs)
+                .with_context(|| format!("cannot draw {}", png.display()))
+        })?;
+    }
     finish(
         set,
         &header,
@@ -407,7 +481,45 @@ fn study(a: StudyArgs) -> Result<u64> {
         &output,
         a.json.as_deref(),
         started,
-    )
+        outside.as_ref(),
+    )?;
+    let mut out: Box<dyn Write> = if a.json.as_deref() == Some(Path::new("-")) {
+        Box::new(std::io::stderr())
+    } else {
+        Box::new(std::io::stdout())
+    };
+    for m in a.map.iter().chain(&a.plot) {
+        writeln!(out, "  wrote {}", m.display())?;
+    }
+    Ok(stats.failed())
+}
+
+/// The impacts of a study's runs file outside the boundary.
+fn count_outside(
+    nominal: &skyaero::Deck,
+    boundary: &skyaero::geodesy::boundary::Boundary,
+    runs: &Path,
+    shown: &Path,
+) -> Result<BoundaryReport> {
+    let site = skyaero::geodesy::site_of(nominal)?;
+    let mut count = skyaero::geodesy::boundary::OutsideCount::default();
+    for r in open_runs(runs)? {
+        if let Ok(o) = r?.outcome {
+            count.push(skyaero::map::outside(
+                site,
+                nominal.initial.azimuth_deg,
+                boundary,
+                o.downrange_ft,
+                o.crossrange_ft,
+            ));
+        }
+    }
+    Ok(BoundaryReport {
+        file: shown.display().to_string(),
+        outside: count.outside,
+        runs: count.n,
+        share_outside: count.share(),
+    })
 }
 
 /// Stream the records `fly` produces into the runs CSV and the statistics, then find the apogee
@@ -420,11 +532,15 @@ fn write_outputs(
     inputs: &[&Path],
     header: &StudyHeader,
     hazard: &HazardOptions,
+    outlines: Vec<skyaero::dispersion::Outline>,
     fly: impl FnOnce(&mut (dyn FnMut(RunRecord) -> Result<()> + Send)) -> Result<()>,
 ) -> Result<StudyStatistics> {
     let csv_path = runs_path(output);
     let mut acc = StudyAccumulator::new(header, hazard);
     let mut book = DispersionWorkbook::new(header)?;
+    for o in outlines {
+        book.add_outline(o);
+    }
     let mut stats = None;
     let cannot = || format!("cannot write {}", csv_path.display());
     let csv_temp = set.stage_with(&csv_path, |temp| {
@@ -462,7 +578,6 @@ fn open_runs(path: &Path) -> Result<RunsReader<BufReader<File>>> {
     RunsReader::new(BufReader::new(file), &path.display().to_string()).map_err(Into::into)
 }
 
-
 /// Stage the JSON, rename every output into place, and print the summary; `flown` (the
 /// flights per run, the nominal run and its boosters) is given when the runs were flown, not
 /// merged. Returns how many runs failed (over every scenario).
@@ -476,6 +591,7 @@ fn finish(
     output: &Path,
     json: Option<&Path>,
     started: Instant,
+    boundary: Option<&BoundaryReport>,
 ) -> Result<u64> {
     let flights_per_run = flown.map(|(k, _, _)| k);
     let nominal = flown.map(|(_, run, b)| (run, b));
@@ -499,6 +615,7 @@ fn finish(
             scenarios: &study.scenarios,
             workbook: output.display().to_string(),
             runs_csv: runs_path(output).display().to_string(),
+            boundary,
         };
         let text = serde_json::to_string_pretty(&report)?;
         if !to_stdout {
@@ -604,6 +721,16 @@ fn finish(
                 writeln!(out, "  failed run {}: {}", f.run, f.error)?;
             }
         }
+    }
+    if let Some(b) = boundary {
+        writeln!(
+            out,
+            "  outside the boundary {}: {} of {} impacts ({:.2} %)",
+            b.file,
+            b.outside,
+            b.runs,
+            100.0 * b.share_outside
+        )?;
     }
     let listed: u64 = study
         .scenarios
@@ -826,18 +953,25 @@ fn merge(m: MergeArgs) -> Result<u64> {
     };
     let hazard = m.hazard.options()?;
     let mut set = OutputSet::new(&inputs);
-    let stats = write_outputs(&mut set, &m.output, &inputs, &header, &hazard, |sink| {
-        let mut next = 0u64;
-        // Each run has a row per scenario, in the study's order.
-        let scenarios = header.scenarios();
-        let mut k = 0usize;
-        for (reader, f) in readers {
-            let shard = reader.header.shard;
-            let range = shard_range(header.runs, shard, first.shards);
-            for r in reader {
-                let r = r?;
-                if r.run != next || r.run >= range.end || r.scenario != scenarios[k] {
-                    bail!(
+    let stats = write_outputs(
+        &mut set,
+        &m.output,
+        &inputs,
+        &header,
+        &hazard,
+        Vec::new(),
+        |sink| {
+            let mut next = 0u64;
+            // Each run has a row per scenario, in the study's order.
+            let scenarios = header.scenarios();
+            let mut k = 0usize;
+            for (reader, f) in readers {
+                let shard = reader.header.shard;
+                let range = shard_range(header.runs, shard, first.shards);
+                for r in reader {
+                    let r = r?;
+                    if r.run != next || r.run >= range.end || r.scenario != scenarios[k] {
+                        bail!(
                         "{}: run {} ({}) where run {next} ({}) was expected (shard {shard} holds runs {} to {})",
                         f.display(),
                         r.run,
@@ -846,16 +980,16 @@ fn merge(m: MergeArgs) -> Result<u64> {
                         range.start,
                         range.end.saturating_sub(1)
                     );
+                    }
+                    k += 1;
+                    if k == scenarios.len() {
+                        k = 0;
+                        next += 1;
+                    }
+                    sink(r)?;
                 }
-                k += 1;
-                if k == scenarios.len() {
-                    k = 0;
-                    next += 1;
-                }
-                sink(r)?;
-            }
-            if next != range.end {
-                bail!(
+                if next != range.end {
+                    bail!(
                     "{} is short: shard {shard} holds {} of its {} runs (runs {} to {}); fly it \
                      again, or copy it whole",
                     f.display(),
@@ -864,13 +998,14 @@ fn merge(m: MergeArgs) -> Result<u64> {
                     range.start,
                     range.end.saturating_sub(1)
                 );
+                }
             }
-        }
-        if next != header.runs {
-            bail!("the shards hold {next} runs, the study has {}", header.runs);
-        }
-        Ok(())
-    })?;
+            if next != header.runs {
+                bail!("the shards hold {next} runs, the study has {}", header.runs);
+            }
+            Ok(())
+        },
+    )?;
     finish(
         set,
         &header,
@@ -880,5 +1015,6 @@ fn merge(m: MergeArgs) -> Result<u64> {
         &m.output,
         m.json.as_deref(),
         started,
+        None,
     )
 }
