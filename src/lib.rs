@@ -42,7 +42,16 @@
 //! command may write).
 #![warn(missing_docs)]
 
+// The command line names the library by its crate name, from the binary and from here alike.
+extern crate self as skyaero;
+
 pub mod batch;
+/// The command line, shared by the `skyaero` binary and the Python package's `skyaero` command
+/// (`cli::main_with`); not a library interface.
+#[cfg(feature = "cli")]
+#[doc(hidden)]
+#[allow(missing_docs)]
+pub mod cli;
 pub mod compare;
 pub mod convert;
 pub mod deck;

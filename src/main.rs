@@ -1,7 +1,5 @@
 //! The `skyaero` binary: see `skyaero --help`.
 
-mod cli;
-
 fn main() -> std::process::ExitCode {
-    cli::main()
+    skyaero::cli::main()
 }

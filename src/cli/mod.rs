@@ -83,9 +83,18 @@ skyaero convert drag rasaero-export.csv\n  skyaero convert wind winds.csv --msl 
 
 /// Parse the command line and run it.
 pub fn main() -> ExitCode {
+    main_with(std::env::args_os())
+}
+
+/// Run the command line `args` (the program name first), as `main` runs the process's own.
+pub fn main_with<I, T>(args: I) -> ExitCode
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
     skyaero::files::install_quiet_hook();
     on_interrupt_remove_temporaries();
-    let cli = Cli::parse();
+    let cli = Cli::parse_from(args);
     let result = match cli.command {
         Command::Run(a) => run::run(a),
         Command::Inspect(a) => inspect::run(a),
