@@ -1,10 +1,12 @@
 //! `skyaero validate`: flies the validation set (samples/validation by default) and reports each
-//! case against its measured apogee and RocketPy's published result (docs/validation.md).
+//! case against its measured apogee and RocketPy's published result, and each logged flight's
+//! descent under each chute and landing against its log (docs/validation.md).
 
 use anyhow::{Context, Result};
 use skyaero::outputs::{Format, Kind, OutputPlan};
 use skyaero::validation::{
-    case_files, markdown, mean_absolute_errors, validate, write_altitude_png, write_report_workbook,
+    case_files, descent_markdown, markdown, mean_absolute_errors, validate, write_altitude_png,
+    write_report_workbook,
 };
 use std::path::PathBuf;
 
@@ -47,7 +49,8 @@ pub fn run(a: Args) -> Result<()> {
         plan.file(png, Kind::Result, &[Format::Png])?;
     }
     let results = validate(&dir)?;
-    let table = markdown(&results);
+    // The apogee table, then the descent under each chute and the landing against the logs.
+    let table = format!("{}\n{}", markdown(&results), descent_markdown(&results));
     print!("{table}");
     let (ours, rocketpy) = mean_absolute_errors(&results);
     eprintln!(

@@ -9,18 +9,20 @@
 //! judgement its inputs needed travel with its inputs.
 
 mod case;
+mod descent;
 mod error;
 #[cfg(feature = "cli")]
 mod plot;
 mod report;
 
 pub use case::{add_case_sheet, read_case, Case, CaseKind, LogPoint};
+pub use descent::{Descent, DescentRate, GLITCH_RATE_MPS, LANDED_AGL_M, MIN_BAND_M, SETTLE_S};
 pub use error::ValidationError;
 #[cfg(feature = "cli")]
 pub use plot::write_altitude_png;
 pub use report::{
-    case_files, markdown, mean_absolute_errors, validate, write_report_workbook, CaseResult,
-    HOT_DAY_DELTA_F, MARKDOWN_HEADER, METRES_PER_FOOT,
+    case_files, descent_markdown, markdown, mean_absolute_errors, validate, write_report_workbook,
+    CaseResult, HOT_DAY_DELTA_F, MARKDOWN_HEADER, METRES_PER_FOOT,
 };
 
 /// The sheet of a validation workbook that holds the case's reference data; the case reads and

@@ -8,6 +8,7 @@ use rust_xlsxwriter::{
 use std::path::{Path, PathBuf};
 
 use super::case::{read_case, Case, CaseKind, LogPoint};
+use super::descent::{descent, Descent};
 use super::ValidationError;
 use crate::deck::Deck;
 use crate::sim::{Fidelity, Prepared, RunError};
@@ -53,6 +54,8 @@ pub struct CaseResult {
     /// Simulated altitude above the pad, (s, m), at the Solution's print interval up to the end
     /// of the log (or impact without a log).
     pub history: Vec<LogPoint>,
+    /// The descent under each chute and the landing, against the log.
+    pub descent: Descent,
     /// The run's warnings.
     pub warnings: Vec<crate::deck::Warning>,
 }
@@ -147,6 +150,7 @@ fn run_case(file: &Path) -> Result<CaseResult, ValidationError> {
         impact_range_m: flight.impact.range_ft * METRES_PER_FOOT,
         impact_time_s: flight.impact.time_s,
         history,
+        descent: descent(&deck, &flight, &case.log),
         warnings: flight.warnings.clone(),
         simulated_apogee_agl_m,
         case,
@@ -239,6 +243,62 @@ pub fn markdown(results: &[CaseResult]) -> String {
     s.push_str(&format!(
         "\nMean absolute apogee error over the flights: skyaero {ours:.1} %, RocketPy {theirs:.1} %.\n"
     ));
+    s
+}
+
+/// The start of [`descent_markdown`]'s table.
+pub const DESCENT_MARKDOWN_HEADER: &str = "| Case | Chute |";
+
+/// The descent of every logged flight as a Markdown table: per chute phase, the simulated
+/// deployment, the band its steady rate is measured over, the rates of the simulation and the
+/// log over that band, the deck's Cd·S and the Cd·S the log's rate implies; then the landing
+/// times (docs/validation.md, "The descent").
+pub fn descent_markdown(results: &[CaseResult]) -> String {
+    let mut s = String::from(DESCENT_MARKDOWN_HEADER);
+    s.push_str(
+        " Deployed, s / m AGL (sim) | Band, m AGL | Descent rate, m/s (sim / log) | \
+         Cd·S, m² (deck / log implies) | Landing, s (sim / log) |\n\
+         | --- | --- | ---: | ---: | ---: | ---: | ---: |\n",
+    );
+    for r in results.iter().filter(|r| !r.case.log.is_empty()) {
+        let d = &r.descent;
+        let landing = match (d.log_landing_s, d.log_end) {
+            (Some(t), _) => format!("{:.0} / {t:.0}", d.simulated_landing_s),
+            (None, Some((t, h))) => format!(
+                "{:.0} / — (log ends at {h:.0} m, {t:.0} s)",
+                d.simulated_landing_s
+            ),
+            (None, None) => format!("{:.0} / —", d.simulated_landing_s),
+        };
+        if d.rates.is_empty() {
+            s.push_str(&format!(
+                "| {} | (none) | — | — | — | — | {landing} |\n",
+                r.case.name
+            ));
+        }
+        for x in &d.rates {
+            let band = if x.simulated_rate_mps.is_finite() {
+                format!("{:.0}–{:.0}", x.band_top_agl_m, x.band_bottom_agl_m)
+            } else {
+                "(too short)".to_owned()
+            };
+            let sim_rate = if x.simulated_rate_mps.is_finite() {
+                format!("{:.1}", x.simulated_rate_mps)
+            } else {
+                "—".to_owned()
+            };
+            s.push_str(&format!(
+                "| {} | {} | {:.1} / {:.0} | {band} | {sim_rate} / {} | {:.2} / {} | {landing} |\n",
+                r.case.name,
+                x.chute,
+                x.deployed_s,
+                x.deployed_agl_m,
+                opt(x.log_rate_mps, 1),
+                x.cd_area_m2,
+                opt(x.log_implied_cd_area_m2, 2),
+            ));
+        }
+    }
     s
 }
 

@@ -632,7 +632,20 @@ fn skyaero_validate_writes_the_report_the_table_and_the_plot() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let table = std::fs::read_to_string(&md).unwrap();
+    let text = std::fs::read_to_string(&md).unwrap();
+    // The apogee table, then the descent table.
+    let (table, descent) = text.split_once("\n| Case | Chute |").unwrap();
+    // One descent row per chute phase of each of the six logged flights (Prometheus, Andromeda
+    // and Juno III fly two chutes).
+    let descent_rows: Vec<&str> = descent
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| ---"))
+        .collect();
+    assert!(descent_rows.len() >= 6, "{descent}");
+    assert!(
+        descent_rows.iter().any(|l| l.starts_with("| Halcyon |")),
+        "{descent}"
+    );
     assert_eq!(
         table
             .lines()
@@ -702,4 +715,37 @@ fn a_workbook_without_a_validation_sheet_is_refused_by_name() {
         ),
         "{e:?}"
     );
+}
+
+#[test]
+fn each_simulated_descent_rate_is_its_canopys_terminal_rate() {
+    // Independently of the engine: under an open canopy the rocket falls at its terminal rate
+    // v = √(2·m·g / (ρ·Cd·S)), with ρ of the standard day (the validation decks fly one) at the
+    // band's middle. The rocket's own drag adds under 2 % of Cd·S and the density changes
+    // along the band, hence 4 %.
+    let results = validate(Path::new(OUT)).unwrap();
+    let mut checked = 0;
+    for r in results.iter().filter(|r| !r.case.log.is_empty()) {
+        let deck = skyaero::read_deck(&r.file).unwrap().deck;
+        let s = &deck.stages[0];
+        let mass_kg = (s.structure_weight_lb + s.payload_weight_lb) * 0.453_592_37;
+        let pad_m = deck.initial.altitude_ft * METRES_PER_FOOT;
+        for x in &r.descent.rates {
+            if !x.simulated_rate_mps.is_finite() {
+                continue;
+            }
+            let h = pad_m + 0.5 * (x.band_top_agl_m + x.band_bottom_agl_m);
+            let rho = 1.225 * (1.0 - 2.255_77e-5 * h).powf(4.2559);
+            let v = (2.0 * mass_kg * 9.806_65 / (rho * x.cd_area_m2)).sqrt();
+            assert!(
+                (x.simulated_rate_mps / v - 1.0).abs() < 0.04,
+                "{} under the {}: {:.2} m/s simulated, {v:.2} m/s terminal",
+                r.case.name,
+                x.chute,
+                x.simulated_rate_mps
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 5, "{checked} descents checked");
 }
