@@ -69,12 +69,12 @@ pub use workbook::{output_workbook, write_output, WriteError};
 /// What a flight records: the Solution rows, the critical events, the phase and weight
 /// summary, the derived constants (the Input sheet's white cells) and the corrections.
 pub mod flight {
+    pub use crate::sim::{booster_deck, BoosterImpact, Separation};
     pub use crate::sim::{
         CoriolisApplied, CoriolisCorrections, CriticalEvent, Derived, Event, EventPoint,
         OnlineCoriolis, PhaseSummary, Quantity, ResolvedWind, SolutionRow, StageDerived,
         SOLUTION_COLUMNS,
     };
-    pub use crate::sim::{booster_deck, BoosterImpact, Separation};
 }
 
 /// Launcher settings for a desired impact point: the manual's Figure 15 procedure with its own

@@ -31,6 +31,82 @@ pub struct Summary {
     pub coriolis: CoriolisCorrections,
     /// Warnings, each with its stable `code`, the `cells` it concerns and its `message`.
     pub warnings: Vec<Warning>,
+    /// Every stage the flight drops, flown to the ground as its own body (absent for a flight
+    /// that drops none).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub boosters: Vec<BoosterSummary>,
+}
+
+/// A dropped stage's impact in the summary: where and when it lands (Coriolis applied), or why
+/// it could not be flown.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
+pub struct BoosterSummary {
+    /// The stage, 1-based.
+    pub stage: u8,
+    /// Separation TALO, s.
+    pub separation_time_s: f64,
+    /// The body's weight, lb.
+    pub weight_lb: f64,
+    /// Along the trajectory azimuth, ft.
+    pub downrange_ft: f64,
+    /// To the right of the trajectory plane, ft.
+    pub crossrange_ft: f64,
+    /// North of the launcher, ft.
+    pub north_ft: f64,
+    /// East of the launcher, ft.
+    pub east_ft: f64,
+    /// Impact TALO, s.
+    pub time_s: f64,
+    /// Speed at impact, ft/s.
+    pub impact_speed_fps: f64,
+    /// Why the body has no impact, when it has none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+}
+
+/// The dropped stages of a run, flown (`Run::boosters`); a body that cannot be flown is listed
+/// with its error and no numbers.
+pub fn booster_summaries(run: &Run) -> Vec<BoosterSummary> {
+    let separations = &run.primary().separations;
+    if separations.is_empty() {
+        return Vec::new();
+    }
+    match run.boosters() {
+        Ok(bs) => bs
+            .iter()
+            .map(|b| {
+                let p = b.impact.point;
+                BoosterSummary {
+                    stage: b.stage,
+                    separation_time_s: b.separation_time_s,
+                    weight_lb: b.weight_lb,
+                    downrange_ft: p.downrange_ft,
+                    crossrange_ft: p.crossrange_ft,
+                    north_ft: p.north_ft,
+                    east_ft: p.east_ft,
+                    time_s: b.impact.predicted_time_s,
+                    impact_speed_fps: b.impact_speed_fps,
+                    error: None,
+                }
+            })
+            .collect(),
+        Err(e) => separations
+            .iter()
+            .map(|s| BoosterSummary {
+                stage: s.stage,
+                separation_time_s: s.time_s,
+                weight_lb: s.weight_lb,
+                downrange_ft: f64::NAN,
+                crossrange_ft: f64::NAN,
+                north_ft: f64::NAN,
+                east_ft: f64::NAN,
+                time_s: f64::NAN,
+                impact_speed_fps: f64::NAN,
+                error: Some(crate::message::with_causes(&e)),
+            })
+            .collect(),
+    }
 }
 
 /// The impact block of the summary.
@@ -60,6 +136,7 @@ pub fn summary(run: &Run) -> Summary {
         cross_plane_impact: run.cross().map(|c| c.impact),
         coriolis: flight.coriolis,
         warnings: run.warnings().to_vec(),
+        boosters: booster_summaries(run),
     }
 }
 

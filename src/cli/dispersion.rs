@@ -133,9 +133,7 @@ impl HazardArgs {
 /// A distance in feet from "3000", "3000ft", "900 m", "1.5km", "2mi" or "1nmi".
 fn parse_length_ft(s: &str) -> Result<f64> {
     let t = s.trim();
-    let split = t
-        .find(|c: char| c.is_ascii_alphabetic())
-        .unwrap_or(t.len());
+    let split = t.find(|c: char| c.is_ascii_alphabetic()).unwrap_or(t.len());
     let (number, unit) = t.split_at(split);
     let factor = match unit.trim().to_ascii_lowercase().as_str() {
         "" | "ft" => 1.0,
@@ -145,10 +143,9 @@ fn parse_length_ft(s: &str) -> Result<f64> {
         "nmi" => 1852.0 / 0.3048,
         other => bail!("--radius {s:?}: unknown unit {other:?} (use ft, m, km, mi or nmi)"),
     };
-    let v: f64 = number
-        .trim()
-        .parse()
-        .map_err(|_| anyhow::anyhow!("--radius {s:?}: expected a distance such as 3000 or 1.5km"))?;
+    let v: f64 = number.trim().parse().map_err(|_| {
+        anyhow::anyhow!("--radius {s:?}: expected a distance such as 3000 or 1.5km")
+    })?;
     if !(v.is_finite() && v >= 0.0) {
         bail!("--radius {s:?}: expected a distance ≥ 0");
     }
@@ -461,7 +458,6 @@ fn open_runs(path: &Path) -> Result<RunsReader<BufReader<File>>> {
     let file = File::open(path).with_context(|| format!("cannot reopen {}", path.display()))?;
     RunsReader::new(BufReader::new(file), &path.display().to_string()).map_err(Into::into)
 }
-
 
 /// Stage the JSON, rename every output into place, and print the summary; `flown` (the
 /// flights per run, the nominal run and its boosters) is given when the runs were flown, not

@@ -200,6 +200,28 @@ pub fn run(args: Args) -> Result<()> {
             super::directions::compass(p.point.north_ft, p.point.east_ft)
         )?;
     }
+    for b in skyaero::report::booster_summaries(&run) {
+        match &b.error {
+            None => writeln!(
+                out,
+                "  stage {} booster ({:.1} lb, dropped at {:.3} s): impact at {:.3} s, {:.1} ft \
+                 downrange, {:.1} ft crossrange, {:.1} ft/s; {} of the launcher",
+                b.stage,
+                b.weight_lb,
+                b.separation_time_s,
+                b.time_s,
+                b.downrange_ft,
+                b.crossrange_ft,
+                b.impact_speed_fps,
+                super::directions::compass(b.north_ft, b.east_ft)
+            )?,
+            Some(e) => writeln!(
+                out,
+                "  stage {} booster (dropped at {:.3} s): not flown to the ground: {e}",
+                b.stage, b.separation_time_s
+            )?,
+        }
+    }
     for w in run.warnings() {
         writeln!(out, "  warning: {w}")?;
     }

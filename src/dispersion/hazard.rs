@@ -139,7 +139,14 @@ impl HazardCounts {
     }
 
     /// One run that flew: its impact distance from the launcher, apogee, speed and energy.
-    pub fn push(&mut self, options: &HazardOptions, distance_ft: f64, apogee_ft: f64, speed_fps: f64, energy_ftlbf: f64) {
+    pub fn push(
+        &mut self,
+        options: &HazardOptions,
+        distance_ft: f64,
+        apogee_ft: f64,
+        speed_fps: f64,
+        energy_ftlbf: f64,
+    ) {
         for (k, r) in self.beyond.iter_mut().zip(&options.radii_ft) {
             if distance_ft > *r {
                 *k += 1;
@@ -378,7 +385,10 @@ mod tests {
         // lower bound solves 1 − (1 − p)^n = α/2 and for k = n − 1 the upper solves 1 − pⁿ = α/2.
         let n = 50u64;
         let (lo, _) = clopper_pearson(1, n, 0.9);
-        assert!((lo - (1.0 - 0.95f64.powf(1.0 / n as f64))).abs() < 1e-10, "{lo}");
+        assert!(
+            (lo - (1.0 - 0.95f64.powf(1.0 / n as f64))).abs() < 1e-10,
+            "{lo}"
+        );
         let (_, hi) = clopper_pearson(n - 1, n, 0.9);
         assert!((hi - 0.95f64.powf(1.0 / n as f64)).abs() < 1e-10, "{hi}");
     }

@@ -54,24 +54,91 @@ pub(super) fn write_hazard(
     // Rows: label, format, value of a column's statistics.
     type Value = Box<dyn Fn(&Statistics) -> f64>;
     let fixed: Vec<(String, &Format, Value)> = vec![
-        ("runs that flew".into(), &count, Box::new(|s: &Statistics| s.runs.ok as f64)),
-        ("runs that failed".into(), &count, Box::new(|s: &Statistics| s.runs.failed as f64)),
-        ("mean impact downrange_ft".into(), &num, Box::new(|s: &Statistics| s.mean_impact.downrange_ft)),
-        ("mean impact crossrange_ft".into(), &num, Box::new(|s: &Statistics| s.mean_impact.crossrange_ft)),
-        ("1σ semi-major_ft".into(), &num, Box::new(|s: &Statistics| ell(s, 0).0)),
-        ("1σ semi-minor_ft".into(), &num, Box::new(|s: &Statistics| ell(s, 0).1)),
-        ("2σ semi-major_ft".into(), &num, Box::new(|s: &Statistics| ell(s, 1).0)),
-        ("2σ semi-minor_ft".into(), &num, Box::new(|s: &Statistics| ell(s, 1).1)),
-        ("3σ semi-major_ft".into(), &num, Box::new(|s: &Statistics| ell(s, 2).0)),
-        ("3σ semi-minor_ft".into(), &num, Box::new(|s: &Statistics| ell(s, 2).1)),
-        ("major axis clockwise from downrange_deg".into(), &num, Box::new(|s: &Statistics| ell(s, 0).2)),
-        ("impact distance p50_ft".into(), &num, Box::new(|s: &Statistics| s.hazard.impact_distance.p50_ft)),
-        ("impact distance p90_ft".into(), &num, Box::new(|s: &Statistics| s.hazard.impact_distance.p90_ft)),
-        ("impact distance p99_ft".into(), &num, Box::new(|s: &Statistics| s.hazard.impact_distance.p99_ft)),
-        ("impact distance p99.9_ft".into(), &num, Box::new(|s: &Statistics| s.hazard.impact_distance.p99_9_ft)),
-        ("impact distance max_ft".into(), &num, Box::new(|s: &Statistics| s.hazard.impact_distance.max_ft)),
         (
-            format!("keep-out radius ({} of impacts)_ft", share(head.stats.hazard.containment.share)),
+            "runs that flew".into(),
+            &count,
+            Box::new(|s: &Statistics| s.runs.ok as f64),
+        ),
+        (
+            "runs that failed".into(),
+            &count,
+            Box::new(|s: &Statistics| s.runs.failed as f64),
+        ),
+        (
+            "mean impact downrange_ft".into(),
+            &num,
+            Box::new(|s: &Statistics| s.mean_impact.downrange_ft),
+        ),
+        (
+            "mean impact crossrange_ft".into(),
+            &num,
+            Box::new(|s: &Statistics| s.mean_impact.crossrange_ft),
+        ),
+        (
+            "1σ semi-major_ft".into(),
+            &num,
+            Box::new(|s: &Statistics| ell(s, 0).0),
+        ),
+        (
+            "1σ semi-minor_ft".into(),
+            &num,
+            Box::new(|s: &Statistics| ell(s, 0).1),
+        ),
+        (
+            "2σ semi-major_ft".into(),
+            &num,
+            Box::new(|s: &Statistics| ell(s, 1).0),
+        ),
+        (
+            "2σ semi-minor_ft".into(),
+            &num,
+            Box::new(|s: &Statistics| ell(s, 1).1),
+        ),
+        (
+            "3σ semi-major_ft".into(),
+            &num,
+            Box::new(|s: &Statistics| ell(s, 2).0),
+        ),
+        (
+            "3σ semi-minor_ft".into(),
+            &num,
+            Box::new(|s: &Statistics| ell(s, 2).1),
+        ),
+        (
+            "major axis clockwise from downrange_deg".into(),
+            &num,
+            Box::new(|s: &Statistics| ell(s, 0).2),
+        ),
+        (
+            "impact distance p50_ft".into(),
+            &num,
+            Box::new(|s: &Statistics| s.hazard.impact_distance.p50_ft),
+        ),
+        (
+            "impact distance p90_ft".into(),
+            &num,
+            Box::new(|s: &Statistics| s.hazard.impact_distance.p90_ft),
+        ),
+        (
+            "impact distance p99_ft".into(),
+            &num,
+            Box::new(|s: &Statistics| s.hazard.impact_distance.p99_ft),
+        ),
+        (
+            "impact distance p99.9_ft".into(),
+            &num,
+            Box::new(|s: &Statistics| s.hazard.impact_distance.p99_9_ft),
+        ),
+        (
+            "impact distance max_ft".into(),
+            &num,
+            Box::new(|s: &Statistics| s.hazard.impact_distance.max_ft),
+        ),
+        (
+            format!(
+                "keep-out radius ({} of impacts)_ft",
+                share(head.stats.hazard.containment.share)
+            ),
             &num,
             Box::new(|s: &Statistics| s.hazard.containment.radius_ft),
         ),
@@ -106,8 +173,9 @@ pub(super) fn write_hazard(
                 "lower" | "upper" => format!("{pct}% {what}"),
                 w => w.to_string(),
             };
-            let value: Value =
-                Box::new(move |s: &Statistics| s.hazard.above_ceiling.as_ref().map_or(f64::NAN, part));
+            let value: Value = Box::new(move |s: &Statistics| {
+                s.hazard.above_ceiling.as_ref().map_or(f64::NAN, part)
+            });
             rows.push((format!("P(apogee above {h} ft) {what}"), format, value));
         }
     }
@@ -117,23 +185,91 @@ pub(super) fn write_hazard(
             &prob,
             Box::new(|s: &Statistics| s.hazard.upper_bound_with_none_beyond),
         ),
-        ("apogee p50_ft".into(), &num, Box::new(|s: &Statistics| s.apogee_percentiles.p50_ft)),
-        ("apogee p99_ft".into(), &num, Box::new(|s: &Statistics| s.apogee_percentiles.p99_ft)),
-        ("apogee max_ft".into(), &num, Box::new(|s: &Statistics| s.apogee_percentiles.max_ft)),
-        ("impact speed p50_fps".into(), &num, Box::new(|s: &Statistics| s.hazard.impact_speed.p50_fps)),
-        ("impact speed p90_fps".into(), &num, Box::new(|s: &Statistics| s.hazard.impact_speed.p90_fps)),
-        ("impact speed p99_fps".into(), &num, Box::new(|s: &Statistics| s.hazard.impact_speed.p99_fps)),
-        ("impact speed max_fps".into(), &num, Box::new(|s: &Statistics| s.hazard.impact_speed.max_fps)),
-        ("impact speed p50_mps".into(), &num, Box::new(|s: &Statistics| s.hazard.impact_speed.p50_mps)),
-        ("impact speed p99_mps".into(), &num, Box::new(|s: &Statistics| s.hazard.impact_speed.p99_mps)),
-        ("impact speed max_mps".into(), &num, Box::new(|s: &Statistics| s.hazard.impact_speed.max_mps)),
-        ("impact energy p50_ftlbf".into(), &num, Box::new(|s: &Statistics| s.hazard.impact_energy.p50_ftlbf)),
-        ("impact energy p90_ftlbf".into(), &num, Box::new(|s: &Statistics| s.hazard.impact_energy.p90_ftlbf)),
-        ("impact energy p99_ftlbf".into(), &num, Box::new(|s: &Statistics| s.hazard.impact_energy.p99_ftlbf)),
-        ("impact energy max_ftlbf".into(), &num, Box::new(|s: &Statistics| s.hazard.impact_energy.max_ftlbf)),
-        ("impact energy p50_j".into(), &num, Box::new(|s: &Statistics| s.hazard.impact_energy.p50_j)),
-        ("impact energy p99_j".into(), &num, Box::new(|s: &Statistics| s.hazard.impact_energy.p99_j)),
-        ("impact energy max_j".into(), &num, Box::new(|s: &Statistics| s.hazard.impact_energy.max_j)),
+        (
+            "apogee p50_ft".into(),
+            &num,
+            Box::new(|s: &Statistics| s.apogee_percentiles.p50_ft),
+        ),
+        (
+            "apogee p99_ft".into(),
+            &num,
+            Box::new(|s: &Statistics| s.apogee_percentiles.p99_ft),
+        ),
+        (
+            "apogee max_ft".into(),
+            &num,
+            Box::new(|s: &Statistics| s.apogee_percentiles.max_ft),
+        ),
+        (
+            "impact speed p50_fps".into(),
+            &num,
+            Box::new(|s: &Statistics| s.hazard.impact_speed.p50_fps),
+        ),
+        (
+            "impact speed p90_fps".into(),
+            &num,
+            Box::new(|s: &Statistics| s.hazard.impact_speed.p90_fps),
+        ),
+        (
+            "impact speed p99_fps".into(),
+            &num,
+            Box::new(|s: &Statistics| s.hazard.impact_speed.p99_fps),
+        ),
+        (
+            "impact speed max_fps".into(),
+            &num,
+            Box::new(|s: &Statistics| s.hazard.impact_speed.max_fps),
+        ),
+        (
+            "impact speed p50_mps".into(),
+            &num,
+            Box::new(|s: &Statistics| s.hazard.impact_speed.p50_mps),
+        ),
+        (
+            "impact speed p99_mps".into(),
+            &num,
+            Box::new(|s: &Statistics| s.hazard.impact_speed.p99_mps),
+        ),
+        (
+            "impact speed max_mps".into(),
+            &num,
+            Box::new(|s: &Statistics| s.hazard.impact_speed.max_mps),
+        ),
+        (
+            "impact energy p50_ftlbf".into(),
+            &num,
+            Box::new(|s: &Statistics| s.hazard.impact_energy.p50_ftlbf),
+        ),
+        (
+            "impact energy p90_ftlbf".into(),
+            &num,
+            Box::new(|s: &Statistics| s.hazard.impact_energy.p90_ftlbf),
+        ),
+        (
+            "impact energy p99_ftlbf".into(),
+            &num,
+            Box::new(|s: &Statistics| s.hazard.impact_energy.p99_ftlbf),
+        ),
+        (
+            "impact energy max_ftlbf".into(),
+            &num,
+            Box::new(|s: &Statistics| s.hazard.impact_energy.max_ftlbf),
+        ),
+        (
+            "impact energy p50_j".into(),
+            &num,
+            Box::new(|s: &Statistics| s.hazard.impact_energy.p50_j),
+        ),
+        (
+            "impact energy p99_j".into(),
+            &num,
+            Box::new(|s: &Statistics| s.hazard.impact_energy.p99_j),
+        ),
+        (
+            "impact energy max_j".into(),
+            &num,
+            Box::new(|s: &Statistics| s.hazard.impact_energy.max_j),
+        ),
     ];
     rows.extend(tail);
     for (label, format, value) in &rows {
@@ -167,9 +303,11 @@ pub(super) fn write_hazard(
 
 /// (semi-major, semi-minor, orientation) of ellipse `k`.
 fn ell(s: &Statistics, k: usize) -> (f64, f64, f64) {
-    s.ellipses.get(k).map_or((f64::NAN, f64::NAN, f64::NAN), |e| {
-        (e.semi_major_ft, e.semi_minor_ft, e.orientation_deg)
-    })
+    s.ellipses
+        .get(k)
+        .map_or((f64::NAN, f64::NAN, f64::NAN), |e| {
+            (e.semi_major_ft, e.semi_minor_ft, e.orientation_deg)
+        })
 }
 
 /// A share as a percentage: 0.997 → "99.7 %".

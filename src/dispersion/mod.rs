@@ -15,20 +15,20 @@ mod uncertainty;
 mod workbook;
 
 pub use crate::sim::flights_per_impact;
-pub use runs_file::{RunsFileError, RunsReader, RunsWriter, StudyHeader};
-use sample::apply_to;
-pub use sample::{apply, draw, ApplyError};
-pub use sheet::{read_dispersion_table, DispersionTableError};
 pub use hazard::{
     clopper_pearson, joules, kinetic_energy_ftlbf, mps, runs_for_bound, Containment,
     DistancePercentiles, Exceedance, Hazard, HazardOptions, ImpactEnergy, ImpactSpeed,
     DISTANCE_PERCENTILES, IMPACT_PERCENTILES,
 };
+pub use runs_file::{RunsFileError, RunsReader, RunsWriter, StudyHeader};
+use sample::apply_to;
+pub use sample::{apply, draw, ApplyError};
 pub use scenario::Scenario;
+pub use sheet::{read_dispersion_table, DispersionTableError};
 pub use stats::{
     order_statistics, order_statistics_many, percentile_ranks, Accumulator, ApogeePercentiles,
-    Covariance, Ellipse, Failure, FarthestImpact, ImpactExtent, ImpactPoint, RunCounts,
-    RunOutcome, Statistics, PERCENTILES, STREAMS,
+    Covariance, Ellipse, Failure, FarthestImpact, ImpactExtent, ImpactPoint, RunCounts, RunOutcome,
+    Statistics, PERCENTILES, STREAMS,
 };
 pub use study_stats::{BoosterStatistics, ScenarioStatistics, StudyAccumulator, StudyStatistics};
 pub use uncertainty::{

@@ -224,11 +224,12 @@ pub(super) fn columns(header: &StudyHeader) -> Vec<String> {
         .iter()
         .map(|s| s.to_string())
         .chain(header.uncertainties.uncertainty.iter().map(|u| u.column()))
-        .chain(header.boosters.iter().flat_map(|n| {
-            BOOSTER
+        .chain(
+            header
+                .boosters
                 .iter()
-                .map(move |c| format!("stage{n}_booster_{c}"))
-        }))
+                .flat_map(|n| BOOSTER.iter().map(move |c| format!("stage{n}_booster_{c}"))),
+        )
         .chain(["error".to_string()])
         .collect()
 }
@@ -532,7 +533,10 @@ mod tests {
         assert_eq!(ba.downrange_ft.to_bits(), bb.downrange_ft.to_bits());
         assert_eq!(ba.impact_weight_lb, 3.0);
         assert_eq!(a.impact_weight_lb, 12.5);
-        assert_eq!(a.impact_energy_ftlbf().to_bits(), b.impact_energy_ftlbf().to_bits());
+        assert_eq!(
+            a.impact_energy_ftlbf().to_bits(),
+            b.impact_energy_ftlbf().to_bits()
+        );
         assert!(RunsReader::new(&b"run,status\n"[..], "y.csv").is_err());
         // The apogee-only pass reads the same apogees, and None for the failed run.
         let apogees: Vec<Option<f64>> = RunsReader::new(bytes.as_slice(), "x.csv")

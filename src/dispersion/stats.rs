@@ -737,8 +737,13 @@ mod tests {
 
     #[test]
     fn many_streams_give_each_its_exact_order_statistics() {
-        let a: Vec<f64> = (0..5_003).map(|i| ((i * 7919) % 5_003) as f64 * -0.25 + 1e-9 * i as f64).collect();
-        let b: Vec<f64> = (0..777).map(|i| (i as f64).sin() * 1e5).chain([f64::INFINITY, -0.0]).collect();
+        let a: Vec<f64> = (0..5_003)
+            .map(|i| ((i * 7919) % 5_003) as f64 * -0.25 + 1e-9 * i as f64)
+            .collect();
+        let b: Vec<f64> = (0..777)
+            .map(|i| (i as f64).sin() * 1e5)
+            .chain([f64::INFINITY, -0.0])
+            .collect();
         let ranks = vec![vec![0, 17, 2_500, 5_002], vec![], vec![3, 776, 777]];
         let got = order_statistics_many::<()>(
             |f| {
@@ -753,7 +758,11 @@ mod tests {
             let mut sorted: Vec<f64> = data.iter().copied().filter(|v| v.is_finite()).collect();
             sorted.sort_by(f64::total_cmp);
             for (r, g) in ranks[s].iter().zip(&got[s]) {
-                assert_eq!(g.to_bits(), sorted[*r as usize].to_bits(), "stream {s} rank {r}");
+                assert_eq!(
+                    g.to_bits(),
+                    sorted[*r as usize].to_bits(),
+                    "stream {s} rank {r}"
+                );
             }
         }
         assert!(got[1].is_empty());
@@ -767,8 +776,8 @@ mod tests {
     fn beyond_radius_intervals_cover_the_closed_form() {
         use rand_chacha::rand_core::SeedableRng;
         use rand_distr::{Distribution as _, StandardNormal};
-        let sigma = 300.0;
-        let radius = 600.0;
+        let sigma: f64 = 300.0;
+        let radius: f64 = 600.0;
         let truth = (-(radius * radius) / (2.0 * sigma * sigma)).exp();
         let n = 2_000;
         let mut covered = 0;
@@ -808,7 +817,11 @@ mod tests {
         let values: Vec<Vec<f64>> = ranks
             .iter()
             .enumerate()
-            .map(|(s, rs)| rs.iter().map(|&r| if s == 3 { f64::NAN } else { (r + 1) as f64 }).collect())
+            .map(|(s, rs)| {
+                rs.iter()
+                    .map(|&r| if s == 3 { f64::NAN } else { (r + 1) as f64 })
+                    .collect()
+            })
             .collect();
         let h = acc.statistics_with(&values).hazard;
         assert_eq!(h.containment.radius_ft, 9.0);

@@ -65,7 +65,10 @@ impl StudyStatistics {
 
     /// Runs that failed, over every scenario (the flights only).
     pub fn failed(&self) -> u64 {
-        self.scenarios.iter().map(|s| s.statistics.runs.failed).sum()
+        self.scenarios
+            .iter()
+            .map(|s| s.statistics.runs.failed)
+            .sum()
     }
 
     /// Rows of the runs file: every run of every scenario.
@@ -136,7 +139,8 @@ impl StudyAccumulator {
             },
             &ranks,
         )?;
-        let stats = |i: usize| self.accs[i].statistics_with(&values[i * STREAMS..(i + 1) * STREAMS]);
+        let stats =
+            |i: usize| self.accs[i].statistics_with(&values[i * STREAMS..(i + 1) * STREAMS]);
         let scenarios = self
             .scenarios
             .iter()

@@ -152,11 +152,9 @@ impl DispersionWorkbook {
         let ws = self.wb.worksheet_from_index(0)?;
         let (summary_rows, outline_col) = write_summary(ws, &header, stats, total, rows)?;
         let summary_rows = match &self.study {
-            Some(study) => super::hazard_sheet::write_hazard(
-                ws,
-                summary_rows.max(CHART_ROWS) + 2,
-                study,
-            )?,
+            Some(study) => {
+                super::hazard_sheet::write_hazard(ws, summary_rows.max(CHART_ROWS) + 2, study)?
+            }
             None => summary_rows,
         };
         let chart = impact_chart(stats, outline_col);

@@ -148,6 +148,8 @@ fn our_batch_summaries_and_runs_files_are_recognised_and_lookalikes_are_not() {
         exact: false,
         wind: crate::deck::WindComponent::InPlane,
         uncertainties: Uncertainties::default(),
+        scenarios: Vec::new(),
+        boosters: Vec::new(),
     };
     let runs = write(
         "r.runs.csv",

@@ -133,3 +133,100 @@ impl Run {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::gravity::Gravity;
+    use crate::sim::Fidelity;
+
+    /// The two-stage dart with a drag-free booster: after separation only gravity acts on it.
+    fn drag_free_booster() -> Deck {
+        let mut d = crate::deck::example::two_stage_dart();
+        for p in &mut d.stages[0].drag {
+            p.cd_power_on = 0.0;
+            p.cp_base = 0.0;
+        }
+        d
+    }
+
+    #[test]
+    fn a_drag_free_booster_flies_the_vacuum_ballistic_path() {
+        let deck = drag_free_booster();
+        let run = deck.prepare().unwrap().fly(Fidelity::Full).unwrap();
+        let sep = run.primary().separations[0];
+        assert_eq!(sep.stage, 1);
+        // The booster burned out before separating: it drops its structure alone.
+        assert!((sep.weight_lb - 30.0).abs() < 1e-9, "{}", sep.weight_lb);
+        let boosters = run.boosters().unwrap();
+        assert_eq!(boosters.len(), 1);
+        let b = boosters[0];
+        let [h, vz, x, vx] = sep.state;
+        let flight_s =
+            b.impact.predicted_time_s - b.impact.coriolis_applied.time_change_s - sep.time_s;
+        // Horizontally nothing acts: x = x_sep + Vx·t.
+        let downrange = b.impact.before_coriolis.downrange_ft;
+        let want = x - deck.initial.range_ft + vx * flight_s;
+        assert!((downrange - want).abs() < 0.01, "{downrange} vs {want}");
+        // Vertically the inverse-square law conserves ½V² − μ/r (model §3).
+        let g = Gravity::new(deck.site.latitude_deg);
+        let (g0, r) = (g.sea_level_fps2, g.earth_radius_ft);
+        let h1 = deck.initial.impact_altitude_ft;
+        let v2 = vx * vx + vz * vz + 2.0 * g0 * r * r * (1.0 / (r + h1) - 1.0 / (r + h));
+        assert!(
+            (b.impact_speed_fps - v2.sqrt()).abs() < 1e-3,
+            "{} vs {}",
+            b.impact_speed_fps,
+            v2.sqrt()
+        );
+        // And the time of flight is the constant-gravity formula's to the change in g over
+        // the fall (2h/R, a few parts in a thousand).
+        let gs = g0 * (r / (r + h)).powi(2);
+        let t_flat = (vz + (vz * vz + 2.0 * gs * (h - h1)).sqrt()) / gs;
+        assert!(
+            (flight_s / t_flat - 1.0).abs() < 3e-3,
+            "{flight_s} vs {t_flat}"
+        );
+        // No drag and no wind: the booster's own apogee is the vacuum one.
+        let apogee = h + vz * vz / (2.0 * gs);
+        assert!(
+            (b.apogee_ft - apogee).abs() / apogee < 1e-3,
+            "{} vs {apogee}",
+            b.apogee_ft
+        );
+    }
+
+    #[test]
+    fn flying_the_boosters_leaves_the_main_flight_as_it_was() {
+        let deck = crate::deck::example::two_stage_dart();
+        let run = deck.prepare().unwrap().fly(Fidelity::Full).unwrap();
+        let before = run.primary().clone();
+        let b = run.boosters().unwrap();
+        assert_eq!(run.primary(), &before);
+        // The booster, heavier per area than nothing, lands short of the dart but downrange.
+        assert!(b[0].impact.point.downrange_ft > 0.0);
+        assert!(b[0].impact.point.downrange_ft < run.impact().point.downrange_ft);
+        // A single stage drops nothing.
+        let single = crate::deck::example::manual_single_stage()
+            .prepare()
+            .unwrap()
+            .fly(Fidelity::Fast)
+            .unwrap();
+        assert!(single.boosters().unwrap().is_empty());
+    }
+
+    #[test]
+    fn each_wind_run_flies_its_own_booster() {
+        let mut deck = crate::deck::example::two_stage_dart();
+        deck.wind = crate::deck::example::manual_with_wind().wind;
+        deck.wind.component = WindComponent::Both;
+        let run = deck.prepare().unwrap().fly(Fidelity::Fast).unwrap();
+        let b = run.boosters().unwrap()[0];
+        // A cross wind carries the booster off the plane the way it carries the dart.
+        let (bc, dc) = (
+            b.impact.point.crossrange_ft,
+            run.impact().point.crossrange_ft,
+        );
+        assert!(bc.abs() > 1.0 && bc.signum() == dc.signum(), "{bc} vs {dc}");
+    }
+}

@@ -27,14 +27,13 @@ pub use crate::physics::coriolis::CoriolisCorrections;
 pub use crate::physics::coriolis_online::OnlineCoriolis;
 pub use crate::physics::launcher_angles::{LauncherAngles, LauncherAnglesInput};
 pub use crate::physics::wind::ResolvedWind;
-pub use booster::{booster_deck, BoosterImpact};
 pub use angles::{launcher_settings, AnglesError, AnglesIteration, AnglesRequest, AnglesSolution};
+pub use booster::{booster_deck, BoosterImpact};
 pub use error::RunError;
 pub use event::Event;
 pub use flight::{
     CriticalEvent, Derived, EventPoint, Flight, PhaseSummary, Quantity, Separation, SolutionRow,
-    StageDerived,
-    SOLUTION_COLUMNS,
+    StageDerived, SOLUTION_COLUMNS,
 };
 pub use prepare::Prepared;
 pub use run::{flights_per_impact, CoriolisApplied, Fidelity, GroundPoint, ImpactPoint, Run};

@@ -85,6 +85,8 @@ fn with_every_sigma_zero_every_run_is_the_nominal_flight() {
                 seed: 11,
                 runs: 8,
                 exact,
+                scenarios: Vec::new(),
+                boosters: Vec::new(),
             };
             study
                 .fly_range(0..8, |r| -> Result<(), ()> {
@@ -126,7 +128,9 @@ fn with_every_sigma_zero_every_run_is_the_nominal_flight() {
                 uncertainties: all_uncertainties(),
                 seed: 1,
                 runs: 1,
-                exact: false
+                exact: false,
+                scenarios: Vec::new(),
+                boosters: Vec::new(),
             }
             .flights_per_run(),
             skyaero::dispersion::flights_per_impact(deck.wind.component)
@@ -211,6 +215,8 @@ fn spread_of(deck: skyaero::Deck, uncertainties: Uncertainties, runs: u64) -> (f
         seed: 5,
         runs,
         exact: false,
+        scenarios: Vec::new(),
+        boosters: Vec::new(),
     };
     let mut acc = Accumulator::default();
     let mut apogees = Vec::new();
@@ -554,6 +560,8 @@ fn a_run_that_fails_validation_names_the_input_cell_like_run() {
         seed: 2,
         runs: 40,
         exact: false,
+        scenarios: Vec::new(),
+        boosters: Vec::new(),
     };
     let mut failed = 0;
     let mut flew = 0;

@@ -23,6 +23,7 @@ mod fail_whole;
 mod fast_path;
 mod fuzz_regressions;
 mod glance;
+mod hazard;
 mod help;
 mod layers;
 mod legacy_files;
