@@ -517,11 +517,24 @@ fn finish(
     let rate = s.runs.total as f64 / secs;
     // A merge flew nothing: it reports no rate.
     let done = match flights_per_run {
-        Some(k) => format!(
-            "in {secs:.2} s, {rate:.0} runs/s, {:.0} flights/s ({k} per run: {})",
-            rate * k as f64,
-            skyaero::dispersion::wind_runs(header.wind)
-        ),
+        Some(k) => {
+            let scenarios = header.scenarios().len();
+            let bodies = 1 + header.boosters.len();
+            let mut what = skyaero::dispersion::wind_runs(header.wind).to_string();
+            if scenarios > 1 {
+                what += &format!(", in {scenarios} scenarios");
+            }
+            if bodies > 1 {
+                what += &format!(
+                    ", for the rocket and {}",
+                    count(bodies as u64 - 1, "booster")
+                );
+            }
+            format!(
+                "in {secs:.2} s, {rate:.0} runs/s, {:.0} flights/s ({k} per run: {what})",
+                rate * k as f64,
+            )
+        }
         None => format!("merged in {secs:.2} s"),
     };
     writeln!(
