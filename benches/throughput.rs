@@ -49,6 +49,8 @@ fn study(input: &str) -> Study {
         seed: 1,
         runs: 1_000_000,
         exact: false,
+        scenarios: Vec::new(),
+        boosters: Vec::new(),
     }
 }
 

@@ -29,6 +29,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         seed: 7,
         runs: 500,
         exact: false,
+        scenarios: Vec::new(),
+        boosters: Vec::new(),
     };
     let nominal = study.fly_nominal()?;
     let mut acc = Accumulator::default();

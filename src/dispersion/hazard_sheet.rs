@@ -152,7 +152,7 @@ pub(super) fn write_hazard(
         ("upper", &prob, |e| e.upper),
     ];
     for (i, e) in head.stats.hazard.beyond_radius.iter().enumerate() {
-        let limit = e.limit_ft;
+        let limit = feet(e.limit_ft);
         for (what, format, part) in parts {
             let what = if what == "lower" || what == "upper" {
                 format!("{pct}% {what}")
@@ -166,7 +166,7 @@ pub(super) fn write_hazard(
         }
     }
     if let Some(c) = head.stats.hazard.above_ceiling {
-        let h = c.limit_ft;
+        let h = feet(c.limit_ft);
         for (what, format, part) in parts {
             let what = match what {
                 "runs beyond" => "runs above".to_string(),
@@ -310,6 +310,12 @@ fn ell(s: &Statistics, k: usize) -> (f64, f64, f64) {
         })
 }
 
+/// A distance in a label: to 0.1 ft, without a trailing ".0".
+fn feet(v: f64) -> String {
+    let s = format!("{v:.1}");
+    s.strip_suffix(".0").map_or(s.clone(), str::to_string)
+}
+
 /// A share as a percentage: 0.997 → "99.7 %".
 fn share(s: f64) -> String {
     format!("{} %", (s * 1000.0).round() / 10.0)
@@ -320,7 +326,7 @@ pub(super) fn thousands(n: u64) -> String {
     let s = n.to_string();
     let mut out = String::new();
     for (i, ch) in s.chars().enumerate() {
-        if i > 0 && (s.len() - i) % 3 == 0 {
+        if i > 0 && (s.len() - i).is_multiple_of(3) {
             out.push(',');
         }
         out.push(ch);

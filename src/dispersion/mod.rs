@@ -106,13 +106,17 @@ impl RunRecord {
     }
 }
 
+/// One run's impacts in a scenario: (run, the flight's impact, each booster's impact), `None`
+/// where a body has none.
+pub type RunImpacts = (u64, Option<ImpactPoint>, Vec<Option<ImpactPoint>>);
+
 /// The impacts of one scenario's runs from a study's records (a runs file read back, say),
 /// in run order: (run, the flight's impact, each booster's impact) — what a map draws as the
 /// scenario's layer.
 pub fn scenario_impacts<E>(
     records: impl IntoIterator<Item = Result<RunRecord, E>>,
     scenario: Scenario,
-) -> impl Iterator<Item = Result<(u64, Option<ImpactPoint>, Vec<Option<ImpactPoint>>), E>> {
+) -> impl Iterator<Item = Result<RunImpacts, E>> {
     records.into_iter().filter_map(move |r| match r {
         Ok(r) if r.scenario == scenario => {
             let boosters = (0..r.boosters.len()).map(|j| r.booster_impact(j)).collect();
@@ -311,8 +315,7 @@ fn landing_weight_lb(flight: &crate::sim::Flight) -> f64 {
     flight
         .phases
         .iter()
-        .filter(|p| p.start_s.is_some())
-        .last()
+        .rfind(|p| p.start_s.is_some())
         .and_then(|p| p.final_weight_lb)
         .unwrap_or(f64::NAN)
 }
