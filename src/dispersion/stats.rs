@@ -776,8 +776,8 @@ mod tests {
     fn beyond_radius_intervals_cover_the_closed_form() {
         use rand_chacha::rand_core::SeedableRng;
         use rand_distr::{Distribution as _, StandardNormal};
-        let sigma = 300.0;
-        let radius = 600.0;
+        let sigma: f64 = 300.0;
+        let radius: f64 = 600.0;
         let truth = (-(radius * radius) / (2.0 * sigma * sigma)).exp();
         let n = 2_000;
         let mut covered = 0;
