@@ -3,11 +3,11 @@
 //! summary's columns. Text only; writing files is the caller's job.
 
 use crate::deck::Warning;
+use crate::geodesy::{GeoPoint, LaunchSite};
 use crate::sim::{
     AnglesIteration, AnglesSolution, CoriolisCorrections, CriticalEvent, Derived, EventPoint,
     ImpactPoint, PhaseSummary, Run,
 };
-use crate::geodesy::{GeoPoint, LaunchSite};
 use serde::Serialize;
 
 /// The `run --json` document. Key names are a stable interface for scripts.

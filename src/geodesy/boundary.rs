@@ -110,7 +110,11 @@ impl Boundary {
             });
         }
         for p in &polygons {
-            for c in p.exterior().coords().chain(p.interiors().iter().flat_map(|r| r.coords())) {
+            for c in p
+                .exterior()
+                .coords()
+                .chain(p.interiors().iter().flat_map(|r| r.coords()))
+            {
                 if !(c.x.abs() <= 180.0 && c.y.abs() <= 90.0) {
                     return Err(BoundaryError::NotLonLat {
                         path: shown.to_string(),
@@ -203,7 +207,13 @@ mod tests {
         let e = Boundary::parse(line, "r.geojson").unwrap_err().to_string();
         assert!(e.contains("r.geojson") && e.contains("no polygon"), "{e}");
         let swapped = r#"{"type":"Polygon","coordinates":[[[34,-106.6],[34,-106.4],[34.1,-106.4],[34,-106.6]]]}"#;
-        assert!(Boundary::parse(swapped, "r.geojson").is_ok(), "still inside ±180/±90");
+        let e = Boundary::parse(swapped, "r.geojson")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("[34, -106.6]") && e.contains("longitude first"),
+            "{e}"
+        );
         let bad = r#"{"type":"Polygon","coordinates":[[[0,0],[0,200],[1,1],[0,0]]]}"#;
         let e = Boundary::parse(bad, "r.geojson").unwrap_err().to_string();
         assert!(e.contains("longitude first"), "{e}");

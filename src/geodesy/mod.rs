@@ -112,7 +112,10 @@ pub fn longitude_cell() -> String {
     match crate::layout::layout().row("site.longitude_deg") {
         Some(r) => {
             let value = crate::layout::CellRef::new(r.at.row, r.at.col + 1);
-            format!("the Input sheet's cell {value} (\"{}\", degrees east)", r.label)
+            format!(
+                "the Input sheet's cell {value} (\"{}\", degrees east)",
+                r.label
+            )
         }
         None => "the launch site's longitude".into(),
     }

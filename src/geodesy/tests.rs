@@ -89,7 +89,13 @@ fn the_inverse_problem_matches_the_published_geodesics() {
 #[test]
 fn an_offset_placed_then_measured_back_comes_back_within_a_millimetre() {
     let mm_ft = 0.001 / M_PER_FT;
-    let sites = [(34.0, -106.5), (-7.65, 110.4), (0.0, 0.0), (69.3, 16.0), (-45.0, 179.9)];
+    let sites = [
+        (34.0, -106.5),
+        (-7.65, 110.4),
+        (0.0, 0.0),
+        (69.3, 16.0),
+        (-45.0, 179.9),
+    ];
     let offsets = [
         (10_000.0, 0.0),
         (0.0, -25_000.0),
@@ -102,7 +108,10 @@ fn an_offset_placed_then_measured_back_comes_back_within_a_millimetre() {
         let site = LaunchSite::new(lat, lon);
         for (n, e) in offsets {
             let (n2, e2) = site.offset_of(site.place(n, e));
-            assert!((n2 - n).abs() < mm_ft && (e2 - e).abs() < mm_ft, "{lat},{lon}: {n},{e} -> {n2},{e2}");
+            assert!(
+                (n2 - n).abs() < mm_ft && (e2 - e).abs() < mm_ft,
+                "{lat},{lon}: {n},{e} -> {n2},{e2}"
+            );
         }
     }
 }
@@ -115,7 +124,7 @@ fn north_moves_latitude_only_and_east_at_the_equator_moves_longitude_only() {
     let east = site.place(0.0, 1000.0 / M_PER_FT);
     assert!(east.latitude_deg.abs() < 1e-12 && east.longitude_deg > 10.0);
     // On the equator a geodesic east is the equator: 1 km is 1000 / (a·π/180) degrees.
-    let a = 6_378_137.0;
+    let a: f64 = 6_378_137.0;
     let expected = (1000.0 / a).to_degrees();
     assert!((east.longitude_deg - 10.0 - expected).abs() < 1e-12);
 }

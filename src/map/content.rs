@@ -45,7 +45,11 @@ fn launcher(site: LaunchSite, deck: &Deck) -> Feature {
 
 /// A run's features: the launcher, the trajectory (the downrange run's Solution rows over the
 /// ground track, before Coriolis), its events, and the predicted impact (Coriolis applied).
-fn run_features(site: LaunchSite, run: &Run, out: &mut impl FnMut(Feature) -> Result<(), MapError>) -> Result<(), MapError> {
+fn run_features(
+    site: LaunchSite,
+    run: &Run,
+    out: &mut impl FnMut(Feature) -> Result<(), MapError>,
+) -> Result<(), MapError> {
     let deck = run.deck();
     out(launcher(site, deck))?;
     let flight = run.downrange_run();
@@ -54,7 +58,9 @@ fn run_features(site: LaunchSite, run: &Run, out: &mut impl FnMut(Feature) -> Re
         .rows
         .iter()
         .zip(&track)
-        .filter(|(r, g)| r.altitude_ft.is_finite() && g.north_ft.is_finite() && g.east_ft.is_finite())
+        .filter(|(r, g)| {
+            r.altitude_ft.is_finite() && g.north_ft.is_finite() && g.east_ft.is_finite()
+        })
         .map(|(r, g)| (site.place(g.north_ft, g.east_ft), r.altitude_ft * M_PER_FT))
         .collect();
     if line.len() >= 2 {
@@ -187,7 +193,12 @@ pub struct DispersionMap<'a> {
 
 impl DispersionMap<'_> {
     /// A study point (nominal launcher frame) on the ground.
-    fn place(&self, site: LaunchSite, downrange_ft: f64, crossrange_ft: f64) -> (GeoPoint, GroundPoint) {
+    fn place(
+        &self,
+        site: LaunchSite,
+        downrange_ft: f64,
+        crossrange_ft: f64,
+    ) -> (GeoPoint, GroundPoint) {
         let g = GroundPoint::from_trajectory(
             downrange_ft,
             crossrange_ft,
@@ -286,7 +297,11 @@ pub fn write_dispersion_map<W: Write, E: std::fmt::Display>(
                 ],
             })?;
         }
-        let (p, g) = m.place(site, s.mean_impact.downrange_ft, s.mean_impact.crossrange_ft);
+        let (p, g) = m.place(
+            site,
+            s.mean_impact.downrange_ft,
+            s.mean_impact.crossrange_ft,
+        );
         map.feature(&Feature {
             name: "Mean impact".into(),
             layer: Layer::MeanImpact,
@@ -300,7 +315,11 @@ pub fn write_dispersion_map<W: Write, E: std::fmt::Display>(
 /// The boundary's rings and the keep-out circles as outlines of the study workbook's impact
 /// chart, (downrange, crossrange) ft in the nominal launcher frame. The boundary needs the
 /// launch site; without one only the circles are given.
-pub fn chart_outlines(nominal: &Deck, boundary: Option<&Boundary>, keep_out_ft: &[f64]) -> Vec<Outline> {
+pub fn chart_outlines(
+    nominal: &Deck,
+    boundary: Option<&Boundary>,
+    keep_out_ft: &[f64],
+) -> Vec<Outline> {
     let (s, c) = nominal.initial.azimuth_deg.to_radians().sin_cos();
     let mut out = Vec::new();
     if let (Some(b), Some(site)) = (boundary, LaunchSite::of(nominal)) {

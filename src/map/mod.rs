@@ -17,7 +17,9 @@ mod content;
 pub mod plot;
 mod writer;
 
-pub use content::{chart_outlines, outside, write_angles_map, write_dispersion_map, write_run_map, DispersionMap};
+pub use content::{
+    chart_outlines, outside, write_angles_map, write_dispersion_map, write_run_map, DispersionMap,
+};
 pub use writer::{
     is_skyaero_geojson, is_skyaero_kml, Feature, Layer, MapError, MapFormat, MapWriter, Shape,
     KML_DOCUMENT_ID,

@@ -69,7 +69,8 @@ pub fn write_dispersion_png<E: std::fmt::Display>(
 
 /// North/east of a study point (nominal launcher frame).
 fn north_east(m: &DispersionMap, downrange_ft: f64, crossrange_ft: f64) -> (f64, f64) {
-    let g = GroundPoint::from_trajectory(downrange_ft, crossrange_ft, m.nominal.initial.azimuth_deg);
+    let g =
+        GroundPoint::from_trajectory(downrange_ft, crossrange_ft, m.nominal.initial.azimuth_deg);
     (g.east_ft, g.north_ft)
 }
 
@@ -126,7 +127,10 @@ fn draw<E: std::fmt::Display>(
     for &r in m.keep_out_ft {
         pts.extend([(r, r), (-r, -r)]);
     }
-    let pts: Vec<(f64, f64)> = pts.into_iter().filter(|(x, y)| x.is_finite() && y.is_finite()).collect();
+    let pts: Vec<(f64, f64)> = pts
+        .into_iter()
+        .filter(|(x, y)| x.is_finite() && y.is_finite())
+        .collect();
     let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
     for (x, y) in &pts {
         (x0, x1, y0, y1) = (x0.min(*x), x1.max(*x), y0.min(*y), y1.max(*y));
@@ -190,7 +194,10 @@ fn draw<E: std::fmt::Display>(
     let blue = RGBColor(0x44, 0x72, 0xC4);
     let mut inside_points = Vec::with_capacity(1024);
     let mut outside_points = Vec::new();
-    let flush = |chart: &mut ChartContext<_, _>, inside: &mut Vec<(f64, f64)>, outside: &mut Vec<(f64, f64)>| -> Result<(), PlotError> {
+    let flush = |chart: &mut ChartContext<_, _>,
+                 inside: &mut Vec<(f64, f64)>,
+                 outside: &mut Vec<(f64, f64)>|
+     -> Result<(), PlotError> {
         chart
             .draw_series(inside.drain(..).map(|p| Circle::new(p, 2, blue.filled())))
             .map_err(draw_err)?;
@@ -240,7 +247,11 @@ fn draw<E: std::fmt::Display>(
             .label("outside the boundary")
             .legend(|(x, y)| Circle::new((x + 10, y), 3, RED.filled()));
     }
-    let colours = [RGBColor(0xC0, 0, 0), RGBColor(0xED, 0x7D, 0x31), RGBColor(0x7F, 0x60, 0)];
+    let colours = [
+        RGBColor(0xC0, 0, 0),
+        RGBColor(0xED, 0x7D, 0x31),
+        RGBColor(0x7F, 0x60, 0),
+    ];
     for (k, (sigma, ring)) in outlines.iter().enumerate() {
         let c = colours[k % colours.len()];
         chart
@@ -258,7 +269,11 @@ fn draw<E: std::fmt::Display>(
             .legend(|(x, y)| Cross::new((x + 10, y), 6, BLACK.stroke_width(2)));
     }
     chart
-        .draw_series(std::iter::once(TriangleMarker::new((0.0, 0.0), 10, BLACK.filled())))
+        .draw_series(std::iter::once(TriangleMarker::new(
+            (0.0, 0.0),
+            10,
+            BLACK.filled(),
+        )))
         .map_err(draw_err)?
         .label("launcher")
         .legend(|(x, y)| TriangleMarker::new((x + 10, y), 6, BLACK.filled()));

@@ -188,7 +188,8 @@ impl<W: Write> MapWriter<W> {
                 // file's fixed first bytes (`GEOJSON_START`).
                 let mut f = geojson::FeatureWriter::from_writer(w);
                 let err = |e: geojson::Error| MapError::GeoJson(e.to_string());
-                f.write_foreign_member("generator", "skyaero").map_err(err)?;
+                f.write_foreign_member("generator", "skyaero")
+                    .map_err(err)?;
                 f.write_foreign_member("name", title).map_err(err)?;
                 Out::GeoJson(f)
             }

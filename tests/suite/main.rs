@@ -26,6 +26,7 @@ mod glance;
 mod help;
 mod layers;
 mod legacy_files;
+mod map;
 mod one_run;
 mod output_policy;
 mod output_policy_studies;

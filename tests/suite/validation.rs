@@ -333,6 +333,7 @@ fn flight_case(f: &Value) -> (Deck, Case) {
         site: Site {
             launch_temperature_f: standard_day_f(elevation_ft),
             latitude_deg: num(f, "/launch/latitude_deg"),
+            longitude_deg: None,
         },
         initial: InitialConditions {
             altitude_ft: elevation_ft,
@@ -391,6 +392,7 @@ fn aerobee() -> (Deck, Case) {
     deck.site = Site {
         launch_temperature_f: 59.0,
         latitude_deg: 32.4,
+        longitude_deg: None,
     };
     deck.initial.altitude_ft = 0.0;
     deck.initial.impact_altitude_ft = 0.0;

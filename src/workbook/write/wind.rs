@@ -9,9 +9,8 @@ use crate::deck::WindComponent;
 use crate::sim::{GroundPoint, Run};
 use rust_xlsxwriter::{
     Chart, ChartAxisLabelPosition, ChartFormat, ChartLayout, ChartLegendPosition, ChartLine,
-    ChartLineDashType,
-    ChartMarker, ChartMarkerType, ChartSolidFill, ChartType, ColNum, Color, RowNum, Worksheet,
-    XlsxError,
+    ChartLineDashType, ChartMarker, ChartMarkerType, ChartSolidFill, ChartType, ColNum, Color,
+    RowNum, Worksheet, XlsxError,
 };
 
 /// The cross-plane run's Solution sheet.
@@ -239,7 +238,9 @@ fn line(dashed: bool, color: Option<u32>) -> ChartFormat {
 /// Axes of equal span, (east min, north min, span, tick) ft, in whole 1-2-5 ticks, holding every
 /// point (east, north) with the data centred; `None` without a finite point.
 fn equal_axes(points: &[(f64, f64)]) -> Option<(f64, f64, f64, f64)> {
-    let finite = points.iter().filter(|(x, y)| x.is_finite() && y.is_finite());
+    let finite = points
+        .iter()
+        .filter(|(x, y)| x.is_finite() && y.is_finite());
     let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
     for &(x, y) in finite {
         (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
