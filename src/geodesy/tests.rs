@@ -124,7 +124,7 @@ fn north_moves_latitude_only_and_east_at_the_equator_moves_longitude_only() {
     let east = site.place(0.0, 1000.0 / M_PER_FT);
     assert!(east.latitude_deg.abs() < 1e-12 && east.longitude_deg > 10.0);
     // On the equator a geodesic east is the equator: 1 km is 1000 / (a·π/180) degrees.
-    let a = 6_378_137.0;
+    let a: f64 = 6_378_137.0;
     let expected = (1000.0 / a).to_degrees();
     assert!((east.longitude_deg - 10.0 - expected).abs() < 1e-12);
 }

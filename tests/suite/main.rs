@@ -27,6 +27,7 @@ mod hazard;
 mod help;
 mod layers;
 mod legacy_files;
+mod map;
 mod one_run;
 mod output_policy;
 mod output_policy_studies;
