@@ -24,7 +24,8 @@ def main() -> None:
     p.add_argument("-o", "--output", default="trajectory.png")
     a = p.parse_args()
 
-    run = skyaero.read(a.workbook).fly()
+    deck = skyaero.read(a.workbook)
+    run = deck.fly()
     s = run.solution
     print(f"apogee {run.apogee.altitude_ft:,.0f} ft MSL at {run.apogee.time_s:.1f} s")
     print(f"impact {run.predicted_impact.downrange_ft:,.0f} ft downrange at {run.predicted_impact.predicted_time_s:.1f} s")
@@ -34,7 +35,7 @@ def main() -> None:
     fig, (left, right) = plt.subplots(1, 2, figsize=(12, 5))
     left.plot(s["range_ft"], s["altitude_ft"], color="tab:blue")
     for e in run.events:
-        if e.event in ("burnout_1", "apogee", "drogue_deploy", "main_deploy", "max_q"):
+        if e.event in ("burnout_1", "apogee", "main_deploy", "max_q"):
             left.plot(e.range_ft, e.altitude_ft, "o", color="tab:red")
             left.annotate(e.event, (e.range_ft, e.altitude_ft), textcoords="offset points", xytext=(5, 5))
     left.set_xlabel("range (ft)")
@@ -51,7 +52,7 @@ def main() -> None:
     right.set_xscale("log")
     right.set_title("altitude and velocity vs time")
     right.grid(True)
-    fig.suptitle(run.summary()["derived"].get("title", "") or Path(a.workbook).stem)
+    fig.suptitle(deck.title or Path(a.workbook).stem)
     fig.tight_layout()
     fig.savefig(a.output, dpi=110)
     print(f"wrote {a.output}")
