@@ -48,9 +48,10 @@ extern crate self as skyaero;
 pub mod batch;
 /// The command line, shared by the `skyaero` binary and the Python package's `skyaero` command
 /// (`cli::main_with`); not a library interface.
+/// Its doc comments are the commands' help text (clap), written for a terminal, not rustdoc.
 #[cfg(feature = "cli")]
 #[doc(hidden)]
-#[allow(missing_docs)]
+#[allow(missing_docs, rustdoc::all)]
 pub mod cli;
 pub mod compare;
 pub mod convert;
