@@ -79,6 +79,7 @@ pub mod flight {
 /// Launcher settings for a desired impact point: the manual's Figure 15 procedure with its own
 /// runs, then refined in a closed loop (`skyaero angles`).
 pub mod angles {
+    pub use crate::physics::launcher_angles::bearing_deg;
     pub use crate::report::{angles_json, angles_summary, AnglesSummary, SweepPoint};
     pub use crate::sim::{
         launcher_settings, AnglesError, AnglesIteration, AnglesRequest, AnglesSolution,

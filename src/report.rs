@@ -3,6 +3,7 @@
 //! summary's columns. Text only; writing files is the caller's job.
 
 use crate::deck::Warning;
+use crate::physics::launcher_angles::bearing_deg;
 use crate::sim::{
     AnglesIteration, AnglesSolution, CoriolisCorrections, CriticalEvent, Derived, EventPoint,
     ImpactPoint, PhaseSummary, Run,
@@ -90,11 +91,12 @@ pub struct AnglesSummary {
     pub t_t_deg: f64,
     /// The sheet's QE, deg (before the refinement).
     pub manual_qe_deg: f64,
-    /// The sheet's launcher azimuth, deg.
+    /// The sheet's true launcher azimuth, deg clockwise from north in [0, 360) (absolute, not
+    /// added to the trajectory azimuth).
     pub manual_launcher_azimuth_deg: f64,
     /// Refined quadrant elevation, deg.
     pub qe_deg: f64,
-    /// Refined launcher azimuth, deg from north.
+    /// Refined true launcher azimuth, deg clockwise from north in [0, 360) (absolute).
     pub launcher_azimuth_deg: f64,
     /// Achieved impact along the trajectory azimuth, ft (both winds, Coriolis applied).
     pub achieved_downrange_ft: f64,
@@ -139,13 +141,20 @@ pub fn angles_summary(s: &AnglesSolution) -> AnglesSummary {
         t_i_deg: s.manual.in_plane_tilt_deg,
         t_t_deg: s.manual.total_tilt_deg,
         manual_qe_deg: s.manual.quadrant_elevation_deg,
-        manual_launcher_azimuth_deg: s.manual.launcher_azimuth_deg,
+        manual_launcher_azimuth_deg: bearing_deg(s.manual.launcher_azimuth_deg),
         qe_deg: last.qe_deg,
-        launcher_azimuth_deg: last.launcher_azimuth_deg,
+        launcher_azimuth_deg: bearing_deg(last.launcher_azimuth_deg),
         achieved_downrange_ft: last.achieved_downrange_ft,
         achieved_crossrange_ft: last.achieved_crossrange_ft,
         achieved_miss_ft: last.miss_ft,
-        iterations: s.iterations.clone(),
+        iterations: s
+            .iterations
+            .iter()
+            .map(|it| AnglesIteration {
+                launcher_azimuth_deg: bearing_deg(it.launcher_azimuth_deg),
+                ..*it
+            })
+            .collect(),
     }
 }
 

@@ -5,11 +5,13 @@ use super::progress::{bar, pool};
 use anyhow::{bail, Result};
 use rayon::prelude::*;
 use skyaero::batch::{collect, fly_file, summary_csv, summary_workbook, BatchRow};
-use skyaero::files::{save_workbook, write_atomically};
-use skyaero::outputs::{Format, Kind, OutputPlan};
+use skyaero::files::save_workbook;
+use skyaero::outputs::{Format, Kind, OutputPlan, OutputSet};
+use skyaero::{Run, WriteError};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::Mutex;
 
 /// Arguments of `skyaero batch`.
 #[derive(Debug, clap::Args)]
@@ -88,6 +90,11 @@ fn batch(args: &Args) -> Result<Vec<BatchRow>> {
             Ok(Some(out))
         })
         .collect::<Result<Vec<Option<PathBuf>>>>()?;
+    // Every output is staged in one set and renamed into place only when all are complete: a
+    // failure to write any of them leaves none (the flights' own failures are rows).
+    let inputs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
+    let set = Mutex::new(OutputSet::new(&inputs));
+    let write_failure: Mutex<Option<anyhow::Error>> = Mutex::new(None);
     let progress = bar(files.len() as u64, "flights");
     let rows: Vec<BatchRow> = pool(args.jobs)?.install(|| {
         files
@@ -95,7 +102,16 @@ fn batch(args: &Args) -> Result<Vec<BatchRow>> {
             .zip(&outputs)
             .map(|(f, out)| {
                 let row = fly_file(f, |run| match out {
-                    Some(out) => skyaero::write_output(out, &[f.as_path()], run),
+                    Some(out) => stage_output(&set, out, run).inspect_err(|e| {
+                        let mut first = lock(&write_failure);
+                        if first.is_none() {
+                            *first = Some(anyhow::anyhow!(
+                                "cannot write {}: {}",
+                                out.display(),
+                                skyaero::files::error_with_causes(e)
+                            ));
+                        }
+                    }),
                     None => Ok(()),
                 });
                 progress.inc(1);
@@ -104,24 +120,50 @@ fn batch(args: &Args) -> Result<Vec<BatchRow>> {
             .collect()
     });
     progress.finish_and_clear();
-    let inputs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
+    if let Some(e) = lock(&write_failure).take() {
+        return Err(e);
+    }
+    let mut set = set.into_inner().unwrap_or_else(|p| p.into_inner());
     match summary {
         Some((path, Format::Csv)) => {
-            write_atomically(path, &inputs, summary_csv(&rows)?.as_bytes())?
+            set.stage(path, summary_csv(&rows)?.as_bytes())?;
         }
-        Some((path, _)) => save_workbook(&mut summary_workbook(&rows)?, path, &inputs)?,
+        Some((path, _)) => {
+            let mut wb = summary_workbook(&rows)?;
+            set.stage_with(path, |temp| save_workbook(&mut wb, temp, &inputs))?;
+        }
         None => {}
     }
-    if let Some(json) = &args.json {
-        let text = serde_json::to_string_pretty(&rows)?;
-        if to_stdout {
-            writeln!(std::io::stdout().lock(), "{text}")?;
-        } else {
-            write_atomically(json, &inputs, text.as_bytes())?;
-        }
+    let text = match &args.json {
+        Some(_) => Some(serde_json::to_string_pretty(&rows)?),
+        None => None,
+    };
+    if let (Some(json), Some(text), false) = (&args.json, &text, to_stdout) {
+        set.stage(json, text.as_bytes())?;
+    }
+    set.commit()?;
+    if let (Some(text), true) = (&text, to_stdout) {
+        writeln!(std::io::stdout().lock(), "{text}")?;
     }
     report(&rows, to_stdout)?;
     Ok(rows)
+}
+
+/// Build a flown file's output workbook (in parallel with the others) and stage its bytes in
+/// the batch's set.
+fn stage_output(set: &Mutex<OutputSet>, out: &Path, run: &Run) -> Result<(), WriteError> {
+    let bytes = skyaero::output_workbook(run)
+        .and_then(|mut wb| wb.save_to_buffer())
+        .map_err(|source| WriteError::Workbook {
+            path: out.to_path_buf(),
+            source,
+        })?;
+    lock(set).stage(out, &bytes).map(|_| ())
+}
+
+/// A lock that a panicking holder did not spoil (the set's staged files stay listed).
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
 /// One line per failed file and a count, on stderr when stdout carries the JSON.

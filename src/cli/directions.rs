@@ -2,14 +2,9 @@
 //! given as so many feet north or south and east or west, never a negative distance.
 
 /// An azimuth in degrees as a bearing in [0, 360), clockwise from north.
+/// One rule with the launcher angles sheet and JSON (`angles::bearing_deg`).
 pub fn bearing(azimuth_deg: f64) -> f64 {
-    let b = azimuth_deg.rem_euclid(360.0);
-    // −0.0 and 360 − ε round to 360.0 in print; keep them at 0.
-    if b >= 359.999_95 {
-        0.0
-    } else {
-        b
-    }
+    skyaero::angles::bearing_deg(azimuth_deg)
 }
 
 /// "3539.0 ft north, 36.6 ft west": the point's offsets from the launcher.

@@ -104,6 +104,9 @@ struct Report<'a> {
     /// The nominal deck flown as `run` flies it (a study that flew its runs; not a merge).
     #[serde(skip_serializing_if = "Option::is_none")]
     nominal: Option<Nominal<'a>>,
+    /// The uncertainties that change nothing in the nominal deck.
+    #[serde(skip_serializing_if = "<[_]>::is_empty")]
+    uncertainty_warnings: &'a [skyaero::Warning],
     #[serde(flatten)]
     statistics: &'a Statistics,
     workbook: String,
@@ -239,6 +242,9 @@ fn study(a: StudyArgs) -> Result<u64> {
             a.uncertainties.as_deref().unwrap_or(&input).display()
         )
     })?;
+    // An uncertainty the deck does not fly is not an error, but the study would not show the
+    // spread the user meant: say so in the report and the JSON.
+    let inert = uncertainties.inert(&deck);
     let header = StudyHeader {
         title: deck.title.clone(),
         deck_hash: skyaero::dispersion::deck_hash(&deck),
@@ -282,7 +288,7 @@ fn study(a: StudyArgs) -> Result<u64> {
     finish(
         set,
         &header,
-        Some((study.flights_per_run(), &nominal)),
+        Some((study.flights_per_run(), &nominal, &inert)),
         &stats,
         &output,
         a.json.as_deref(),
@@ -362,14 +368,15 @@ fn apogees(path: &Path, ranks: &[u64]) -> Result<Vec<f64>> {
 fn finish(
     mut set: OutputSet,
     header: &StudyHeader,
-    flown: Option<(u64, &Run)>,
+    flown: Option<(u64, &Run, &[skyaero::Warning])>,
     stats: &Statistics,
     output: &Path,
     json: Option<&Path>,
     started: Instant,
 ) -> Result<u64> {
-    let flights_per_run = flown.map(|(k, _)| k);
-    let nominal = flown.map(|(_, run)| run);
+    let flights_per_run = flown.map(|(k, _, _)| k);
+    let nominal = flown.map(|(_, run, _)| run);
+    let uncertainty_warnings = flown.map_or(&[][..], |(_, _, w)| w);
     let to_stdout = json == Some(Path::new("-"));
     if let Some(json) = json {
         let report = Report {
@@ -382,6 +389,7 @@ fn finish(
                 wind: header.wind,
             },
             nominal: nominal.map(Nominal::of),
+            uncertainty_warnings,
             statistics: stats,
             workbook: output.display().to_string(),
             runs_csv: runs_path(output).display().to_string(),
@@ -435,6 +443,9 @@ fn finish(
         for w in n.warnings() {
             writeln!(out, "  nominal warning: {w}")?;
         }
+    }
+    for w in uncertainty_warnings {
+        writeln!(out, "  uncertainty warning: {w}")?;
     }
     writeln!(
         out,

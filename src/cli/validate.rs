@@ -2,11 +2,11 @@
 //! case against its measured apogee and RocketPy's published result (docs/validation.md).
 
 use anyhow::{Context, Result};
-use skyaero::outputs::{Format, Kind, OutputPlan};
+use skyaero::outputs::{Format, Kind, OutputPlan, OutputSet};
 use skyaero::validation::{
-    case_files, markdown, mean_absolute_errors, validate, write_altitude_png, write_report_workbook,
+    case_files, draw_altitude_png, markdown, mean_absolute_errors, validate, write_report_workbook,
 };
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `validate`.
 #[derive(Debug, clap::Args)]
@@ -56,19 +56,26 @@ pub fn run(a: Args) -> Result<()> {
         dir.display()
     );
     let inputs: Vec<PathBuf> = results.iter().map(|r| r.file.clone()).collect();
-    let inputs: Vec<&std::path::Path> = inputs.iter().map(PathBuf::as_path).collect();
+    let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+    // The report, the table and the plot are renamed into place together, or none is.
+    let mut set = OutputSet::new(&inputs);
     if let Some(out) = &a.output {
-        write_report_workbook(out, &inputs, &results)?;
-        eprintln!("wrote {}", out.display());
+        set.stage_with(out, |temp| write_report_workbook(temp, &inputs, &results))
+            .with_context(|| format!("cannot write {}", out.display()))?;
     }
     if let Some(md) = &a.markdown {
-        skyaero::files::write_atomically(md, &inputs, table.as_bytes())
+        set.stage(md, table.as_bytes())
             .with_context(|| format!("cannot write {}", md.display()))?;
-        eprintln!("wrote {}", md.display());
     }
     if let Some(png) = &a.plot {
-        write_altitude_png(png, &results, 1200, 720)?;
-        eprintln!("wrote {}", png.display());
+        set.stage_as(png, "png", |temp| {
+            draw_altitude_png(temp, png, &results, 1200, 720)
+        })
+        .with_context(|| format!("cannot write {}", png.display()))?;
+    }
+    set.commit()?;
+    for written in [&a.output, &a.markdown, &a.plot].into_iter().flatten() {
+        eprintln!("wrote {}", written.display());
     }
     Ok(())
 }

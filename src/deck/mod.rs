@@ -191,6 +191,14 @@ pub struct Parachutes {
     /// Main trigger beyond SKYAERO's times.
     #[serde(default)]
     pub main_trigger: DeployTrigger,
+    /// Seconds after the drogue's trigger (apogee or a descent altitude) fires that the drogue
+    /// opens, as a recovery timer counts them; none or 0 opens it at the trigger (model §7).
+    /// A scheduled drogue's delay is its deployment time.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drogue_trigger_delay_s: Option<f64>,
+    /// Seconds after the main's trigger fires that the main opens (as the drogue's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub main_trigger_delay_s: Option<f64>,
 }
 
 impl Default for Parachutes {
@@ -214,6 +222,8 @@ impl Default for Parachutes {
             inflation_time_constant_s: 2.0,
             drogue_trigger: DeployTrigger::Schedule,
             main_trigger: DeployTrigger::Schedule,
+            drogue_trigger_delay_s: None,
+            main_trigger_delay_s: None,
         }
     }
 }

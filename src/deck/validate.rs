@@ -330,6 +330,18 @@ fn check_steps_and_chutes(c: &mut Checker) {
             );
         }
     }
+    for (name, delay) in [
+        ("drogue", d.chutes.drogue_trigger_delay_s),
+        ("main", d.chutes.main_trigger_delay_s),
+    ] {
+        if let Some(t) = delay {
+            c.non_negative(
+                &format!("chutes.{name}_trigger_delay_s"),
+                t,
+                &format!("{name} chute delay after its trigger (s)"),
+            );
+        }
+    }
     c.positive(
         "chutes.inflation_time_constant_s",
         d.chutes.inflation_time_constant_s,

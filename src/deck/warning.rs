@@ -37,6 +37,9 @@ pub enum WarningCode {
     NoApogee,
     /// The desired impact altitude lies well below a ground launch's site.
     ImpactAltitude,
+    /// A dispersion uncertainty varies an input the deck does not fly (a wind scale with no
+    /// wind, a chute that never opens, a σ of 0): every run flies it at its nominal value.
+    UncertaintyChangesNothing,
 }
 
 impl WarningCode {
@@ -56,6 +59,7 @@ impl WarningCode {
             WarningCode::VelocityConstrained => "velocity-constrained",
             WarningCode::NoApogee => "no-apogee",
             WarningCode::ImpactAltitude => "impact-altitude",
+            WarningCode::UncertaintyChangesNothing => "uncertainty-changes-nothing",
         }
     }
 }
@@ -132,6 +136,7 @@ mod tests {
             WarningCode::VelocityConstrained,
             WarningCode::NoApogee,
             WarningCode::ImpactAltitude,
+            WarningCode::UncertaintyChangesNothing,
         ];
         let mut codes: Vec<&str> = all.iter().map(|c| c.as_str()).collect();
         assert!(codes

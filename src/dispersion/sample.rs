@@ -44,17 +44,6 @@ pub enum ApplyError {
     /// A chute parameter whose uncertainty names no chute.
     #[error("a chute parameter without a chute")]
     NoChute,
-    /// A deployment delay for a chute that opens on a trigger.
-    #[error(
-        "the {chute} opens on a trigger ({trigger}): a deployment delay needs a deployment \
-         time or the phase schedule"
-    )]
-    TriggeredChute {
-        /// The chute.
-        chute: &'static str,
-        /// Its trigger, as the deck names it.
-        trigger: String,
-    },
 }
 
 /// The nominal deck with the perturbations applied (`deltas` as [`draw`] returns them). A δ of
@@ -192,22 +181,32 @@ fn lengthen(deck: &mut Deck, p: PhaseId, d: f64) {
     }
 }
 
-/// The chute opens `d` s later: its deployment time moves, or (scheduled from the phase table)
-/// the phase before it lasts `d` longer and the chute phase `d` shorter, so what follows keeps
-/// its time. An adaptive trigger (apogee, altitude) has no time to shift: an error.
+/// The chute opens `d` s later: a chute on a trigger (apogee, altitude) opens `d` s later
+/// after its trigger fires (its delay after the trigger, never below 0: a timer cannot open
+/// it before the trigger); a scheduled one's deployment time moves, or (scheduled from the
+/// phase table) the phase before it lasts `d` longer and the chute phase `d` shorter, so what
+/// follows keeps its time.
 fn delay_deployment(deck: &mut Deck, chute: Option<ChuteId>, d: f64) -> Result<(), ApplyError> {
-    let (kind, trigger) = match chute {
-        Some(ChuteId::Drogue) => (PhaseKind::Drogue, deck.chutes.drogue_trigger),
-        Some(ChuteId::Main) => (PhaseKind::Main, deck.chutes.main_trigger),
-        Some(ChuteId::PreIgnition) => (PhaseKind::PreIgnitionChute, DeployTrigger::Schedule),
+    let c = &mut deck.chutes;
+    let triggered = match chute {
+        Some(ChuteId::Drogue) => {
+            (c.drogue_trigger != DeployTrigger::Schedule).then_some(&mut c.drogue_trigger_delay_s)
+        }
+        Some(ChuteId::Main) => {
+            (c.main_trigger != DeployTrigger::Schedule).then_some(&mut c.main_trigger_delay_s)
+        }
+        _ => None,
+    };
+    if let Some(delay) = triggered {
+        *delay = Some((delay.unwrap_or(0.0) + d).max(0.0));
+        return Ok(());
+    }
+    let kind = match chute {
+        Some(ChuteId::Drogue) => PhaseKind::Drogue,
+        Some(ChuteId::Main) => PhaseKind::Main,
+        Some(ChuteId::PreIgnition) => PhaseKind::PreIgnitionChute,
         None => return Err(ApplyError::NoChute),
     };
-    if trigger != DeployTrigger::Schedule {
-        return Err(ApplyError::TriggeredChute {
-            chute: chute.map_or("", ChuteId::name),
-            trigger: format!("{trigger:?}"),
-        });
-    }
     let c = chute_mut(deck, chute)?;
     if let Some(t) = c.deploy_time_s.as_mut() {
         *t += d;
@@ -319,10 +318,18 @@ mod tests {
     }
 
     #[test]
-    fn a_delay_of_a_triggered_chute_is_refused() {
+    fn a_delay_of_a_triggered_chute_is_counted_after_its_trigger_and_never_below_zero() {
         let mut deck = manual_single_stage();
         deck.chutes.drogue_trigger = DeployTrigger::Apogee;
-        let err = apply(&deck, &one(Parameter::DeploymentDelay, 1.0), &[1.0]).unwrap_err();
-        assert!(err.to_string().contains("trigger"), "{err}");
+        let m = one(Parameter::DeploymentDelay, 1.0);
+        let later = apply(&deck, &m, &[1.5]).unwrap();
+        assert_eq!(later.chutes.drogue_trigger_delay_s, Some(1.5));
+        // The schedule is left alone: the trigger, not the phase table, opens the chute.
+        assert_eq!(later.phases, deck.phases);
+        deck.chutes.drogue_trigger_delay_s = Some(1.0);
+        let v = apply(&deck, &m, &[0.5]).unwrap();
+        assert_eq!(v.chutes.drogue_trigger_delay_s, Some(1.5));
+        let v = apply(&deck, &m, &[-3.0]).unwrap();
+        assert_eq!(v.chutes.drogue_trigger_delay_s, Some(0.0));
     }
 }

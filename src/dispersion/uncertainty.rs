@@ -2,6 +2,7 @@
 //! with which distribution. Read from a `--uncertainties` TOML/JSON file or a `Dispersion` table
 //! on the input sheet (see `sheet`), checked before any flight.
 
+use crate::deck::{Deck, PhaseId, PhaseKind, Warning, WarningCode, WindComponent};
 use serde::{Deserialize, Serialize};
 
 /// A deck input a study varies. Scale parameters are fractions (σ = 0.02 is 2 %); the others
@@ -33,7 +34,8 @@ pub enum Parameter {
     WindDirection,
     /// The chute's Cd × (1 + δ) (`chute` = drogue, main or pre_ignition).
     ChuteCdScale,
-    /// The chute opens δ seconds later (its deployment time, or the end of the phase before it).
+    /// The chute opens δ seconds later: its deployment time, the end of the phase before it, or
+    /// (a chute on a trigger) its delay after the trigger fires.
     DeploymentDelay,
     /// The stage separates δ seconds later (the coast phase after the stage's burn is longer).
     SeparationDelay,
@@ -281,6 +283,79 @@ impl Uncertainties {
         Ok(())
     }
 
+    /// The entries that change nothing in `deck`, each as a warning naming the entry and why:
+    /// a σ of 0, a wind scale or direction on a deck that flies no wind, a chute's Cd or delay
+    /// when that chute's phase is off, a burn or thrust scale on stages without a motor, a
+    /// separation delay whose coast phase is off. Such a study is not wrong, but its ellipses
+    /// do not show the spread the user meant to study.
+    pub fn inert(&self, deck: &Deck) -> Vec<Warning> {
+        let stages = |u: &Uncertainty| -> Vec<usize> {
+            match u.stage {
+                Some(n) => vec![n - 1],
+                None => (0..deck.stages.len()).collect(),
+            }
+        };
+        let enabled = |p: u8| deck.phase(PhaseId(p)).enabled;
+        let no_wind = deck.wind.component == WindComponent::None
+            || deck
+                .wind
+                .profile
+                .iter()
+                .all(|p| p.north_fps == 0.0 && p.east_fps == 0.0);
+        let mut out = Vec::new();
+        for (i, u) in self.uncertainty.iter().enumerate() {
+            let why = match u.parameter {
+                _ if u.sigma == 0.0 => Some("its sigma is 0".to_string()),
+                Parameter::WindSpeedScale | Parameter::WindDirection if no_wind => Some(
+                    "the deck flies no wind (the wind selector is none or every wind in its \
+                     table is 0)"
+                        .to_string(),
+                ),
+                Parameter::ChuteCdScale | Parameter::DeploymentDelay => {
+                    let kind = match u.chute {
+                        Some(ChuteId::Drogue) => PhaseKind::Drogue,
+                        Some(ChuteId::Main) => PhaseKind::Main,
+                        _ => PhaseKind::PreIgnitionChute,
+                    };
+                    let opens = PhaseId::all().any(|p| p.kind() == kind && deck.phase(p).enabled);
+                    (!opens).then(|| {
+                        format!(
+                            "the deck has no {} chute (its phase is off)",
+                            u.chute.map_or("", ChuteId::name)
+                        )
+                    })
+                }
+                Parameter::ThrustScale | Parameter::BurnTimeScale
+                    if stages(u)
+                        .iter()
+                        .all(|&k| deck.stages.get(k).is_none_or(|s| !s.has_motor())) =>
+                {
+                    Some("no stage it varies has a motor".to_string())
+                }
+                Parameter::SeparationDelay
+                    if stages(u)
+                        .iter()
+                        .all(|&k| [5u8, 8].get(k).is_none_or(|&p| !enabled(p))) =>
+                {
+                    Some("no coast phase after a stage it varies is on (phases 5 and 8)".into())
+                }
+                _ => None,
+            };
+            if let Some(why) = why {
+                out.push(Warning::new(
+                    WarningCode::UncertaintyChangesNothing,
+                    format!(
+                        "uncertainty {} ({}) changes nothing: {why}, so every run flies it at \
+                         its nominal value; remove it or fix the deck",
+                        i + 1,
+                        u.column()
+                    ),
+                ));
+            }
+        }
+        out
+    }
+
     /// The model with every σ multiplied by `k` (0 gives the nominal deck every run).
     pub fn scaled(&self, k: f64) -> Uncertainties {
         Uncertainties {
@@ -321,6 +396,59 @@ mod tests {
         assert_eq!(a, b);
         assert_eq!(a.uncertainty[1].column(), "deployment_delay_drogue_s");
         a.check(1).unwrap();
+    }
+
+    #[test]
+    fn uncertainties_that_change_nothing_in_the_deck_are_warned_about_and_no_others() {
+        use crate::deck::example::manual_single_stage;
+        let deck = manual_single_stage();
+        let model = Uncertainties::parse(
+            r#"
+            [[uncertainty]]
+            parameter = "wind_speed_scale"
+            sigma = 0.1
+            [[uncertainty]]
+            parameter = "wind_direction"
+            sigma = 5
+            [[uncertainty]]
+            parameter = "deployment_delay"
+            chute = "pre_ignition"
+            sigma = 0.5
+            [[uncertainty]]
+            parameter = "chute_cd_scale"
+            chute = "drogue"
+            sigma = 0.1
+            [[uncertainty]]
+            parameter = "thrust_scale"
+            sigma = 0
+            [[uncertainty]]
+            parameter = "quadrant_elevation"
+            sigma = 0.5
+            "#,
+            "u.toml",
+        )
+        .unwrap();
+        assert_eq!(deck.wind.component, WindComponent::None);
+        assert!(!deck.phase(PhaseId(2)).enabled && deck.phase(PhaseId(12)).enabled);
+        let w = model.inert(&deck);
+        let named: Vec<&str> = w
+            .iter()
+            .map(|w| {
+                assert_eq!(w.code, WarningCode::UncertaintyChangesNothing);
+                w.message.split(')').next().unwrap()
+            })
+            .collect();
+        assert_eq!(
+            named,
+            [
+                "uncertainty 1 (wind_speed_scale",
+                "uncertainty 2 (wind_direction_deg",
+                "uncertainty 3 (deployment_delay_pre_ignition_s",
+                "uncertainty 5 (thrust_scale",
+            ]
+        );
+        assert!(w[0].message.contains("no wind"), "{}", w[0].message);
+        assert!(w[3].message.contains("sigma is 0"), "{}", w[3].message);
     }
 
     #[test]

@@ -37,6 +37,18 @@ pub struct LauncherAngles {
     pub launcher_azimuth_deg: f64,
 }
 
+/// An azimuth as a true bearing in [0, 360) degrees clockwise from north, as launch crews set
+/// a launcher (model §11). A value within half a ten-thousandth of a degree below 360 is 0, so
+/// a bearing printed to four decimals never reads 360.
+pub fn bearing_deg(azimuth_deg: f64) -> f64 {
+    let b = azimuth_deg.rem_euclid(360.0);
+    if b >= 359.999_95 {
+        0.0
+    } else {
+        b
+    }
+}
+
 /// Tilt at which a range-vs-tilt table reaches `range_ft` (inverse linear interpolation).
 fn tilt_for_range(table: &[(f64, f64)], range_ft: f64) -> f64 {
     let tilts: Vec<f64> = table.iter().map(|p| p.1).collect();

@@ -10,7 +10,9 @@ use super::error::RunError;
 use super::prepare::Prepared;
 use super::run::{Fidelity, Run};
 use crate::deck::{Deck, WindComponent};
-use crate::physics::launcher_angles::{launcher_angles, LauncherAngles, LauncherAnglesInput};
+use crate::physics::launcher_angles::{
+    bearing_deg, launcher_angles, LauncherAngles, LauncherAnglesInput,
+};
 use serde::Serialize;
 
 /// What to aim at and how.
@@ -48,7 +50,8 @@ pub struct AnglesIteration {
     pub iteration: usize,
     /// Quadrant elevation flown, deg.
     pub qe_deg: f64,
-    /// Launcher azimuth flown, deg from north.
+    /// True launcher azimuth flown, deg clockwise from north (the trajectory azimuth plus the
+    /// tilt's direction; the JSON summary and the sheet give it in [0, 360)).
     pub launcher_azimuth_deg: f64,
     /// Achieved impact along the desired trajectory azimuth, ft (Coriolis applied).
     pub achieved_downrange_ft: f64,
@@ -157,7 +160,7 @@ pub fn launcher_settings(
             tolerance_ft: req.tolerance_ft,
             iterations: iterations.len() - 1,
             qe_deg: best.qe_deg,
-            launcher_azimuth_deg: best.launcher_azimuth_deg,
+            launcher_azimuth_deg: bearing_deg(best.launcher_azimuth_deg),
             miss_ft: best.miss_ft,
         });
     }

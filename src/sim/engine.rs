@@ -41,7 +41,8 @@ impl Prepared {
 
 /// How a phase ended.
 enum PhaseEnd {
-    /// At its scheduled time (or a later phase's deployment time): go to `next`.
+    /// At its scheduled time (or a later phase's deployment time, or a delayed trigger's
+    /// opening): go to the next phase `fly_phase_to_its_end` names.
     Scheduled,
     /// By launcher exit (phase 3).
     LauncherExit,
@@ -101,9 +102,7 @@ impl<'p> Sim<'p> {
             if p.kind() == PhaseKind::Launcher {
                 launcher_start = Some(start);
             }
-            let (end, next) = self.scheduled_end(i, start, launcher_start);
-            let triggers = self.triggers_after(i);
-            let outcome = self.fly_phase(p, end, &triggers)?;
+            let (outcome, next) = self.fly_phase_to_its_end(i, start, launcher_start)?;
             self.rec.phase_times[p.index()] = Some((start, self.t));
             i = match outcome {
                 PhaseEnd::Scheduled => next,
@@ -121,6 +120,52 @@ impl<'p> Sim<'p> {
             altitude_ft: self.y[H],
             impact_altitude_ft: self.deck.initial.impact_altitude_ft,
         })
+    }
+
+    /// Fly the `i`th enabled phase, started at `start`, until its scheduled end, an adaptive
+    /// event or a trigger. A trigger with a delay (`chutes.*_trigger_delay_s`) does not end the
+    /// phase: the phase flies on, the later chutes' triggers still armed, until the delay has
+    /// passed and the chute opens — or until the schedule ends the phase first (model §7).
+    /// Returns how the phase ended and, when by the schedule, the index of the phase that
+    /// follows.
+    fn fly_phase_to_its_end(
+        &mut self,
+        i: usize,
+        start: f64,
+        launcher_start: Option<f64>,
+    ) -> Result<(PhaseEnd, usize), RunError> {
+        let p = self.p.enabled_phases()[i];
+        let (mut end, mut next) = self.scheduled_end(i, start, launcher_start);
+        let mut triggers = self.triggers_after(i);
+        let fine_until = self.fine_step_until(p, end);
+        loop {
+            // A delayed opening may end the phase before its fine-step window would.
+            let outcome = self.fly_phase(p, end, fine_until.min(end), &triggers)?;
+            let PhaseEnd::Trigger(j) = outcome else {
+                return Ok((outcome, next));
+            };
+            let delay = self.trigger_delay(self.p.enabled_phases()[j]);
+            if delay <= 0.0 {
+                return Ok((outcome, next));
+            }
+            let opens = self.t + delay;
+            if opens < end {
+                end = opens;
+                next = j;
+            }
+            triggers = self.triggers_after(j);
+        }
+    }
+
+    /// The delay after a triggered chute phase's trigger fires before it opens, s (0: none).
+    fn trigger_delay(&self, q: PhaseId) -> f64 {
+        let c = &self.deck.chutes;
+        let delay = match q.kind() {
+            PhaseKind::Drogue => c.drogue_trigger_delay_s,
+            PhaseKind::Main => c.main_trigger_delay_s,
+            _ => None,
+        };
+        delay.unwrap_or(0.0)
     }
 
     /// When the `i`th enabled phase, started at `start`, ends by the schedule, and the index of
@@ -340,18 +385,23 @@ impl<'p> Sim<'p> {
         }
     }
 
-    /// Fly phase `p` until `end` (scheduled) or an adaptive event, segment by segment.
+    /// Until when phase `p`, entered now and scheduled to end at `end`, flies its own step.
+    fn fine_step_until(&self, p: PhaseId, end: f64) -> f64 {
+        let window = self.deck.options.chute_fine_step_time_constants
+            * self.deck.chutes.inflation_time_constant_s;
+        self.timing
+            .fine_step_until(p.is_chute(), self.t, window, end)
+    }
+
+    /// Fly phase `p` until `end` (scheduled) or an adaptive event, segment by segment, with
+    /// its own step until `fine_until`.
     fn fly_phase(
         &mut self,
         p: PhaseId,
         end: f64,
+        fine_until: f64,
         triggers: &Triggers,
     ) -> Result<PhaseEnd, RunError> {
-        let window = self.deck.options.chute_fine_step_time_constants
-            * self.deck.chutes.inflation_time_constant_s;
-        let fine_until = self
-            .timing
-            .fine_step_until(p.is_chute(), self.t, window, end);
         loop {
             // A rail no longer than the distance already travelled (L_sim = 0) is left at once.
             if let Some(rail) = self.cfg.rail {

@@ -17,7 +17,7 @@ mod report;
 pub use case::{add_case_sheet, read_case, Case, CaseKind, LogPoint};
 pub use error::ValidationError;
 #[cfg(feature = "cli")]
-pub use plot::write_altitude_png;
+pub use plot::{draw_altitude_png, write_altitude_png};
 pub use report::{
     case_files, markdown, mean_absolute_errors, validate, write_report_workbook, CaseResult,
     HOT_DAY_DELTA_F, MARKDOWN_HEADER, METRES_PER_FOOT,

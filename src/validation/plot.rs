@@ -21,6 +21,32 @@ pub fn write_altitude_png(
     width: u32,
     height: u32,
 ) -> Result<(), ValidationError> {
+    // A hidden name of this process (ending in .png, which the backend needs), never a file a
+    // user might keep beside the plot (the old `plot.tmp.png` was one).
+    let name = output
+        .file_name()
+        .map_or_else(|| "plot".into(), |n| n.to_string_lossy().into_owned());
+    let temp = output.with_file_name(format!(".{name}.tmp-{}.png", std::process::id()));
+    draw_altitude_png(&temp, output, results, width, height)?;
+    std::fs::rename(&temp, output).map_err(|source| {
+        let _ = std::fs::remove_file(&temp);
+        ValidationError::Move {
+            path: output.to_path_buf(),
+            source,
+        }
+    })
+}
+
+/// Draw the altitude histories straight into `path` (its name must end in `.png`, which the
+/// encoder needs); errors name `output`, the file the user asked for. For a command that
+/// stages the plot with its other outputs (`OutputSet::stage_as`).
+pub fn draw_altitude_png(
+    path: &Path,
+    output: &Path,
+    results: &[CaseResult],
+    width: u32,
+    height: u32,
+) -> Result<(), ValidationError> {
     // Registering the same family twice is harmless; an unreadable font is a build defect.
     plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
         .map_err(|_| ValidationError::PlotFont)?;
@@ -28,19 +54,9 @@ pub fn write_altitude_png(
     if logged.is_empty() {
         return Err(ValidationError::NothingToPlot);
     }
-    // A hidden name of this process (ending in .png, which the backend needs), never a file a
-    // user might keep beside the plot (the old `plot.tmp.png` was one).
-    let name = output
-        .file_name()
-        .map_or_else(|| "plot".into(), |n| n.to_string_lossy().into_owned());
-    let temp = output.with_file_name(format!(".{name}.tmp-{}.png", std::process::id()));
-    draw(&temp, &logged, width, height).map_err(|source| ValidationError::Plot {
-        path: output.to_path_buf(),
-        source,
-    })?;
-    std::fs::rename(&temp, output).map_err(|source| {
-        let _ = std::fs::remove_file(&temp);
-        ValidationError::Move {
+    draw(path, &logged, width, height).map_err(|source| {
+        let _ = std::fs::remove_file(path);
+        ValidationError::Plot {
             path: output.to_path_buf(),
             source,
         }

@@ -240,10 +240,39 @@ impl OutputSet {
         output: &Path,
         write: impl FnOnce(&Path) -> Result<(), E>,
     ) -> Result<PathBuf, E> {
+        self.stage_named(output, None, write)
+    }
+
+    /// [`OutputSet::stage_with`] for a writer that knows a file's format by its extension
+    /// (an image encoder): the temporary name ends in `.extension` too,
+    /// `.name.tmp-<pid>.extension`.
+    pub fn stage_as<E: From<WriteError>>(
+        &mut self,
+        output: &Path,
+        extension: &str,
+        write: impl FnOnce(&Path) -> Result<(), E>,
+    ) -> Result<PathBuf, E> {
+        self.stage_named(output, Some(extension), write)
+    }
+
+    fn stage_named<E: From<WriteError>>(
+        &mut self,
+        output: &Path,
+        extension: Option<&str>,
+        write: impl FnOnce(&Path) -> Result<(), E>,
+    ) -> Result<PathBuf, E> {
         let inputs: Vec<&Path> = self.inputs.iter().map(PathBuf::as_path).collect();
         let staged = refuse_inputs(output, &inputs)
             .and_then(|()| self.refuse_twice(output))
-            .and_then(|()| temp_path(output));
+            .and_then(|()| temp_path(output))
+            .map(|t| match extension {
+                Some(ext) => {
+                    let mut name = t.into_os_string();
+                    name.push(format!(".{ext}"));
+                    PathBuf::from(name)
+                }
+                None => t,
+            });
         let temp = match staged {
             Ok(t) => t,
             Err(e) => {
@@ -451,7 +480,7 @@ const LEFTOVER_AGE: Duration = Duration::from_secs(60);
 
 /// Remove the temporary files that an earlier skyaero, since ended, left for `output` (it was
 /// killed, or the machine stopped): `.name.tmp-<pid>`, `.name.old-<pid>` and the workbook
-/// writer's `..name.tmp-<pid>.tmp-<pid>`, whose process no longer runs on this machine and
+/// writer's `..name.tmp-<pid>.tmp-<pid>` (or `.name.tmp-<pid>.png`), whose process no longer runs on this machine and
 /// which nothing has touched for a minute. Where a process cannot be looked up, nothing is
 /// removed.
 pub fn remove_leftovers(output: &Path) {
@@ -493,6 +522,8 @@ fn is_leftover_of(file: &str, name: &str) -> bool {
             .max();
         let Some(at) = at else { return false };
         let (base, pid) = (&inner[..at], &inner[at + 5..]);
+        // `.name.tmp-<pid>.png`: a temporary named for an encoder that needs the extension.
+        let pid = pid.split_once('.').map_or(pid, |(pid, _)| pid);
         let Ok(pid) = pid.parse::<u32>() else {
             return false;
         };

@@ -6,6 +6,7 @@
 mod support;
 
 mod allocation;
+mod angles_sheet;
 mod batch;
 mod batch_walk;
 mod checks;
@@ -37,6 +38,7 @@ mod refusals;
 mod robustness;
 mod samples;
 mod snapshots;
+mod trigger_delay;
 mod validation;
 mod vocabulary;
 mod workbook_input;

@@ -3,13 +3,21 @@
 
 use super::cells::{class_format, value_format, CellValue};
 use crate::layout::{CellRef, Class, Layout};
+use crate::physics::launcher_angles::bearing_deg;
 use crate::sim::{AnglesSolution, LauncherAnglesInput, Prepared};
 use rust_xlsxwriter::{Format, Formula, Worksheet, XlsxError};
 
+/// The header of the trajectory azimuth the angles were solved along (the sheet's own cell).
+const TRAJECTORY_AZIMUTH: &str = "Trajectory azimuth aimed along, ° clockwise from north";
+
+/// The header of the launcher's azimuth: a true bearing, not an offset from the trajectory's.
+const LAUNCHER_AZIMUTH: &str = "True launcher azimuth, ° clockwise from north (absolute)";
+
 /// The "launcher angles" sheet (manual Figure 15, model §11): the inputs in light blue, the
-/// settings as formulas with `launcher_angles`' values cached. The azimuth adds the Input
-/// sheet's trajectory azimuth. The template shows the manual's example; `skyaero angles` the
-/// tables it flew and its closed-loop refinement below them.
+/// settings as formulas with `launcher_angles`' values cached. The template shows the manual's
+/// example, its launcher azimuth the Input sheet's trajectory azimuth plus the tilt's
+/// direction; `skyaero angles` the tables it flew and its closed-loop refinement below them,
+/// every azimuth a true bearing in [0, 360) and the trajectory azimuth a cell of the sheet.
 pub(super) fn write_launcher_angles(
     ws: &mut Worksheet,
     l: &Layout,
@@ -26,7 +34,10 @@ pub(super) fn write_launcher_angles(
         None => la.guidance.clone(),
         Some(_) => "Flown by skyaero angles (manual §3.3): D_c at QE = 90° with the cross wind, \
                     the zero-wind and in-plane-wind sweeps, then the closed-loop refinement \
-                    below (both wind components and Coriolis applied)."
+                    below (both wind components and Coriolis applied). Every azimuth is a true \
+                    bearing, 0–360° clockwise from north; the launcher's is absolute (the \
+                    trajectory azimuth plus the tilt's direction, already added), and the Input \
+                    sheet holds the deck at the launcher's setting."
             .to_string(),
     };
     // The guidance is a paragraph: wrapped across the sheet's columns, its row tall enough.
@@ -36,20 +47,29 @@ pub(super) fn write_launcher_angles(
     let wrapped = class_format(l, Class::Guidance).set_text_wrap();
     ws.merge_range(1, 0, 1, last, &guidance, &wrapped)?;
     ws.set_row_height(1, 15.0 * lines)?;
-    write_headers(ws, l, la.cross_at, &la.cross_groups, &la.cross_headers)?;
+    // As `skyaero angles` writes it, the Input sheet holds the deck at the launcher's setting,
+    // so its azimuth is the launcher's, not the trajectory's: the sheet carries the trajectory
+    // azimuth it aimed along in a cell of its own, and says which azimuth is which.
+    let mut cross_groups = la.cross_groups.clone();
+    let mut cross_headers = la.cross_headers.clone();
+    let mut in_plane_headers = la.in_plane_headers.clone();
+    if refinement.is_some() {
+        cross_groups.push("from the deck".to_string());
+        cross_headers.push(TRAJECTORY_AZIMUTH.to_string());
+        if let Some(last) = in_plane_headers.last_mut() {
+            *last = LAUNCHER_AZIMUTH.to_string();
+        }
+        let widest = la.widths.iter().copied().fold(0.0, f64::max);
+        ws.set_column_width(la.widths.len() as u16, widest)?;
+    }
+    write_headers(ws, l, la.cross_at, &cross_groups, &cross_headers)?;
     // The in-plane table goes below the zero-wind table, however long the sweep.
     let below = la.cross_at.row + 1 + sheet.zero_wind.len() as u32 + 2;
     let in_plane_at = CellRef {
         row: la.in_plane_at.row.max(below),
         col: la.in_plane_at.col,
     };
-    write_headers(
-        ws,
-        l,
-        in_plane_at,
-        &la.in_plane_groups,
-        &la.in_plane_headers,
-    )?;
+    write_headers(ws, l, in_plane_at, &la.in_plane_groups, &in_plane_headers)?;
     // Ranges to a tenth of a foot and tilts to the thousandth of a degree, as the manual
     // prints them (Figure 15); the cells keep the full values.
     let input = value_format(l, Class::Input, Some("0.0"));
@@ -71,10 +91,23 @@ pub(super) fn write_launcher_angles(
     let x = format!("ABS{excess}");
     let tc = c0.right(5);
     let ti = i0.right(2);
-    let az = l.row("initial.azimuth_deg").map_or_else(
-        || "0".to_string(),
-        |r| format!("'{}'!{}", l.sheet, r.value_at()),
-    );
+    let trajectory_az = c0.right(6);
+    let az = match refinement {
+        Some(_) => {
+            let f = value_format(l, Class::Input, Some("0.0###"));
+            ws.write_number_with_format(
+                trajectory_az.row,
+                trajectory_az.col,
+                bearing_deg(sheet.azimuth_deg),
+                &f,
+            )?;
+            trajectory_az.to_string()
+        }
+        None => l.row("initial.azimuth_deg").map_or_else(
+            || "0".to_string(),
+            |r| format!("'{}'!{}", l.sheet, r.value_at()),
+        ),
+    };
     let cells = [
         (
             tc,
@@ -99,11 +132,19 @@ pub(super) fn write_launcher_angles(
             format!("90-{}", i0.right(3)),
             a.quadrant_elevation_deg,
         ),
-        (
-            i0.right(5),
-            format!("{az}+DEGREES(ATAN2({ti},{tc}))"),
-            a.launcher_azimuth_deg,
-        ),
+        match refinement {
+            // A true bearing, 0–360° clockwise from north.
+            Some(_) => (
+                i0.right(5),
+                format!("MOD({az}+DEGREES(ATAN2({ti},{tc})),360)"),
+                bearing_deg(a.launcher_azimuth_deg),
+            ),
+            None => (
+                i0.right(5),
+                format!("{az}+DEGREES(ATAN2({ti},{tc}))"),
+                a.launcher_azimuth_deg,
+            ),
+        },
     ];
     for (at, formula, value) in cells {
         let f = Formula::new(formula).set_result(CellValue::Number(value).as_result());
@@ -134,7 +175,7 @@ fn write_refinement(
     let headers = [
         "Flight".to_string(),
         "QE, deg".to_string(),
-        "Launcher Azimuth, deg".to_string(),
+        LAUNCHER_AZIMUTH.to_string(),
         "Achieved In-Plane Impact Point Component, ft".to_string(),
         "Achieved Cross-Plane Impact Point Component, ft".to_string(),
         "Miss Distance, ft".to_string(),
@@ -147,7 +188,8 @@ fn write_refinement(
         let row = at.row + k;
         ws.write_number_with_format(row, at.col, it.iteration as f64, &whole)?;
         ws.write_number_with_format(row, at.col + 1, it.qe_deg, &computed)?;
-        ws.write_number_with_format(row, at.col + 2, it.launcher_azimuth_deg, &computed)?;
+        let az = bearing_deg(it.launcher_azimuth_deg);
+        ws.write_number_with_format(row, at.col + 2, az, &computed)?;
         ws.write_number_with_format(row, at.col + 3, it.achieved_downrange_ft, &ft)?;
         ws.write_number_with_format(row, at.col + 4, it.achieved_crossrange_ft, &ft)?;
         ws.write_number_with_format(row, at.col + 5, it.miss_ft, &ft)?;
@@ -159,9 +201,11 @@ fn write_refinement(
         at.col,
         format!(
             "Flight 0 is the sheet's setting above; each later flight corrects QE and azimuth by \
-             a Newton step on the tilt. Set the launcher to QE {:.4}° and azimuth {:.4}°: the \
-             impact is {:.1} ft from the target.",
-            last.qe_deg, last.launcher_azimuth_deg, last.miss_ft
+             a Newton step on the tilt. Set the launcher to QE {:.4}° and true azimuth {:.4}° \
+             clockwise from north: the impact is {:.1} ft from the target.",
+            last.qe_deg,
+            bearing_deg(last.launcher_azimuth_deg),
+            last.miss_ft
         ),
         &class_format(l, Class::Guidance),
     )?;
