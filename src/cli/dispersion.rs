@@ -203,6 +203,9 @@ struct Report<'a> {
     /// The nominal deck flown as `run` flies it (a study that flew its runs; not a merge).
     #[serde(skip_serializing_if = "Option::is_none")]
     nominal: Option<Nominal<'a>>,
+    /// The uncertainties that change nothing in the nominal deck.
+    #[serde(skip_serializing_if = "<[_]>::is_empty")]
+    uncertainty_warnings: &'a [skyaero::Warning],
     /// The first scenario's flight statistics, at the top level as a one-scenario study has
     /// always had them.
     #[serde(flatten)]
@@ -381,6 +384,9 @@ fn study(a: StudyArgs) -> Result<u64> {
     })?;
     let hazard = a.hazard.options()?;
     let scenarios = parse_scenarios(&a.scenario)?;
+    // An uncertainty the deck does not fly is not an error, but the study would not show the
+    // spread the user meant: say so in the report and the JSON.
+    let inert = uncertainties.inert(&deck);
     let mut study = Study {
         nominal: deck,
         provenance: read.provenance,
@@ -476,7 +482,7 @@ fn study(a: StudyArgs) -> Result<u64> {
         set,
         &header,
         &hazard,
-        Some((study.flights_per_run(), &nominal, &nominal_boosters)),
+        Some((study.flights_per_run(), &nominal, &nominal_boosters, &inert)),
         &stats,
         &output,
         a.json.as_deref(),
@@ -586,15 +592,21 @@ fn finish(
     mut set: OutputSet,
     header: &StudyHeader,
     hazard: &HazardOptions,
-    flown: Option<(u64, &Run, &[skyaero::flight::BoosterImpact])>,
+    flown: Option<(
+        u64,
+        &Run,
+        &[skyaero::flight::BoosterImpact],
+        &[skyaero::Warning],
+    )>,
     study: &StudyStatistics,
     output: &Path,
     json: Option<&Path>,
     started: Instant,
     boundary: Option<&BoundaryReport>,
 ) -> Result<u64> {
-    let flights_per_run = flown.map(|(k, _, _)| k);
-    let nominal = flown.map(|(_, run, b)| (run, b));
+    let flights_per_run = flown.map(|(k, _, _, _)| k);
+    let nominal = flown.map(|(_, run, b, _)| (run, b));
+    let uncertainty_warnings = flown.map_or(&[][..], |(_, _, _, w)| w);
     let stats = study.first().context("no scenario")?;
     let to_stdout = json == Some(Path::new("-"));
     if let Some(json) = json {
@@ -611,6 +623,7 @@ fn finish(
                 hazard,
             },
             nominal: nominal.map(|(run, b)| Nominal::of(run, b)),
+            uncertainty_warnings,
             statistics: stats,
             scenarios: &study.scenarios,
             workbook: output.display().to_string(),
@@ -693,6 +706,9 @@ fn finish(
         for w in n.warnings() {
             writeln!(out, "  nominal warning: {w}")?;
         }
+    }
+    for w in uncertainty_warnings {
+        writeln!(out, "  uncertainty warning: {w}")?;
     }
     let several = study.scenarios.len() > 1;
     for sc in &study.scenarios {

@@ -19,7 +19,7 @@ pub use case::{add_case_sheet, read_case, Case, CaseKind, LogPoint};
 pub use descent::{Descent, DescentRate, GLITCH_RATE_MPS, LANDED_AGL_M, MIN_BAND_M, SETTLE_S};
 pub use error::ValidationError;
 #[cfg(feature = "cli")]
-pub use plot::write_altitude_png;
+pub use plot::{draw_altitude_png, write_altitude_png};
 pub use report::{
     case_files, descent_markdown, markdown, mean_absolute_errors, validate, write_report_workbook,
     CaseResult, HOT_DAY_DELTA_F, MARKDOWN_HEADER, METRES_PER_FOOT,
