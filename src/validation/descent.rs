@@ -6,7 +6,7 @@
 //! Cd·S × (v_sim / v_log)² (docs/validation.md, "The descent").
 
 use super::case::LogPoint;
-use super::report::METRES_PER_FOOT;
+use super::METRES_PER_FOOT;
 use crate::deck::{Deck, PhaseId, PhaseKind};
 use crate::sim::Flight;
 

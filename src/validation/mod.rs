@@ -22,8 +22,11 @@ pub use error::ValidationError;
 pub use plot::write_altitude_png;
 pub use report::{
     case_files, descent_markdown, markdown, mean_absolute_errors, validate, write_report_workbook,
-    CaseResult, HOT_DAY_DELTA_F, MARKDOWN_HEADER, METRES_PER_FOOT,
+    CaseResult, HOT_DAY_DELTA_F, MARKDOWN_HEADER,
 };
+
+/// Metres in one foot (exact): the flights are reported in metres, the engine flies feet.
+pub const METRES_PER_FOOT: f64 = 0.3048;
 
 /// The sheet of a validation workbook that holds the case's reference data; the case reads and
 /// writes it and the errors name it, so it lives in the folder's own file, which both import.

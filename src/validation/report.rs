@@ -9,14 +9,11 @@ use std::path::{Path, PathBuf};
 
 use super::case::{read_case, Case, CaseKind, LogPoint};
 use super::descent::{descent, Descent};
-use super::ValidationError;
+use super::{ValidationError, METRES_PER_FOOT};
 use crate::deck::Deck;
 use crate::sim::{Fidelity, Prepared, RunError};
 use crate::workbook::read::read_deck_file;
 use crate::workbook::WriteError;
-
-/// Metres in one foot (exact): the flights are reported in metres, the engine flies feet.
-pub const METRES_PER_FOOT: f64 = 0.3048;
 
 /// How much warmer than the standard day the sensitivity run flies, °F (10 °C): what flying a
 /// standard day costs when the real day was that much warmer.
