@@ -82,9 +82,8 @@ fn a_thrust_table_of_200k_rows_flies_to_the_same_apogee() {
         .clone();
     // Precise mode lands a step on every row of the large table, so its burn is integrated
     // with far finer steps than the 0.05 s steps of the small one; RK4 at 0.05 s between the
-    // curve's kinks is accurate within this (both also land on the back-pressure cut-in and
-    // cut-off, where the small table's steps of 0.05 s and the large one's of a few µs meet
-    // the drag table's Mach kinks differently).
+    // curve's kinks is accurate within this (both land on the back-pressure cut-in and
+    // cut-off as well).
     let (a, b) = (small.apogee.altitude_ft, large.apogee.altitude_ft);
     assert!((a - b).abs() < 5e-6 * a, "apogee {a} vs {b} ft");
     let (a, b) = (small.impact.range_ft, large.impact.range_ft);
