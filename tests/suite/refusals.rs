@@ -98,7 +98,9 @@ fn merge_reports_no_rate_for_runs_it_did_not_fly() {
     let out = dir.path().join("all.xlsx");
     let o = skyaero(&["dispersion", "merge", &parts[0], &parts[1], "-o", s(&out)]);
     assert!(o.status.success(), "{}", text(&o));
-    assert!(!text(&o).contains("/s"), "{}", text(&o));
+    // No rate (the impact speed's ft/s is no rate).
+    assert!(!text(&o).contains("runs/s"), "{}", text(&o));
+    assert!(!text(&o).contains("flights/s"), "{}", text(&o));
     assert!(text(&o).contains("4 runs"), "{}", text(&o));
 }
 
