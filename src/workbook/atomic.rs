@@ -700,6 +700,38 @@ mod tests {
     }
 
     #[test]
+    fn a_file_staged_under_its_extension_is_known_to_the_interrupt_cleanup() {
+        // An image encoder picks the format by the name's end: the temporary keeps `.png`.
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("altitude.png");
+        let mut set = OutputSet::new(&[]);
+        let temp = set
+            .stage_as(&out, "png", |t| {
+                fs::write(t, b"png").map_err(|source| WriteError::Io {
+                    action: "write",
+                    path: t.to_path_buf(),
+                    source,
+                })
+            })
+            .unwrap();
+        let name = temp.file_name().unwrap().to_string_lossy().into_owned();
+        assert_eq!(
+            name,
+            format!(".altitude.png.tmp-{}.png", std::process::id())
+        );
+        assert!(lock(&TEMPORARIES).contains(&temp));
+        // A dead process's such leftover is recognised as ours.
+        assert!(
+            is_leftover_of(".altitude.png.tmp-999999999.png", "altitude.png")
+                || !Path::new("/proc/self").exists()
+        );
+        assert!(remove_temporaries() >= 1);
+        assert!(!temp.exists());
+        drop(set);
+        assert!(!out.exists());
+    }
+
+    #[test]
     fn a_staged_file_is_known_to_the_interrupt_cleanup_until_committed() {
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("study.runs.csv");

@@ -255,3 +255,77 @@ fn the_next_run_removes_leftovers_of_ended_processes_only() {
     assert!(live_tmp.exists());
     assert!(other.exists());
 }
+
+#[test]
+fn a_batch_whose_json_cannot_be_written_leaves_no_summary_or_output_workbooks() {
+    let dir = tempfile::tempdir().unwrap();
+    let deck = deck_in(dir.path());
+    let Some(full) = Full::mount(dir.path()) else {
+        return;
+    };
+    let summary = dir.path().join("summary.xlsx");
+    let json = full.0.join("rows.json");
+    let o = skyaero(&[
+        "batch",
+        s(&deck),
+        "--outputs",
+        "--summary",
+        s(&summary),
+        "--json",
+        s(&json),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains(s(&json)), "names the file: {}", text(&o));
+    // Neither the summary nor m.skyaero.xlsx, nor a temporary of either.
+    assert_eq!(names(dir.path()), ["full", "m.xlsx"]);
+    assert_eq!(names(&full.0), ["filler"]);
+}
+
+#[test]
+fn a_validate_whose_plot_cannot_be_written_leaves_no_report_or_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let Some(full) = Full::mount(dir.path()) else {
+        return;
+    };
+    let report = dir.path().join("report.xlsx");
+    let table = dir.path().join("table.md");
+    let plot = full.0.join("altitude.png");
+    let o = skyaero(&[
+        "validate",
+        "samples/validation",
+        "-o",
+        s(&report),
+        "--markdown",
+        s(&table),
+        "--plot",
+        s(&plot),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains(s(&plot)), "names the file: {}", text(&o));
+    assert_eq!(names(dir.path()), ["full"]);
+    assert_eq!(names(&full.0), ["filler"]);
+}
+
+#[test]
+fn a_validate_writes_its_report_table_and_plot_together() {
+    let dir = tempfile::tempdir().unwrap();
+    let report = dir.path().join("report.xlsx");
+    let table = dir.path().join("table.md");
+    let plot = dir.path().join("altitude.png");
+    let o = skyaero(&[
+        "validate",
+        "samples/validation",
+        "-o",
+        s(&report),
+        "--markdown",
+        s(&table),
+        "--plot",
+        s(&plot),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(
+        names(dir.path()),
+        ["altitude.png", "report.xlsx", "table.md"]
+    );
+    assert!(std::fs::read(&plot).unwrap().starts_with(b"\x89PNG"));
+}

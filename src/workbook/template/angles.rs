@@ -82,7 +82,12 @@ pub(super) fn write_launcher_angles(
     write_pairs(ws, c0.right(1), &sheet.zero_wind, (&input, &tilt))?;
     let i0 = in_plane_at.down(1);
     write_pairs(ws, i0, &sheet.in_plane_wind, (&input, &tilt))?;
-    let a = prepared.launcher_angles(sheet.clone());
+    // `skyaero angles` solved about the trajectory azimuth its sheet carries; the prepared
+    // deck it writes flies the launcher's setting, whose azimuth would count the tilt twice.
+    let a = match refinement {
+        Some(r) => r.manual,
+        None => prepared.launcher_angles(sheet.clone()),
+    };
     let zero_range = column_range(c0.right(1), sheet.zero_wind.len());
     let zero_tilt = column_range(c0.right(2), sheet.zero_wind.len());
     let wind_range = column_range(i0, sheet.in_plane_wind.len());

@@ -3,10 +3,9 @@
 
 use super::cells::{class_format, value_format, write_value, CellValue};
 use super::formulas::{Formulas, Scope, TableScope};
-use super::values::{json_cell, row_label, Values};
+use super::values::{row_label, TableRows, Values};
 use crate::layout::{CellRef, Class, Column, Layout, Row, Table};
 use rust_xlsxwriter::{Format, Formula, Worksheet, XlsxError};
-use serde_json::Value as Json;
 
 /// The Input sheet of one deck: what each cell holds and where its formulas point.
 pub(super) struct InputSheet<'a> {
@@ -181,7 +180,7 @@ impl<'a> InputSheet<'a> {
                     row,
                     count,
                 };
-                self.write_table_cell(ws, (k, c), rows.get(row), stage, here, &fmt)?;
+                self.write_table_cell(ws, (k, c), &rows, stage, here, &fmt)?;
             }
             for spare in 0..t.spare_rows {
                 let r = at.row + 1 + count as u32 + spare;
@@ -197,7 +196,7 @@ impl<'a> InputSheet<'a> {
         &self,
         ws: &mut Worksheet,
         (k, c): (u16, &Column),
-        row: Option<&Json>,
+        rows: &TableRows,
         stage: Option<usize>,
         here: TableScope,
         fmt: &Format,
@@ -205,12 +204,7 @@ impl<'a> InputSheet<'a> {
         let index = here.row;
         let cell = here.at.right(k).down(1 + index as u32);
         match (c.class, &c.field) {
-            (Class::Input, Some(field)) => {
-                let v = row
-                    .and_then(|r| r.get(field.as_str()))
-                    .map_or(CellValue::Blank, json_cell);
-                write_value(ws, cell, &v, fmt)
-            }
+            (Class::Input, Some(field)) => write_value(ws, cell, &rows.cell(index, field), fmt),
             (Class::Label, _) => {
                 let name = row_label(index);
                 write_value(

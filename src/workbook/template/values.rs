@@ -2,7 +2,7 @@
 //! and the prepared run's computed (white) cells — the engine's values, never recomputed here.
 
 use super::cells::CellValue;
-use crate::deck::{Deck, PhaseId, Stage};
+use crate::deck::{Deck, DragPoint, PhaseId, Stage, ThrustPoint, WindPoint};
 use crate::layout::{Kind, Layout, Row, Table};
 use crate::sim::{Prepared, ResolvedWind};
 use rust_xlsxwriter::XlsxError;
@@ -19,7 +19,15 @@ pub(super) struct Values<'a> {
 impl<'a> Values<'a> {
     pub(super) fn new(layout: &'a Layout, prepared: &'a Prepared) -> Result<Values<'a>, XlsxError> {
         let deck = prepared.deck();
-        let json = serde_json::to_value(deck)
+        // The scalars by their layout keys; the long tables are read from the deck itself
+        // (`table_rows`), so a table of any length costs no JSON tree.
+        let mut scalars = deck.clone();
+        scalars.wind.profile = Vec::new();
+        for s in &mut scalars.stages {
+            s.thrust = Vec::new();
+            s.drag = Vec::new();
+        }
+        let json = serde_json::to_value(&scalars)
             .map_err(|e| XlsxError::ParameterError(format!("the deck does not serialise: {e}")))?;
         Ok(Values {
             layout,
@@ -52,16 +60,27 @@ impl<'a> Values<'a> {
         }
     }
 
-    /// The deck's rows of a table (JSON objects), empty for a stage the deck does not have.
-    pub(super) fn table_rows(&self, t: &Table, stage: Option<usize>) -> Vec<Json> {
-        let node = match stage {
-            Some(i) => self.json.get("stages").and_then(|s| s.get(i)),
-            None => Some(&self.json),
-        };
-        node.and_then(|n| json_path(n, &t.key))
-            .and_then(Json::as_array)
-            .cloned()
-            .unwrap_or_default()
+    /// The deck's rows of a table, empty for a stage the deck does not have: the deck's own
+    /// thrust, drag and wind tables, any other table's rows by its key.
+    pub(super) fn table_rows(&self, t: &Table, stage: Option<usize>) -> TableRows<'a> {
+        let stage_of = |i: usize| self.deck.stages.get(i);
+        match (t.key.as_str(), stage) {
+            ("thrust", Some(i)) => TableRows::Thrust(stage_of(i).map_or(&[], |s| &s.thrust)),
+            ("drag", Some(i)) => TableRows::Drag(stage_of(i).map_or(&[], |s| &s.drag)),
+            ("wind.profile", None) => TableRows::Wind(&self.deck.wind.profile),
+            _ => {
+                let node = match stage {
+                    Some(i) => self.json.get("stages").and_then(|s| s.get(i)),
+                    None => Some(&self.json),
+                };
+                TableRows::Json(
+                    node.and_then(|n| json_path(n, &t.key))
+                        .and_then(Json::as_array)
+                        .cloned()
+                        .unwrap_or_default(),
+                )
+            }
+        }
     }
 
     /// The engine's value of a computed scalar (model §3–§8).
@@ -201,6 +220,57 @@ impl<'a> Values<'a> {
     }
 }
 
+/// A table's input rows: the deck's typed rows, or JSON objects for the short tables.
+pub(super) enum TableRows<'a> {
+    Thrust(&'a [ThrustPoint]),
+    Drag(&'a [DragPoint]),
+    Wind(&'a [WindPoint]),
+    Json(Vec<Json>),
+}
+
+impl TableRows<'_> {
+    pub(super) fn len(&self) -> usize {
+        match self {
+            TableRows::Thrust(r) => r.len(),
+            TableRows::Drag(r) => r.len(),
+            TableRows::Wind(r) => r.len(),
+            TableRows::Json(r) => r.len(),
+        }
+    }
+
+    /// The input cell of `field` in row `row`: what the row's JSON would write (a number, or
+    /// blank where JSON has none — a non-finite value), without building it.
+    pub(super) fn cell(&self, row: usize, field: &str) -> CellValue {
+        let number = |v: Option<f64>| {
+            v.filter(|v| v.is_finite())
+                .map_or(CellValue::Blank, CellValue::Number)
+        };
+        match self {
+            TableRows::Thrust(r) => number(r.get(row).and_then(|p| match field {
+                "time_s" => Some(p.time_s),
+                "thrust_lbf" => Some(p.thrust_lbf),
+                _ => None,
+            })),
+            TableRows::Drag(r) => number(r.get(row).and_then(|p| match field {
+                "mach" => Some(p.mach),
+                "cd_power_on" => Some(p.cd_power_on),
+                "cp_base" => Some(p.cp_base),
+                _ => None,
+            })),
+            TableRows::Wind(r) => number(r.get(row).and_then(|p| match field {
+                "altitude_agl_ft" => Some(p.altitude_agl_ft),
+                "north_fps" => Some(p.north_fps),
+                "east_fps" => Some(p.east_fps),
+                _ => None,
+            })),
+            TableRows::Json(r) => r
+                .get(row)
+                .and_then(|r| r.get(field))
+                .map_or(CellValue::Blank, json_cell),
+        }
+    }
+}
+
 /// Resolved wind cells (manual Figure 3a).
 fn wind_cell(w: &ResolvedWind, column: &str) -> Option<f64> {
     match column {
@@ -223,7 +293,7 @@ fn json_path<'j>(node: &'j Json, path: &str) -> Option<&'j Json> {
 }
 
 /// A JSON leaf as a cell.
-pub(super) fn json_cell(v: &Json) -> CellValue {
+fn json_cell(v: &Json) -> CellValue {
     match v {
         Json::Number(n) => n.as_f64().map_or(CellValue::Blank, CellValue::Number),
         Json::Bool(b) => CellValue::Bool(*b),
