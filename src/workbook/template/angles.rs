@@ -186,6 +186,8 @@ fn write_refinement(
         "Miss Distance, ft".to_string(),
     ];
     write_headers(ws, l, at, &groups, &headers)?;
+    // The azimuth's header wraps to five lines in its narrow column.
+    ws.set_row_height(at.row, 75.0)?;
     let computed = value_format(l, Class::Computed, Some("0.000000"));
     let whole = value_format(l, Class::Computed, Some("0"));
     let ft = value_format(l, Class::Computed, Some("0.00"));
