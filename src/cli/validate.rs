@@ -69,7 +69,7 @@ pub fn run(a: Args) -> Result<()> {
     }
     if let Some(png) = &a.plot {
         set.stage_as(png, "png", |temp| {
-            draw_altitude_png(temp, png, &results, 1200, 720)
+            draw_altitude_png(temp, png, &results, 1200, 720).map_err(anyhow::Error::from)
         })
         .with_context(|| format!("cannot write {}", png.display()))?;
     }
