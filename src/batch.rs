@@ -4,7 +4,7 @@
 
 use crate::sim::{CriticalEvent, Fidelity, Run};
 use crate::workbook::mark::{result_properties, ResultKind};
-use crate::workbook::read::read_deck_file;
+use crate::workbook::read::{read_deck_file_with_labels, LabelMap};
 use rust_xlsxwriter::{Format, Workbook, XlsxError};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -328,8 +328,18 @@ pub fn fly_file<E: std::error::Error + 'static>(
     path: &Path,
     after: impl FnOnce(&Run) -> Result<(), E>,
 ) -> BatchRow {
+    fly_file_with_labels(path, &LabelMap::default(), after)
+}
+
+/// [`fly_file`] with a user's label map placing the inputs it names in every workbook (a deck
+/// file has no labels: the map does not apply to it).
+pub fn fly_file_with_labels<E: std::error::Error + 'static>(
+    path: &Path,
+    map: &LabelMap,
+    after: impl FnOnce(&Run) -> Result<(), E>,
+) -> BatchRow {
     let file = path.display().to_string();
-    let prepared = match read_deck_file(path).and_then(|r| r.prepare()) {
+    let prepared = match read_deck_file_with_labels(path, map).and_then(|r| r.prepare()) {
         Ok(p) => p,
         Err(e) => return BatchRow::failed(file, crate::message::with_causes(&e)),
     };

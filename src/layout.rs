@@ -555,6 +555,8 @@ pub struct Layout {
     pub weights: Table,
     /// The wind input and resolved tables (Figures 3a/3b).
     pub wind: Table,
+    /// The acknowledged warnings: code and reason (a skyaero extension).
+    pub acknowledgements: Table,
     /// The stage blocks.
     pub stages: Stages,
     /// The launcher angles sheet.
@@ -859,7 +861,7 @@ mod tests {
         let mut cells = occupied(
             &l.texts,
             &l.rows,
-            &[&l.phases, &l.weights, &l.wind],
+            &[&l.phases, &l.weights, &l.wind, &l.acknowledgements],
             CellRef::new(0, 0),
         );
         let s = &l.stages;
@@ -928,6 +930,7 @@ mod tests {
         for (table, prefix) in [
             (&l.phases, "phases[]".to_string()),
             (&l.wind, "wind.profile[]".into()),
+            (&l.acknowledgements, "acknowledged_warnings[]".into()),
         ] {
             placed.extend(
                 table

@@ -2,7 +2,7 @@
 //! (`run --json`), the CSV tables (`run --csv`), the launcher-angles summary and the batch
 //! summary's columns. Text only; writing files is the caller's job.
 
-use crate::deck::Warning;
+use crate::deck::{Acknowledged, Acknowledgement, ReportedWarning};
 use crate::sim::{
     AnglesIteration, AnglesSolution, CoriolisCorrections, CriticalEvent, Derived, EventPoint,
     ImpactPoint, PhaseSummary, Run,
@@ -29,8 +29,12 @@ pub struct Summary {
     pub cross_plane_impact: Option<EventPoint>,
     /// Off-line Coriolis corrections (model §10).
     pub coriolis: CoriolisCorrections,
-    /// Warnings, each with its stable `code`, the `cells` it concerns and its `message`.
-    pub warnings: Vec<Warning>,
+    /// Warnings, each with its stable `code`, the `cells` it concerns, its `message`, and
+    /// whether the deck `acknowledged` its code (with the `reason`).
+    pub warnings: Vec<ReportedWarning>,
+    /// The deck's acknowledgements of codes the run raised no warning of.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub unraised_acknowledgements: Vec<Acknowledgement>,
 }
 
 /// The impact block of the summary.
@@ -48,6 +52,7 @@ pub struct ImpactSummary {
 /// The summary of a run: the primary flight's, with the predicted impact point.
 pub fn summary(run: &Run) -> Summary {
     let flight = run.primary();
+    let acknowledged = Acknowledged::new(run.warnings(), &run.deck().acknowledged_warnings);
     Summary {
         derived: flight.derived,
         phases: flight.phases.clone(),
@@ -59,7 +64,8 @@ pub fn summary(run: &Run) -> Summary {
         },
         cross_plane_impact: run.cross().map(|c| c.impact),
         coriolis: flight.coriolis,
-        warnings: run.warnings().to_vec(),
+        warnings: acknowledged.warnings,
+        unraised_acknowledgements: acknowledged.unraised,
     }
 }
 

@@ -4,7 +4,7 @@
 use super::progress::{bar, pool};
 use anyhow::{bail, Result};
 use rayon::prelude::*;
-use skyaero::batch::{collect, fly_file, summary_csv, summary_workbook, BatchRow};
+use skyaero::batch::{collect, fly_file_with_labels, summary_csv, summary_workbook, BatchRow};
 use skyaero::files::{save_workbook, write_atomically};
 use skyaero::outputs::{Format, Kind, OutputPlan};
 use std::io::Write;
@@ -34,6 +34,10 @@ pub struct Args {
     /// Replace existing output files even when they are not skyaero results.
     #[arg(long)]
     force: bool,
+    /// A label map (TOML: "deck key" = "cell or label") placing inputs of customised
+    /// workbooks, applied to every workbook of the batch.
+    #[arg(long, value_name = "FILE")]
+    labels: Option<PathBuf>,
 }
 
 /// Run the subcommand: 0 when every file flew, 1 when any failed, 2 when the batch itself could
@@ -59,6 +63,7 @@ fn batch(args: &Args) -> Result<Vec<BatchRow>> {
         );
     }
     let files = collected.files;
+    let map = super::inspect::label_map(args.labels.as_deref())?;
     if files.is_empty() {
         bail!("no workbooks or decks found in the given directories");
     }
@@ -94,7 +99,7 @@ fn batch(args: &Args) -> Result<Vec<BatchRow>> {
             .par_iter()
             .zip(&outputs)
             .map(|(f, out)| {
-                let row = fly_file(f, |run| match out {
+                let row = fly_file_with_labels(f, &map, |run| match out {
                     Some(out) => skyaero::write_output(out, &[f.as_path()], run),
                     None => Ok(()),
                 });

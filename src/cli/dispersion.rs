@@ -9,7 +9,7 @@ use skyaero::dispersion::{
     RunsReader, RunsWriter, Statistics, Study, StudyHeader, Uncertainties, PERCENTILES,
 };
 use skyaero::outputs::{Format, Kind, OutputPlan, OutputSet};
-use skyaero::{read_deck, Run};
+use skyaero::Run;
 use std::fs::File;
 use std::io::{BufReader, BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -79,6 +79,10 @@ struct StudyArgs {
     /// does), in-plane, cross or none.
     #[arg(long, value_name = "WIND")]
     wind: Option<super::run::WindArg>,
+    /// A label map (TOML: "deck key" = "cell or label") placing inputs of a customised
+    /// workbook; `skyaero inspect WORKBOOK --labels-template` writes a starting one.
+    #[arg(long, value_name = "FILE")]
+    labels: Option<PathBuf>,
 }
 
 #[derive(Debug, clap::Args)]
@@ -215,7 +219,9 @@ fn study(a: StudyArgs) -> Result<u64> {
     let mut inputs = vec![input.as_path()];
     inputs.extend(a.uncertainties.as_deref());
     plan_outputs(&inputs, &output, a.json.as_deref(), a.force)?;
-    let read = read_deck(&input).with_context(|| format!("cannot read {}", input.display()))?;
+    let map = super::inspect::label_map(a.labels.as_deref())?;
+    let read = skyaero::read_deck_with_labels(&input, &map)
+        .with_context(|| format!("cannot read {}", input.display()))?;
     let mut deck = read.deck;
     if let Some(w) = a.wind {
         deck.wind.component = w.into();

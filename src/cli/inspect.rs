@@ -61,7 +61,13 @@ pub fn run(args: Args) -> Result<()> {
     }
     let prepared = skyaero::Prepared::unvalidated(read.deck, read.provenance);
     let derived = prepared.derived();
-    let warnings = prepared.warnings();
+    // Before flying, only the reader's and the deck's warnings are known: an acknowledgement
+    // of a flight warning is not yet stale here.
+    let acknowledged = skyaero::deck::Acknowledged::new(
+        prepared.warnings(),
+        &prepared.deck().acknowledged_warnings,
+    );
+    let warnings = &acknowledged.warnings;
     if args.json {
         let deck = serde_json::to_value(prepared.deck())?;
         let inputs: Vec<_> = read
@@ -88,8 +94,11 @@ pub fn run(args: Args) -> Result<()> {
             writeln!(out, "  {k:<36} {v}")?;
         }
     }
-    for w in warnings {
+    for w in acknowledged.open() {
         writeln!(out, "warning: {w}")?;
+    }
+    if let Some(line) = acknowledged.summary_line() {
+        writeln!(out, "{line}")?;
     }
     Ok(())
 }

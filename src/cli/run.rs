@@ -1,7 +1,7 @@
 //! `skyaero run`: read a deck, fly it, write the output workbook (and JSON / CSV on request).
 
 use anyhow::{Context, Result};
-use skyaero::deck::EventMode;
+use skyaero::deck::{Acknowledged, EventMode};
 use skyaero::outputs::{Format, Kind, OutputPlan, OutputSet};
 use skyaero::{Fidelity, WindComponent};
 use std::io::Write;
@@ -200,8 +200,15 @@ pub fn run(args: Args) -> Result<()> {
             super::directions::compass(p.point.north_ft, p.point.east_ft)
         )?;
     }
-    for w in run.warnings() {
+    let acknowledged = Acknowledged::new(run.warnings(), &run.deck().acknowledged_warnings);
+    for w in acknowledged.open() {
         writeln!(out, "  warning: {w}")?;
+    }
+    if let Some(line) = acknowledged.summary_line() {
+        writeln!(out, "  {line}")?;
+    }
+    for note in acknowledged.unraised_notes() {
+        writeln!(out, "  note: {note}")?;
     }
     writeln!(
         out,

@@ -142,6 +142,10 @@ pub fn manual_single_stage() -> Deck {
         }],
         wind: Wind::default(),
         options: Options::default(),
+        acknowledged_warnings: vec![Acknowledgement {
+            code: WarningCode::MotorMismatch,
+            reason: "W_p = 10 lb is the User's Manual's own value (its Figure 9)".into(),
+        }],
     }
 }
 
@@ -288,6 +292,7 @@ pub fn rx450() -> Deck {
         }],
         wind: Wind::default(),
         options: Options::default(),
+        acknowledged_warnings: Vec::new(),
     }
 }
 

@@ -13,7 +13,7 @@ mod warning;
 pub use phase::{PhaseId, PhaseKind, StepKind, PHASE_COUNT, PHASE_NAMES};
 pub use provenance::Provenance;
 pub use validate::{DeckError, Issue};
-pub use warning::{Warning, WarningCode};
+pub use warning::{Acknowledged, Acknowledgement, ReportedWarning, Warning, WarningCode};
 
 use serde::{Deserialize, Serialize};
 
@@ -55,6 +55,10 @@ pub struct Deck {
     /// Engine options that SKYAERO does not have as cells.
     #[serde(default)]
     pub options: Options,
+    /// Warning codes the user has looked at and accepts, each with the reason: reports mark
+    /// those warnings acknowledged and a terminal shows them as one line.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub acknowledged_warnings: Vec<Acknowledgement>,
 }
 
 /// Launch site inputs (model §3, §4).

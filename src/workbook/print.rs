@@ -37,10 +37,10 @@ pub fn input_last_row(l: &Layout) -> RowNum {
         .iter()
         .filter(|t| in_block(t.at.col))
         .map(|t| t.at.row);
-    let tables = [&l.phases, &l.weights]
+    let tables = [&l.phases, &l.weights, &l.acknowledgements]
         .into_iter()
         .filter(|t| in_block(t.at.col))
-        .map(|t| t.at.row + t.rows.unwrap_or(0) as RowNum);
+        .map(|t| t.at.row + t.rows.unwrap_or(1) as RowNum + t.spare_rows);
     rows.chain(texts).chain(tables).max().unwrap_or(0)
 }
 

@@ -147,3 +147,101 @@ fn a_label_map_from_the_template_flies_a_workbook_with_changed_labels() {
     assert_eq!(flown["apogee"], reference["apogee"]);
     assert_eq!(flown["impact"], reference["impact"]);
 }
+
+/// The manual's workbook with W_p's label renamed past recognition, and a map placing W_p.
+fn renamed_propellant_weight(dir: &Path) -> (std::path::PathBuf, std::path::PathBuf) {
+    let custom = dir.join("custom.xlsx");
+    let mut wb = skyaero::files::input_workbook(&manual_single_stage()).unwrap();
+    // Stage 1's W_p label is Input!Q7, its value R7.
+    wb.worksheet_from_name("Input")
+        .unwrap()
+        .write_string(6, 16, "Grain, total")
+        .unwrap();
+    wb.save(&custom).unwrap();
+    let map = dir.join("map.toml");
+    std::fs::write(&map, "\"stages[0].propellant_weight_lb\" = \"Input!R7\"\n").unwrap();
+    (custom, map)
+}
+
+#[test]
+fn batch_applies_a_label_map_to_every_workbook() {
+    let dir = tempfile::tempdir().unwrap();
+    let (custom, map) = renamed_propellant_weight(dir.path());
+    let c = custom.to_str().unwrap();
+    let refused = skyaero(&["batch", c, "--json", "-"]);
+    assert_eq!(
+        refused.status.code(),
+        Some(1),
+        "{}",
+        crate::support::text(&refused)
+    );
+    let mapped = skyaero(&["batch", c, "--labels", map.to_str().unwrap(), "--json", "-"]);
+    assert_eq!(
+        mapped.status.code(),
+        Some(0),
+        "{}",
+        crate::support::text(&mapped)
+    );
+    let rows: serde_json::Value = serde_json::from_slice(&mapped.stdout).unwrap();
+    // The same rocket as the unchanged workbook: the map put W_p back.
+    let original = dir.path().join("original.xlsx");
+    skyaero::files::input_workbook(&manual_single_stage())
+        .unwrap()
+        .save(&original)
+        .unwrap();
+    let plain = skyaero(&["batch", original.to_str().unwrap(), "--json", "-"]);
+    let reference: serde_json::Value = serde_json::from_slice(&plain.stdout).unwrap();
+    let apogee = |v: &serde_json::Value| v[0]["apogee_agl_ft"].as_f64();
+    assert!(apogee(&rows).is_some(), "{rows}");
+    assert_eq!(apogee(&rows), apogee(&reference));
+    let missing = skyaero(&["batch", c, "--labels", "no-such-map.toml"]);
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(crate::support::text(&missing).contains("no-such-map.toml"));
+}
+
+#[test]
+fn dispersion_applies_a_label_map() {
+    let dir = tempfile::tempdir().unwrap();
+    let (custom, map) = renamed_propellant_weight(dir.path());
+    let uncertainties = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/samples/manual-uncertainties.toml"
+    );
+    let out = dir.path().join("study.xlsx");
+    let args = |labels: bool| {
+        let mut a = vec![
+            "dispersion",
+            custom.to_str().unwrap(),
+            "--runs",
+            "4",
+            "--uncertainties",
+            uncertainties,
+            "-o",
+            out.to_str().unwrap(),
+            "--json",
+            "-",
+        ];
+        if labels {
+            a.extend(["--labels", map.to_str().unwrap()]);
+        }
+        a
+    };
+    let refused = skyaero(&args(false));
+    assert_eq!(
+        refused.status.code(),
+        Some(2),
+        "{}",
+        crate::support::text(&refused)
+    );
+    assert!(crate::support::text(&refused).contains("W_p"));
+    let mapped = skyaero(&args(true));
+    assert_eq!(
+        mapped.status.code(),
+        Some(0),
+        "{}",
+        crate::support::text(&mapped)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&mapped.stdout).unwrap();
+    assert!(report.is_object(), "{report}");
+    assert!(out.exists());
+}

@@ -363,6 +363,7 @@ fn flight_case(f: &Value) -> (Deck, Case) {
         }],
         wind: Wind::default(),
         options: Options::default(),
+        acknowledged_warnings: Vec::new(),
     };
     let case = Case {
         name: name.clone(),

@@ -119,6 +119,7 @@ impl<'a> SheetReader<'a> {
         self.check_triggers(&mut c);
         let flown = self.read_phases(&mut c);
         self.read_wind(&mut c);
+        self.read_acknowledgements(&mut c);
         self.read_stages(flown, &mut c);
         if !c.json.contains_key("title") {
             c.json.insert("title".into(), Json::from(default_title));
@@ -641,19 +642,88 @@ impl<'a> SheetReader<'a> {
         Some(TableHit {
             anchor,
             columns: found,
+            absent: Vec::new(),
         })
     }
 
-    /// The wind input table (manual Figure 3b); absent means no profile.
+    /// The wind input table (manual Figure 3b); absent means no profile. Found by its header
+    /// row, or by what it holds (see `blocks`): the block of numbers under "Wind Table of Input"
+    /// or under a header of one of its columns.
     fn read_wind(&self, c: &mut Collected) {
         let t = &self.sheet.layout.wind;
-        let Some(hit) = self.sheet.find_tables(t).into_iter().next() else {
+        let by_header = self.sheet.find_tables(t).into_iter().next();
+        let complete = |h: &TableHit| t.input_columns().all(|col| h.columns.contains_key(&col.id));
+        let what = "the wind table";
+        let hit = match by_header {
+            Some(h) if complete(&h) => Some(h),
+            other => {
+                let mut cells: Vec<CellRef> =
+                    other.as_ref().map(|h| h.anchor).into_iter().collect();
+                cells.extend(self.headings("windtableofinput", None));
+                cells.extend(self.header_cells(t, None));
+                let seeds = Self::seeds_below(cells);
+                match self.table_by_content(t, &seeds, ("wind.profile", what)) {
+                    Ok(Some((h, _))) => Some(h),
+                    Ok(None) => other,
+                    Err(p) => return c.problems.push(*p),
+                }
+            }
+        };
+        let Some(hit) = hit else {
             return;
         };
         let rows = self.read_table_rows(t, &hit, "wind.profile", "the wind table", c);
         self.record_table(t, &hit, "wind.profile", rows.len(), c);
         let profile = Json::Array(rows.into_iter().map(Json::Object).collect());
         set_path(&mut c.json, "wind.profile", profile);
+    }
+
+    /// The acknowledged warnings table (absent: none). Each code must be a warning code: a
+    /// misspelt one would acknowledge nothing, silently.
+    fn read_acknowledgements(&self, c: &mut Collected) {
+        let t = &self.sheet.layout.acknowledgements;
+        let Some(hit) = self.sheet.find_tables(t).into_iter().next() else {
+            return;
+        };
+        let key = "acknowledged_warnings";
+        let what = "the acknowledged warnings table";
+        let mut rows = self.read_table_rows(t, &hit, key, what, c);
+        for (i, row) in rows.iter_mut().enumerate() {
+            let Some(text) = row.get("code").and_then(Json::as_str).map(str::to_string) else {
+                continue;
+            };
+            match WarningCode::parse(&text) {
+                Some(code) => {
+                    row.insert("code".into(), Json::from(code.as_str()));
+                }
+                None => {
+                    let field = format!("{key}[{i}].code");
+                    let at = c
+                        .origins
+                        .get(&field)
+                        .and_then(|o| o.split(['!', ' ']).nth(1))
+                        .and_then(CellRef::parse);
+                    c.problems.push(self.problem(
+                        &field,
+                        at,
+                        &format!("Warning Code of {what}, row {}", i + 1),
+                        CellProblem {
+                            found: format!("{text:?}, which is not a warning code"),
+                            expected: format!("one of {}", WarningCode::list()),
+                            fix: Some(
+                                "copy the code from the warning's `code` in `skyaero run --json`"
+                                    .into(),
+                            ),
+                        },
+                    ));
+                }
+            }
+        }
+        self.record_table(t, &hit, key, rows.len(), c);
+        if !rows.is_empty() {
+            let acks = Json::Array(rows.into_iter().map(Json::Object).collect());
+            set_path(&mut c.json, key, acks);
+        }
     }
 
     /// A table read: its origin (the header cell) and a found entry with its row count.
@@ -687,9 +757,15 @@ impl<'a> SheetReader<'a> {
         c: &mut Collected,
     ) -> Vec<Map<String, Json>> {
         let mut inputs = Vec::new();
+        let mut defaults = Map::new();
         for col in t.input_columns() {
             match hit.columns.get(&col.id) {
                 Some(&k) => inputs.push((col, k)),
+                None if hit.absent.contains(&col.id) => {
+                    if let (Some(f), Some(v)) = (&col.field, col.default) {
+                        defaults.insert(f.clone(), Json::from(v));
+                    }
+                }
                 None => {
                     let mut p = self.absent(
                         key,
@@ -699,11 +775,14 @@ impl<'a> SheetReader<'a> {
                         None,
                     );
                     p.candidates = self.header_candidates(col, Some(hit.anchor.row), None);
+                    if p.candidates.is_empty() {
+                        p.candidates = self.unassigned_headers(t, hit);
+                    }
                     c.problems.push(p);
                 }
             }
         }
-        if inputs.len() != t.input_columns().count() {
+        if inputs.len() + hit.absent.len() != t.input_columns().count() {
             return Vec::new();
         }
         let label_col = t
@@ -711,20 +790,35 @@ impl<'a> SheetReader<'a> {
             .iter()
             .find(|col| col.class == Class::Label && !col.is_spacer())
             .and_then(|col| hit.columns.get(&col.id).copied());
+        let blank = |row: u32| {
+            let mut cols = inputs.iter().map(|(_, k)| *k).chain(label_col);
+            cols.all(|k| self.sheet.grid.is_blank(CellRef::new(row, k)))
+        };
+        // A blank row (or two) between the header row and the data is a spacer, not the end:
+        // the table starts at its first row with a value.
+        let mut start = hit.anchor.row.saturating_add(1);
+        if t.rows.is_none() {
+            if let Some(k) = (0..=2).find(|k| !blank(start.saturating_add(*k))) {
+                start = start.saturating_add(k);
+            }
+        }
         let mut rows = Vec::new();
-        for row in hit.anchor.row.saturating_add(1)..=self.sheet.grid.last_row {
+        for row in start..=self.sheet.grid.last_row {
             if t.rows.is_some_and(|n| rows.len() >= n) {
                 break;
             }
-            let mut cols = inputs.iter().map(|(_, k)| *k).chain(label_col);
-            if cols.all(|k| self.sheet.grid.is_blank(CellRef::new(row, k))) {
+            if blank(row) {
                 if t.rows.is_none() && !rows.is_empty() {
                     self.check_gap(&inputs, row, (key, what), hit, c);
                 }
                 break;
             }
             let index = rows.len();
-            rows.push(self.read_table_row(&inputs, row, index, (key, what), c));
+            let mut read = self.read_table_row(&inputs, row, index, (key, what), c);
+            for (f, v) in &defaults {
+                read.entry(f.clone()).or_insert_with(|| v.clone());
+            }
+            rows.push(read);
         }
         if let Some(n) = t.rows.filter(|n| rows.len() < *n) {
             c.problems.push(self.problem(
@@ -739,6 +833,26 @@ impl<'a> SheetReader<'a> {
             ));
         }
         rows
+    }
+
+    /// The texts on a table's header row, within its width of the anchor, that no column took:
+    /// where a header worded otherwise probably is.
+    fn unassigned_headers(&self, t: &Table, hit: &TableHit) -> Vec<LabelCandidate> {
+        let width = t.columns.len() as u16;
+        let taken: Vec<u16> = hit.columns.values().copied().collect();
+        let from = hit.anchor.col.saturating_sub(width);
+        (from..=hit.anchor.col.saturating_add(width))
+            .filter(|c| !taken.contains(c))
+            .map(|c| CellRef::new(hit.anchor.row, c))
+            .filter_map(|at| {
+                let text = self.sheet.grid.text(at)?;
+                (!self.sheet.is_known_text(text)).then(|| LabelCandidate {
+                    cell: self.sheet.cell_name(at),
+                    text: text.to_string(),
+                })
+            })
+            .take(3)
+            .collect()
     }
 
     /// Numbers in the table's columns after the blank row that ends it: the table goes on past

@@ -30,6 +30,7 @@
 //! makes the reader panic.
 
 mod assemble;
+mod blocks;
 mod deck_file;
 mod error;
 mod grid;

@@ -23,10 +23,13 @@ pub(super) struct Hit<'g> {
 }
 
 /// A table's header row found on the sheet: the anchor cell and its columns' absolute indices.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub(super) struct TableHit {
     pub(super) anchor: CellRef,
     pub(super) columns: HashMap<String, u16>,
+    /// Input columns the table does not have (a table found by its content, narrower than the
+    /// manual's): each row takes the column's default.
+    pub(super) absent: Vec<String>,
 }
 
 /// A sheet indexed for label search.
@@ -58,9 +61,14 @@ impl<'a> Sheet<'a> {
                 }
             }
         }
-        let tables = [&layout.phases, &layout.weights, &layout.wind]
-            .into_iter()
-            .chain(&layout.stages.tables);
+        let tables = [
+            &layout.phases,
+            &layout.weights,
+            &layout.wind,
+            &layout.acknowledgements,
+        ]
+        .into_iter()
+        .chain(&layout.stages.tables);
         let headers = tables
             .flat_map(|t| &t.columns)
             .flat_map(|c| c.headers().map(|h| layout.normalise(h)))
@@ -309,6 +317,7 @@ impl<'a> Sheet<'a> {
             .map(|at| TableHit {
                 anchor: at,
                 columns: self.table_columns(t, at),
+                absent: Vec::new(),
             })
             // A header row found by its words is one only when it has every input column: a
             // stray text like a table header never makes a table appear.

@@ -2,9 +2,10 @@
 //! nearest "Stage N" heading, stage 1 always read, the others when filled in.
 
 use super::assemble::{table_missing, table_searched, Collected, Placed, SheetReader};
+use super::blocks::{Block, Seed};
 use super::search::{Hit, TableHit};
 use crate::label::squash;
-use crate::layout::{CellRef, Class, Row};
+use crate::layout::{CellRef, Class, Row, Table};
 use serde_json::Value as Json;
 use std::collections::HashMap;
 
@@ -189,11 +190,38 @@ impl<'a> SheetReader<'a> {
                 p.label = format!("stage {n} {}", p.label);
             }
         }
+        // The thrust table's block, for the drag table right of it.
+        let mut thrust_block = None;
         for t in &s.tables {
             let key = format!("stages[{i}].{}", t.key);
             let what = format!("the stage {n} {} table", t.key);
             let anchors = hits.tables.get(&(n, t.key.clone()));
-            let Some(&anchor) = anchors.and_then(|a| a.first()) else {
+            let by_header = anchors.and_then(|a| a.first()).map(|&anchor| TableHit {
+                anchor,
+                columns: self.sheet.table_columns(t, anchor),
+                absent: Vec::new(),
+            });
+            let complete = |h: &TableHit| t.input_columns().all(|c| h.columns.contains_key(&c.id));
+            let hit = match by_header {
+                Some(h) if complete(&h) => Some(h),
+                other => {
+                    let seeds = self.stage_seeds(t, n, other.as_ref(), thrust_block);
+                    match self.table_by_content(t, &seeds, (&key, &what)) {
+                        Ok(Some((h, b))) => {
+                            if t.key == "thrust" {
+                                thrust_block = Some(b);
+                            }
+                            Some(h)
+                        }
+                        Ok(None) => other,
+                        Err(p) => {
+                            sc.problems.push(*p);
+                            continue;
+                        }
+                    }
+                }
+            };
+            let Some(hit) = hit else {
                 let label = format!("stage {n} {}", table_searched(t));
                 let mut p = self.absent(&key, None, &label, table_missing(t), None);
                 if let Some((_, col)) = t.anchor_column() {
@@ -202,10 +230,9 @@ impl<'a> SheetReader<'a> {
                 sc.problems.push(p);
                 continue;
             };
-            let hit = TableHit {
-                anchor,
-                columns: self.sheet.table_columns(t, anchor),
-            };
+            if t.key == "thrust" && thrust_block.is_none() {
+                thrust_block = self.block_under_header(&hit);
+            }
             let rows = self.read_table_rows(t, &hit, &key, &what, sc);
             self.record_table(t, &hit, &key, rows.len(), sc);
             sc.json.insert(
@@ -213,5 +240,39 @@ impl<'a> SheetReader<'a> {
                 Json::Array(rows.into_iter().map(Json::Object).collect()),
             );
         }
+    }
+
+    /// Where a stage table's block may be, best first: under its header row (found, but
+    /// without every column), under a header of any of its columns, under its heading ("Motor
+    /// data here", "Drag data here"), and for the drag table right of the thrust table.
+    fn stage_seeds(
+        &self,
+        t: &Table,
+        n: usize,
+        header: Option<&TableHit>,
+        thrust: Option<Block>,
+    ) -> Vec<Seed> {
+        let mut cells: Vec<CellRef> = header.map(|h| h.anchor).into_iter().collect();
+        cells.extend(self.header_cells(t, Some(n)));
+        let heading = if t.key == "thrust" {
+            "motordatahere"
+        } else {
+            "dragdatahere"
+        };
+        cells.extend(self.headings(heading, Some(n)));
+        let mut seeds = Self::seeds_below(cells);
+        if let (true, Some(b)) = (t.key != "thrust", thrust) {
+            seeds.push(Self::seed_right_of(b));
+        }
+        seeds
+    }
+
+    /// The block of numbers under a table's header row.
+    fn block_under_header(&self, hit: &TableHit) -> Option<Block> {
+        let first = hit.columns.values().copied().min()?;
+        self.block(&Seed::OnRow(
+            hit.anchor.row.saturating_add(1),
+            first..=first,
+        ))
     }
 }

@@ -467,6 +467,226 @@ fn variants(base: &[Sheet]) -> Vec<Variant> {
             vec![],
         ));
     }
+    out.extend(table_variants(base));
+    out
+}
+
+/// Remove every Input cell reading one of `texts`; the removed cells' names.
+fn remove_texts(sheets: &mut [Sheet], texts: &[&str]) -> Vec<String> {
+    let s = input(sheets);
+    let names = s
+        .cells
+        .iter()
+        .filter(|(_, _, d)| matches!(d, Data::String(t) if texts.contains(&t.as_str())))
+        .map(|(r, c, _)| format!("Input!{}", CellRef::new(*r, *c)))
+        .collect();
+    s.cells
+        .retain(|(_, _, d)| !matches!(d, Data::String(t) if texts.contains(&t.as_str())));
+    names
+}
+
+const THRUST_HEADERS: [&str; 4] = [
+    "Time, s",
+    "Time+ignition",
+    "Sea Level/Vacuum Thrust Input, lbs",
+    "Vacuum Thrust, lbs",
+];
+const DRAG_HEADERS: [&str; 4] = [
+    "Mach",
+    "Power-on Cd",
+    "Base pressure coefficient",
+    "Power-off Cd",
+];
+const WIND_HEADERS: [&str; 3] = [
+    "Altitude (AGL), ft",
+    "N-S component, ft/s",
+    "E-W component, ft/s",
+];
+
+/// The Input cells of the column under a header text, header row down (all of its blocks).
+fn columns_under(sheets: &[Sheet], header: &str) -> Vec<(u32, u16)> {
+    cells_reading(sheets, header)
+}
+
+/// Thrust, drag and wind tables found by what they hold: headers removed, reworded past
+/// recognition, over a blank row, blocks moved, columns added, removed or swapped.
+fn table_variants(base: &[Sheet]) -> Vec<Variant> {
+    let mut out = Vec::new();
+    let plain = |name: &str, sheets: Vec<Sheet>, names: Vec<String>| Variant {
+        name: name.to_string(),
+        sheets,
+        extras: Extras::default(),
+        names,
+    };
+    // Headers removed: the tables are the blocks under their headings (and the drag block right
+    // of the thrust block when its heading is gone too).
+    for (what, texts) in [
+        ("thrust headers removed", THRUST_HEADERS.to_vec()),
+        ("drag headers removed", DRAG_HEADERS.to_vec()),
+        ("wind input headers removed", WIND_HEADERS[..3].to_vec()),
+        (
+            "thrust and drag headers removed",
+            [THRUST_HEADERS, DRAG_HEADERS].concat(),
+        ),
+        (
+            "drag headers and heading removed",
+            [&DRAG_HEADERS[..], &["Drag data here: Cd vs Mach"]].concat(),
+        ),
+        (
+            "thrust headers and heading removed",
+            [
+                &THRUST_HEADERS[..],
+                &["Motor data here: thrust vs time from ignition"],
+            ]
+            .concat(),
+        ),
+    ] {
+        let mut sheets = clone_sheets(base);
+        let mut names = remove_texts(&mut sheets, &texts);
+        // With neither headers nor heading nothing says where the thrust table is: the refusal
+        // names the block's title as the place to look.
+        names.extend(
+            cells_reading(&sheets, "Thrust and Drag Data")
+                .into_iter()
+                .map(|(r, c)| format!("Input!{}", CellRef::new(r, c))),
+        );
+        out.push(plain(what, sheets, names));
+    }
+    // Headers reworded past recognition: the blocks' columns by the manual's order.
+    for (what, words) in [
+        ("thrust", &["t", "t + ign", "F", "F vac"][..]),
+        ("drag", &["Ma", "CDon", "CPb", "CDoff"][..]),
+        ("wind", &["h", "v", "u"][..]),
+    ] {
+        let headers: &[&str] = match what {
+            "thrust" => &THRUST_HEADERS,
+            "drag" => &DRAG_HEADERS,
+            _ => &WIND_HEADERS,
+        };
+        let mut sheets = clone_sheets(base);
+        let mut names = Vec::new();
+        for (h, w) in headers.iter().zip(words) {
+            names.extend(relabel(&mut sheets, h, w));
+        }
+        out.push(plain(
+            &format!("{what} headers reworded past recognition"),
+            sheets,
+            names,
+        ));
+    }
+    // One header reworded: the others name their columns, the order places the last.
+    for (from, to) in [
+        ("Sea Level/Vacuum Thrust Input, lbs", "Motor force"),
+        ("Time, s", "Clock"),
+        ("Mach", "Speed ratio"),
+        ("Altitude (AGL), ft", "Height"),
+    ] {
+        let mut sheets = clone_sheets(base);
+        let names = relabel(&mut sheets, from, to);
+        out.push(plain(
+            &format!("{from:?} reworded to {to:?}"),
+            sheets,
+            names,
+        ));
+    }
+    // A blank row between the stage tables' headers and their data.
+    {
+        let mut sheets = clone_sheets(base);
+        let header_rows: Vec<u32> = columns_under(&sheets, "Time, s")
+            .into_iter()
+            .map(|(r, _)| r)
+            .collect();
+        let row = header_rows[0];
+        for (r, c, _) in &mut input(&mut sheets).cells {
+            if *c >= 16 && *r > row {
+                *r += 1;
+            }
+        }
+        out.push(plain(
+            "a blank row under the stage tables' headers",
+            sheets,
+            vec![],
+        ));
+    }
+    // The drag block and its heading moved down, its headers removed.
+    {
+        let mut sheets = clone_sheets(base);
+        let drag_cols: Vec<u16> = columns_under(&sheets, "Mach")
+            .into_iter()
+            .map(|(_, c)| c)
+            .collect();
+        let names = remove_texts(&mut sheets, &DRAG_HEADERS);
+        for (r, c, _) in &mut input(&mut sheets).cells {
+            if drag_cols.iter().any(|d| (*d..*d + 4).contains(c)) && *r >= 15 {
+                *r += 3;
+            }
+        }
+        out.push(plain(
+            "drag block moved down, headers removed",
+            sheets,
+            names,
+        ));
+    }
+    // A column of thrust in newtons inserted into the thrust block: with headers the table is
+    // read by them; without, five columns say nothing and the block is refused.
+    for keep_headers in [true, false] {
+        let mut sheets = clone_sheets(base);
+        let names = if keep_headers {
+            vec![]
+        } else {
+            remove_texts(&mut sheets, &THRUST_HEADERS)
+        };
+        let thrust_cols: Vec<(u32, u16)> =
+            columns_under(base, "Sea Level/Vacuum Thrust Input, lbs");
+        let s = input(&mut sheets);
+        let mut added = Vec::new();
+        for (header_row, col) in &thrust_cols {
+            for (r, c, d) in &mut s.cells {
+                if *r >= *header_row && *r < header_row + 40 && *c >= *col && *c < col + 12 {
+                    if let (true, Data::Float(v)) = (*c == *col, &d) {
+                        added.push((*r, *col, Data::Float(v * 4.448_221_615_260_5)));
+                    }
+                    *c += 1;
+                }
+            }
+            if keep_headers {
+                added.push((*header_row, *col, Data::String("Thrust (N)".into())));
+            }
+        }
+        s.cells.extend(added);
+        let what = if keep_headers { "with" } else { "without" };
+        out.push(plain(
+            &format!("a newton column in the thrust block, {what} headers"),
+            sheets,
+            names,
+        ));
+    }
+    // Time and thrust swapped in a header-less two-column block: the order says time first,
+    // and a thrust column does not increase: refused.
+    {
+        let mut sheets = clone_sheets(base);
+        let names = remove_texts(&mut sheets, &THRUST_HEADERS);
+        let cols: Vec<(u32, u16)> = columns_under(base, "Time, s");
+        let s = input(&mut sheets);
+        for (row, col) in cols {
+            let (tp, vac) = (col + 1, col + 3);
+            s.cells
+                .retain(|(r, c, _)| !(*r > row && (*c == tp || *c == vac)));
+            for (r, c, _) in &mut s.cells {
+                if *r > row && *c == col {
+                    *c = col + 1;
+                } else if *r > row && *c == col + 2 {
+                    *c = col;
+                }
+            }
+            // The drag block stays where it was: the two columns now sit at the block's left.
+        }
+        out.push(plain(
+            "thrust before time in a header-less block",
+            sheets,
+            names,
+        ));
+    }
     out
 }
 

@@ -133,10 +133,14 @@ pub(super) fn display(v: Option<&Json>) -> String {
 pub(super) fn table_value(col: &Column, cell: &Cell) -> Result<Json, CellProblem> {
     let want = match col.kind {
         Kind::Bool => "TRUE or FALSE",
+        Kind::Text => "text",
         _ => "a number",
     };
-    let parsed = match col.kind {
-        Kind::Bool => boolean(cell)?.map(Json::Bool),
+    let parsed = match (col.kind, cell) {
+        (Kind::Bool, _) => boolean(cell)?.map(Json::Bool),
+        (Kind::Text, Cell::Text(t)) if !t.trim().is_empty() => Some(Json::from(t.trim())),
+        (Kind::Text, Cell::Text(_) | Cell::Blank) => None,
+        (Kind::Text, other) => return Err(CellProblem::new(other, want)),
         _ => number(cell, want)?.map(Json::from),
     };
     parsed

@@ -39,7 +39,7 @@ impl<'a> InputSheet<'a> {
         for r in &l.rows {
             self.write_row(ws, r, r.at, global, r.note.clone())?;
         }
-        for t in [&l.phases, &l.weights, &l.wind] {
+        for t in [&l.phases, &l.weights, &l.wind, &l.acknowledgements] {
             self.write_table(ws, t, t.at, None)?;
         }
         for (i, origin) in l.stages.origins.iter().enumerate() {
