@@ -10,7 +10,7 @@ use skyaero::dispersion::{
     StudyStatistics, Uncertainties,
 };
 use skyaero::outputs::{Format, Kind, OutputPlan, OutputSet};
-use skyaero::{read_deck, Run};
+use skyaero::Run;
 use std::fs::File;
 use std::io::{BufReader, BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -97,6 +97,10 @@ struct StudyArgs {
     /// Also draw a map of the study as a PNG (impacts, ellipses, mean, launcher, boundary).
     #[arg(long, value_name = "FILE.png")]
     plot: Option<PathBuf>,
+    /// A label map (TOML: "deck key" = "cell or label") placing inputs of a customised
+    /// workbook; `skyaero inspect WORKBOOK --labels-template` writes a starting one.
+    #[arg(long, value_name = "FILE")]
+    labels: Option<PathBuf>,
 }
 
 /// The hazard figures asked of a study or merge.
@@ -355,7 +359,9 @@ fn study(a: StudyArgs) -> Result<u64> {
         .as_deref()
         .map(skyaero::geodesy::boundary::Boundary::read)
         .transpose()?;
-    let read = read_deck(&input).with_context(|| format!("cannot read {}", input.display()))?;
+    let map = super::inspect::label_map(a.labels.as_deref())?;
+    let read = skyaero::read_deck_with_labels(&input, &map)
+        .with_context(|| format!("cannot read {}", input.display()))?;
     let mut need_site = a.map.clone();
     need_site.extend(a.boundary.clone());
     super::maps::need_site(&need_site, &read.deck, &input)?;

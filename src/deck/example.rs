@@ -143,6 +143,10 @@ pub fn manual_single_stage() -> Deck {
         }],
         wind: Wind::default(),
         options: Options::default(),
+        acknowledged_warnings: vec![Acknowledgement {
+            code: WarningCode::MotorMismatch,
+            reason: "W_p = 10 lb is the User's Manual's own value (its Figure 9)".into(),
+        }],
     }
 }
 
@@ -290,6 +294,7 @@ pub fn rx450() -> Deck {
         }],
         wind: Wind::default(),
         options: Options::default(),
+        acknowledged_warnings: Vec::new(),
     }
 }
 
