@@ -349,12 +349,11 @@ fn study(a: StudyArgs) -> Result<u64> {
     finish(
         set,
         &header,
-        Some((study.flights_per_run(), &nominal)),
+        Some((study.flights_per_run(), &nominal, outside.as_ref())),
         &stats,
         &output,
         a.json.as_deref(),
         started,
-        outside.as_ref(),
     )?;
     let mut out: Box<dyn Write> = if a.json.as_deref() == Some(Path::new("-")) {
         Box::new(std::io::stderr())
@@ -466,20 +465,21 @@ fn apogees(path: &Path, ranks: &[u64]) -> Result<Vec<f64>> {
 }
 
 /// Stage the JSON, rename every output into place, and print the summary; `flown` (the
-/// flights per run and the nominal run) is given when the runs were flown, not merged. Returns
+/// flights per run, the nominal run and the impacts outside the boundary) is given when the
+/// runs were flown, not merged. Returns
 /// how many runs failed.
 fn finish(
     mut set: OutputSet,
     header: &StudyHeader,
-    flown: Option<(u64, &Run)>,
+    flown: Option<(u64, &Run, Option<&BoundaryReport>)>,
     stats: &Statistics,
     output: &Path,
     json: Option<&Path>,
     started: Instant,
-    boundary: Option<&BoundaryReport>,
 ) -> Result<u64> {
-    let flights_per_run = flown.map(|(k, _)| k);
-    let nominal = flown.map(|(_, run)| run);
+    let flights_per_run = flown.map(|(k, _, _)| k);
+    let nominal = flown.map(|(_, run, _)| run);
+    let boundary = flown.and_then(|(_, _, b)| b);
     let to_stdout = json == Some(Path::new("-"));
     if let Some(json) = json {
         let report = Report {
@@ -735,6 +735,5 @@ fn merge(m: MergeArgs) -> Result<u64> {
         &m.output,
         m.json.as_deref(),
         started,
-        None,
     )
 }

@@ -2,7 +2,9 @@ use super::*;
 
 /// Lines of GeodTest.dat, Karney's published test set for geodesics on WGS-84
 /// (GeographicLib, "Test data for geodesics"): lat1 lon1 azi1 lat2 lon2 azi2 s12 (deg, m), the
-/// values copied as published, the later columns (a12, m12, S12) left off.
+/// values copied as published (to more digits than an f64 holds), the later columns (a12, m12,
+/// S12) left off.
+#[allow(clippy::excessive_precision)]
 const GEOD_TEST: [[f64; 7]; 6] = [
     [
         0.003311913742,
