@@ -223,13 +223,25 @@ struct Report<'a> {
     boundary: Option<&'a BoundaryReport>,
 }
 
-/// How many impacts landed outside the range boundary.
+/// How many impacts landed outside the range boundary: the first scenario's at the top level,
+/// as the study's other figures are, and every scenario's in `scenarios`.
 #[derive(serde::Serialize)]
 struct BoundaryReport {
     file: String,
+    #[serde(flatten)]
+    first: BoundaryCount,
+    scenarios: Vec<BoundaryCount>,
+}
+
+/// One scenario's impacts outside the boundary, with the exact 95 % interval of the share.
+#[derive(Clone, Copy, serde::Serialize)]
+struct BoundaryCount {
+    scenario: Scenario,
     outside: u64,
     runs: u64,
     share_outside: f64,
+    /// Clopper–Pearson, as the study's other probabilities.
+    share_outside_interval: (f64, f64),
 }
 
 /// The nominal flight in the study's JSON: what `run --json` reports for the deck.
@@ -460,7 +472,14 @@ fn study(a: StudyArgs) -> Result<u64> {
         .map(Path::to_path_buf)
         .context("the runs file was not staged")?;
     let outside = match (&boundary, &a.boundary) {
-        (Some(b), Some(path)) => Some(count_outside(&study.nominal, b, &csv_temp, path)?),
+        (Some(b), Some(path)) => Some(count_outside(
+            &study.nominal,
+            b,
+            &study.scenarios(),
+            hazard.confidence,
+            &csv_temp,
+            path,
+        )?),
         _ => None,
     };
     let first = stats.first().context("the study has no scenario")?;
@@ -471,14 +490,20 @@ fn study(a: StudyArgs) -> Result<u64> {
         keep_out_ft: &keep_out_ft,
         boundary: boundary.as_ref(),
     };
+    // The map and the plot show the first scenario's impacts, as the top-level statistics do.
+    let first_scenario = study.scenarios()[0];
+    let first_only = |path: &Path| -> Result<_> {
+        Ok(open_runs(path)?
+            .filter(move |r| r.as_ref().map_or(true, |r| r.scenario == first_scenario)))
+    };
     for m in &a.map {
-        let runs = open_runs(&csv_temp)?;
+        let runs = first_only(&csv_temp)?;
         super::maps::stage(&mut set, m, |w, f| {
             skyaero::map::write_dispersion_map(w, f, &view, runs)
         })?;
     }
     if let Some(png) = &a.plot {
-        let runs = open_runs(&csv_temp)?;
+        let runs = first_only(&csv_temp)?;
         set.stage_with(png, |temp| {
             skyaero::map::plot::write_dispersion_png(temp, &view, runs)
                 .with_context(|| format!("cannot draw {}", png.display()))
@@ -506,18 +531,25 @@ fn study(a: StudyArgs) -> Result<u64> {
     Ok(stats.failed())
 }
 
-/// The impacts of a study's runs file outside the boundary.
+/// The impacts of a study's runs file outside the boundary, counted per scenario (in the
+/// study's order).
 fn count_outside(
     nominal: &skyaero::Deck,
     boundary: &skyaero::geodesy::boundary::Boundary,
+    scenarios: &[Scenario],
+    confidence: f64,
     runs: &Path,
     shown: &Path,
 ) -> Result<BoundaryReport> {
     let site = skyaero::geodesy::site_of(nominal)?;
-    let mut count = skyaero::geodesy::boundary::OutsideCount::default();
+    let mut counts = vec![skyaero::geodesy::boundary::OutsideCount::default(); scenarios.len()];
     for r in open_runs(runs)? {
-        if let Ok(o) = r?.outcome {
-            count.push(skyaero::map::outside(
+        let r = r?;
+        let Some(k) = scenarios.iter().position(|s| *s == r.scenario) else {
+            continue;
+        };
+        if let Ok(o) = r.outcome {
+            counts[k].push(skyaero::map::outside(
                 site,
                 nominal.initial.azimuth_deg,
                 boundary,
@@ -526,11 +558,24 @@ fn count_outside(
             ));
         }
     }
+    let per: Vec<BoundaryCount> = scenarios
+        .iter()
+        .zip(counts)
+        .map(|(&scenario, c)| BoundaryCount {
+            scenario,
+            outside: c.outside,
+            runs: c.n,
+            share_outside: c.share(),
+            share_outside_interval: skyaero::dispersion::clopper_pearson(
+                c.outside, c.n, confidence,
+            ),
+        })
+        .collect();
+    let first = *per.first().context("the study has no scenario")?;
     Ok(BoundaryReport {
         file: shown.display().to_string(),
-        outside: count.outside,
-        runs: count.n,
-        share_outside: count.share(),
+        first,
+        scenarios: per,
     })
 }
 
@@ -758,14 +803,24 @@ fn finish(
         }
     }
     if let Some(b) = boundary {
-        writeln!(
-            out,
-            "  outside the boundary {}: {} of {} impacts ({:.2} %)",
-            b.file,
-            b.outside,
-            b.runs,
-            100.0 * b.share_outside
-        )?;
+        for c in &b.scenarios {
+            let (lo, hi) = c.share_outside_interval;
+            writeln!(
+                out,
+                "  outside the boundary {}{}: {} of {} impacts ({:.2} %, 95 % interval {:.2}–{:.2} %)",
+                b.file,
+                if several {
+                    format!(" ({})", c.scenario)
+                } else {
+                    String::new()
+                },
+                c.outside,
+                c.runs,
+                100.0 * c.share_outside,
+                100.0 * lo,
+                100.0 * hi
+            )?;
+        }
     }
     let listed: u64 = study
         .scenarios
