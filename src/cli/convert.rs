@@ -151,6 +151,7 @@ fn thrust(a: ThrustArgs) -> Result<()> {
             s.motor_name, curve.motor_name
         );
     }
+    let motor_changed = s.motor_name != curve.motor_name;
     s.motor_name = curve.motor_name.clone();
     s.thrust_is_vacuum = a.vacuum;
     if let Some(wp) = curve.stated.propellant_weight_lb {
@@ -161,6 +162,21 @@ fn thrust(a: ThrustArgs) -> Result<()> {
                 s.propellant_weight_lb
             );
         }
+    }
+    if motor_changed {
+        // An acknowledgement of the old motor's disagreements says nothing about the new one.
+        use skyaero::WarningCode::{MotorMismatch, TitleMotor};
+        deck.acknowledged_warnings.retain(|a| {
+            let stale = matches!(a.code, MotorMismatch | TitleMotor);
+            if stale {
+                eprintln!(
+                    "dropped the acknowledgement of {} (\"{}\"): it was given for the old motor",
+                    a.code.as_str(),
+                    a.reason
+                );
+            }
+            !stale
+        });
     }
     let burn = curve.points.last().map_or(0.0, |p| p.time_s);
     if let Some((phase, old, new)) = skyaero::deck::fit_powered_phase(&mut deck, stage, burn) {

@@ -37,10 +37,15 @@ fn single(dir: &Path) -> serde_json::Value {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     // A merge reports the statistics of the runs; only a study that flew them has flown its
-    // nominal deck too.
+    // nominal deck too, and checked its uncertainties against it (this deck flies no wind).
     let mut single = json(&dir.join("single.json"));
     assert!(single["nominal"]["impact"]["downrange_ft"].is_number());
+    assert!(single["uncertainty_warnings"].is_array());
     single.as_object_mut().unwrap().remove("nominal");
+    single
+        .as_object_mut()
+        .unwrap()
+        .remove("uncertainty_warnings");
     single
 }
 

@@ -6,7 +6,7 @@ use crate::layout::layout;
 use package::{attribute, part, written};
 
 #[test]
-fn the_input_print_area_ends_with_figure_12() {
+fn the_input_print_area_ends_with_the_acknowledgement_table() {
     let l = layout();
     let last = input_last_row(l);
     // Every global row in the main block lies inside the print area.
@@ -16,8 +16,14 @@ fn the_input_print_area_ends_with_figure_12() {
             assert!(at.row <= last, "{} at row {}", r.key, at.row);
         }
     }
-    // Figure 12 is the block's last table: its 13 phase rows end the area.
-    assert_eq!(last, l.weights.at.row + 13);
+    // Figure 12's 13 phase rows lie inside it, and the acknowledged-warnings table under them,
+    // with its spare rows, ends it.
+    assert!(last >= l.weights.at.row + 13);
+    let a = &l.acknowledgements;
+    assert_eq!(
+        last,
+        a.at.row + a.rows.unwrap_or(1) as RowNum + a.spare_rows
+    );
 }
 
 #[test]
@@ -25,8 +31,8 @@ fn the_input_sheet_prints_label_value_and_unit_on_at_most_three_portrait_pages()
     let (_d, path, _) = written();
     let workbook = part(&path, "xl/workbook.xml");
     let l = layout();
-    // The main block ends with Figure 12, 13 rows under its header.
-    let last = l.weights.at.row + 13 + 1;
+    // The main block ends with the acknowledged-warnings table (1-based in the XML).
+    let last = input_last_row(l) + 1;
     assert!(
         workbook.contains(&format!("Input!$B$1:$D${last}</definedName>")),
         "{workbook}"
