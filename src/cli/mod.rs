@@ -75,7 +75,7 @@ skyaero convert drag rasaero-export.csv\n  skyaero convert wind winds.csv --msl 
     /// Fly many workbooks in parallel into one summary (exit 1 if any failed).
     Batch(batch::Args),
     /// Monte Carlo impact dispersion over the deck's uncertainties; `merge` combines shards.
-    Dispersion(dispersion::Args),
+    Dispersion(Box<dispersion::Args>),
     /// Launcher QE and azimuth for a desired impact point (the manual's procedure, then refined).
     Angles(angles::Args),
     /// Fly the validation set of real flights and published cases and report the errors.
@@ -103,7 +103,7 @@ where
         Command::Convert(c) => convert::run(c),
         Command::Compare(a) => return compare::run(a),
         Command::Batch(a) => return batch::run(a),
-        Command::Dispersion(a) => match dispersion::run(a) {
+        Command::Dispersion(a) => match dispersion::run(*a) {
             Ok(code) => return code,
             Err(e) => Err(e),
         },
