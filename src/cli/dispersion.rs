@@ -754,8 +754,13 @@ fn finish(
                 b.impact_speed_fps
             )?;
         }
-        for w in n.warnings() {
+        let acknowledged =
+            skyaero::deck::Acknowledged::new(n.warnings(), &n.deck().acknowledged_warnings);
+        for w in acknowledged.open() {
             writeln!(out, "  nominal warning: {w}")?;
+        }
+        if let Some(line) = acknowledged.summary_line() {
+            writeln!(out, "  nominal: {line}")?;
         }
     }
     for w in uncertainty_warnings {
@@ -844,6 +849,17 @@ fn finish(
     Ok(failed)
 }
 
+/// An ellipse's major axis as a direction in [0°, 180°) clockwise from downrange: an axis
+/// has no sense, so −62.7° and 117.3° are the same line, and −0.0 prints as 0.0.
+fn axis_deg(orientation_deg: f64) -> f64 {
+    let a = orientation_deg.rem_euclid(180.0);
+    if a == 0.0 || a >= 179.95 {
+        0.0
+    } else {
+        a
+    }
+}
+
 /// The statistics of one body of one scenario, each line after `indent`; `flight` adds the
 /// apogee, which a dropped stage's report leaves out.
 fn body(out: &mut dyn Write, indent: &str, s: &Statistics, flight: bool) -> Result<()> {
@@ -857,7 +873,10 @@ fn body(out: &mut dyn Write, indent: &str, s: &Statistics, flight: bool) -> Resu
         writeln!(
             out,
             "{indent}{}σ ellipse: semi-axes {:.1} × {:.1} ft, major axis {:.1}° clockwise from downrange",
-            e.sigma, e.semi_major_ft, e.semi_minor_ft, e.orientation_deg
+            e.sigma,
+            e.semi_major_ft,
+            e.semi_minor_ft,
+            axis_deg(e.orientation_deg)
         )?;
     }
     if let Some(f) = s.farthest_impact {
@@ -1107,4 +1126,18 @@ fn merge(m: MergeArgs) -> Result<u64> {
         started,
         None,
     )
+}
+
+#[cfg(test)]
+mod axis_tests {
+    use super::axis_deg;
+
+    #[test]
+    fn an_ellipse_axis_is_a_direction_in_0_to_180_degrees() {
+        assert!((axis_deg(-62.7) - 117.3).abs() < 1e-9);
+        assert_eq!(axis_deg(-0.0).to_string(), "0");
+        assert_eq!(axis_deg(180.0), 0.0);
+        assert!((axis_deg(58.6) - 58.6).abs() < 1e-12);
+        assert!((axis_deg(-179.99) - 0.0).abs() < 0.02);
+    }
 }
