@@ -194,8 +194,16 @@ fn convert_thrust_prints_the_table_and_fills_a_stage() {
     .unwrap();
     assert_eq!(read.deck.stages[0].thrust, k[0].points);
     // The motor name and the powered phase follow the new motor (its burn ends at its last
-    // point, 2.5 s); everything else is preserved.
+    // point, 2.5 s), and the acknowledgement of the old motor's W_p is dropped, saying so;
+    // everything else is preserved.
+    assert!(
+        text(&o).contains("dropped the acknowledgement of motor-mismatch"),
+        "{}",
+        text(&o)
+    );
     let mut expected = skyaero::example::manual_single_stage();
+    assert!(!expected.acknowledged_warnings.is_empty());
+    expected.acknowledged_warnings.clear();
     expected.stages[0].thrust = k[0].points.clone();
     expected.stages[0].motor_name = k[0].motor_name.clone();
     expected.phases[3].duration_s = k[0].points.last().unwrap().time_s;
