@@ -121,14 +121,27 @@ fn run_batch_and_the_dispersion_nominal_report_the_same_impact_for_every_sample(
                 &format!("{} the σ = 0 run's {key}", input.display()),
             );
         }
-        // The study prints what the nominal flight warns about.
+        // The study prints what the nominal flight warns about, as `run` does: in full, or as
+        // the one line of the deck's acknowledgements.
         for w in run["warnings"].as_array().unwrap() {
             let message = w["message"].as_str().unwrap();
-            assert!(
-                text(&o).contains(message),
-                "{}: the study does not print {message}",
-                input.display()
-            );
+            let code = w["code"].as_str().unwrap();
+            let said = text(&o);
+            if w["acknowledged"].as_bool().unwrap() {
+                assert!(
+                    said.lines()
+                        .any(|l| l.contains("acknowledged in the deck") && l.contains(code)),
+                    "{}: the study does not acknowledge {code}: {said}",
+                    input.display()
+                );
+                assert!(!said.contains(message), "{}: {said}", input.display());
+            } else {
+                assert!(
+                    said.contains(message),
+                    "{}: the study does not print {message}",
+                    input.display()
+                );
+            }
         }
     }
 }
