@@ -376,6 +376,7 @@ fn merged_statistics(
         crossrange_ft: cols[3][i],
         impact_time_s: cols[4][i],
         impact_speed_fps: cols[5][i],
+        impact_weight_lb: f64::NAN,
     };
     Ok(statistics_json(&statistics(run, ok, outcome, &errors)))
 }
@@ -480,6 +481,8 @@ fn dispersion<'py>(
         seed,
         runs,
         exact,
+        scenarios: vec![skyaero::dispersion::Scenario::Nominal],
+        boosters: Vec::new(),
     };
     let nominal = py.detach(|| study.fly_nominal()).map_err(|e| {
         run_error(
@@ -512,6 +515,7 @@ fn dispersion<'py>(
                         crossrange_ft: f64::NAN,
                         impact_time_s: f64::NAN,
                         impact_speed_fps: f64::NAN,
+                        impact_weight_lb: f64::NAN,
                     }
                 }
             };
@@ -536,6 +540,7 @@ fn dispersion<'py>(
         crossrange_ft: cols.crossrange_ft[i],
         impact_time_s: cols.impact_time_s[i],
         impact_speed_fps: cols.impact_speed_fps[i],
+        impact_weight_lb: f64::NAN,
     };
     let stats = statistics(&cols.run, &cols.ok, outcome, &errors);
     let out = PyDict::new(py);
