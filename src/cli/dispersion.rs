@@ -548,13 +548,13 @@ fn count_outside(
         let Some(k) = scenarios.iter().position(|s| *s == r.scenario) else {
             continue;
         };
-        if let Ok(o) = r.outcome {
+        if let Some(p) = r.impact() {
             counts[k].push(skyaero::map::outside(
                 site,
                 nominal.initial.azimuth_deg,
                 boundary,
-                o.downrange_ft,
-                o.crossrange_ft,
+                p.downrange_ft,
+                p.crossrange_ft,
             ));
         }
     }
