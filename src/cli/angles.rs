@@ -6,7 +6,7 @@ use super::directions::bearing;
 use anyhow::{Context, Result};
 use skyaero::angles::{launcher_settings, AnglesRequest};
 use skyaero::outputs::{Format, Kind, OutputPlan, OutputSet};
-use skyaero::read_deck;
+use skyaero::read_deck_with_labels;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -47,6 +47,10 @@ pub struct Args {
     force: bool,
     #[arg(long, value_name = "FILE", help = super::maps::HELP)]
     map: Vec<PathBuf>,
+    /// A label map (TOML: "deck key" = "cell or label") placing inputs of a customised
+    /// workbook; `skyaero inspect WORKBOOK --labels-template` writes a starting one.
+    #[arg(long, value_name = "FILE")]
+    labels: Option<PathBuf>,
 }
 
 /// Run the subcommand.
@@ -62,7 +66,8 @@ pub fn run(args: Args) -> Result<()> {
     }
     super::maps::plan(&mut plan, &args.map)?;
     super::input_file(&args.input, "name a workbook or deck in it")?;
-    let prepared = read_deck(&args.input)
+    let labels = super::inspect::label_map(args.labels.as_deref())?;
+    let prepared = read_deck_with_labels(&args.input, &labels)
         .and_then(|r| r.prepare())
         .with_context(|| format!("cannot read {}", args.input.display()))?;
     let deck = prepared.deck();

@@ -73,28 +73,38 @@ fn hint(e: &anyhow::Error, message: &str) -> Option<&'static str> {
 
 /// The longest line of a message echoed to the user, in characters: a parser quoting a line of
 /// random bytes (a binary file renamed .toml) would otherwise print kilobytes of it.
-pub const LINE_LIMIT: usize = 500;
+pub const LINE_LIMIT: usize = 1000;
 
-/// `text` with each line cut at [`LINE_LIMIT`] characters (saying how much was left out) and
-/// control characters shown as `�`, so junk from a file cannot fill or garble the terminal.
+/// The longest run of characters without a space echoed to the user: no word of ours is near
+/// it, and a file's junk (base64, binary) is one long run.
+pub const WORD_LIMIT: usize = 160;
+
+/// `text` with each run of characters without a space cut at [`WORD_LIMIT`], each line cut at
+/// [`LINE_LIMIT`] characters (each cut saying how much was left out), and control characters
+/// shown as `�`, so junk from a file cannot fill or garble the terminal.
 pub fn capped(text: &str) -> String {
+    let clean = |c: char| {
+        if c.is_control() && c != '\t' {
+            '\u{FFFD}'
+        } else {
+            c
+        }
+    };
+    let cut = |s: &str, limit: usize| -> String {
+        let total = s.chars().count();
+        if total <= limit {
+            s.to_string()
+        } else {
+            let kept: String = s.chars().take(limit).collect();
+            format!("{kept}… ({} more characters)", total - limit)
+        }
+    };
     let lines: Vec<String> = text
         .split('\n')
         .map(|line| {
-            let clean = |c: char| {
-                if c.is_control() && c != '\t' {
-                    '\u{FFFD}'
-                } else {
-                    c
-                }
-            };
-            let total = line.chars().count();
-            if total <= LINE_LIMIT {
-                line.chars().map(clean).collect()
-            } else {
-                let kept: String = line.chars().take(LINE_LIMIT).map(clean).collect();
-                format!("{kept}… ({} more characters)", total - LINE_LIMIT)
-            }
+            let line: String = line.chars().map(clean).collect();
+            let words: Vec<String> = line.split(' ').map(|w| cut(w, WORD_LIMIT)).collect();
+            cut(&words.join(" "), LINE_LIMIT)
         })
         .collect();
     lines.join("\n")
@@ -133,7 +143,7 @@ mod tests {
             "x".repeat(20_000)
         );
         let shown = capped(&junk);
-        assert!(shown.len() < 700, "{}", shown.len());
+        assert!(shown.len() < LINE_LIMIT + 200, "{}", shown.len());
         assert!(shown.starts_with("cannot read j.toml: parse error\n1 | xxx"));
         assert!(shown.contains("more characters"), "{shown}");
         let control = capped("a\x1b[2Jb");

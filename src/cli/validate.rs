@@ -5,8 +5,8 @@
 use anyhow::{Context, Result};
 use skyaero::outputs::{Format, Kind, OutputPlan, OutputSet};
 use skyaero::validation::{
-    case_files, descent_markdown, draw_altitude_png, markdown, mean_absolute_errors, validate,
-    write_report_workbook,
+    case_files, descent_markdown, draw_altitude_png, markdown, mean_absolute_errors,
+    validate_with_labels, write_report_workbook,
 };
 use std::path::{Path, PathBuf};
 
@@ -31,6 +31,10 @@ pub struct Args {
     /// Replace existing output files even when they are not skyaero results.
     #[arg(long)]
     force: bool,
+    /// A label map (TOML: "deck key" = "cell or label") placing inputs of customised
+    /// workbooks; `skyaero inspect WORKBOOK --labels-template` writes a starting one.
+    #[arg(long, value_name = "FILE")]
+    labels: Option<PathBuf>,
 }
 
 /// Run the validation set and report.
@@ -48,7 +52,8 @@ pub fn run(a: Args) -> Result<()> {
     if let Some(png) = &a.plot {
         plan.file(png, Kind::Result, &[Format::Png])?;
     }
-    let results = validate(&dir)?;
+    let labels = super::inspect::label_map(a.labels.as_deref())?;
+    let results = validate_with_labels(&dir, &labels)?;
     // The apogee table, then the descent under each chute and the landing against the logs.
     let table = format!("{}\n{}", markdown(&results), descent_markdown(&results));
     print!("{table}");

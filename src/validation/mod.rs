@@ -21,8 +21,8 @@ pub use error::ValidationError;
 #[cfg(feature = "cli")]
 pub use plot::{draw_altitude_png, write_altitude_png};
 pub use report::{
-    case_files, descent_markdown, markdown, mean_absolute_errors, validate, write_report_workbook,
-    CaseResult, HOT_DAY_DELTA_F, MARKDOWN_HEADER,
+    case_files, descent_markdown, markdown, mean_absolute_errors, validate, validate_with_labels,
+    write_report_workbook, CaseResult, HOT_DAY_DELTA_F, MARKDOWN_HEADER,
 };
 
 /// Metres in one foot (exact): the flights are reported in metres, the engine flies feet.

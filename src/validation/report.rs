@@ -12,7 +12,7 @@ use super::descent::{descent, Descent};
 use super::{ValidationError, METRES_PER_FOOT};
 use crate::deck::Deck;
 use crate::sim::{Fidelity, Prepared, RunError};
-use crate::workbook::read::read_deck_file;
+use crate::workbook::read::{read_deck_file_with_labels, LabelMap};
 use crate::workbook::WriteError;
 
 /// How much warmer than the standard day the sensitivity run flies, °F (10 °C): what flying a
@@ -60,7 +60,18 @@ pub struct CaseResult {
 /// Runs every validation workbook of `dir` ([`case_files`]), in file-name order. A workbook
 /// that cannot be read or flown is an error naming it.
 pub fn validate(dir: &Path) -> Result<Vec<CaseResult>, ValidationError> {
-    case_files(dir)?.iter().map(|f| run_case(f)).collect()
+    validate_with_labels(dir, &LabelMap::default())
+}
+
+/// [`validate`] with a user's label map placing the inputs of customised workbooks.
+pub fn validate_with_labels(
+    dir: &Path,
+    labels: &LabelMap,
+) -> Result<Vec<CaseResult>, ValidationError> {
+    case_files(dir)?
+        .iter()
+        .map(|f| run_case(f, labels))
+        .collect()
 }
 
 /// The validation workbooks of `dir`, sorted: every `*.xlsx` except skyaero's own results (a
@@ -87,12 +98,13 @@ pub fn case_files(dir: &Path) -> Result<Vec<PathBuf>, ValidationError> {
     Ok(files)
 }
 
-fn run_case(file: &Path) -> Result<CaseResult, ValidationError> {
+fn run_case(file: &Path, labels: &LabelMap) -> Result<CaseResult, ValidationError> {
     let case = read_case(file)?;
-    let read = read_deck_file(file).map_err(|source| ValidationError::Read {
-        path: file.to_path_buf(),
-        source,
-    })?;
+    let read =
+        read_deck_file_with_labels(file, labels).map_err(|source| ValidationError::Read {
+            path: file.to_path_buf(),
+            source,
+        })?;
     let fly = |deck: &Deck, variant: &'static str| {
         Prepared::with_provenance(deck.clone(), read.provenance.clone())
             .map_err(RunError::from)

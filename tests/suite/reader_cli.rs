@@ -245,3 +245,85 @@ fn dispersion_applies_a_label_map() {
     assert!(report.is_object(), "{report}");
     assert!(out.exists());
 }
+
+#[test]
+fn angles_applies_a_label_map() {
+    let dir = tempfile::tempdir().unwrap();
+    let (custom, map) = renamed_propellant_weight(dir.path());
+    let args = |labels: bool| {
+        let mut a = vec![
+            "angles",
+            custom.to_str().unwrap(),
+            "--downrange",
+            "2000",
+            "--json",
+            "-",
+        ];
+        if labels {
+            a.extend(["--labels", map.to_str().unwrap()]);
+        }
+        a
+    };
+    let refused = skyaero(&args(false));
+    assert_eq!(
+        refused.status.code(),
+        Some(2),
+        "{}",
+        crate::support::text(&refused)
+    );
+    assert!(crate::support::text(&refused).contains("W_p"));
+    let mapped = skyaero(&args(true));
+    assert_eq!(
+        mapped.status.code(),
+        Some(0),
+        "{}",
+        crate::support::text(&mapped)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&mapped.stdout).unwrap();
+    assert!(report.is_object(), "{report}");
+}
+
+#[test]
+fn validate_applies_a_label_map_to_every_case() {
+    use skyaero::validation::{add_case_sheet, Case, CaseKind};
+    let dir = tempfile::tempdir().unwrap();
+    let (_, map) = renamed_propellant_weight(dir.path());
+    // The customised workbook as a validation case: its input sheet and a Validation sheet.
+    let cases = dir.path().join("cases");
+    std::fs::create_dir(&cases).unwrap();
+    let mut wb = skyaero::files::input_workbook(&manual_single_stage()).unwrap();
+    wb.worksheet_from_name("Input")
+        .unwrap()
+        .write_string(6, 16, "Grain, total")
+        .unwrap();
+    let case = Case {
+        name: "Renamed".into(),
+        kind: CaseKind::Published,
+        source: "the manual's rocket".into(),
+        measured_apogee_agl_m: None,
+        rocketpy_apogee_agl_m: None,
+        reference_apogee_agl_m: Some(1000.0),
+        reference: "a made-up reference".into(),
+        notes: vec![],
+        log: vec![],
+    };
+    add_case_sheet(&mut wb, &case).unwrap();
+    wb.save(cases.join("renamed.xlsx")).unwrap();
+    let c = cases.to_str().unwrap();
+    let refused = skyaero(&["validate", c]);
+    assert_eq!(
+        refused.status.code(),
+        Some(2),
+        "{}",
+        crate::support::text(&refused)
+    );
+    assert!(crate::support::text(&refused).contains("W_p"));
+    let mapped = skyaero(&["validate", c, "--labels", map.to_str().unwrap()]);
+    assert_eq!(
+        mapped.status.code(),
+        Some(0),
+        "{}",
+        crate::support::text(&mapped)
+    );
+    assert!(String::from_utf8_lossy(&mapped.stdout).contains("Renamed"));
+}

@@ -5,7 +5,7 @@ use super::super::cell::{classify, number, shown, Cell, CellProblem};
 use super::error::{InputProblem, LabelCandidate};
 use super::grid::Grid;
 use super::labels::{LabelMap, LabelPlace};
-use super::search::{Hit, Sheet, TableHit};
+use super::search::{Claimed, Hit, Sheet, TableHit};
 use super::value::{display, expected, parse_value, set_path, table_value};
 use super::words::Score;
 use super::FoundInput;
@@ -31,6 +31,8 @@ pub(super) struct Collected {
     pub(super) found: Vec<FoundInput>,
     pub(super) problems: Vec<InputProblem>,
     pub(super) warnings: Vec<String>,
+    /// The tables read, so that numbers outside them can be told apart.
+    pub(super) claimed: Vec<Claimed>,
 }
 
 impl Collected {
@@ -39,6 +41,7 @@ impl Collected {
         self.found.extend(other.found);
         self.problems.extend(other.problems);
         self.warnings.extend(other.warnings);
+        self.claimed.extend(other.claimed);
     }
 }
 
@@ -121,6 +124,7 @@ impl<'a> SheetReader<'a> {
         self.read_wind(&mut c);
         self.read_acknowledgements(&mut c);
         self.read_stages(flown, &mut c);
+        self.check_unread_wind(&mut c);
         if !c.json.contains_key("title") {
             c.json.insert("title".into(), Json::from(default_title));
         }
@@ -660,7 +664,11 @@ impl<'a> SheetReader<'a> {
                 let mut cells: Vec<CellRef> =
                     other.as_ref().map(|h| h.anchor).into_iter().collect();
                 cells.extend(self.headings("windtableofinput", None));
-                cells.extend(self.header_cells(t, None));
+                cells.extend(
+                    self.header_cells(t, None)
+                        .into_iter()
+                        .filter(|at| !self.heads_resolved_wind(t, *at)),
+                );
                 let seeds = Self::seeds_below(cells);
                 match self.table_by_content(t, &seeds, ("wind.profile", what)) {
                     Ok(Some((h, _))) => Some(h),
@@ -676,6 +684,22 @@ impl<'a> SheetReader<'a> {
         self.record_table(t, &hit, "wind.profile", rows.len(), c);
         let profile = Json::Array(rows.into_iter().map(Json::Object).collect());
         set_path(&mut c.json, "wind.profile", profile);
+    }
+
+    /// A header cell of the resolved wind table (its altitude header reads as the input
+    /// table's): the next cell right heads one of the table's computed columns.
+    fn heads_resolved_wind(&self, t: &Table, at: CellRef) -> bool {
+        let Some(right) = at.col.checked_add(1) else {
+            return false;
+        };
+        let Some(text) = self.sheet.grid.text(CellRef::new(at.row, right)) else {
+            return false;
+        };
+        let text = crate::label::squash(text);
+        t.columns
+            .iter()
+            .filter(|c| c.class == Class::Computed && !c.header.is_empty())
+            .any(|c| crate::label::squash(&c.header) == text)
     }
 
     /// The acknowledged warnings table (absent: none). Each code must be a warning code: a
@@ -737,6 +761,7 @@ impl<'a> SheetReader<'a> {
     ) {
         let label = self.sheet.grid.text(hit.anchor).unwrap_or(&t.anchor);
         let cell = self.sheet.cell_name(hit.anchor);
+        c.claimed.extend(Claimed::of(hit, rows));
         c.origins
             .insert(key.to_string(), format!("{cell} ({label})"));
         c.found.push(FoundInput {

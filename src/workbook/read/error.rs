@@ -100,7 +100,7 @@ pub enum ReadError {
         sheets: String,
     },
     /// Inputs are missing or mistyped.
-    #[error("{path}: {} input problem(s):{}", .problems.len(), render(.problems))]
+    #[error("{path}: {}:{}", problem_count(.problems.len()), render(.problems))]
     Inputs {
         /// The file.
         path: String,
@@ -115,6 +115,14 @@ pub enum ReadError {
         /// The validation issues.
         source: DeckError,
     },
+}
+
+/// "1 input problem", "2 input problems".
+fn problem_count(n: usize) -> String {
+    match n {
+        1 => "1 input problem".into(),
+        n => format!("{n} input problems"),
+    }
 }
 
 fn render(problems: &[InputProblem]) -> String {

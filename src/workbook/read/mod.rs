@@ -43,6 +43,7 @@ mod tests;
 mod tests_corpus;
 #[cfg(test)]
 mod tests_words;
+mod unread;
 mod value;
 mod words;
 

@@ -10,6 +10,7 @@ use crate::layout::{CellRef, Layout, Row, Table};
 use calamine::Data;
 use std::cell::OnceCell;
 use std::collections::{HashMap, HashSet};
+use std::ops::RangeInclusive;
 
 /// The most text cells a sheet may have for its labels to be searched by their words (a SKYAERO
 /// input sheet has a few hundred).
@@ -30,6 +31,35 @@ pub(super) struct TableHit {
     /// Input columns the table does not have (a table found by its content, narrower than the
     /// manual's): each row takes the column's default.
     pub(super) absent: Vec<String>,
+}
+
+/// Where a table the reader took lies: its header row down to its last data row.
+#[derive(Debug, Clone)]
+pub(super) struct Claimed {
+    rows: RangeInclusive<u32>,
+    cols: RangeInclusive<u16>,
+}
+
+impl Claimed {
+    /// The cells of a table read from `hit` with `rows` data rows (a blank row under the header
+    /// row is allowed for).
+    pub(super) fn of(hit: &TableHit, rows: usize) -> Option<Claimed> {
+        let first = *hit.columns.values().min()?;
+        let last = *hit.columns.values().max()?;
+        let end = hit
+            .anchor
+            .row
+            .saturating_add(u32::try_from(rows).unwrap_or(u32::MAX))
+            .saturating_add(2);
+        Some(Claimed {
+            rows: hit.anchor.row..=end,
+            cols: first.min(hit.anchor.col)..=last.max(hit.anchor.col),
+        })
+    }
+
+    pub(super) fn holds(&self, at: CellRef) -> bool {
+        self.rows.contains(&at.row) && self.cols.contains(&at.col)
+    }
 }
 
 /// A sheet indexed for label search.

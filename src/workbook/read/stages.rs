@@ -44,11 +44,16 @@ impl<'a> SheetReader<'a> {
             if !sc.problems.is_empty() && !flown[n - 1] && n > 1 {
                 c.warnings.push(format!(
                     "{}: stage {n} is incomplete and no phase of it is enabled, so it is \
-                     ignored ({} problem(s), first: {})",
+                     ignored ({}, first: {})",
                     self.sheet.grid.name,
-                    sc.problems.len(),
+                    match sc.problems.len() {
+                        1 => "1 problem".to_string(),
+                        n => format!("{n} problems"),
+                    },
                     sc.problems[0]
                 ));
+                // Its tables are still no wind table.
+                c.claimed.append(&mut sc.claimed);
                 break;
             }
             stages.push(Json::Object(std::mem::take(&mut sc.json)));

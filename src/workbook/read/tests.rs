@@ -409,7 +409,7 @@ fn missing_and_mistyped_inputs_name_sheet_cell_and_label() {
     });
     let e = read_err(&path);
     // All four problems at once, each saying where and what.
-    assert!(e.contains("4 input problem(s)"), "{e}");
+    assert!(e.contains("4 input problems"), "{e}");
     assert!(
         e.contains("Input: label \"Geodetic Latitude\" (or \"Latitude\""),
         "{e}"

@@ -552,6 +552,24 @@ fn table_variants(base: &[Sheet]) -> Vec<Variant> {
         );
         out.push(plain(what, sheets, names));
     }
+    // The wind table's headers and title both gone: nothing names the block, so a deck that
+    // flies wind is refused naming the block's first cell, never flown without it.
+    {
+        let mut sheets = clone_sheets(base);
+        let first_data = cells_reading(&sheets, WIND_HEADERS[0])
+            .into_iter()
+            .min_by_key(|(_, c)| *c)
+            .map(|(r, c)| format!("Input!{}", CellRef::new(r + 1, c)));
+        remove_texts(
+            &mut sheets,
+            &[&WIND_HEADERS[..], &["Wind Table of Input"]].concat(),
+        );
+        out.push(plain(
+            "wind headers and title removed",
+            sheets,
+            first_data.into_iter().collect(),
+        ));
+    }
     // Headers reworded past recognition: the blocks' columns by the manual's order.
     for (what, words) in [
         ("thrust", &["t", "t + ign", "F", "F vac"][..]),

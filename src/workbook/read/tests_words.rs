@@ -260,3 +260,75 @@ fn a_label_map_places_inputs_by_cell_or_by_label_and_a_template_lists_them() {
     deck.initial.workbook_launcher_length_ft = None;
     assert_eq!(deck, two_stage_deck());
 }
+
+/// The wind table's title and header cells on the Input sheet, and its first data cell.
+fn wind_table_cells() -> (Vec<CellRef>, CellRef) {
+    let w = &layout().wind;
+    let header = w.at;
+    let mut texts: Vec<CellRef> = (0..3).map(|k| header.right(k)).collect();
+    texts.push(CellRef::new(header.row - 1, header.col));
+    (texts, CellRef::new(header.row + 1, header.col))
+}
+
+#[test]
+fn a_wind_table_no_title_or_header_names_is_refused_when_the_selector_flies_wind() {
+    let dir = tempfile::tempdir().unwrap();
+    let (texts, first) = wind_table_cells();
+    let path = edited(
+        dir.path(),
+        "wind-unnamed",
+        |sheet| {
+            sheet
+                .cells
+                .retain(|(r, c, _)| !texts.contains(&CellRef::new(*r, *c)));
+        },
+        &[],
+    );
+    let e = error(&path);
+    let last = CellRef::new(first.row + 3, first.col + 2);
+    assert!(e.contains(&format!("Input!{first}:{last}")), "{e}");
+    assert!(e.contains("\"Wind Table of Input\""), "{e}");
+    assert!(e.contains("\"N-S component, ft/s\""), "{e}");
+}
+
+#[test]
+fn a_wind_table_no_title_or_header_names_is_a_warning_when_the_selector_says_none() {
+    let dir = tempfile::tempdir().unwrap();
+    let (texts, first) = wind_table_cells();
+    let selector = layout()
+        .rows
+        .iter()
+        .find(|r| r.key == "wind.component")
+        .unwrap()
+        .at
+        .right(1);
+    let path = edited(
+        dir.path(),
+        "wind-unnamed-none",
+        |sheet| {
+            sheet
+                .cells
+                .retain(|(r, c, _)| !texts.contains(&CellRef::new(*r, *c)));
+            for (r, c, d) in &mut sheet.cells {
+                if CellRef::new(*r, *c) == selector {
+                    *d = Data::String("none".into());
+                }
+            }
+        },
+        &[],
+    );
+    let read = super::read_deck_file(&path).expect("a deck flying no wind reads");
+    assert!(read.deck.wind.profile.is_empty());
+    let warnings: Vec<String> = read
+        .provenance
+        .warnings
+        .iter()
+        .map(|w| w.message.clone())
+        .collect();
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.contains(&format!("Input!{first}:")) && w.contains("it is not read")),
+        "{warnings:?}"
+    );
+}
