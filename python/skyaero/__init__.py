@@ -9,6 +9,8 @@ The one way through::
     run.solution["altitude_ft"]                               # numpy float64, one per row
     study = skyaero.dispersion(deck, 20_000, uncertainties="samples/manual-uncertainties.toml", seed=7)
     study.downrange_ft, study.statistics["ellipses"]
+    skyaero.dispersion(deck, 20_000, uncertainties=..., scenario=["nominal", "ballistic"],
+                       radius_ft=[5000], ceiling_ft=49_000).scenario("ballistic").hazard
 
 Errors are :mod:`skyaero.errors` exceptions whose text names the sheet and cell.
 :func:`skyaero.dask.dispersion` spreads a study over a Dask cluster.
@@ -17,6 +19,7 @@ Errors are :mod:`skyaero.errors` exceptions whose text names the sheet and cell.
 from . import errors
 from ._api import (
     SOLUTION_COLUMNS,
+    Booster,
     CoriolisApplied,
     Deck,
     Event,
@@ -29,7 +32,16 @@ from ._api import (
     read,
 )
 from ._native import __version__
-from ._study import RUN_COLUMNS, Study, dispersion, merge
+from ._study import (
+    BOOSTER_COLUMNS,
+    RUN_COLUMNS,
+    SCENARIOS,
+    BoosterRuns,
+    ScenarioRuns,
+    Study,
+    dispersion,
+    merge,
+)
 from .errors import (
     DeckError,
     FlightError,
@@ -46,6 +58,8 @@ __all__ = [
     "Deck",
     "Run",
     "Study",
+    "ScenarioRuns",
+    "BoosterRuns",
     "dispersion",
     "merge",
     "Record",
@@ -53,10 +67,13 @@ __all__ = [
     "GroundPoint",
     "CoriolisApplied",
     "PredictedImpact",
+    "Booster",
     "Event",
     "Warning",
     "SOLUTION_COLUMNS",
     "RUN_COLUMNS",
+    "BOOSTER_COLUMNS",
+    "SCENARIOS",
     "errors",
     "SkyaeroError",
     "InputError",

@@ -11,6 +11,7 @@ from typing import Any, Dict, Iterator, List, Mapping, Optional, Sequence, Union
 import numpy as np
 
 from . import _native
+from .errors import DeckError
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -20,6 +21,7 @@ __all__ = [
     "GroundPoint",
     "CoriolisApplied",
     "PredictedImpact",
+    "Booster",
     "Event",
     "Warning",
     "Deck",
@@ -116,7 +118,9 @@ class PredictedImpact(GroundPoint):
     """The predicted impact point of the wind runs the deck asks for, Coriolis applied:
     ``downrange_ft``, ``crossrange_ft``, ``north_ft``, ``east_ft``, ``predicted_time_s``,
     the ``wind`` flown, the trajectory ``azimuth_deg``, the point ``before_coriolis`` and the
-    correction (``coriolis_applied``)."""
+    correction (``coriolis_applied``). ``latitude_deg`` and ``longitude_deg`` (WGS-84) place
+    it on the Earth, as ``run --json``'s impact does; they are NaN when the deck gives no
+    launch-site longitude (``site.longitude_deg``)."""
 
     _nested = {"before_coriolis": GroundPoint, "coriolis_applied": CoriolisApplied}
     wind: str
@@ -124,6 +128,38 @@ class PredictedImpact(GroundPoint):
     predicted_time_s: float
     before_coriolis: GroundPoint
     coriolis_applied: CoriolisApplied
+    latitude_deg: float
+    longitude_deg: float
+
+    def __init__(self, fields: Mapping[str, Any]) -> None:
+        super().__init__({"latitude_deg": None, "longitude_deg": None, **fields})
+
+
+class Booster(Record):
+    """A stage the flight drops, flown to the ground as its own body (``run --json``'s
+    ``boosters``): the ``stage`` (1-based), ``separation_time_s``, its ``weight_lb``, where it
+    lands (``downrange_ft``, ``crossrange_ft``, ``north_ft``, ``east_ft``, and
+    ``latitude_deg``/``longitude_deg``, NaN without a launch-site longitude), when
+    (``time_s``) and how fast (``impact_speed_fps``); ``error`` says why a body has no impact
+    (None when it landed)."""
+
+    stage: int
+    separation_time_s: float
+    weight_lb: float
+    downrange_ft: float
+    crossrange_ft: float
+    north_ft: float
+    east_ft: float
+    latitude_deg: float
+    longitude_deg: float
+    time_s: float
+    impact_speed_fps: float
+    error: Optional[str]
+
+    def __init__(self, fields: Mapping[str, Any]) -> None:
+        super().__init__({"latitude_deg": None, "longitude_deg": None, **fields})
+        # A body that landed has no error: None, not the NaN of a missing number.
+        object.__setattr__(self, "error", fields.get("error"))
 
 
 class Event(Record):
@@ -338,18 +374,21 @@ class Deck:
         """
         data = self.to_dict()
         changed: List[str] = []
+        # Fields the deck leaves out (an optional one such as site.longitude_deg, or a name
+        # that is no field): the library's parser says which.
+        added: List[str] = []
         for name, value in fields.items():
             value = _plain(value)
             if name in data and isinstance(data[name], dict) and isinstance(value, dict):
                 for k, v in value.items():
                     if k not in data[name]:
-                        raise KeyError(f"{name}.{k}: no such field of the deck")
-                    data[name][k] = _table(v, data[name][k])
+                        added.append(f"{name}.{k}")
+                    data[name][k] = _table(v, data[name].get(k))
                     changed.append(f"{name}.{k}")
             else:
                 if name not in data:
-                    raise KeyError(f"{name}: no such field of the deck (fields: {', '.join(data)})")
-                data[name] = _table(value, data[name])
+                    added.append(name)
+                data[name] = _table(value, data.get(name))
                 changed.append(name)
         for path, value in (changes or {}).items():
             steps = _steps(path)
@@ -357,10 +396,18 @@ class Deck:
             for s in steps[:-1]:
                 parent = _step(parent, s, path)
             last = steps[-1]
-            _step(parent, last, path)
-            parent[last] = _table(_plain(value), parent[last])
+            if isinstance(parent, dict) and isinstance(last, str) and last not in parent:
+                added.append(_canonical(steps))
+            else:
+                _step(parent, last, path)
+            parent[last] = _table(_plain(value), parent.get(last) if isinstance(parent, dict) else parent[last])
             changed.append(_canonical(steps))
-        return Deck(self._native.with_json(json.dumps(data), changed))
+        try:
+            return Deck(self._native.with_json(json.dumps(data), changed))
+        except DeckError as e:
+            if added and "unknown field" in str(e):
+                raise KeyError(f"{', '.join(added)}: no such field of the deck ({e})") from None
+            raise
 
     def fly(self, fast: bool = False) -> "Run":
         """Fly every wind run the deck's selector asks for, with the GIL released.
@@ -380,7 +427,13 @@ class Deck:
         native = self._native
         return (
             _deck_from_parts,
-            (native.to_json(), dict(native.origins()), dict(native.cached()), self.source),
+            (
+                native.to_json(),
+                dict(native.origins()),
+                dict(native.cached()),
+                self.source,
+                [list(w) for w in native.reader_warnings()],
+            ),
         )
 
     def __eq__(self, other: object) -> bool:
@@ -407,8 +460,15 @@ def _step(parent: Any, step: Union[str, int], path: str) -> Any:
         raise KeyError(f"{path}: no such field of the deck (at {step!r})") from None
 
 
-def _deck_from_parts(text: str, origins: Dict[str, str], cached: Dict[str, float], source: Optional[str]) -> Deck:
-    return Deck(_native.deck_from_json(text, origins, cached, source))
+def _deck_from_parts(
+    text: str,
+    origins: Dict[str, str],
+    cached: Dict[str, float],
+    source: Optional[str],
+    warnings: Optional[List[List[Any]]] = None,
+) -> Deck:
+    found = [(str(code), list(cells), str(message)) for code, cells, message in warnings or []]
+    return Deck(_native.deck_from_json(text, origins, cached, source, found))
 
 
 def read(path: PathLike) -> Deck:
@@ -473,6 +533,12 @@ class Run:
     def warnings(self) -> List[Warning]:
         """What the user should know about the run, each with its stable code."""
         return [Warning(w) for w in self._part("warnings")]
+
+    @property
+    def boosters(self) -> List[Booster]:
+        """Every stage the flight drops, flown to the ground from its separation (empty for a
+        flight that drops none), as ``run --json`` reports them."""
+        return [Booster(b) for b in self._part("boosters")]
 
     @property
     def solution(self) -> Dict[str, np.ndarray]:

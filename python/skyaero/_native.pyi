@@ -1,7 +1,7 @@
 # Type stubs of the native module (python/src/lib.rs). The public API is in the Python modules
 # beside it; these are the plain-data calls they make.
 from os import PathLike
-from typing import Any, Dict, List, Optional, Union
+from typing import Any, Dict, List, Optional, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -14,6 +14,7 @@ class Deck:
     def to_json(self) -> str: ...
     def origins(self) -> Dict[str, str]: ...
     def cached(self) -> Dict[str, float]: ...
+    def reader_warnings(self) -> List[Tuple[str, List[str], str]]: ...
     def with_json(self, json: str, changed: List[str]) -> Deck: ...
     def fly(self, fast: bool) -> Run: ...
     def time_flights(self, n: int, fast: bool) -> float: ...
@@ -34,6 +35,7 @@ def deck_from_json(
     origins: Optional[Dict[str, str]] = ...,
     cached: Optional[Dict[str, float]] = ...,
     source: Optional[Union[str, PathLike[str]]] = ...,
+    warnings: Optional[List[Tuple[str, List[str], str]]] = ...,
 ) -> Deck: ...
 def dispersion(
     deck: Deck,
@@ -44,17 +46,21 @@ def dispersion(
     shard: int,
     shards: int,
     exact: bool,
+    scenario_names: List[str],
+    containment: float,
+    radius_ft: List[float],
+    ceiling_ft: Optional[float],
 ) -> Dict[str, Any]: ...
 def uncertainties_json(deck: Deck, text: Optional[str], name: str) -> str: ...
-def merged_statistics(
+def study_statistics(
     run: npt.NDArray[np.uint64],
-    ok: npt.NDArray[np.bool_],
-    apogee_ft: npt.NDArray[np.float64],
-    apogee_time_s: npt.NDArray[np.float64],
-    downrange_ft: npt.NDArray[np.float64],
-    crossrange_ft: npt.NDArray[np.float64],
-    impact_time_s: npt.NDArray[np.float64],
-    impact_speed_fps: npt.NDArray[np.float64],
-    errors: Dict[int, str],
+    flight: Dict[str, npt.NDArray[Any]],
+    booster: Dict[str, npt.NDArray[Any]],
+    errors: List[Tuple[int, int, int, str]],
+    scenario_names: List[str],
+    boosters: List[int],
+    containment: float,
+    radius_ft: List[float],
+    ceiling_ft: Optional[float],
 ) -> str: ...
 def main(argv: List[str]) -> int: ...

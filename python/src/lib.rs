@@ -5,20 +5,22 @@
 //!
 //! Every flight runs with the GIL released, so Python threads fly in parallel, and a study flies
 //! on the library's rayon pool exactly as `skyaero dispersion` does: the same `Study`, the same
-//! runs in the same order into the same `Accumulator`, so the numbers are bit-identical.
+//! records, and the library's own study statistics over them in the runs file's order, so the
+//! numbers are bit-identical, hazard figures and every scenario and booster included.
 
 use numpy::{IntoPyArray, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use skyaero::dispersion::{
-    order_statistics, percentile_ranks, read_dispersion_table, shard_range, Accumulator,
-    RunOutcome, RunRecord, Statistics, Study, Uncertainties, PERCENTILES,
+    kinetic_energy_ftlbf, read_dispersion_table, shard_range, HazardOptions, RunOutcome,
+    RunRecord, Scenario, Study, StudyStatistics, Uncertainties,
 };
+use skyaero::geodesy::LaunchSite;
 use skyaero::files::error_with_causes;
 use skyaero::flight::SOLUTION_COLUMNS;
 use skyaero::outputs::{Format, Kind, OutputPlan};
-use skyaero::{Deck, Fidelity, Prepared, Provenance, Run, RunError};
+use skyaero::{Deck, Fidelity, GroundPoint, Prepared, Provenance, Run, RunError, Warning, WarningCode};
 use std::collections::{BTreeMap, HashMap};
 use std::convert::Infallible;
 use std::ffi::OsString;
@@ -114,6 +116,17 @@ impl NativeDeck {
         self.prepared.provenance().cached.clone()
     }
 
+    /// What the reader noticed, as (code, cells, message): a pickled deck carries them, so
+    /// its runs warn as the deck read from the workbook does.
+    fn reader_warnings(&self) -> Vec<(&'static str, Vec<String>, String)> {
+        self.prepared
+            .provenance()
+            .warnings
+            .iter()
+            .map(|w| (w.code.as_str(), w.cells.clone(), w.message.clone()))
+            .collect()
+    }
+
     /// A deck from JSON that keeps this deck's source and the origins of the fields not in
     /// `changed` (field paths; a path also drops the fields under it). The carried white cells
     /// are dropped: they were computed from the inputs as they were.
@@ -176,23 +189,54 @@ fn read(py: Python<'_>, path: PathBuf) -> PyResult<NativeDeck> {
     NativeDeck::make(py, read.deck, read.provenance, Some(path))
 }
 
-/// A deck from its JSON, with the origins and carried white cells it had (a pickled deck).
+/// A deck from its JSON, with the origins, carried white cells and reader's warnings (code,
+/// cells, message) it had (a pickled deck).
 #[pyfunction]
-#[pyo3(signature = (json, origins=None, cached=None, source=None))]
+#[pyo3(signature = (json, origins=None, cached=None, source=None, warnings=None))]
 fn deck_from_json(
     py: Python<'_>,
     json: &str,
     origins: Option<BTreeMap<String, String>>,
     cached: Option<BTreeMap<String, f64>>,
     source: Option<PathBuf>,
+    warnings: Option<Vec<(String, Vec<String>, String)>>,
 ) -> PyResult<NativeDeck> {
     let deck = parse_deck(py, json)?;
+    let warnings = warnings
+        .unwrap_or_default()
+        .into_iter()
+        .map(|(code, cells, message)| {
+            let code = WarningCode::parse(&code).ok_or_else(|| {
+                PyValueError::new_err(format!(
+                    "warning code {code:?}: expected one of {}",
+                    WarningCode::list()
+                ))
+            })?;
+            Ok(Warning::at(code, cells, message))
+        })
+        .collect::<PyResult<Vec<Warning>>>()?;
     let provenance = Provenance {
         origins: origins.unwrap_or_default(),
         cached: cached.unwrap_or_default(),
-        ..Provenance::default()
+        warnings,
     };
     NativeDeck::make(py, deck, provenance, source)
+}
+
+/// A JSON object with `latitude_deg` and `longitude_deg` of the point `north_ft`, `east_ft` of
+/// the launcher added, when there is a launch site (`run --json`'s impact position).
+fn with_position(
+    mut v: serde_json::Value,
+    site: Option<LaunchSite>,
+    north_ft: f64,
+    east_ft: f64,
+) -> serde_json::Value {
+    if let (Some(site), Some(fields)) = (site, v.as_object_mut()) {
+        let p = site.place(north_ft, east_ft);
+        fields.insert("latitude_deg".into(), p.latitude_deg.into());
+        fields.insert("longitude_deg".into(), p.longitude_deg.into());
+    }
+    v
 }
 
 /// One flown run of a deck.
@@ -210,15 +254,34 @@ impl NativeRun {
     }
 
     /// One part of the run as JSON: "apogee" and "impact" (the primary flight's events),
-    /// "predicted_impact" (the wind runs' impact point, Coriolis applied), "events",
+    /// "predicted_impact" (the wind runs' impact point, Coriolis applied, with its latitude and
+    /// longitude where the deck gives the site's longitude, as `run --json`), "boosters" (each
+    /// dropped stage flown to the ground, as `run --json`, with its latitude and longitude),
+    /// "events",
     /// "warnings", "cross_plane_impact" (null unless flown), "phases", "derived".
     fn part_json(&self, part: &str) -> PyResult<String> {
         let run = &self.run;
         let flight = run.primary();
+        let site = LaunchSite::of(run.deck());
         let text = match part {
             "apogee" => serde_json::to_string(&flight.apogee),
             "impact" => serde_json::to_string(&flight.impact),
-            "predicted_impact" => serde_json::to_string(run.impact()),
+            "predicted_impact" => {
+                let p = run.impact().point;
+                serde_json::to_value(run.impact())
+                    .map(|v| with_position(v, site, p.north_ft, p.east_ft))
+                    .and_then(|v| serde_json::to_string(&v))
+            }
+            "boosters" => serde_json::to_string(
+                &skyaero::report::booster_summaries(run)
+                    .into_iter()
+                    .map(|b| {
+                        let (north, east) = (b.north_ft, b.east_ft);
+                        serde_json::to_value(b).map(|v| with_position(v, site, north, east))
+                    })
+                    .collect::<Result<Vec<_>, _>>()
+                    .map_err(|e| PyValueError::new_err(e.to_string()))?,
+            ),
             "events" => serde_json::to_string(&flight.events),
             "warnings" => serde_json::to_string(run.warnings()),
             "cross_plane_impact" => serde_json::to_string(&run.cross().map(|c| c.impact)),
@@ -283,102 +346,368 @@ impl NativeRun {
     }
 }
 
-/// The columns of a study's runs, one value per run (NaN where a run failed).
-#[derive(Default)]
-struct Columns {
-    run: Vec<u64>,
-    ok: Vec<bool>,
-    apogee_ft: Vec<f64>,
-    apogee_time_s: Vec<f64>,
-    downrange_ft: Vec<f64>,
-    crossrange_ft: Vec<f64>,
-    impact_time_s: Vec<f64>,
-    impact_speed_fps: Vec<f64>,
+/// The numbers of a run's outcome, in [`RunOutcome`]'s order: the columns of a study's flight
+/// and of each of its boosters (a booster's `apogee_ft` is its highest point after separation,
+/// its `apogee_time_s` NaN).
+const OUTCOME: [&str; 7] = [
+    "apogee_ft",
+    "apogee_time_s",
+    "downrange_ft",
+    "crossrange_ft",
+    "impact_time_s",
+    "impact_speed_fps",
+    "impact_weight_lb",
+];
+
+fn outcome_values(o: &RunOutcome) -> [f64; 7] {
+    [
+        o.apogee_ft,
+        o.apogee_time_s,
+        o.downrange_ft,
+        o.crossrange_ft,
+        o.impact_time_s,
+        o.impact_speed_fps,
+        o.impact_weight_lb,
+    ]
 }
 
-/// The statistics of runs in index order, as `skyaero dispersion` computes them: the runs
-/// pushed in order into the accumulator, the apogee percentiles as exact order statistics.
-fn statistics(
-    run: &[u64],
-    ok: &[bool],
-    outcome: impl Fn(usize) -> RunOutcome,
-    errors: &HashMap<u64, String>,
-) -> Statistics {
-    let mut acc = Accumulator::default();
-    for (i, (&index, &flew)) in run.iter().zip(ok).enumerate() {
-        let result = if flew {
-            Ok(outcome(i))
-        } else {
-            Err(errors.get(&index).cloned().unwrap_or_default())
-        };
-        acc.push(index, &result);
+fn outcome_of(v: [f64; 7]) -> RunOutcome {
+    RunOutcome {
+        apogee_ft: v[0],
+        apogee_time_s: v[1],
+        downrange_ft: v[2],
+        crossrange_ft: v[3],
+        impact_time_s: v[4],
+        impact_speed_fps: v[5],
+        impact_weight_lb: v[6],
     }
-    let percentiles = if acc.apogee_count() > 0 {
-        let ranks = percentile_ranks(&PERCENTILES, acc.apogee_count());
-        let all = order_statistics(
-            |f: &mut dyn FnMut(f64)| {
-                for (i, &flew) in ok.iter().enumerate() {
-                    if flew {
-                        f(outcome(i).apogee_ft);
+}
+
+/// One body's numbers over a study's rows: a value per row of each [`OUTCOME`] column (NaN
+/// where the body has none), whether it landed, and why not.
+#[derive(Default)]
+struct Body {
+    values: [Vec<f64>; 7],
+    ok: Vec<bool>,
+    errors: Vec<Option<String>>,
+}
+
+impl Body {
+    fn push(&mut self, outcome: &Result<RunOutcome, String>) {
+        let values = match outcome {
+            Ok(o) => outcome_values(o),
+            Err(_) => [f64::NAN; 7],
+        };
+        for (column, v) in self.values.iter_mut().zip(values) {
+            column.push(v);
+        }
+        self.ok.push(outcome.is_ok());
+        self.errors.push(outcome.as_ref().err().cloned());
+    }
+
+    fn outcome(&self, row: usize) -> Result<RunOutcome, String> {
+        if self.ok[row] {
+            Ok(outcome_of(std::array::from_fn(|c| self.values[c][row])))
+        } else {
+            Err(self.errors[row].clone().unwrap_or_default())
+        }
+    }
+}
+
+/// A study's runs as columns: `bodies[s][0]` is scenario `s`'s flight and `bodies[s][1 + j]` its
+/// booster `j`, each with a row per run in `run` order. What the Python `Study` holds as numpy
+/// arrays, and what its statistics are computed from.
+struct Columns {
+    scenarios: Vec<Scenario>,
+    boosters: Vec<u8>,
+    run: Vec<u64>,
+    bodies: Vec<Vec<Body>>,
+}
+
+impl Columns {
+    fn new(scenarios: Vec<Scenario>, boosters: Vec<u8>) -> Columns {
+        let bodies = scenarios
+            .iter()
+            .map(|_| (0..=boosters.len()).map(|_| Body::default()).collect())
+            .collect();
+        Columns {
+            scenarios,
+            boosters,
+            run: Vec::new(),
+            bodies,
+        }
+    }
+
+    /// Add a flown record (they come run by run, each run's scenarios in the study's order).
+    fn push(&mut self, r: &RunRecord) {
+        let Some(s) = self.scenarios.iter().position(|&x| x == r.scenario) else {
+            return;
+        };
+        if s == 0 {
+            self.run.push(r.run);
+        }
+        let bodies = &mut self.bodies[s];
+        bodies[0].push(&r.outcome);
+        for (j, body) in bodies[1..].iter_mut().enumerate() {
+            body.push(
+                r.boosters
+                    .get(j)
+                    .unwrap_or(&Err("no booster record".to_string())),
+            );
+        }
+    }
+
+    /// The study's statistics, by the library's own study statistics over the records these
+    /// columns hold, in the runs file's order.
+    fn statistics(&self, options: &HazardOptions) -> StudyStatistics {
+        let all = StudyStatistics::of_records(
+            &self.scenarios,
+            &self.boosters,
+            options,
+            |f: &mut dyn FnMut(&RunRecord)| {
+                for (row, &run) in self.run.iter().enumerate() {
+                    for (s, bodies) in self.bodies.iter().enumerate() {
+                        let boosters = bodies[1..].iter().map(|b| b.outcome(row)).collect();
+                        f(&RunRecord::new(
+                            run,
+                            self.scenarios[s],
+                            Vec::new(),
+                            bodies[0].outcome(row),
+                            boosters,
+                        ));
                     }
                 }
                 Ok::<(), Infallible>(())
             },
-            &ranks,
         );
         match all {
-            Ok(v) => v,
+            Ok(stats) => stats,
             Err(never) => match never {},
         }
-    } else {
-        Vec::new()
-    };
-    acc.statistics(&percentiles)
+    }
+
+    /// One numpy array per column: `flight` columns of shape (scenarios, runs), `booster`
+    /// columns of shape (scenarios, boosters, runs), with the impact energy and, where the
+    /// deck has a launch site, the impact latitude and longitude; the failures as (scenario,
+    /// body, run, error) with body 0 the flight and 1 + j booster j.
+    fn into_py<'py>(
+        self,
+        py: Python<'py>,
+        nominal: &Deck,
+        out: &Bound<'py, PyDict>,
+    ) -> PyResult<()> {
+        let site = LaunchSite::of(nominal);
+        let azimuth_deg = nominal.initial.azimuth_deg;
+        let (n, b) = (self.run.len(), self.boosters.len());
+        let mut errors = Vec::new();
+        let flight = PyDict::new(py);
+        let booster = PyDict::new(py);
+        // Column-major by body: every scenario's flight, then every scenario's boosters.
+        for (dict, bodies, shape) in [
+            (
+                &flight,
+                self.bodies.iter().map(|v| &v[0]).collect::<Vec<_>>(),
+                vec![self.scenarios.len(), n],
+            ),
+            (
+                &booster,
+                self.bodies
+                    .iter()
+                    .flat_map(|v| v[1..].iter())
+                    .collect::<Vec<_>>(),
+                vec![self.scenarios.len(), b, n],
+            ),
+        ] {
+            let joined = |f: &dyn Fn(&Body) -> Vec<f64>| -> Vec<f64> {
+                bodies.iter().flat_map(|body| f(body)).collect()
+            };
+            for (c, name) in OUTCOME.iter().enumerate() {
+                let v = joined(&|body: &Body| body.values[c].clone());
+                dict.set_item(*name, v.into_pyarray(py).reshape(shape.clone())?)?;
+            }
+            let energy = joined(&|body: &Body| {
+                (0..body.ok.len())
+                    .map(|i| {
+                        kinetic_energy_ftlbf(body.values[6][i], body.values[5][i])
+                    })
+                    .collect()
+            });
+            dict.set_item(
+                "impact_energy_ftlbf",
+                energy.into_pyarray(py).reshape(shape.clone())?,
+            )?;
+            let ok: Vec<bool> = bodies.iter().flat_map(|body| body.ok.clone()).collect();
+            dict.set_item("ok", ok.into_pyarray(py).reshape(shape.clone())?)?;
+            if let Some(site) = site {
+                let mut lat = Vec::with_capacity(bodies.len() * n);
+                let mut lon = Vec::with_capacity(bodies.len() * n);
+                for body in &bodies {
+                    for i in 0..body.ok.len() {
+                        let (d, c) = (body.values[2][i], body.values[3][i]);
+                        if body.ok[i] {
+                            let g = GroundPoint::from_trajectory(d, c, azimuth_deg);
+                            let p = site.place(g.north_ft, g.east_ft);
+                            lat.push(p.latitude_deg);
+                            lon.push(p.longitude_deg);
+                        } else {
+                            lat.push(f64::NAN);
+                            lon.push(f64::NAN);
+                        }
+                    }
+                }
+                dict.set_item("latitude_deg", lat.into_pyarray(py).reshape(shape.clone())?)?;
+                dict.set_item("longitude_deg", lon.into_pyarray(py).reshape(shape.clone())?)?;
+            }
+        }
+        for (s, bodies) in self.bodies.iter().enumerate() {
+            for (k, body) in bodies.iter().enumerate() {
+                for (i, e) in body.errors.iter().enumerate() {
+                    if let Some(e) = e {
+                        errors.push((s, k, self.run[i], e.clone()));
+                    }
+                }
+            }
+        }
+        out.set_item("run", self.run.into_pyarray(py))?;
+        out.set_item("flight", flight)?;
+        out.set_item("booster", booster)?;
+        out.set_item("errors", errors)?;
+        Ok(())
+    }
 }
 
-fn statistics_json(s: &Statistics) -> String {
+fn statistics_json(s: &StudyStatistics) -> String {
     serde_json::to_string(s).unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
 }
 
-/// The statistics of runs given as columns (a merge of shards): JSON.
-#[pyfunction]
-#[allow(clippy::too_many_arguments)]
-fn merged_statistics(
-    run: PyReadonlyArray1<'_, u64>,
-    ok: PyReadonlyArray1<'_, bool>,
-    apogee_ft: PyReadonlyArray1<'_, f64>,
-    apogee_time_s: PyReadonlyArray1<'_, f64>,
-    downrange_ft: PyReadonlyArray1<'_, f64>,
-    crossrange_ft: PyReadonlyArray1<'_, f64>,
-    impact_time_s: PyReadonlyArray1<'_, f64>,
-    impact_speed_fps: PyReadonlyArray1<'_, f64>,
-    errors: HashMap<u64, String>,
-) -> PyResult<String> {
-    let run = run.as_slice()?;
-    let ok = ok.as_slice()?;
-    let cols = [
-        apogee_ft.as_slice()?,
-        apogee_time_s.as_slice()?,
-        downrange_ft.as_slice()?,
-        crossrange_ft.as_slice()?,
-        impact_time_s.as_slice()?,
-        impact_speed_fps.as_slice()?,
-    ];
-    if ok.len() != run.len() || cols.iter().any(|c| c.len() != run.len()) {
-        return Err(PyValueError::new_err(
-            "every column of the runs must have one value per run",
-        ));
+/// The hazard figures asked of a study, checked as `dispersion --containment --radius
+/// --ceiling-ft` checks them.
+fn hazard_options(
+    containment: f64,
+    radius_ft: Vec<f64>,
+    ceiling_ft: Option<f64>,
+) -> PyResult<HazardOptions> {
+    if !(containment > 0.0 && containment <= 1.0) {
+        return Err(PyValueError::new_err(format!(
+            "containment={containment}: expected a share of the impacts in (0, 1], e.g. 0.997"
+        )));
     }
-    let outcome = |i: usize| RunOutcome {
-        apogee_ft: cols[0][i],
-        apogee_time_s: cols[1][i],
-        downrange_ft: cols[2][i],
-        crossrange_ft: cols[3][i],
-        impact_time_s: cols[4][i],
-        impact_speed_fps: cols[5][i],
-        impact_weight_lb: f64::NAN,
-    };
-    Ok(statistics_json(&statistics(run, ok, outcome, &errors)))
+    if let Some(r) = radius_ft.iter().find(|r| !(r.is_finite() && **r >= 0.0)) {
+        return Err(PyValueError::new_err(format!(
+            "radius_ft={r}: expected distances from the launcher ≥ 0 ft, e.g. [3000, 5000]"
+        )));
+    }
+    if let Some(h) = ceiling_ft.filter(|h| !h.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "ceiling_ft={h}: expected an altitude in ft MSL, e.g. 49000"
+        )));
+    }
+    Ok(HazardOptions {
+        containment,
+        radii_ft: radius_ft,
+        ceiling_ft,
+        ..HazardOptions::default()
+    })
+}
+
+/// The scenarios named, in order, each once (none: the nominal deck).
+fn scenarios(names: &[String]) -> PyResult<Vec<Scenario>> {
+    let mut out = Vec::new();
+    for name in names.iter().filter(|n| !n.trim().is_empty()) {
+        let s = Scenario::from_name(name).ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "scenario={name:?}: expected one of {}",
+                Scenario::ALL.map(Scenario::name).join(", ")
+            ))
+        })?;
+        if !out.contains(&s) {
+            out.push(s);
+        }
+    }
+    if out.is_empty() {
+        out.push(Scenario::Nominal);
+    }
+    Ok(out)
+}
+
+/// A column of `columns` as a contiguous float64 or bool array of `len` values.
+fn column<'py, T: numpy::Element + Clone>(
+    columns: &Bound<'py, PyDict>,
+    name: &str,
+    len: usize,
+) -> PyResult<Vec<T>> {
+    let item = columns
+        .get_item(name)?
+        .ok_or_else(|| PyValueError::new_err(format!("the runs have no column {name:?}")))?;
+    let array: numpy::PyReadonlyArrayDyn<'py, T> = item.extract()?;
+    let values = array.as_slice()?.to_vec();
+    if values.len() != len {
+        return Err(PyValueError::new_err(format!(
+            "column {name:?} has {} values, expected {len} (one per row)",
+            values.len()
+        )));
+    }
+    Ok(values)
+}
+
+/// The statistics of runs given as columns (the shards of a study merged), as `skyaero
+/// dispersion` computes them: the library's study statistics over the records, in the runs
+/// file's order. `flight` and `booster` hold the columns `dispersion` gives (shapes
+/// (scenarios, runs) and (scenarios, boosters, runs)), `errors` the failures as (scenario,
+/// body, run, error). Returns the statistics as JSON.
+#[pyfunction]
+#[pyo3(signature = (run, flight, booster, errors, scenario_names, boosters, containment, radius_ft, ceiling_ft))]
+#[allow(clippy::too_many_arguments)]
+fn study_statistics(
+    py: Python<'_>,
+    run: PyReadonlyArray1<'_, u64>,
+    flight: &Bound<'_, PyDict>,
+    booster: &Bound<'_, PyDict>,
+    errors: Vec<(usize, usize, u64, String)>,
+    scenario_names: Vec<String>,
+    boosters: Vec<u8>,
+    containment: f64,
+    radius_ft: Vec<f64>,
+    ceiling_ft: Option<f64>,
+) -> PyResult<String> {
+    let options = hazard_options(containment, radius_ft, ceiling_ft)?;
+    let scenarios = scenarios(&scenario_names)?;
+    let run = run.as_slice()?.to_vec();
+    let (n, b, s) = (run.len(), boosters.len(), scenarios.len());
+    let mut flight_values = Vec::new();
+    let mut booster_values = Vec::new();
+    for name in OUTCOME {
+        flight_values.push(column::<f64>(flight, name, s * n)?);
+        booster_values.push(column::<f64>(booster, name, s * b * n)?);
+    }
+    let flight_ok = column::<bool>(flight, "ok", s * n)?;
+    let booster_ok = column::<bool>(booster, "ok", s * b * n)?;
+    let index: HashMap<u64, usize> = run.iter().enumerate().map(|(i, &r)| (r, i)).collect();
+    let mut cols = Columns::new(scenarios, boosters);
+    cols.run = run;
+    for (k, bodies) in cols.bodies.iter_mut().enumerate() {
+        for (j, body) in bodies.iter_mut().enumerate() {
+            // The flight's rows of scenario k, or booster j - 1's.
+            let (values, ok, at) = if j == 0 {
+                (&flight_values, &flight_ok, k * n)
+            } else {
+                (&booster_values, &booster_ok, (k * b + j - 1) * n)
+            };
+            body.values = std::array::from_fn(|c| values[c][at..at + n].to_vec());
+            body.ok = ok[at..at + n].to_vec();
+            body.errors = vec![None; n];
+        }
+    }
+    for (k, j, r, e) in errors {
+        let row = index.get(&r).copied();
+        if let Some(body) = cols.bodies.get_mut(k).and_then(|v| v.get_mut(j)) {
+            if let Some(row) = row {
+                body.errors[row] = Some(e);
+            }
+        }
+    }
+    let stats = py.detach(|| cols.statistics(&options));
+    Ok(statistics_json(&stats))
 }
 
 /// The uncertainty model: `text` (TOML or JSON) named `name` in messages, or the Dispersion
@@ -446,11 +775,13 @@ fn uncertainties_json(
     serde_json::to_string(&model).map_err(|e| PyValueError::new_err(e.to_string()))
 }
 
-/// Fly shard `shard` of `shards` of a study of `runs` runs: the runs' columns as numpy arrays,
-/// the δ of every uncertainty, the failures, the statistics (JSON), the study's identity and the
-/// nominal run.
+/// Fly shard `shard` of `shards` of a study of `runs` runs in `scenario_names` (the failure
+/// cases, each run flies every one with the same draws), as `skyaero dispersion` flies it: the
+/// runs' columns as numpy arrays (see [`Columns::into_py`]), the δ of every uncertainty, the
+/// statistics (JSON), the study's identity, the nominal run and the uncertainties that change
+/// nothing.
 #[pyfunction]
-#[pyo3(signature = (deck, runs, uncertainties_text, uncertainties_name, seed, shard, shards, exact))]
+#[pyo3(signature = (deck, runs, uncertainties_text, uncertainties_name, seed, shard, shards, exact, scenario_names, containment, radius_ft, ceiling_ft))]
 #[allow(clippy::too_many_arguments)]
 fn dispersion<'py>(
     py: Python<'py>,
@@ -462,6 +793,10 @@ fn dispersion<'py>(
     shard: u64,
     shards: u64,
     exact: bool,
+    scenario_names: Vec<String>,
+    containment: f64,
+    radius_ft: Vec<f64>,
+    ceiling_ft: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     if runs == 0 {
         return Err(PyValueError::new_err(
@@ -473,15 +808,18 @@ fn dispersion<'py>(
             "shard=({shard}, {shards}): expected (k, m) with 0 ≤ k < m, e.g. (0, 4)"
         )));
     }
+    let options = hazard_options(containment, radius_ft, ceiling_ft)?;
+    let scenarios = scenarios(&scenario_names)?;
     let model = uncertainties(py, deck, uncertainties_text, uncertainties_name)?;
-    let study = Study {
+    let inert = model.inert(deck.prepared.deck());
+    let mut study = Study {
         nominal: deck.prepared.deck().clone(),
         provenance: deck.prepared.provenance().clone(),
         uncertainties: model,
         seed,
         runs,
         exact,
-        scenarios: vec![skyaero::dispersion::Scenario::Nominal],
+        scenarios,
         boosters: Vec::new(),
     };
     let nominal = py.detach(|| study.fly_nominal()).map_err(|e| {
@@ -494,66 +832,45 @@ fn dispersion<'py>(
             &e,
         )
     })?;
+    py.detach(|| nominal.boosters()).map_err(|e| {
+        run_error(
+            py,
+            &format!(
+                "{}: a stage the nominal flight drops does not fly to the ground",
+                deck.name()
+            ),
+            &e,
+        )
+    })?;
+    study.boosters = Study::boosters_of(&nominal);
     let range = shard_range(runs, shard, shards);
     let width = study.uncertainties.uncertainty.len();
-    let (cols, deltas, errors) = py.detach(|| {
+    let (cols, deltas, stats) = py.detach(|| {
         let n = (range.end - range.start) as usize;
-        let mut c = Columns::default();
+        let mut cols = Columns::new(study.scenarios(), study.boosters.clone());
         let mut deltas = Vec::with_capacity(n * width);
-        let mut errors = HashMap::new();
         let flown = study.fly_range(range.clone(), |r: RunRecord| {
-            c.run.push(r.run);
-            deltas.extend_from_slice(&r.deltas);
-            let o = match r.outcome {
-                Ok(o) => o,
-                Err(e) => {
-                    errors.insert(r.run, e);
-                    RunOutcome {
-                        apogee_ft: f64::NAN,
-                        apogee_time_s: f64::NAN,
-                        downrange_ft: f64::NAN,
-                        crossrange_ft: f64::NAN,
-                        impact_time_s: f64::NAN,
-                        impact_speed_fps: f64::NAN,
-                        impact_weight_lb: f64::NAN,
-                    }
-                }
-            };
-            c.ok.push(!errors.contains_key(&r.run));
-            c.apogee_ft.push(o.apogee_ft);
-            c.apogee_time_s.push(o.apogee_time_s);
-            c.downrange_ft.push(o.downrange_ft);
-            c.crossrange_ft.push(o.crossrange_ft);
-            c.impact_time_s.push(o.impact_time_s);
-            c.impact_speed_fps.push(o.impact_speed_fps);
+            if r.scenario == cols.scenarios[0] {
+                deltas.extend_from_slice(&r.deltas);
+            }
+            cols.push(&r);
             Ok::<(), Infallible>(())
         });
         if let Err(never) = flown {
             match never {}
         }
-        (c, deltas, errors)
+        let stats = cols.statistics(&options);
+        (cols, deltas, stats)
     });
-    let outcome = |i: usize| RunOutcome {
-        apogee_ft: cols.apogee_ft[i],
-        apogee_time_s: cols.apogee_time_s[i],
-        downrange_ft: cols.downrange_ft[i],
-        crossrange_ft: cols.crossrange_ft[i],
-        impact_time_s: cols.impact_time_s[i],
-        impact_speed_fps: cols.impact_speed_fps[i],
-        impact_weight_lb: f64::NAN,
-    };
-    let stats = statistics(&cols.run, &cols.ok, outcome, &errors);
     let out = PyDict::new(py);
     out.set_item("statistics_json", statistics_json(&stats))?;
     let rows = cols.run.len();
-    out.set_item("run", cols.run.into_pyarray(py))?;
-    out.set_item("ok", cols.ok.into_pyarray(py))?;
-    out.set_item("apogee_ft", cols.apogee_ft.into_pyarray(py))?;
-    out.set_item("apogee_time_s", cols.apogee_time_s.into_pyarray(py))?;
-    out.set_item("downrange_ft", cols.downrange_ft.into_pyarray(py))?;
-    out.set_item("crossrange_ft", cols.crossrange_ft.into_pyarray(py))?;
-    out.set_item("impact_time_s", cols.impact_time_s.into_pyarray(py))?;
-    out.set_item("impact_speed_fps", cols.impact_speed_fps.into_pyarray(py))?;
+    out.set_item(
+        "scenarios",
+        cols.scenarios.iter().map(|s| s.name()).collect::<Vec<_>>(),
+    )?;
+    out.set_item("boosters", cols.boosters.clone())?;
+    cols.into_py(py, &study.nominal, &out)?;
     let deltas: Bound<'py, PyArray2<f64>> = deltas.into_pyarray(py).reshape([rows, width])?;
     out.set_item("deltas", deltas)?;
     let columns: Vec<String> = study
@@ -563,11 +880,19 @@ fn dispersion<'py>(
         .map(|u| u.column())
         .collect();
     out.set_item("delta_columns", columns)?;
-    out.set_item("errors", errors)?;
     out.set_item(
         "uncertainties_json",
         serde_json::to_string(&study.uncertainties).unwrap_or_default(),
     )?;
+    out.set_item(
+        "hazard_json",
+        serde_json::to_string(&options).unwrap_or_default(),
+    )?;
+    out.set_item(
+        "uncertainty_warnings_json",
+        serde_json::to_string(&inert).unwrap_or_default(),
+    )?;
+    out.set_item("title", study.nominal.title.clone())?;
     out.set_item("deck_hash", skyaero::dispersion::deck_hash(&study.nominal))?;
     out.set_item("wind", study.nominal.wind.component.name())?;
     out.set_item("flights_per_run", study.flights_per_run())?;
@@ -601,7 +926,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(read, m)?)?;
     m.add_function(wrap_pyfunction!(deck_from_json, m)?)?;
     m.add_function(wrap_pyfunction!(dispersion, m)?)?;
-    m.add_function(wrap_pyfunction!(merged_statistics, m)?)?;
+    m.add_function(wrap_pyfunction!(study_statistics, m)?)?;
     m.add_function(wrap_pyfunction!(uncertainties_json, m)?)?;
     m.add_function(wrap_pyfunction!(main, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

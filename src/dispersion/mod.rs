@@ -89,6 +89,24 @@ pub struct RunRecord {
 }
 
 impl RunRecord {
+    /// A record of run `run` in `scenario`: what a study's flight gives, or the same numbers
+    /// kept elsewhere (a caller's arrays) handed back for the statistics.
+    pub fn new(
+        run: u64,
+        scenario: Scenario,
+        deltas: Vec<f64>,
+        outcome: Result<RunOutcome, String>,
+        boosters: Vec<Result<RunOutcome, String>>,
+    ) -> RunRecord {
+        RunRecord {
+            run,
+            deltas,
+            outcome,
+            scenario,
+            boosters,
+        }
+    }
+
     /// The impact point of a run that flew.
     pub fn impact(&self) -> Option<ImpactPoint> {
         self.outcome.as_ref().ok().map(|o| ImpactPoint {

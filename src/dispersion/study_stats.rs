@@ -75,17 +75,47 @@ impl StudyStatistics {
     pub fn rows(&self) -> u64 {
         self.scenarios.iter().map(|s| s.statistics.runs.total).sum()
     }
+
+    /// The statistics of a study's records held elsewhere than in a runs file (in memory, in
+    /// a caller's arrays, in shards merged): `records` hands every record to its argument in
+    /// the runs file's order, once to accumulate and again for each pass of the order
+    /// statistics, the same records each time. The numbers are those of a runs file of the
+    /// same records ([`StudyAccumulator::push`] then [`StudyAccumulator::finish`]).
+    pub fn of_records<E>(
+        scenarios: &[Scenario],
+        boosters: &[u8],
+        options: &HazardOptions,
+        mut records: impl FnMut(&mut dyn FnMut(&RunRecord)) -> Result<(), E>,
+    ) -> Result<StudyStatistics, E> {
+        let mut acc = StudyAccumulator::of_study(scenarios, boosters, options);
+        records(&mut |r: &RunRecord| acc.push(r))?;
+        acc.finish(records)
+    }
 }
 
 impl StudyAccumulator {
     /// Empty statistics of the study `header` describes, with the hazard figures of `options`.
     pub fn new(header: &StudyHeader, options: &HazardOptions) -> StudyAccumulator {
-        let scenarios = header.scenarios();
-        let bodies = 1 + header.boosters.len();
+        StudyAccumulator::of_study(&header.scenarios, &header.boosters, options)
+    }
+
+    /// Empty statistics of a study flying `scenarios` (none: the nominal deck alone) and
+    /// dropping `boosters` (1-based stages), with the hazard figures of `options`.
+    pub fn of_study(
+        scenarios: &[Scenario],
+        boosters: &[u8],
+        options: &HazardOptions,
+    ) -> StudyAccumulator {
+        let scenarios = if scenarios.is_empty() {
+            vec![Scenario::Nominal]
+        } else {
+            scenarios.to_vec()
+        };
+        let bodies = 1 + boosters.len();
         StudyAccumulator {
             accs: vec![Accumulator::with_hazard(options.clone()); scenarios.len() * bodies],
             scenarios,
-            boosters: header.boosters.clone(),
+            boosters: boosters.to_vec(),
         }
     }
 
@@ -163,5 +193,95 @@ impl StudyAccumulator {
             })
             .collect();
         Ok(StudyStatistics { scenarios })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dispersion::runs_file::{RunsReader, RunsWriter};
+    use crate::dispersion::{Study, Uncertainties};
+
+    /// Records kept in memory give the statistics of the same records written to a runs file
+    /// and read back, which is how `dispersion` and `dispersion merge` compute them.
+    #[test]
+    fn records_in_memory_give_the_runs_file_statistics() {
+        let model = Uncertainties::parse(
+            "[[uncertainty]]\nparameter = \"cd_scale\"\nsigma = 0.05\n\
+             [[uncertainty]]\nparameter = \"quadrant_elevation\"\nsigma = 0.5\n",
+            "u.toml",
+        )
+        .unwrap();
+        let nominal = crate::deck::example::two_stage_dart();
+        let mut study = Study {
+            nominal,
+            provenance: Default::default(),
+            uncertainties: model,
+            seed: 5,
+            runs: 40,
+            exact: false,
+            scenarios: vec![Scenario::Nominal, Scenario::Ballistic],
+            boosters: Vec::new(),
+        };
+        study.boosters = Study::boosters_of(&study.fly_nominal().unwrap());
+        assert_eq!(study.boosters, [1]);
+        let mut records = Vec::new();
+        study
+            .fly_range(0..40, |r| {
+                records.push(r);
+                Ok::<(), ()>(())
+            })
+            .unwrap();
+        let options = HazardOptions {
+            radii_ft: vec![1000.0],
+            ceiling_ft: Some(5000.0),
+            ..HazardOptions::default()
+        };
+        let header = StudyHeader {
+            title: "t".into(),
+            deck_hash: crate::dispersion::deck_hash(&study.nominal),
+            seed: 5,
+            runs: 40,
+            shard: 0,
+            shards: 1,
+            exact: false,
+            wind: study.nominal.wind.component,
+            uncertainties: study.uncertainties.clone(),
+            scenarios: study.scenarios.clone(),
+            boosters: study.boosters.clone(),
+        };
+        let mut file = RunsWriter::new(Vec::new(), &header).unwrap();
+        let mut acc = StudyAccumulator::new(&header, &options);
+        for r in &records {
+            file.push(r).unwrap();
+            acc.push(r);
+        }
+        let bytes = file.finish().unwrap();
+        let from_file = acc
+            .finish(|f: &mut dyn FnMut(&RunRecord)| {
+                for r in RunsReader::new(&bytes[..], "runs.csv")? {
+                    f(&r?);
+                }
+                Ok::<(), crate::dispersion::RunsFileError>(())
+            })
+            .unwrap();
+        let in_memory = StudyStatistics::of_records(
+            &study.scenarios,
+            &study.boosters,
+            &options,
+            |f: &mut dyn FnMut(&RunRecord)| {
+                records.iter().for_each(|r| f(r));
+                Ok::<(), ()>(())
+            },
+        )
+        .unwrap();
+        // As JSON, where a NaN (a figure with no data) compares equal to itself.
+        let json = |s: &StudyStatistics| serde_json::to_string(s).unwrap();
+        assert_eq!(json(&in_memory), json(&from_file));
+        assert_eq!(in_memory.scenarios.len(), 2);
+        assert_eq!(in_memory.scenarios[1].boosters[0].statistics.runs.total, 40);
+        // The ballistic scenario lands faster than the one with its chutes.
+        let speed = |s: &ScenarioStatistics| s.statistics.hazard.impact_speed.p50_fps;
+        assert!(speed(&in_memory.scenarios[1]) > speed(&in_memory.scenarios[0]));
     }
 }
