@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import skyaero
-from support import MANUAL, MANUAL_WIND, cli, cli_json, every_sample
+from support import MANUAL, MANUAL_WIND, SAMPLES, cli, cli_json, every_sample, with_cell
 
 
 def test_deck_parts_are_attributes_named_as_the_json_deck(manual):
@@ -71,6 +71,52 @@ def test_a_deck_pickles_with_its_origins(manual):
     assert again == manual
     assert again.origins == manual.origins
     assert again.source == manual.source
+
+
+def test_a_pickled_deck_keeps_the_readers_warnings(manual, tmp_path):
+    # A blank wind selector is read as no wind, with a warning naming the cell.
+    cell = manual.origins["wind.component"].split(" ")[0].removeprefix("Input!")
+    blank = tmp_path / "blank-selector.xlsx"
+    with_cell(MANUAL, blank, cell, f'<c r="{cell}"/>')
+    deck = skyaero.read(blank)
+    read = [w for w in deck.fly().warnings if w.code == "workbook"]
+    assert read and "wind selector is blank" in read[0].message
+    again = pickle.loads(pickle.dumps(deck))
+    assert again.fly().warnings == deck.fly().warnings
+    # A changed copy keeps them too: they are about the workbook, not the value changed.
+    assert [w for w in deck.replace({"initial.quadrant_elevation_deg": 84}).fly().warnings if w.code == "workbook"] == read
+
+
+def test_replace_sets_an_optional_field_the_deck_leaves_out(manual):
+    assert "longitude_deg" not in manual.to_dict()["site"]
+    placed = manual.replace({"site.longitude_deg": -106.47})
+    assert placed.site.longitude_deg == -106.47
+    assert manual.replace(site={"longitude_deg": -106.47}) == placed
+    with pytest.raises(KeyError, match="site.longitude"):
+        manual.replace({"site.longitude": -106.47})
+
+
+def test_boosters_and_the_impacts_position_are_run_jsons(tmp_path):
+    deck = skyaero.read(SAMPLES / "two-stage-dart.xlsx").replace({"site.longitude_deg": -106.47})
+    deck_file = tmp_path / "dart.json"
+    deck_file.write_text(deck.to_json())
+    expected = cli_json("run", deck_file, "-o", tmp_path / "out.xlsx", "--json", "-")
+    run = deck.fly()
+    p = run.predicted_impact
+    assert (p.latitude_deg, p.longitude_deg) == (expected["impact"]["latitude_deg"], expected["impact"]["longitude_deg"])
+    (b,) = run.boosters
+    assert isinstance(b, skyaero.Booster) and b.stage == 1 and b.error is None
+    mine = b.to_dict()
+    # The booster's position is where its north/east offset lies from the site: farther
+    # north (the azimuth is north) than the launcher, and short of the dart.
+    assert mine.pop("latitude_deg") > deck.site.latitude_deg
+    assert math.isfinite(mine.pop("longitude_deg"))
+    assert mine == {"error": None, **expected["boosters"][0]}
+    assert b.downrange_ft < p.downrange_ft
+    # Without a longitude the position is NaN and the boosters are still there.
+    plain = skyaero.read(SAMPLES / "two-stage-dart.xlsx").fly()
+    assert math.isnan(plain.predicted_impact.latitude_deg) and math.isnan(plain.boosters[0].latitude_deg)
+    assert skyaero.read(MANUAL).fly().boosters == []
 
 
 def test_run_results_are_typed(manual):
@@ -157,6 +203,9 @@ def test_every_sample_flies_as_skyaero_run_json(sample, tmp_path):
     assert run.impact.velocity_fps == expected["impact"]["velocity_fps"]
     assert [e.event for e in run.events] == [e["event"] for e in expected["events"]]
     assert [w.code for w in run.warnings] == [w["code"] for w in expected["warnings"]]
+    boosters = [{k: v for k, v in b.to_dict().items() if k not in ("latitude_deg", "longitude_deg")}
+                for b in run.boosters]
+    assert boosters == [{"error": None, **b} for b in expected.get("boosters", [])]
 
 
 def test_the_skyaero_command_is_installed(tmp_path):

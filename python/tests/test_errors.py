@@ -3,34 +3,11 @@
 from __future__ import annotations
 
 import re
-import zipfile
-from pathlib import Path
 
 import pytest
 
 import skyaero
-from support import MANUAL, UNCERTAINTIES
-
-
-def with_cell(src: Path, dst: Path, cell: str, xml: str) -> None:
-    """A copy of workbook `src` whose Input-sheet cell `cell` is replaced by the XML `xml`."""
-    with zipfile.ZipFile(src) as zin, zipfile.ZipFile(dst, "w", zipfile.ZIP_DEFLATED) as zout:
-        book = zin.read("xl/workbook.xml").decode()
-        rels = zin.read("xl/_rels/workbook.xml.rels").decode()
-        rid = re.search(r'<sheet[^>]*name="Input"[^>]*r:id="([^"]+)"', book).group(1)
-        target = re.search(rf'Id="{rid}"[^>]*Target="([^"]+)"', rels) or re.search(
-            rf'Target="([^"]+)"[^>]*Id="{rid}"', rels
-        )
-        sheet = "xl/" + target.group(1).lstrip("/").removeprefix("xl/")
-        for item in zin.infolist():
-            data = zin.read(item.filename)
-            if item.filename == sheet:
-                text = data.decode()
-                pattern = rf'<c r="{cell}"[^>]*?(?:/>|>.*?</c>)'
-                assert re.search(pattern, text), f"no cell {cell} in {sheet}"
-                text = re.sub(pattern, xml, text, count=1)
-                data = text.encode()
-            zout.writestr(item, data)
+from support import MANUAL, UNCERTAINTIES, with_cell
 
 
 def qe_cell(manual) -> str:
