@@ -70,6 +70,9 @@ def main() -> None:
     for e in s["ellipses"]:
         print(f"{e['sigma']:.0f}σ ellipse: {e['semi_major_ft']:,.0f} × {e['semi_minor_ft']:,.0f} ft")
     print(f"apogee median {s['apogee_percentiles']['p50_ft']:,.0f} ft")
+    h = study.hazard
+    print(f"keep-out radius ({h['containment']['share']:.1%} of the impacts): {h['containment']['radius_ft']:,.0f} ft")
+    print(f"impact speed p99 {h['impact_speed']['p99_fps']:,.1f} ft/s, energy p99 {h['impact_energy']['p99_j']:,.0f} J")
 
     fig, ax = plt.subplots(figsize=(8, 8))
     ok = study.ok

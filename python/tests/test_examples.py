@@ -40,5 +40,5 @@ def test_sweep_qe(tmp_path):
 def test_dispersion_on_a_local_cluster(tmp_path):
     pytest.importorskip("dask.distributed")
     out = run("dispersion_dask.py", "--runs", "2000", "--shards", "4", "-o", "i.png", cwd=tmp_path)
-    assert "2,000 runs" in out and "3σ ellipse" in out
+    assert "2,000 runs" in out and "3σ ellipse" in out and "keep-out radius" in out
     assert (tmp_path / "i.png").stat().st_size > 10_000
