@@ -13,14 +13,16 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use skyaero::dispersion::{
-    kinetic_energy_ftlbf, read_dispersion_table, shard_range, HazardOptions, RunOutcome,
-    RunRecord, Scenario, Study, StudyStatistics, Uncertainties,
+    kinetic_energy_ftlbf, read_dispersion_table, shard_range, HazardOptions, RunOutcome, RunRecord,
+    Scenario, Study, StudyStatistics, Uncertainties,
 };
-use skyaero::geodesy::LaunchSite;
 use skyaero::files::error_with_causes;
 use skyaero::flight::SOLUTION_COLUMNS;
+use skyaero::geodesy::LaunchSite;
 use skyaero::outputs::{Format, Kind, OutputPlan};
-use skyaero::{Deck, Fidelity, GroundPoint, Prepared, Provenance, Run, RunError, Warning, WarningCode};
+use skyaero::{
+    Deck, Fidelity, GroundPoint, Prepared, Provenance, Run, RunError, Warning, WarningCode,
+};
 use std::collections::{BTreeMap, HashMap};
 use std::convert::Infallible;
 use std::ffi::OsString;
@@ -527,9 +529,7 @@ impl Columns {
             }
             let energy = joined(&|body: &Body| {
                 (0..body.ok.len())
-                    .map(|i| {
-                        kinetic_energy_ftlbf(body.values[6][i], body.values[5][i])
-                    })
+                    .map(|i| kinetic_energy_ftlbf(body.values[6][i], body.values[5][i]))
                     .collect()
             });
             dict.set_item(
@@ -556,7 +556,10 @@ impl Columns {
                     }
                 }
                 dict.set_item("latitude_deg", lat.into_pyarray(py).reshape(shape.clone())?)?;
-                dict.set_item("longitude_deg", lon.into_pyarray(py).reshape(shape.clone())?)?;
+                dict.set_item(
+                    "longitude_deg",
+                    lon.into_pyarray(py).reshape(shape.clone())?,
+                )?;
             }
         }
         for (s, bodies) in self.bodies.iter().enumerate() {

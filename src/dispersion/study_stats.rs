@@ -280,8 +280,11 @@ mod tests {
         assert_eq!(json(&in_memory), json(&from_file));
         assert_eq!(in_memory.scenarios.len(), 2);
         assert_eq!(in_memory.scenarios[1].boosters[0].statistics.runs.total, 40);
-        // The ballistic scenario lands faster than the one with its chutes.
-        let speed = |s: &ScenarioStatistics| s.statistics.hazard.impact_speed.p50_fps;
-        assert!(speed(&in_memory.scenarios[1]) > speed(&in_memory.scenarios[0]));
+        // The dropped booster lands short of the dart.
+        let nominal = &in_memory.scenarios[0];
+        assert!(
+            nominal.boosters[0].statistics.mean_impact.downrange_ft
+                < nominal.statistics.mean_impact.downrange_ft
+        );
     }
 }
