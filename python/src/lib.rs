@@ -451,11 +451,10 @@ impl Columns {
         let bodies = &mut self.bodies[s];
         bodies[0].push(&r.outcome);
         for (j, body) in bodies[1..].iter_mut().enumerate() {
-            body.push(
-                r.boosters
-                    .get(j)
-                    .unwrap_or(&Err("no booster record".to_string())),
-            );
+            match r.boosters.get(j) {
+                Some(b) => body.push(b),
+                None => body.push(&Err("no booster record".to_string())),
+            }
         }
     }
 
@@ -504,7 +503,8 @@ impl Columns {
         let mut errors = Vec::new();
         let flight = PyDict::new(py);
         let booster = PyDict::new(py);
-        // Column-major by body: every scenario's flight, then every scenario's boosters.
+        // Row-major: the flights' columns scenario by scenario, the boosters' scenario by
+        // scenario and stage by stage.
         for (dict, bodies, shape) in [
             (
                 &flight,
@@ -539,22 +539,26 @@ impl Columns {
             let ok: Vec<bool> = bodies.iter().flat_map(|body| body.ok.clone()).collect();
             dict.set_item("ok", ok.into_pyarray(py).reshape(shape.clone())?)?;
             if let Some(site) = site {
-                let mut lat = Vec::with_capacity(bodies.len() * n);
-                let mut lon = Vec::with_capacity(bodies.len() * n);
-                for body in &bodies {
-                    for i in 0..body.ok.len() {
-                        let (d, c) = (body.values[2][i], body.values[3][i]);
-                        if body.ok[i] {
-                            let g = GroundPoint::from_trajectory(d, c, azimuth_deg);
-                            let p = site.place(g.north_ft, g.east_ft);
-                            lat.push(p.latitude_deg);
-                            lon.push(p.longitude_deg);
-                        } else {
-                            lat.push(f64::NAN);
-                            lon.push(f64::NAN);
+                // A geodesic per impact: without the GIL, as the flights.
+                let (lat, lon) = py.detach(|| {
+                    let mut lat = Vec::with_capacity(bodies.len() * n);
+                    let mut lon = Vec::with_capacity(bodies.len() * n);
+                    for body in &bodies {
+                        for i in 0..body.ok.len() {
+                            let (d, c) = (body.values[2][i], body.values[3][i]);
+                            if body.ok[i] {
+                                let g = GroundPoint::from_trajectory(d, c, azimuth_deg);
+                                let p = site.place(g.north_ft, g.east_ft);
+                                lat.push(p.latitude_deg);
+                                lon.push(p.longitude_deg);
+                            } else {
+                                lat.push(f64::NAN);
+                                lon.push(f64::NAN);
+                            }
                         }
                     }
-                }
+                    (lat, lon)
+                });
                 dict.set_item("latitude_deg", lat.into_pyarray(py).reshape(shape.clone())?)?;
                 dict.set_item(
                     "longitude_deg",

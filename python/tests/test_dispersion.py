@@ -64,8 +64,12 @@ def test_the_same_as_skyaero_dispersion_bit_for_bit(study, tmp_path):
                "--seed", SEED, "-o", out, "--json", "-")
     expected = json.loads(done.stdout)
     for key in ("runs", "mean_impact", "covariance_ft2", "ellipses", "impact_extent",
-                "farthest_impact", "apogee_mean_ft", "apogee_percentiles", "failures"):
+                "farthest_impact", "apogee_mean_ft", "apogee_percentiles", "failures", "hazard"):
         assert study.statistics[key] == expected[key], key
+    assert set(study.statistics) == {k for k in expected if k not in (
+        "study", "nominal", "uncertainty_warnings", "scenarios", "workbook", "runs_csv")}
+    # The impact energy is that of the weight that lands.
+    assert study.statistics["hazard"]["impact_energy"]["p50_ftlbf"] > 0
     # And every run: the runs file's columns.
     import csv
 

@@ -270,7 +270,7 @@ mod tests {
             &study.boosters,
             &options,
             |f: &mut dyn FnMut(&RunRecord)| {
-                records.iter().for_each(|r| f(r));
+                records.iter().for_each(&mut *f);
                 Ok::<(), ()>(())
             },
         )
