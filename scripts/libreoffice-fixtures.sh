@@ -78,6 +78,34 @@ PY
 for fmt in xls xlsx ods; do
   lo "$fmt" "$out" "$work/typed-number.xlsx"
 done
+# * trigger-delays.{xls,xlsx,ods}: the template after a user puts the drogue on apogee with a
+#   2.5 s delay and the main at 1,500 ft AGL with a 1 s delay (C93-C98), the coast and drogue
+#   phases left to the triggers (D51, D58: 9999 s), saved by LibreOffice.
+python3 - templates/skyaero-template.xlsx "$work/trigger-delays.xlsx" <<'PY'
+import re, sys, zipfile
+src, dst = sys.argv[1], sys.argv[2]
+def text(ref, s): return f'<c r="{ref}" t="inlineStr"><is><t xml:space="preserve">{s}</t></is></c>'
+def number(ref, v): return f'<c r="{ref}" t="n"><v>{v}</v></c>'
+edits = {
+    "C93": text("C93", "apogee"), "C95": number("C95", 2.5),
+    "C96": text("C96", "descent_altitude"), "C97": number("C97", 1500), "C98": number("C98", 1),
+    "D51": number("D51", 9999), "D58": number("D58", 9999),
+}
+zin = zipfile.ZipFile(src)
+with zipfile.ZipFile(dst, "w", zipfile.ZIP_DEFLATED) as zout:
+    for item in zin.infolist():
+        data = zin.read(item.filename)
+        if item.filename == "xl/worksheets/sheet1.xml":
+            s = data.decode()
+            for ref, cell in edits.items():
+                s, n = re.subn(r'<c r="%s"[^>]*?(?:/>|>.*?</c>)' % ref, cell, s, count=1)
+                assert n == 1, ref
+            data = s.encode()
+        zout.writestr(item, data)
+PY
+for fmt in xls xlsx ods; do
+  lo "$fmt" "$out" "$work/trigger-delays.xlsx"
+done
 # * typed-number-boolean-format.ods: the same under the TRUE/FALSE number format older
 #   templates had: LibreOffice saves C70 as `boolean-value="60"`, which the reader reads as 60.
 python3 - "$work/typed-number.xlsx" "$work/typed-number-boolean-format.xlsx" <<'PY'

@@ -5,9 +5,11 @@
 //! time and parsed once; the template writer lays the sheet out from it and the reader finds the
 //! inputs by its labels, so the two cannot drift apart (architecture.md "Workbook I/O").
 
+use crate::deck::Deck;
 use crate::label::squash;
 use serde::Deserialize;
-use std::collections::BTreeMap;
+use serde_json::Value as Json;
+use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
 use std::sync::OnceLock;
 
@@ -580,6 +582,119 @@ impl Layout {
     pub fn normalise(&self, text: &str) -> String {
         self.normalise.label(text)
     }
+
+    /// Every deck field the Input sheet holds, as a path with array indices dropped
+    /// (`stages[].thrust[].time_s`): the inputs' rows and the tables' input columns. The
+    /// Simulation Launcher Length a workbook carries (`initial.workbook_launcher_length_ft`) is
+    /// held by its computed cell.
+    pub fn placed_fields(&self) -> BTreeSet<String> {
+        let mut placed: BTreeSet<String> = self.rows.iter().map(|r| r.key.clone()).collect();
+        placed.insert("initial.workbook_launcher_length_ft".into());
+        placed.extend(
+            self.stages
+                .rows
+                .iter()
+                .map(|r| format!("stages[].{}", r.key)),
+        );
+        for (table, prefix) in [
+            (&self.phases, "phases[]".to_string()),
+            (&self.wind, "wind.profile[]".into()),
+            (&self.acknowledgements, "acknowledged_warnings[]".into()),
+        ] {
+            placed.extend(
+                table
+                    .input_columns()
+                    .filter_map(|c| c.field.as_ref().map(|f| format!("{prefix}.{f}"))),
+            );
+        }
+        for t in &self.stages.tables {
+            placed.extend(t.input_columns().filter_map(|c| {
+                c.field
+                    .as_ref()
+                    .map(|f| format!("stages[].{}[].{f}", t.key))
+            }));
+        }
+        placed
+    }
+
+    /// The deck's fields an Input sheet cannot hold, each with its value: a field with no cell
+    /// whose value is not the one the deck takes when the field is left out (the reader of a
+    /// workbook leaves it out). A workbook written from such a deck would fly differently, so
+    /// the writers refuse it rather than lose the field.
+    pub fn fields_without_a_cell(&self, deck: &Deck) -> Vec<(String, Json)> {
+        let Ok(json) = serde_json::to_value(deck) else {
+            return Vec::new();
+        };
+        let mut leaves = Vec::new();
+        json_leaves(&json, "", "", &mut leaves);
+        let placed = self.placed_fields();
+        let unplaced: Vec<Leaf> = leaves
+            .into_iter()
+            .filter(|l| !placed.contains(&l.field))
+            .collect();
+        if unplaced.is_empty() {
+            return Vec::new();
+        }
+        let mut stripped = json;
+        for l in &unplaced {
+            remove_at(&mut stripped, &l.pointer);
+        }
+        let back = serde_json::from_value::<Deck>(stripped)
+            .ok()
+            .and_then(|d| serde_json::to_value(d).ok());
+        unplaced
+            .into_iter()
+            .filter(|l| {
+                let now = back.as_ref().and_then(|b| b.pointer(&l.pointer));
+                now.unwrap_or(&Json::Null) != &l.value
+            })
+            .map(|l| (l.field, l.value))
+            .collect()
+    }
+}
+
+/// One leaf of a deck's JSON: its field path (array indices dropped), its JSON pointer and value.
+struct Leaf {
+    field: String,
+    pointer: String,
+    value: Json,
+}
+
+fn json_leaves(v: &Json, field: &str, pointer: &str, out: &mut Vec<Leaf>) {
+    match v {
+        Json::Object(m) => {
+            for (k, v) in m {
+                let f = if field.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{field}.{k}")
+                };
+                let key = k.replace('~', "~0").replace('/', "~1");
+                json_leaves(v, &f, &format!("{pointer}/{key}"), out);
+            }
+        }
+        Json::Array(a) => {
+            for (i, v) in a.iter().enumerate() {
+                json_leaves(v, &format!("{field}[]"), &format!("{pointer}/{i}"), out);
+            }
+        }
+        _ => out.push(Leaf {
+            field: field.to_string(),
+            pointer: pointer.to_string(),
+            value: v.clone(),
+        }),
+    }
+}
+
+/// Removes the object member a JSON pointer names (an array element is left in place).
+fn remove_at(v: &mut Json, pointer: &str) {
+    let Some((parent, key)) = pointer.rsplit_once('/') else {
+        return;
+    };
+    let key = key.replace("~1", "/").replace("~0", "~");
+    if let Some(Json::Object(m)) = v.pointer_mut(parent) {
+        m.remove(&key);
+    }
 }
 
 impl Normalise {
@@ -696,7 +811,7 @@ mod tests {
     use super::*;
     use crate::deck::example::manual_single_stage;
     use crate::deck::{DeployTrigger, WindComponent, WindPoint};
-    use std::collections::{BTreeSet, HashMap};
+    use std::collections::HashMap;
 
     #[test]
     fn the_layout_parses() {
@@ -880,34 +995,13 @@ mod tests {
         }
     }
 
-    /// Field paths of every leaf of a deck's JSON, array indices dropped.
-    fn leaves(v: &serde_json::Value, path: &str, out: &mut BTreeSet<String>) {
-        match v {
-            serde_json::Value::Object(m) => {
-                for (k, v) in m {
-                    let p = if path.is_empty() {
-                        k.clone()
-                    } else {
-                        format!("{path}.{k}")
-                    };
-                    leaves(v, &p, out);
-                }
-            }
-            serde_json::Value::Array(a) => {
-                for v in a {
-                    leaves(v, &format!("{path}[]"), out);
-                }
-            }
-            _ => {
-                out.insert(path.to_string());
-            }
-        }
-    }
-
-    #[test]
-    fn every_deck_field_has_a_place() {
+    /// A deck with every optional field given and every table non-empty, so that its JSON has
+    /// every field a deck can have.
+    fn deck_with_every_field() -> Deck {
         let mut deck = manual_single_stage();
+        deck.site.longitude_deg = Some(-106.5);
         deck.initial.simulation_launcher_length_ft = Some(20.0);
+        deck.initial.workbook_launcher_length_ft = Some(23.5);
         deck.chutes.main.deploy_time_s = Some(100.0);
         deck.chutes.drogue.deploy_time_s = Some(30.0);
         deck.chutes.pre_ignition.deploy_time_s = Some(1.0);
@@ -917,40 +1011,56 @@ mod tests {
         deck.chutes.drogue_trigger = DeployTrigger::DescentAltitude {
             altitude_agl_ft: 5000.0,
         };
+        deck.chutes.drogue_trigger_delay_s = Some(1.5);
+        deck.chutes.main_trigger_delay_s = Some(2.5);
         deck.wind.component = WindComponent::InPlane;
         deck.wind.profile.push(WindPoint {
             altitude_agl_ft: 0.0,
             north_fps: 1.0,
             east_fps: 2.0,
         });
-        let json = serde_json::to_value(&deck).unwrap();
-        let mut fields = BTreeSet::new();
-        leaves(&json, "", &mut fields);
-        let l = layout();
-        let mut placed: BTreeSet<String> = l.rows.iter().map(|r| r.key.clone()).collect();
-        placed.extend(l.stages.rows.iter().map(|r| format!("stages[].{}", r.key)));
-        for (table, prefix) in [
-            (&l.phases, "phases[]".to_string()),
-            (&l.wind, "wind.profile[]".into()),
-            (&l.acknowledgements, "acknowledged_warnings[]".into()),
-        ] {
-            placed.extend(
-                table
-                    .input_columns()
-                    .filter_map(|c| c.field.as_ref().map(|f| format!("{prefix}.{f}"))),
-            );
-        }
-        for t in &l.stages.tables {
-            placed.extend(t.input_columns().filter_map(|c| {
-                c.field
-                    .as_ref()
-                    .map(|f| format!("stages[].{}[].{f}", t.key))
-            }));
-        }
-        let missing: Vec<&String> = fields.difference(&placed).collect();
+        deck.acknowledged_warnings
+            .push(crate::deck::Acknowledgement {
+                code: crate::deck::WarningCode::MotorMismatch,
+                reason: "the manual's own value".into(),
+            });
+        deck
+    }
+
+    #[test]
+    fn every_deck_field_has_a_place() {
+        let deck = deck_with_every_field();
+        let mut fields = Vec::new();
+        json_leaves(&serde_json::to_value(&deck).unwrap(), "", "", &mut fields);
+        let placed = layout().placed_fields();
+        let missing: Vec<&String> = fields
+            .iter()
+            .map(|l| &l.field)
+            .filter(|f| !placed.contains(*f))
+            .collect();
         assert!(
             missing.is_empty(),
             "deck fields without a place in the layout: {missing:?}"
+        );
+        assert_eq!(layout().fields_without_a_cell(&deck), Vec::new());
+    }
+
+    #[test]
+    fn a_field_without_a_cell_is_lost_only_when_it_is_not_its_default() {
+        let mut l = layout().clone();
+        l.rows.retain(|r| r.key != "chutes.main_trigger_delay_s");
+        l.rows.retain(|r| r.key != "options.max_time_s");
+        let mut deck = manual_single_stage();
+        // Left out, both fields read back as the deck's defaults: nothing is lost.
+        assert_eq!(l.fields_without_a_cell(&deck), Vec::new());
+        deck.chutes.main_trigger_delay_s = Some(2.5);
+        deck.options.max_time_s = 600.0;
+        assert_eq!(
+            l.fields_without_a_cell(&deck),
+            vec![
+                ("chutes.main_trigger_delay_s".to_string(), Json::from(2.5)),
+                ("options.max_time_s".to_string(), Json::from(600.0)),
+            ]
         );
     }
 

@@ -45,11 +45,15 @@ pub enum WarningCode {
     /// A dispersion uncertainty varies an input the deck does not fly (a wind scale with no
     /// wind, a chute that never opens, a σ of 0): every run flies it at its nominal value.
     UncertaintyChangesNothing,
+    /// A chute with a trigger (apogee, a descent altitude) did not open by it: the phase
+    /// schedule opened it first, a later chute opened first and skipped it, or its trigger
+    /// altitude lies above the apogee.
+    ChuteTrigger,
 }
 
 impl WarningCode {
     /// Every code, in the order of the enum.
-    pub const ALL: [WarningCode; 14] = [
+    pub const ALL: [WarningCode; 15] = [
         WarningCode::Workbook,
         WarningCode::CarriedCellDiffers,
         WarningCode::PoweredPhaseSchedule,
@@ -64,6 +68,7 @@ impl WarningCode {
         WarningCode::NoApogee,
         WarningCode::ImpactAltitude,
         WarningCode::UncertaintyChangesNothing,
+        WarningCode::ChuteTrigger,
     ];
 
     /// The code a text spells (any case, spaces or underscores for the dashes), if any.
@@ -100,6 +105,7 @@ impl WarningCode {
             WarningCode::NoApogee => "no-apogee",
             WarningCode::ImpactAltitude => "impact-altitude",
             WarningCode::UncertaintyChangesNothing => "uncertainty-changes-nothing",
+            WarningCode::ChuteTrigger => "chute-trigger",
         }
     }
 }

@@ -7,8 +7,9 @@
 //! ends the burn, model §7), the title and motor names against the tables, the propellant
 //! weight against the motor file of a motor skyaero knows by name. After it: phases the impact
 //! cut off (a chute that never opened), Mach and altitude beyond the drag and wind tables (their
-//! end values are held, model §6, §9), a descent under a chute faster than the ascent, and a
-//! chute opening above the dynamic-pressure limit.
+//! end values are held, model §6, §9), a descent under a chute faster than the ascent, a
+//! chute opening above the dynamic-pressure limit, and a chute with a trigger that did not open
+//! by it (model §7).
 
 use super::event::Event;
 use super::flight::{CriticalEvent, Flight};
@@ -68,6 +69,7 @@ pub fn after_flight(deck: &Checked, flight: &Flight) -> Vec<Warning> {
     out.extend(wind_range(deck, flight));
     out.extend(chute_descent(deck, flight));
     out.extend(chute_openings(deck, flight));
+    out.extend(chute_triggers(deck, flight));
     out
 }
 
@@ -626,4 +628,183 @@ fn chute_openings(deck: &Checked, flight: &Flight) -> Vec<Warning> {
             })
         })
         .collect()
+}
+
+/// A chute with a trigger (apogee, a descent altitude) that did not open by it, so it did not
+/// open where its user expects (model §7): the phase before it ended by its duration first and
+/// the schedule opened it; a later chute's trigger fired first and skipped its phase; or its
+/// trigger altitude lies above the apogee, so the altitude never falls to it. A chute the
+/// impact came before is `cut_off_phases`' to report.
+fn chute_triggers(deck: &Checked, flight: &Flight) -> Vec<Warning> {
+    let c = &deck.chutes;
+    let mut out = Vec::new();
+    for (p, trigger, delay) in [
+        (PhaseId(12), c.drogue_trigger, c.drogue_trigger_delay_s),
+        (PhaseId(13), c.main_trigger, c.main_trigger_delay_s),
+    ] {
+        if trigger == DeployTrigger::Schedule || !deck.phase(p).enabled {
+            continue;
+        }
+        let key = chute_key(p);
+        let apogee = &flight.apogee;
+        if let DeployTrigger::DescentAltitude { altitude_agl_ft } = trigger {
+            let top = apogee.altitude_ft - deck.initial.impact_altitude_ft;
+            if apogee.time_s.is_finite() && altitude_agl_ft >= top {
+                let cell = cell_of(deck, &format!("chutes.{key}_trigger.altitude_agl_ft"));
+                out.push(Warning::at(
+                    WarningCode::ChuteTrigger,
+                    vec![cell.clone()],
+                    format!(
+                        "the {key} chute's trigger altitude ({cell}: {altitude_agl_ft:.0} ft AGL) \
+                         is above the apogee ({top:.0} ft AGL at {:.3} s): the altitude never \
+                         falls to it on the way down, so the trigger never fires; give a trigger \
+                         altitude below the apogee, or trigger the {key} chute at apogee",
+                        apogee.time_s
+                    ),
+                ));
+                continue;
+            }
+        }
+        let Some(opened) = flight.phases.get(p.index()).and_then(|s| s.start_s) else {
+            out.extend(skipped_by_a_later_chute(deck, p, flight));
+            continue;
+        };
+        let delay = delay.unwrap_or(0.0);
+        let fires = match trigger {
+            DeployTrigger::Apogee => apogee.time_s.is_finite().then_some(apogee.time_s),
+            DeployTrigger::DescentAltitude { altitude_agl_ft } => {
+                descent_crossing(flight, deck.initial.impact_altitude_ft + altitude_agl_ft)
+            }
+            DeployTrigger::Schedule => None,
+        };
+        let Some(fires) = fires else { continue };
+        let slack = deck
+            .steps
+            .general_s
+            .max(deck.steps.drogue_s)
+            .max(deck.steps.main_s)
+            + 1e-6;
+        if opened >= fires + delay - slack {
+            continue;
+        }
+        out.push(opened_by_the_schedule(
+            deck, p, flight, opened, fires, delay,
+        ));
+    }
+    out
+}
+
+/// A triggered chute the schedule opened before its trigger (and delay) would have.
+fn opened_by_the_schedule(
+    deck: &Checked,
+    p: PhaseId,
+    flight: &Flight,
+    opened: f64,
+    fires: f64,
+    delay: f64,
+) -> Warning {
+    let key = chute_key(p);
+    let (when, mut cells) = deployment(deck, p, flight);
+    let mut expected = match (deck.chutes, p.kind()) {
+        (c, PhaseKind::Drogue) if c.drogue_trigger == DeployTrigger::Apogee => {
+            format!("the apogee is at {fires:.3} s")
+        }
+        (c, PhaseKind::Main) if c.main_trigger == DeployTrigger::Apogee => {
+            format!("the apogee is at {fires:.3} s")
+        }
+        _ => format!("the altitude falls to it at {fires:.3} s"),
+    };
+    if delay > 0.0 {
+        let cell = cell_of(deck, &format!("chutes.{key}_trigger_delay_s"));
+        expected.push_str(&format!(
+            " and its delay ({cell}: {delay:.3} s) opens it at {:.3} s",
+            fires + delay
+        ));
+        cells.push(cell);
+    }
+    let before = flight
+        .phases
+        .iter()
+        .filter(|s| s.number < p.0 && s.start_s.is_some_and(|t| t <= opened))
+        .max_by(|a, b| {
+            a.start_s
+                .unwrap_or(0.0)
+                .total_cmp(&b.start_s.unwrap_or(0.0))
+        });
+    let fix = match before {
+        Some(b) => {
+            let cell = duration_cell(deck, PhaseId(b.number));
+            let fix = format!(
+                "phase {} before it ends by its duration ({cell}: {:.3} s); give phase {} a \
+                 duration that outlasts the trigger (9999 s lets the trigger end it)",
+                b.number,
+                deck.phase(PhaseId(b.number)).duration_s,
+                b.number
+            );
+            cells.push(cell);
+            fix
+        }
+        None => "check the phase durations".into(),
+    };
+    Warning {
+        code: WarningCode::ChuteTrigger,
+        message: format!(
+            "the {key} chute opened at {opened:.3} s by the phase schedule, before {when} would \
+             open it ({expected}): {fix}"
+        ),
+        cells,
+    }
+}
+
+/// A triggered chute whose phase never flew because a later chute opened first (its trigger,
+/// or its deployment time, came before this chute's trigger).
+fn skipped_by_a_later_chute(deck: &Checked, p: PhaseId, flight: &Flight) -> Option<Warning> {
+    let later = flight
+        .phases
+        .iter()
+        .filter(|s| s.number > p.0 && s.start_s.is_some() && PhaseId(s.number).is_chute())
+        .min_by(|a, b| {
+            a.start_s
+                .unwrap_or(0.0)
+                .total_cmp(&b.start_s.unwrap_or(0.0))
+        })?;
+    let q = PhaseId(later.number);
+    let (when, mut cells) = deployment(deck, p, flight);
+    let (other, other_cells) = deployment(deck, q, flight);
+    cells.extend(other_cells);
+    Some(Warning {
+        code: WarningCode::ChuteTrigger,
+        message: format!(
+            "the {} chute never opened: the {} chute opened first, at {:.3} s by {other}, before \
+             {when} fired, and its phase skips the {} chute's; open the {} chute later than the \
+             {}",
+            chute_key(p),
+            chute_key(q),
+            later.start_s.unwrap_or(0.0),
+            chute_key(p),
+            chute_key(q),
+            chute_key(p)
+        ),
+        cells,
+    })
+}
+
+/// The first time after apogee the flight's rows come down to `altitude_ft` (MSL), by linear
+/// interpolation between the rows about it.
+fn descent_crossing(flight: &Flight, altitude_ft: f64) -> Option<f64> {
+    let apogee = flight.apogee.time_s;
+    let mut above: Option<&super::flight::SolutionRow> = None;
+    for r in flight.rows.iter().filter(|r| r.talo_s >= apogee) {
+        if r.altitude_ft <= altitude_ft {
+            return Some(match above {
+                Some(a) if a.altitude_ft > r.altitude_ft => {
+                    let f = (a.altitude_ft - altitude_ft) / (a.altitude_ft - r.altitude_ft);
+                    a.talo_s + f * (r.talo_s - a.talo_s)
+                }
+                _ => r.talo_s,
+            });
+        }
+        above = Some(r);
+    }
+    None
 }

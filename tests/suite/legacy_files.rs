@@ -154,3 +154,41 @@ fn a_number_typed_over_a_false_stays_a_number_in_every_format() {
         );
     }
 }
+
+#[test]
+fn trigger_delays_typed_into_their_cells_survive_libreoffice_in_every_format() {
+    // The template with the drogue on apogee 2.5 s later, the main at 1,500 ft AGL 1 s later
+    // (C93-C98), the coast and drogue phases left to the triggers (D51, D58: 9999 s), saved by
+    // LibreOffice: each delay reads back and flies.
+    let mut want = manual_single_stage();
+    want.phases[4].duration_s = 9999.0;
+    want.phases[11].duration_s = 9999.0;
+    want.chutes.drogue_trigger = skyaero::deck::DeployTrigger::Apogee;
+    want.chutes.drogue_trigger_delay_s = Some(2.5);
+    want.chutes.main_trigger = skyaero::deck::DeployTrigger::DescentAltitude {
+        altitude_agl_ft: 1500.0,
+    };
+    want.chutes.main_trigger_delay_s = Some(1.0);
+    let reference = fly_deck(&want).unwrap();
+    let mut undelayed = want.clone();
+    undelayed.chutes.main_trigger_delay_s = None;
+    assert!(
+        (fly_deck(&undelayed).unwrap().impact.time_s - reference.impact.time_s).abs() > 0.1,
+        "the case must tell the main's delay from none"
+    );
+    for ext in ["xls", "xlsx", "ods"] {
+        let path = fixture("trigger-delays", ext);
+        let read = read_deck(&path).unwrap_or_else(|e| panic!("trigger-delays.{ext}: {e}"));
+        assert_eq!(read.deck.chutes.drogue_trigger_delay_s, Some(2.5), "{ext}");
+        assert_eq!(read.deck.chutes.main_trigger_delay_s, Some(1.0), "{ext}");
+        close(&bare(read.deck.clone()), &bare(want.clone()), 1e-14, ext)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let f = fly_deck(&read.deck).unwrap();
+        assert!(
+            (f.impact.time_s - reference.impact.time_s).abs() < 1e-6,
+            "{ext}: impact at {} s, not {} s",
+            f.impact.time_s,
+            reference.impact.time_s
+        );
+    }
+}

@@ -6,7 +6,7 @@ use crate::support::fly_deck;
 use skyaero::deck::DeployTrigger;
 use skyaero::dispersion::{apply, draw, Uncertainties};
 use skyaero::example::manual_single_stage;
-use skyaero::{Deck, Flight};
+use skyaero::{Deck, Flight, WarningCode};
 
 /// The manual rocket recovered by triggers alone: its coast and drogue phases last until a
 /// trigger ends them (the schedule would otherwise open the chutes first).
@@ -109,4 +109,117 @@ fn a_deployment_delay_uncertainty_spreads_an_apogee_drogue_by_its_draws() {
             (a.min(x), b.max(x))
         });
     assert!(hi - lo > 0.5, "no spread: {after_apogee:?}");
+}
+
+/// The `chute-trigger` warnings of a deck's run.
+fn trigger_warnings(deck: &Deck) -> Vec<String> {
+    crate::support::fly_run(deck)
+        .warnings()
+        .iter()
+        .filter(|w| w.code == WarningCode::ChuteTrigger)
+        .map(|w| w.message.clone())
+        .collect()
+}
+
+#[test]
+fn a_drogue_left_to_its_triggers_schedule_is_not_warned_about() {
+    assert_eq!(trigger_warnings(&apogee_drogue(None)), Vec::<String>::new());
+    assert_eq!(
+        trigger_warnings(&apogee_drogue(Some(3.0))),
+        Vec::<String>::new()
+    );
+}
+
+#[test]
+fn an_apogee_drogue_the_coast_phase_opens_before_apogee_is_warned_about() {
+    let mut deck = apogee_drogue(None);
+    // The coast ends by its duration 10 s after burnout, long before apogee.
+    deck.phases[4].duration_s = 10.0;
+    let f = fly_deck(&deck).unwrap();
+    let opened = time_of(&f, "drogue_deploy");
+    assert!(opened < time_of(&f, "apogee") - 5.0, "{opened}");
+    let w = trigger_warnings(&deck);
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].contains("by the phase schedule")
+            && w[0].contains("phases[4].duration_s")
+            && w[0].contains("phase 5"),
+        "{}",
+        w[0]
+    );
+}
+
+#[test]
+fn a_delay_the_schedule_cuts_short_is_warned_about() {
+    let f = fly_deck(&apogee_drogue(None)).unwrap();
+    let apogee = time_of(&f, "apogee");
+    let burnout = time_of(&f, "burnout_1");
+    let mut deck = apogee_drogue(Some(8.0));
+    // The coast ends 3 s after apogee: the drogue opens 5 s before its delay has passed.
+    deck.phases[4].duration_s = apogee + 3.0 - burnout;
+    let w = trigger_warnings(&deck);
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].contains("chutes.drogue_trigger_delay_s") && w[0].contains("8.000 s"),
+        "{}",
+        w[0]
+    );
+}
+
+#[test]
+fn a_trigger_altitude_above_the_apogee_is_warned_about() {
+    let mut deck = by_triggers();
+    let f = fly_deck(&deck).unwrap();
+    let apogee_agl = f.apogee.altitude_ft - deck.initial.impact_altitude_ft;
+    deck.chutes.drogue_trigger = DeployTrigger::DescentAltitude {
+        altitude_agl_ft: apogee_agl + 1000.0,
+    };
+    let w = trigger_warnings(&deck);
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].contains("above the apogee") && w[0].contains("chutes.drogue_trigger.altitude_agl_ft"),
+        "{}",
+        w[0]
+    );
+}
+
+#[test]
+fn a_drogue_the_mains_trigger_skips_is_warned_about() {
+    let mut deck = by_triggers();
+    deck.chutes.drogue_trigger = DeployTrigger::DescentAltitude {
+        altitude_agl_ft: 500.0,
+    };
+    deck.chutes.main_trigger = DeployTrigger::DescentAltitude {
+        altitude_agl_ft: 1500.0,
+    };
+    let f = fly_deck(&deck).unwrap();
+    assert!(f.event("drogue_deploy").is_none() && f.event("main_deploy").is_some());
+    let w = trigger_warnings(&deck);
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].contains("drogue chute never opened") && w[0].contains("main chute opened first"),
+        "{}",
+        w[0]
+    );
+}
+
+#[test]
+fn the_chute_trigger_warning_can_be_acknowledged() {
+    let mut deck = apogee_drogue(None);
+    deck.phases[4].duration_s = 10.0;
+    deck.acknowledged_warnings
+        .push(skyaero::deck::Acknowledgement {
+            code: WarningCode::parse("chute-trigger").unwrap(),
+            reason: "the timer fires at the coast's end".into(),
+        });
+    let run = crate::support::fly_run(&deck);
+    let marked = skyaero::deck::Acknowledged::new(run.warnings(), &deck.acknowledged_warnings);
+    let ours: Vec<_> = marked
+        .warnings
+        .iter()
+        .filter(|w| w.warning.code == WarningCode::ChuteTrigger)
+        .collect();
+    assert_eq!(ours.len(), 1);
+    assert!(ours[0].acknowledged);
+    assert!(marked.open().all(|w| w.code != WarningCode::ChuteTrigger));
 }

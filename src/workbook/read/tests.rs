@@ -57,6 +57,10 @@ pub(super) fn two_stage_deck() -> Deck {
     d.chutes.main_trigger = DeployTrigger::DescentAltitude {
         altitude_agl_ft: 1000.0,
     };
+    d.chutes.drogue_trigger_delay_s = Some(1.25);
+    d.chutes.main_trigger_delay_s = Some(0.0);
+    d.site.longitude_deg = Some(-106.475);
+    d.options.chute_opening_limit_psf = 150.0;
     let thrust = [(0.0, 0.0), (0.1, 300.0), (2.9, 280.5), (3.2, 0.0)]
         .map(|(time_s, thrust_lbf)| ThrustPoint { time_s, thrust_lbf });
     let drag = [
@@ -336,6 +340,8 @@ fn old_workbooks_without_the_extension_rows_take_the_defaults() {
     expected.options = Default::default();
     expected.chutes.drogue_trigger = DeployTrigger::Schedule;
     expected.chutes.main_trigger = DeployTrigger::Schedule;
+    expected.chutes.drogue_trigger_delay_s = None;
+    expected.chutes.main_trigger_delay_s = None;
     expected.initial.simulation_launcher_length_ft = None;
     assert_eq!(bare(r.deck), expected);
 }

@@ -19,7 +19,7 @@ mod values;
 
 use crate::deck::example::manual_single_stage;
 use crate::deck::{Deck, Provenance};
-use crate::layout::layout;
+use crate::layout::{layout, Layout};
 use crate::sim::{AnglesSolution, LauncherAnglesInput, Prepared};
 use rust_xlsxwriter::{DocProperties, ExcelDateTime, Workbook, XlsxError};
 use std::path::Path;
@@ -61,6 +61,7 @@ pub fn add_run_input_sheet(wb: &mut Workbook, prepared: &Prepared) -> Result<(),
 
 fn add_input_sheet(wb: &mut Workbook, prepared: &Prepared) -> Result<(), XlsxError> {
     let l = layout();
+    refuse_lost_fields(l, prepared.deck())?;
     let values = values::Values::new(l, prepared)?;
     let plan = input::InputSheet::new(l, &values);
     let ws = wb.add_worksheet();
@@ -81,6 +82,22 @@ fn add_sheets(
     ws.set_name(&l.launcher_angles.sheet)?;
     angles::write_launcher_angles(ws, l, prepared, sheet, refinement)?;
     super::print::whole_sheet(ws, true, None)
+}
+
+/// Refuses a deck with a field the Input sheet has no cell for (and that is not its default):
+/// the workbook read back would fly without it, so it is not written at all.
+fn refuse_lost_fields(l: &Layout, deck: &Deck) -> Result<(), XlsxError> {
+    let lost = l.fields_without_a_cell(deck);
+    if lost.is_empty() {
+        return Ok(());
+    }
+    let fields: Vec<String> = lost.iter().map(|(f, v)| format!("{f} = {v}")).collect();
+    Err(XlsxError::ParameterError(format!(
+        "the Input sheet has no cell for the deck's {}; a workbook would lose {}, so none is \
+         written: keep the deck as a .json or .toml file",
+        fields.join(", "),
+        if lost.len() == 1 { "it" } else { "them" }
+    )))
 }
 
 /// A workbook holding only a deck's Input sheets, with fixed document properties so the file
@@ -124,6 +141,22 @@ fn template_properties() -> DocProperties {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_deck_field_without_a_cell_refuses_the_workbook() {
+        let mut l = layout().clone();
+        l.rows.retain(|r| r.key != "chutes.drogue_trigger_delay_s");
+        let mut deck = manual_single_stage();
+        assert!(refuse_lost_fields(&l, &deck).is_ok());
+        deck.chutes.drogue_trigger_delay_s = Some(1.5);
+        let e = refuse_lost_fields(&l, &deck).unwrap_err().to_string();
+        assert!(
+            e.contains("chutes.drogue_trigger_delay_s = 1.5") && e.contains(".json"),
+            "{e}"
+        );
+        // The real layout holds the field.
+        assert!(refuse_lost_fields(layout(), &deck).is_ok());
+    }
 
     #[test]
     fn the_template_builds() {
