@@ -5,10 +5,12 @@
 
 mod support;
 
+mod acknowledgements;
 mod allocation;
 mod angles_sheet;
 mod batch;
 mod batch_walk;
+mod big_tables;
 mod checks;
 mod cli;
 mod cluster;

@@ -87,6 +87,14 @@ fn add_sheets(
 /// Refuses a deck with a field the Input sheet has no cell for (and that is not its default):
 /// the workbook read back would fly without it, so it is not written at all.
 fn refuse_lost_fields(l: &Layout, deck: &Deck) -> Result<(), XlsxError> {
+    let blocks = l.stages.origins.len();
+    if deck.stages.len() > blocks {
+        return Err(XlsxError::ParameterError(format!(
+            "the deck has {} stages and the Input sheet {blocks} stage blocks; a workbook would \
+             lose the rest, so none is written: keep the deck as a .json or .toml file",
+            deck.stages.len()
+        )));
+    }
     let lost = l.fields_without_a_cell(deck);
     if lost.is_empty() {
         return Ok(());
@@ -156,6 +164,15 @@ mod tests {
         );
         // The real layout holds the field.
         assert!(refuse_lost_fields(layout(), &deck).is_ok());
+        // A stage beyond the sheet's three blocks.
+        while deck.stages.len() < 4 {
+            deck.stages.push(deck.stages[0].clone());
+        }
+        let e = refuse_lost_fields(layout(), &deck).unwrap_err().to_string();
+        assert!(
+            e.contains("4 stages") && e.contains("3 stage blocks"),
+            "{e}"
+        );
     }
 
     #[test]
