@@ -622,7 +622,15 @@ impl Layout {
     /// workbook leaves it out). A workbook written from such a deck would fly differently, so
     /// the writers refuse it rather than lose the field.
     pub fn fields_without_a_cell(&self, deck: &Deck) -> Vec<(String, Json)> {
-        let Ok(json) = serde_json::to_value(deck) else {
+        // Every row of a table has the same fields: one row of each tells, so a table of any
+        // length costs no JSON tree.
+        let mut deck = deck.clone();
+        for s in &mut deck.stages {
+            s.thrust.truncate(1);
+            s.drag.truncate(1);
+        }
+        deck.wind.profile.truncate(1);
+        let Ok(json) = serde_json::to_value(&deck) else {
             return Vec::new();
         };
         let mut leaves = Vec::new();
