@@ -2,7 +2,7 @@
 //! (.xlsx, .xlsm, .xls, .ods), the rest is the file. The reader takes a path (it dispatches on the
 //! extension), so the bytes go to a per-process file in /dev/shm (memory, not disk).
 //!
-//! The reader runs calamine inside a guard by design (`skyaero::install_quiet_hook`: a panic in
+//! The reader runs calamine inside a guard by design (`skyaero::files::install_quiet_hook`: a panic in
 //! calamine on a corrupted file becomes an error naming the file). libfuzzer-sys's panic hook
 //! aborts at the panic, before the guard can catch it, so this target wraps that hook in the
 //! guard's quiet hook: a panic the reader catches is the reader working; any other panic still
@@ -16,7 +16,7 @@ const EXTENSIONS: [&str; 4] = ["xlsx", "xlsm", "xls", "ods"];
 
 fuzz_target!(
     init: {
-        skyaero::install_quiet_hook();
+        skyaero::files::install_quiet_hook();
     },
     |data: &[u8]| {
         let Some((&pick, bytes)) = data.split_first() else {

@@ -75,6 +75,9 @@ pub(super) struct Sheet<'a> {
     /// never matched to a row by its words.
     notes: HashSet<String>,
     headings: Vec<(CellRef, usize)>,
+    /// Every row's label and alternatives, normalised → the rows' keys: a label is told from
+    /// another row's without normalising the layout again for every cell.
+    label_keys: HashMap<String, Vec<&'a str>>,
     /// Every text cell's words, computed on the first search by words.
     words: OnceCell<Vec<(CellRef, Words)>>,
 }
@@ -109,10 +112,20 @@ impl<'a> Sheet<'a> {
             .flat_map(|r| (0..3).map(|i| layout.normalise(&layout.stages.fill(&r.note, i))))
             .filter(|n| !n.is_empty())
             .collect();
+        let mut label_keys: HashMap<String, Vec<&'a str>> = HashMap::new();
+        for r in layout.all_rows() {
+            for l in r.labels() {
+                label_keys
+                    .entry(layout.normalise(l))
+                    .or_default()
+                    .push(r.key.as_str());
+            }
+        }
         Sheet {
             layout,
             grid,
             by_text,
+            label_keys,
             labels: known_labels(layout),
             headers,
             notes,
@@ -226,11 +239,9 @@ impl<'a> Sheet<'a> {
 
     /// True when a text is exactly the label of a row other than `key`.
     pub(super) fn is_label_of_another(&self, key: &str, text: &str) -> bool {
-        let t = self.layout.normalise(text);
-        self.layout
-            .all_rows()
-            .filter(|r| r.key != key)
-            .any(|r| r.labels().any(|l| self.layout.normalise(l) == t))
+        self.label_keys
+            .get(&self.layout.normalise(text))
+            .is_some_and(|keys| keys.iter().any(|k| *k != key))
     }
 
     /// "Input!C12".
