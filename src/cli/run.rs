@@ -145,8 +145,11 @@ pub fn run(args: Args) -> Result<()> {
     if let (Some(json), Some(text), false) = (&args.json, &summary, to_stdout) {
         set.stage(json, text.as_bytes())?;
     }
+    let boosters = skyaero::report::booster_summaries(&run);
     for m in &args.map {
-        super::maps::stage(&mut set, m, |w, f| skyaero::map::write_run_map(w, f, &run))?;
+        super::maps::stage(&mut set, m, |w, f| {
+            skyaero::map::write_run_map(w, f, &run, &boosters)
+        })?;
     }
     let mut created = None;
     if let (Some(dir), Some(files)) = (&args.csv, &csv) {
@@ -218,7 +221,7 @@ pub fn run(args: Args) -> Result<()> {
             if g.longitude_deg < 0.0 { "W" } else { "E" }
         )?;
     }
-    for b in skyaero::report::booster_summaries(&run) {
+    for b in &boosters {
         match &b.error {
             None => writeln!(
                 out,

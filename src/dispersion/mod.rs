@@ -86,6 +86,9 @@ pub struct RunRecord {
     /// Each of the study's boosters (in [`Study::boosters`] order): its impact (in the nominal
     /// launcher frame, `apogee_ft` its apogee after separation), or why it has none.
     pub boosters: Vec<Result<RunOutcome, String>>,
+    /// Whether the impact lies outside the study's range boundary: decided once per run, as
+    /// the run is written, and read back with it (`None`: no boundary, or no impact).
+    pub outside_boundary: Option<bool>,
 }
 
 impl RunRecord {
@@ -106,25 +109,22 @@ impl RunRecord {
     }
 }
 
-/// One run's impacts in a scenario: (run, the flight's impact, each booster's impact), `None`
-/// where a body has none.
-pub type RunImpacts = (u64, Option<ImpactPoint>, Vec<Option<ImpactPoint>>);
+/// A share as a percentage for a label, to 0.01 % at most and without trailing zeros:
+/// 0.997 → "99.7", 0.95 → "95".
+pub fn percent(share: f64) -> String {
+    let s = format!("{:.2}", 100.0 * share);
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
 
-/// The impacts of one scenario's runs from a study's records (a runs file read back, say),
-/// in run order: (run, the flight's impact, each booster's impact) — what a map draws as the
-/// scenario's layer.
-pub fn scenario_impacts<E>(
+/// The records of one scenario from a study's records (a runs file read back, say), in run
+/// order: what a map or a plot draws as the scenario's layer, one pass over the file each.
+pub fn records_of<E>(
     records: impl IntoIterator<Item = Result<RunRecord, E>>,
     scenario: Scenario,
-) -> impl Iterator<Item = Result<RunImpacts, E>> {
-    records.into_iter().filter_map(move |r| match r {
-        Ok(r) if r.scenario == scenario => {
-            let boosters = (0..r.boosters.len()).map(|j| r.booster_impact(j)).collect();
-            Some(Ok((r.run, r.impact(), boosters)))
-        }
-        Ok(_) => None,
-        Err(e) => Some(Err(e)),
-    })
+) -> impl Iterator<Item = Result<RunRecord, E>> {
+    records
+        .into_iter()
+        .filter(move |r| r.as_ref().map_or(true, |r| r.scenario == scenario))
 }
 
 /// The impact of one run in the nominal launcher frame: the combined impact point of the runs
@@ -173,6 +173,7 @@ impl Study {
             outcome,
             scenario,
             boosters,
+            outside_boundary: None,
         }
     }
 
@@ -330,6 +331,14 @@ pub fn shard_range(runs: u64, k: u64, m: u64) -> Range<u64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_share_prints_as_a_short_percentage() {
+        assert_eq!(percent(0.997), "99.7");
+        assert_eq!(percent(0.95), "95");
+        assert_eq!(percent(0.9973), "99.73");
+        assert_eq!(percent(1.0), "100");
+    }
 
     #[test]
     fn shards_tile_the_runs() {

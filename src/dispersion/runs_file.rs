@@ -48,6 +48,25 @@ pub(super) const BOOSTER: [&str; 6] = [
     "apogee_ft",
 ];
 
+/// The column flagging a run whose impact lies outside the range boundary (`true`/`false`,
+/// empty for a failed run), before the error, when the study has a boundary.
+pub(super) const OUTSIDE_BOUNDARY: &str = "outside_boundary";
+
+/// The columns after the draws and the boosters' and before the error: the boundary flag
+/// when the study has one.
+fn flag_columns(header: &StudyHeader) -> usize {
+    usize::from(header.boundary)
+}
+
+/// A flag's text in the runs file.
+pub(super) fn flag_text(flag: Option<bool>) -> &'static str {
+    match flag {
+        Some(true) => "true",
+        Some(false) => "false",
+        None => "",
+    }
+}
+
 /// The values of a run's outcome columns ([`OUTCOME`]), the derived ones computed from the
 /// others (so a file read back gives them bit for bit).
 pub(super) fn outcome_values(o: &RunOutcome) -> [f64; 10] {
@@ -108,6 +127,11 @@ pub struct StudyHeader {
     /// draws).
     #[serde(default)]
     pub boosters: Vec<u8>,
+    /// The rows carry [`OUTSIDE_BOUNDARY`]: the study was given a range boundary. Not part of
+    /// the study's identity ([`StudyHeader::same_study`]): a merge flags its runs against its
+    /// own boundary, or none.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub boundary: bool,
 }
 
 impl StudyHeader {
@@ -157,6 +181,7 @@ pub struct RunsWriter<W: Write> {
     out: csv::Writer<W>,
     draws: usize,
     boosters: usize,
+    flags: usize,
 }
 
 impl<W: Write> RunsWriter<W> {
@@ -170,14 +195,16 @@ impl<W: Write> RunsWriter<W> {
             out,
             draws: header.uncertainties.uncertainty.len(),
             boosters: header.boosters.len(),
+            flags: flag_columns(header),
         })
     }
 
     /// One run.
     pub fn push(&mut self, r: &RunRecord) -> std::io::Result<()> {
         let num = |v: f64| format!("{v}");
-        let mut fields: Vec<String> =
-            Vec::with_capacity(FIXED.len() + self.draws + BOOSTER.len() * self.boosters + 1);
+        let mut fields: Vec<String> = Vec::with_capacity(
+            FIXED.len() + self.draws + BOOSTER.len() * self.boosters + self.flags + 1,
+        );
         fields.push(r.run.to_string());
         match &r.outcome {
             Ok(o) => {
@@ -196,6 +223,9 @@ impl<W: Write> RunsWriter<W> {
                 Some(Ok(b)) => fields.extend(booster_values(b).map(num)),
                 _ => fields.extend(std::iter::repeat_n(String::new(), BOOSTER.len())),
             }
+        }
+        if self.flags > 0 {
+            fields.push(flag_text(r.outside_boundary).into());
         }
         // The error of a run that failed, or of the first booster of a run that flew.
         let booster_error = r.boosters.iter().find_map(|b| b.as_ref().err());
@@ -230,6 +260,7 @@ pub(super) fn columns(header: &StudyHeader) -> Vec<String> {
                 .iter()
                 .flat_map(|n| BOOSTER.iter().map(move |c| format!("stage{n}_booster_{c}"))),
         )
+        .chain(header.boundary.then(|| OUTSIDE_BOUNDARY.to_string()))
         .chain(["error".to_string()])
         .collect()
 }
@@ -295,6 +326,7 @@ pub struct RunsReader<R: Read> {
     records: csv::StringRecordsIntoIter<BufReader<R>>,
     draws: usize,
     boosters: usize,
+    flags: usize,
     shown: String,
 }
 
@@ -318,7 +350,8 @@ impl<R: Read> RunsReader<R> {
         let mut csv = csv::ReaderBuilder::new().from_reader(buf);
         let draws = header.uncertainties.uncertainty.len();
         let boosters = header.boosters.len();
-        let expected = FIXED.len() + draws + BOOSTER.len() * boosters + 1;
+        let flags = flag_columns(&header);
+        let expected = FIXED.len() + draws + BOOSTER.len() * boosters + flags + 1;
         let columns = csv.headers().map_err(|e| unreadable(&e))?.len();
         if columns != expected {
             return Err(RunsFileError::Columns {
@@ -332,6 +365,7 @@ impl<R: Read> RunsReader<R> {
             records: csv.into_records(),
             draws,
             boosters,
+            flags,
             shown: shown.to_string(),
         })
     }
@@ -397,7 +431,8 @@ impl<R: Read> Iterator for RunsReader<R> {
                     .get(SCENARIO)
                     .and_then(Scenario::from_name)
                     .ok_or_else(|| bad("scenario"))?;
-                let error_col = FIXED.len() + self.draws + BOOSTER.len() * self.boosters;
+                let flag_col = FIXED.len() + self.draws + BOOSTER.len() * self.boosters;
+                let error_col = flag_col + self.flags;
                 let error = || r.get(error_col).unwrap_or("").to_string();
                 let outcome = match r.get(1) {
                     Some("ok") => Ok(RunOutcome {
@@ -434,12 +469,23 @@ impl<R: Read> Iterator for RunsReader<R> {
                         }))
                     })
                     .collect::<Result<Vec<_>, RunsFileError>>()?;
+                let outside_boundary = if self.flags == 0 {
+                    None
+                } else {
+                    match r.get(flag_col) {
+                        Some("true") => Some(true),
+                        Some("false") => Some(false),
+                        Some("") => None,
+                        _ => return Err(bad(OUTSIDE_BOUNDARY)),
+                    }
+                };
                 Ok(RunRecord {
                     run,
                     deltas,
                     outcome,
                     scenario,
                     boosters,
+                    outside_boundary,
                 })
             }),
         )
@@ -473,6 +519,7 @@ mod tests {
             },
             scenarios: vec![Scenario::Nominal, Scenario::Ballistic],
             boosters: vec![1],
+            boundary: true,
         };
         let records = vec![
             RunRecord {
@@ -497,6 +544,7 @@ mod tests {
                     impact_speed_fps: 250.0,
                     impact_weight_lb: 3.0,
                 })],
+                outside_boundary: Some(true),
             },
             RunRecord {
                 run: 1,
@@ -504,6 +552,7 @@ mod tests {
                 outcome: Err("no impact, \"quoted\",\nnew line".into()),
                 scenario: Scenario::Ballistic,
                 boosters: vec![Err("no impact, \"quoted\",\nnew line".into())],
+                outside_boundary: None,
             },
         ];
         let mut w = RunsWriter::new(Vec::new(), &header).unwrap();
@@ -526,6 +575,10 @@ mod tests {
         assert_eq!(back[0].deltas[0].to_bits(), (0.1f64 + 0.2).to_bits());
         assert_eq!(back[1], records[1]);
         assert_eq!(back[0].scenario, Scenario::Nominal);
+        assert_eq!(back[0].outside_boundary, Some(true));
+        // The flag's column is named in the header, before the error.
+        let text = String::from_utf8(bytes.clone()).unwrap();
+        assert!(text.contains(",outside_boundary,error\n"), "{text}");
         let (ba, bb) = (
             back[0].boosters[0].as_ref().unwrap(),
             records[0].boosters[0].as_ref().unwrap(),

@@ -8,13 +8,13 @@
 // The `Runs` sheet's columns before the draws are the runs file's.
 use super::runs_file::RunsFileError;
 use super::runs_file::FIXED as RUN_COLUMNS;
-use super::{RunRecord, Statistics, StudyHeader};
+use super::{RunRecord, Scenario, Statistics, StudyHeader};
 use crate::deck::WindComponent;
 use crate::workbook::atomic::{write_atomically_with, WriteError};
 use rust_xlsxwriter::{
-    Chart, ChartAxisCrossing, ChartAxisLabelPosition, ChartFormat, ChartLegendPosition, ChartLine,
-    ChartMarker, ChartMarkerType, ChartSolidFill, ChartType, Format, Workbook, Worksheet,
-    XlsxError,
+    Chart, ChartAxisCrossing, ChartAxisLabelPosition, ChartEmptyCells, ChartFormat, ChartLayout,
+    ChartLegendPosition, ChartLine, ChartLineDashType, ChartMarker, ChartMarkerType,
+    ChartSolidFill, ChartType, Format, Workbook, Worksheet, XlsxError,
 };
 use std::io::{Read, Seek, Write};
 use std::path::Path;
@@ -69,9 +69,15 @@ const OUTLINE_POINTS: usize = 72;
 
 /// The chart's top-left column (F) and the rows it covers (at the default row height).
 const CHART_COL: u16 = 5;
-const CHART_ROWS: u32 = 34;
-/// The chart's size, px: square, so that with equal axis spans a circle looks round.
-const CHART_PX: u32 = 640;
+const CHART_ROWS: u32 = 39;
+/// The chart's size, px: taller than wide, for the title above and the legend below a square
+/// plot area, so that with equal axis spans a circle looks round.
+const CHART_WIDTH_PX: u32 = 640;
+const CHART_HEIGHT_PX: u32 = 760;
+/// The square plot area (inside the axes): its side and its top-left corner, px.
+const PLOT_SIDE_PX: u32 = 490;
+const PLOT_LEFT_PX: u32 = 100;
+const PLOT_TOP_PX: u32 = 92;
 
 /// The package's deflate level. The study's serial tail is mostly the Runs sheet's
 /// compression: for 20,000 runs level 3 took 0.63 s against level 6's 1.0–1.2 s (the default)
@@ -97,10 +103,31 @@ pub struct Outline {
     pub points: Vec<(f64, f64)>,
 }
 
-/// The Dispersion sheet's columns of the launcher point and the first outline, after the mean
-/// and the three ellipses' columns (from the outline column `c0`).
-const LAUNCHER_OFFSET: u16 = 8;
-const OUTLINES_OFFSET: u16 = 10;
+/// The Dispersion sheet's first column of the chart's data (R): each scenario's block of
+/// [`SCENARIO_COLUMNS`] (its mean, its three ellipses, its keep-out circle), then the launcher
+/// point, then the outlines.
+const CHART_DATA_COL: u16 = 17;
+/// A scenario's chart columns: (downrange, crossrange) of its mean, its ellipses and its
+/// keep-out circle.
+const SCENARIO_COLUMNS: u16 = 6;
+/// The ellipses' and the keep-out circle's columns in a scenario's block.
+const ELLIPSES_OFFSET: u16 = 2;
+const KEEP_OUT_OFFSET: u16 = 4;
+/// The sheet rows (0-based) of ellipse `j` (0 for 1σ) in its columns: a blank row between
+/// two, where a line through the three breaks.
+fn ellipse_rows(j: usize) -> (u32, u32) {
+    let first = 1 + j as u32 * (OUTLINE_POINTS as u32 + 2);
+    (first, first + OUTLINE_POINTS as u32)
+}
+
+/// The chart's colours of scenario k: its impacts' and its lines' (ellipses, mean, keep-out).
+/// A study of one scenario keeps the blue impacts and the red-to-brown ellipses.
+const SCENARIO_COLOURS: [(&str, &str); 4] = [
+    ("#4472C4", "#1F3A80"),
+    ("#F4A460", "#B04A00"),
+    ("#70C070", "#1E6E1E"),
+    ("#B090D8", "#5A2A8A"),
+];
 
 impl DispersionWorkbook {
     /// Start the workbook of a study (or shard, or merge).
@@ -131,21 +158,35 @@ impl DispersionWorkbook {
     }
 
     /// Fill in the runs, the statistics and the chart, and save the workbook atomically to
-    /// `output` (never over one of `inputs`) with the `Runs` rows read from `runs` (the runs
-    /// file read back, in index order; `stats.runs.total` of them).
-    pub fn save<I>(
+    /// `output` (never over one of `inputs`). The `Runs` rows are read from `runs()` (the runs
+    /// file read back, in index order), once per scenario: the sheet holds each scenario's rows
+    /// together, in the study's order, so that the chart plots each as its own series.
+    pub fn save<I, F>(
         mut self,
         stats: &Statistics,
-        runs: I,
+        mut runs: F,
         output: &Path,
         inputs: &[&Path],
     ) -> Result<(), SaveError>
     where
         I: IntoIterator<Item = Result<RunRecord, RunsFileError>>,
+        F: FnMut() -> Result<I, RunsFileError>,
     {
-        let total = self.study.as_ref().map_or(stats.runs.total, |s| s.rows());
-        let rows = u32::try_from(total).unwrap_or(u32::MAX).min(MAX_SHEET_RUNS);
         let header = self.header.clone();
+        let layers: Vec<(Scenario, Statistics)> = match &self.study {
+            Some(study) => study
+                .scenarios
+                .iter()
+                .map(|sc| (sc.scenario, sc.statistics.clone()))
+                .collect(),
+            None => vec![(header.scenarios()[0], stats.clone())],
+        };
+        let total = self.study.as_ref().map_or(stats.runs.total, |s| s.rows());
+        // Every scenario has a row for every run: as many rows each, as many as fit.
+        let per_scenario = u32::try_from(layers[0].1.runs.total)
+            .unwrap_or(u32::MAX)
+            .min(MAX_SHEET_RUNS / layers.len() as u32);
+        let rows = per_scenario * layers.len() as u32;
         let columns = super::runs_file::columns(&header);
         // ZIP64 only when the sheet may pass 4 GiB: LibreOffice refuses a workbook whose small
         // parts carry ZIP64 fields. A number cell is at most ~70 bytes of XML; an error message
@@ -163,7 +204,11 @@ impl DispersionWorkbook {
         let runs_ws = self.wb.add_worksheet_with_constant_memory()?;
         runs_ws.set_name("Runs")?;
         write_runs_header(runs_ws, &columns)?;
-        let written = write_runs(runs_ws, runs.into_iter().take(rows as usize))?;
+        let mut written = 0;
+        for (scenario, _) in &layers {
+            let records = super::records_of(runs()?, *scenario).take(per_scenario as usize);
+            written += write_runs(runs_ws, 1 + written, records, header.boundary)?;
+        }
         if written != rows {
             return Err(SaveError::RunCount {
                 written,
@@ -172,19 +217,24 @@ impl DispersionWorkbook {
         }
         crate::workbook::print::whole_sheet(runs_ws, true, Some((0, 0)))?;
         let ws = self.wb.worksheet_from_index(0)?;
-        let (summary_rows, outline_col) = write_summary(ws, &header, stats, total, rows)?;
+        let (summary_rows, data_col) = write_summary(ws, &header, stats, total, rows)?;
         let summary_rows = match &self.study {
             Some(study) => {
                 super::hazard_sheet::write_hazard(ws, summary_rows.max(CHART_ROWS) + 2, study)?
             }
             None => summary_rows,
         };
-        write_chart_extras(ws, outline_col, &self.outlines)?;
-        let chart = impact_chart(stats, outline_col, &self.outlines);
-        ws.insert_chart(1, CHART_COL, &chart)?;
+        let chart_data = ChartData {
+            col: data_col,
+            layers: &layers,
+            outlines: &self.outlines,
+            rows_per_scenario: per_scenario,
+        };
+        chart_data.write(ws)?;
+        ws.insert_chart(1, CHART_COL, &chart_data.chart())?;
         // The statistics and the chart on one landscape page; the outline data to the right
         // of the chart stay on screen.
-        ws.set_print_area(0, 0, summary_rows.max(CHART_ROWS), outline_col - 1)?;
+        ws.set_print_area(0, 0, summary_rows.max(CHART_ROWS), data_col - 1)?;
         crate::workbook::print::whole_sheet(ws, true, None)?;
         ws.set_print_fit_to_pages(1, 1);
         // Saved once to an unnamed temporary file, then copied into the output with the chart
@@ -192,9 +242,10 @@ impl DispersionWorkbook {
         let mut package = tempfile::tempfile_in(dir)?;
         self.wb.save_to_writer(&mut package)?;
         package.rewind()?;
-        let last = rows.max(1);
+        let spans = chart_data.impact_rows();
+        let names = chart_data.impact_names();
         write_atomically_with(output, inputs, |temp| {
-            copy_widening_chart(&mut package, temp, last)
+            copy_widening_chart(&mut package, temp, &spans, &names)
         })
     }
 }
@@ -218,12 +269,14 @@ fn write_runs_header(runs: &mut Worksheet, columns: &[String]) -> Result<(), Xls
     Ok(())
 }
 
-/// One `Runs` row per run, from row 1 (under the header), in row order as a constant-memory
-/// sheet needs them; returns how many. A non-finite number leaves its cell blank (the xlsx
+/// One `Runs` row per run, from `first_row`, in row order as a constant-memory sheet needs
+/// them; returns how many. A non-finite number leaves its cell blank (the xlsx
 /// format has no NaN).
 fn write_runs(
     ws: &mut Worksheet,
+    first_row: u32,
     runs: impl Iterator<Item = Result<RunRecord, RunsFileError>>,
+    flagged: bool,
 ) -> Result<u32, SaveError> {
     let mut written = 0u32;
     let number = |ws: &mut Worksheet, row: u32, col: u16, v: f64| -> Result<(), XlsxError> {
@@ -234,7 +287,7 @@ fn write_runs(
     };
     for r in runs {
         let r = r?;
-        let row = 1 + written;
+        let row = first_row + written;
         number(ws, row, 0, r.run as f64)?;
         match &r.outcome {
             Ok(o) => {
@@ -261,6 +314,12 @@ fn write_runs(
             }
             c += super::runs_file::BOOSTER.len() as u16;
         }
+        if flagged {
+            if let Some(out) = r.outside_boundary {
+                ws.write_boolean(row, c, out)?;
+            }
+            c += 1;
+        }
         let error = r
             .outcome
             .as_ref()
@@ -274,12 +333,14 @@ fn write_runs(
     Ok(written)
 }
 
-/// Copy the saved `package` into `dest`, its chart widened to runs 1..=`last`
-/// ([`widen_impact_series`]) and every other part copied compressed as it is.
+/// Copy the saved `package` into `dest`, its chart's impact series widened to their `spans`
+/// of sheet rows ([`widen_impact_series`]) and drawn first (`names`, [`impacts_drawn_first`]),
+/// and every other part copied compressed as it is.
 fn copy_widening_chart(
     package: &mut (impl Read + Seek),
     dest: &Path,
-    last: u32,
+    spans: &[(u32, u32)],
+    names: &[String],
 ) -> Result<(), SaveError> {
     let mut zip = zip::ZipArchive::new(package)?;
     if zip.index_for_name(CHART_PART).is_none() {
@@ -296,8 +357,8 @@ fn copy_widening_chart(
         drop(entry);
         let mut old = String::new();
         zip.by_index(i)?.read_to_string(&mut old)?;
-        let new = widen_impact_series(&old, last)
-            .and_then(|x| impacts_drawn_first(&x))
+        let new = widen_impact_series(&old, spans)
+            .and_then(|x| impacts_drawn_first(&x, names))
             .ok_or_else(|| SaveError::Edit(CHART_PART.into()))?;
         let options = zip::write::SimpleFileOptions::default()
             .compression_method(zip::CompressionMethod::Deflated);
@@ -310,8 +371,8 @@ fn copy_widening_chart(
     Ok(())
 }
 
-/// The statistics and uncertainties at A1, the ellipse outlines in columns from `R`; returns
-/// the last row written in the first columns and the first outline column.
+/// The statistics and uncertainties at A1; returns the last row written and the first column
+/// of the chart's data.
 fn write_summary(
     ws: &mut Worksheet,
     h: &StudyHeader,
@@ -463,31 +524,7 @@ fn write_summary(
             ws.write_string(r, 1, &fl.error)?;
         }
     }
-    let last_row = r;
-    // Ellipse outlines and the mean, for the chart.
-    let c0: u16 = 17;
-    ws.write_string_with_format(0, c0, "mean downrange_ft", &bold)?;
-    ws.write_string_with_format(0, c0 + 1, "mean crossrange_ft", &bold)?;
-    if s.mean_impact.downrange_ft.is_finite() {
-        ws.write_number(1, c0, s.mean_impact.downrange_ft)?;
-        ws.write_number(1, c0 + 1, s.mean_impact.crossrange_ft)?;
-    }
-    for (k, e) in s.ellipses.iter().enumerate() {
-        let c = c0 + 2 + 2 * k as u16;
-        ws.write_string_with_format(0, c, format!("{}σ downrange_ft", e.sigma), &bold)?;
-        ws.write_string_with_format(0, c + 1, format!("{}σ crossrange_ft", e.sigma), &bold)?;
-        if e.semi_major_ft.is_finite() {
-            for (i, (x, y)) in e
-                .outline(s.mean_impact, OUTLINE_POINTS)
-                .into_iter()
-                .enumerate()
-            {
-                ws.write_number(1 + i as u32, c, x)?;
-                ws.write_number(1 + i as u32, c + 1, y)?;
-            }
-        }
-    }
-    Ok((last_row, c0))
+    Ok((r, CHART_DATA_COL))
 }
 
 /// The runs each study run flies for wind selector `w`, as the sheet and the terminal say it.
@@ -500,27 +537,340 @@ pub fn wind_runs(w: WindComponent) -> &'static str {
     }
 }
 
-/// The launcher (the frame's origin) and the outlines' points, in columns to the right of the
-/// ellipses, for the chart.
-fn write_chart_extras(ws: &mut Worksheet, c0: u16, outlines: &[Outline]) -> Result<(), XlsxError> {
-    let bold = Format::new().set_bold();
-    let c = c0 + LAUNCHER_OFFSET;
-    ws.write_string_with_format(0, c, "launcher downrange_ft", &bold)?;
-    ws.write_string_with_format(0, c + 1, "launcher crossrange_ft", &bold)?;
-    ws.write_number(1, c, 0.0)?;
-    ws.write_number(1, c + 1, 0.0)?;
-    for (k, o) in outlines.iter().enumerate() {
-        let c = c0 + OUTLINES_OFFSET + 2 * k as u16;
-        ws.write_string_with_format(0, c, format!("{} downrange_ft", o.name), &bold)?;
-        ws.write_string_with_format(0, c + 1, format!("{} crossrange_ft", o.name), &bold)?;
-        for (i, (d, x)) in o.points.iter().enumerate() {
-            if d.is_finite() && x.is_finite() {
-                ws.write_number(1 + i as u32, c, *d)?;
-                ws.write_number(1 + i as u32, c + 1, *x)?;
-            }
+/// The impact chart and the Dispersion sheet's columns it draws from: each scenario's mean,
+/// ellipses and keep-out circle, the launcher, and the outlines (a range boundary).
+struct ChartData<'a> {
+    /// The first column (the first scenario's mean downrange).
+    col: u16,
+    /// Every scenario's statistics, in the study's order (and the Runs sheet's).
+    layers: &'a [(Scenario, Statistics)],
+    outlines: &'a [Outline],
+    /// The Runs rows of each scenario (the same for every scenario).
+    rows_per_scenario: u32,
+}
+
+impl ChartData<'_> {
+    fn several(&self) -> bool {
+        self.layers.len() > 1
+    }
+
+    /// A series' name: a scenario's own prefixed by its name when the study has several.
+    fn name(&self, scenario: Scenario, what: &str) -> String {
+        if self.several() {
+            format!("{scenario} {what}")
+        } else {
+            what.to_string()
         }
     }
-    Ok(())
+
+    fn block(&self, k: usize) -> u16 {
+        self.col + SCENARIO_COLUMNS * k as u16
+    }
+
+    fn launcher_col(&self) -> u16 {
+        self.block(self.layers.len())
+    }
+
+    fn outline_col(&self, k: usize) -> u16 {
+        self.launcher_col() + 2 + 2 * k as u16
+    }
+
+    /// The sheet rows (1-based, inclusive) of each scenario's impacts on the Runs sheet; a
+    /// scenario without rows keeps a row of its own, so that every series is found.
+    fn impact_rows(&self) -> Vec<(u32, u32)> {
+        let n = self.rows_per_scenario.max(1);
+        (0..self.layers.len() as u32)
+            .map(|k| (2 + k * n, 1 + (k + 1) * n))
+            .collect()
+    }
+
+    fn impact_names(&self) -> Vec<String> {
+        self.layers
+            .iter()
+            .map(|(s, _)| self.name(*s, "impacts"))
+            .collect()
+    }
+
+    /// Each scenario's keep-out radius, when it has one to draw.
+    fn keep_out_ft(s: &Statistics) -> Option<f64> {
+        let r = s.hazard.containment.radius_ft;
+        (s.runs.ok > 0 && r.is_finite() && r > 0.0).then_some(r)
+    }
+
+    /// The chart's points in their columns.
+    fn write(&self, ws: &mut Worksheet) -> Result<(), XlsxError> {
+        let bold = Format::new().set_bold();
+        let pair = |ws: &mut Worksheet,
+                    c: u16,
+                    name: &str,
+                    points: &mut dyn Iterator<Item = (f64, f64)>|
+         -> Result<(), XlsxError> {
+            ws.write_string_with_format(0, c, format!("{name} downrange_ft"), &bold)?;
+            ws.write_string_with_format(0, c + 1, format!("{name} crossrange_ft"), &bold)?;
+            for (i, (d, x)) in points.enumerate() {
+                if d.is_finite() && x.is_finite() {
+                    ws.write_number(1 + i as u32, c, d)?;
+                    ws.write_number(1 + i as u32, c + 1, x)?;
+                }
+            }
+            Ok(())
+        };
+        for (k, (scenario, s)) in self.layers.iter().enumerate() {
+            let c = self.block(k);
+            let mean = s.mean_impact;
+            pair(
+                ws,
+                c,
+                &self.name(*scenario, "mean"),
+                &mut std::iter::once((mean.downrange_ft, mean.crossrange_ft)),
+            )?;
+            let name = self.name(*scenario, "1σ/2σ/3σ");
+            let ce = c + ELLIPSES_OFFSET;
+            pair(ws, ce, &name, &mut std::iter::empty())?;
+            for (j, e) in s.ellipses.iter().enumerate() {
+                if !e.semi_major_ft.is_finite() {
+                    continue;
+                }
+                let (first, _) = ellipse_rows(j);
+                for (i, (d, x)) in e.outline(mean, OUTLINE_POINTS).into_iter().enumerate() {
+                    if d.is_finite() && x.is_finite() {
+                        ws.write_number(first + i as u32, ce, d)?;
+                        ws.write_number(first + i as u32, ce + 1, x)?;
+                    }
+                }
+            }
+            let circle = Self::keep_out_ft(s).map(circle).unwrap_or_default();
+            let name = self.name(*scenario, "keep-out");
+            pair(ws, c + KEEP_OUT_OFFSET, &name, &mut circle.into_iter())?;
+        }
+        pair(
+            ws,
+            self.launcher_col(),
+            "launcher",
+            &mut std::iter::once((0.0, 0.0)),
+        )?;
+        for (k, o) in self.outlines.iter().enumerate() {
+            pair(
+                ws,
+                self.outline_col(k),
+                &o.name,
+                &mut o.points.iter().copied(),
+            )?;
+        }
+        Ok(())
+    }
+
+    /// Every point the chart shows: the impacts' boxes, the outer ellipses, the keep-out
+    /// circles, the outlines and the launcher.
+    fn extent(&self) -> Vec<(f64, f64)> {
+        let mut pts = vec![(0.0, 0.0)];
+        for (_, s) in self.layers {
+            if let Some(e) = s.impact_extent {
+                pts.push((e.min_downrange_ft, e.min_crossrange_ft));
+                pts.push((e.max_downrange_ft, e.max_crossrange_ft));
+            }
+            if let Some(outer) = s.ellipses.last().filter(|o| o.semi_major_ft.is_finite()) {
+                pts.extend(outer.outline(s.mean_impact, OUTLINE_POINTS));
+            }
+            if let Some(r) = Self::keep_out_ft(s) {
+                pts.extend([(r, r), (-r, -r)]);
+            }
+        }
+        pts.extend(self.outlines.iter().flat_map(|o| o.points.iter().copied()));
+        pts
+    }
+
+    /// Each scenario's impacts as markers (crossrange across, downrange up, as seen from above
+    /// looking down the azimuth), then the outlines, each scenario's ellipses, keep-out circle
+    /// and mean, and the launcher, so that those lie above every impact. Each impact series
+    /// covers the scenario's first row; [`widen_impact_series`] gives it every row when the
+    /// package is copied into the output.
+    fn chart(&self) -> Chart {
+        let mut chart = Chart::new(ChartType::Scatter);
+        chart.title().set_name(if self.several() {
+            "Impact points and 1σ/2σ/3σ ellipses by scenario"
+        } else {
+            "Impact points and 1σ/2σ/3σ ellipses"
+        });
+        chart
+            .x_axis()
+            .set_name("crossrange, ft (right of the azimuth)");
+        chart.y_axis().set_name("downrange, ft");
+        // Labels at the plot's edges, not along the zero lines through the cloud.
+        for y in [false, true] {
+            let axis = if y { chart.y_axis() } else { chart.x_axis() };
+            axis.set_label_position(ChartAxisLabelPosition::Low)
+                .set_crossing(ChartAxisCrossing::Min)
+                .set_num_format("#,##0");
+        }
+        if let Some(a) = square_axes(&self.extent()) {
+            let (x0, x1) = a.crossrange_ft;
+            let (y0, y1) = a.downrange_ft;
+            chart
+                .x_axis()
+                .set_min(x0)
+                .set_max(x1)
+                .set_major_unit(a.tick_ft);
+            chart
+                .y_axis()
+                .set_min(y0)
+                .set_max(y1)
+                .set_major_unit(a.tick_ft);
+        }
+        chart.legend().set_position(ChartLegendPosition::Bottom);
+        chart
+            .set_width(CHART_WIDTH_PX)
+            .set_height(CHART_HEIGHT_PX)
+            .show_empty_cells_as(ChartEmptyCells::Gaps);
+        let (w, h) = (f64::from(CHART_WIDTH_PX), f64::from(CHART_HEIGHT_PX));
+        chart.plot_area().set_layout(
+            &ChartLayout::new()
+                .set_offset(f64::from(PLOT_LEFT_PX) / w, f64::from(PLOT_TOP_PX) / h)
+                .set_dimensions(f64::from(PLOT_SIDE_PX) / w, f64::from(PLOT_SIDE_PX) / h),
+        );
+        let colours = |k: usize| SCENARIO_COLOURS[k % SCENARIO_COLOURS.len()];
+        let hidden_line = || {
+            let mut f = ChartFormat::new();
+            f.set_line(ChartLine::new().set_hidden(true));
+            f
+        };
+        let line = |colour: &str, width: f64| {
+            let mut f = ChartFormat::new();
+            f.set_line(ChartLine::new().set_color(colour).set_width(width));
+            f
+        };
+        let rows = self.impact_rows();
+        for (k, (scenario, _)) in self.layers.iter().enumerate() {
+            let first = rows[k].0 - 1;
+            chart
+                .add_series()
+                .set_name(&self.name(*scenario, "impacts"))
+                .set_categories(("Runs", first, CHART_X_COL, first, CHART_X_COL))
+                .set_values(("Runs", first, CHART_Y_COL, first, CHART_Y_COL))
+                .set_marker(
+                    ChartMarker::new()
+                        .set_type(ChartMarkerType::Circle)
+                        .set_size(3)
+                        .set_format(
+                            ChartFormat::new()
+                                .set_solid_fill(ChartSolidFill::new().set_color(colours(k).0))
+                                .set_border(ChartLine::new().set_hidden(true)),
+                        ),
+                )
+                .set_format(&mut hidden_line());
+        }
+        for (k, o) in self.outlines.iter().enumerate() {
+            let c = self.outline_col(k);
+            let last = o.points.len().max(1) as u32;
+            chart
+                .add_series()
+                .set_name(&o.name)
+                .set_categories(("Dispersion", 1, c + 1, last, c + 1))
+                .set_values(("Dispersion", 1, c, last, c))
+                .set_marker(ChartMarker::new().set_none())
+                .set_format(&mut line("#00A040", 2.0));
+        }
+        // One scenario: its ellipses in three colours, each in the legend. Several: each
+        // scenario's three as one line in its own colour (broken at the blank rows between
+        // them), one legend entry each.
+        let single = ["#C00000", "#ED7D31", "#7F6000"];
+        for (k, (scenario, s)) in self.layers.iter().enumerate() {
+            let c0 = self.block(k);
+            let colour = colours(k).1;
+            let c = c0 + ELLIPSES_OFFSET;
+            let mut add = |name: String, (first, last): (u32, u32), mut format: ChartFormat| {
+                chart
+                    .add_series()
+                    .set_name(&name)
+                    .set_categories(("Dispersion", first, c + 1, last, c + 1))
+                    .set_values(("Dispersion", first, c, last, c))
+                    .set_marker(ChartMarker::new().set_none())
+                    .set_format(&mut format);
+            };
+            if self.several() {
+                let n = s.ellipses.len().max(1);
+                let last = ellipse_rows(n - 1).1;
+                add(
+                    format!("{scenario} 1σ/2σ/3σ ellipses"),
+                    (1, last),
+                    line(colour, 1.75),
+                );
+            } else {
+                for (j, e) in s.ellipses.iter().enumerate() {
+                    add(
+                        format!("{}σ ellipse", e.sigma),
+                        ellipse_rows(j),
+                        line(single[j % single.len()], 1.5),
+                    );
+                }
+            }
+            if let Some(r) = Self::keep_out_ft(s) {
+                let c = c0 + KEEP_OUT_OFFSET;
+                let share = crate::dispersion::percent(s.hazard.containment.share);
+                let colour = if self.several() { colour } else { "#C00000" };
+                chart
+                    .add_series()
+                    .set_name(&self.name(*scenario, &format!("keep-out {r:.0} ft ({share} %)")))
+                    .set_categories(("Dispersion", 1, c + 1, OUTLINE_POINTS as u32 + 1, c + 1))
+                    .set_values(("Dispersion", 1, c, OUTLINE_POINTS as u32 + 1, c))
+                    .set_marker(ChartMarker::new().set_none())
+                    .set_format(
+                        ChartFormat::new().set_line(
+                            ChartLine::new()
+                                .set_color(colour)
+                                .set_width(1.5)
+                                .set_dash_type(ChartLineDashType::Dash),
+                        ),
+                    );
+            }
+            let c = c0;
+            let fill = if self.several() { colour } else { "#000000" };
+            chart
+                .add_series()
+                .set_name(&self.name(*scenario, "mean impact"))
+                .set_categories(("Dispersion", 1, c + 1, 1, c + 1))
+                .set_values(("Dispersion", 1, c, 1, c))
+                .set_marker(
+                    ChartMarker::new()
+                        .set_type(ChartMarkerType::Diamond)
+                        .set_size(10)
+                        .set_format(
+                            ChartFormat::new()
+                                .set_solid_fill(ChartSolidFill::new().set_color(fill))
+                                .set_border(ChartLine::new().set_color("#FFFFFF")),
+                        ),
+                )
+                .set_format(&mut hidden_line());
+        }
+        let l = self.launcher_col();
+        chart
+            .add_series()
+            .set_name("launcher")
+            .set_categories(("Dispersion", 1, l + 1, 1, l + 1))
+            .set_values(("Dispersion", 1, l, 1, l))
+            .set_marker(
+                ChartMarker::new()
+                    .set_type(ChartMarkerType::Triangle)
+                    .set_size(11)
+                    .set_format(
+                        ChartFormat::new()
+                            .set_solid_fill(ChartSolidFill::new().set_color("#000000"))
+                            .set_border(ChartLine::new().set_color("#FFFFFF")),
+                    ),
+            )
+            .set_format(&mut hidden_line());
+        chart
+    }
+}
+
+/// A keep-out circle of radius `r` about the launcher, (downrange, crossrange) ft.
+fn circle(r: f64) -> Vec<(f64, f64)> {
+    (0..=OUTLINE_POINTS)
+        .map(|i| {
+            let t = std::f64::consts::TAU * i as f64 / OUTLINE_POINTS as f64;
+            (r * t.cos(), r * t.sin())
+        })
+        .collect()
 }
 
 /// The chart's axes: crossrange and downrange (min, max) and the tick, ft.
@@ -530,24 +880,19 @@ struct Axes {
     tick_ft: f64,
 }
 
-/// Equal spans for both axes, in whole ticks, holding every impact and the 3σ ellipse, so the
-/// ellipses keep their shape.
-fn square_axes(s: &Statistics, outlines: &[Outline]) -> Option<Axes> {
-    let e = s.impact_extent?;
-    // The launcher (0, 0) is on the chart too.
-    let (mut x0, mut x1) = (e.min_crossrange_ft.min(0.0), e.max_crossrange_ft.max(0.0));
-    let (mut y0, mut y1) = (e.min_downrange_ft.min(0.0), e.max_downrange_ft.max(0.0));
-    for &(d, c) in outlines.iter().flat_map(|o| &o.points) {
-        if d.is_finite() && c.is_finite() {
-            (x0, x1) = (x0.min(c), x1.max(c));
-            (y0, y1) = (y0.min(d), y1.max(d));
-        }
-    }
-    if let Some(outer) = s.ellipses.last().filter(|o| o.semi_major_ft.is_finite()) {
-        for (d, c) in outer.outline(s.mean_impact, OUTLINE_POINTS) {
-            (x0, x1) = (x0.min(c), x1.max(c));
-            (y0, y1) = (y0.min(d), y1.max(d));
-        }
+/// Equal spans for both axes, in whole ticks, holding every point of `points` (downrange,
+/// crossrange), so the ellipses and circles keep their shape.
+fn square_axes(points: &[(f64, f64)]) -> Option<Axes> {
+    let finite = || {
+        points
+            .iter()
+            .filter(|(d, c)| d.is_finite() && c.is_finite())
+    };
+    finite().next()?;
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for &(d, c) in finite() {
+        (x0, x1) = (x0.min(c), x1.max(c));
+        (y0, y1) = (y0.min(d), y1.max(d));
     }
     let span = (x1 - x0).max(y1 - y0).max(1.0);
     // A 1-2-5 tick giving 6 to 12 ticks across.
@@ -573,172 +918,61 @@ fn square_axes(s: &Statistics, outlines: &[Outline]) -> Option<Axes> {
     })
 }
 
-/// An impact series' reference over runs 1..=`last`, `Runs!$F$2:$F$20001`.
-fn runs_ref(col: u16, last: u32) -> String {
+/// An impact series' reference over sheet rows `first..=last`, `Runs!$F$2:$F$20001`.
+fn runs_ref(col: u16, (first, last): (u32, u32)) -> String {
     let c = crate::layout::column_name(col);
-    format!("Runs!${c}$2:${c}${}", last + 1)
+    format!("Runs!${c}${first}:${c}${last}")
 }
 
-/// The saved chart's XML with the impact series widened from the first run to runs 1..=`last`
-/// (sheet rows 2..=last+1). rust_xlsxwriter builds a cache entry for every row of a series'
-/// range (for a constant-memory sheet, an empty point per row: memory growing with the runs),
-/// so the chart is saved over one row and widened here; the series' cache is dropped, which the
-/// schema allows, and Excel and LibreOffice read the points from the sheet. `None` unless both
-/// series are found exactly once.
-fn widen_impact_series(xml: &str, last: u32) -> Option<String> {
+/// The saved chart's XML with each impact series widened from its first row to its span of
+/// sheet rows (`spans`, one per series, 1-based and inclusive). rust_xlsxwriter builds a cache
+/// entry for every row of a series' range (for a constant-memory sheet, an empty point per
+/// row: memory growing with the runs), so the chart is saved over one row each and widened
+/// here; the series' cache is dropped, which the schema allows, and Excel and LibreOffice read
+/// the points from the sheet. `None` unless every series is found exactly once.
+fn widen_impact_series(xml: &str, spans: &[(u32, u32)]) -> Option<String> {
     let mut out = xml.to_string();
-    for col in [CHART_X_COL, CHART_Y_COL] {
-        // rust_xlsxwriter writes a one-cell range as the cell.
-        let c = crate::layout::column_name(col);
-        let one = format!("<c:f>Runs!${c}$2</c:f>");
-        if out.matches(&one).count() != 1 {
+    for &span in spans {
+        for col in [CHART_X_COL, CHART_Y_COL] {
+            // rust_xlsxwriter writes a one-cell range as the cell.
+            let c = crate::layout::column_name(col);
+            let one = format!("<c:f>Runs!${c}${}</c:f>", span.0);
+            if out.matches(&one).count() != 1 {
+                return None;
+            }
+            let at = out.find(&one)?;
+            let mut end = at + one.len();
+            if out[end..].starts_with("<c:numCache>") {
+                end += out[end..].find("</c:numCache>")? + "</c:numCache>".len();
+            }
+            out.replace_range(at..end, &format!("<c:f>{}</c:f>", runs_ref(col, span)));
+        }
+    }
+    Some(out)
+}
+
+/// The chart's XML with the impact series named `names` (their `c:order` kept, so first in the
+/// legend and, in Excel, painted first) moved after every other series, in their order:
+/// LibreOffice paints the series in the reverse of their order in the file, so only there last
+/// they lie under the ellipses, the means and the launcher in both. `None` unless each series
+/// is found exactly once.
+fn impacts_drawn_first(xml: &str, names: &[String]) -> Option<String> {
+    let mut out = xml.to_string();
+    let mut moved = String::new();
+    for n in names {
+        let name = format!("<c:tx><c:v>{n}</c:v></c:tx>");
+        if out.matches(&name).count() != 1 {
             return None;
         }
-        let at = out.find(&one)?;
-        let mut end = at + one.len();
-        if out[end..].starts_with("<c:numCache>") {
-            end += out[end..].find("</c:numCache>")? + "</c:numCache>".len();
-        }
-        out.replace_range(at..end, &format!("<c:f>{}</c:f>", runs_ref(col, last)));
+        let at = out.find(&name)?;
+        let start = out[..at].rfind("<c:ser>")?;
+        let end = start + out[start..].find("</c:ser>")? + "</c:ser>".len();
+        moved.push_str(&out[start..end]);
+        out.replace_range(start..end, "");
     }
-    Some(out)
-}
-
-/// The chart's XML with the impact series (its `c:order` still 0, so first in the legend and,
-/// in Excel, painted first) moved after every other series: LibreOffice paints the series in
-/// the reverse of their order in the file, so only there last it lies under the ellipses, the
-/// mean and the launcher in both. `None` unless the series is found exactly once.
-fn impacts_drawn_first(xml: &str) -> Option<String> {
-    let name = "<c:tx><c:v>impacts</c:v></c:tx>";
-    if xml.matches(name).count() != 1 {
-        return None;
-    }
-    let at = xml.find(name)?;
-    let start = xml[..at].rfind("<c:ser>")?;
-    let end = start + xml[start..].find("</c:ser>")? + "</c:ser>".len();
-    let series = &xml[start..end];
-    let mut out = String::with_capacity(xml.len());
-    out.push_str(&xml[..start]);
-    out.push_str(&xml[end..]);
     let last = out.rfind("</c:ser>")? + "</c:ser>".len();
-    out.insert_str(last, series);
+    out.insert_str(last, &moved);
     Some(out)
-}
-
-/// Impacts as markers (crossrange across, downrange up, as seen from above looking down the
-/// azimuth), the ellipses as lines and the mean impact. The impact series cover the first run;
-/// [`widen_impact_series`] gives them every run when the package is copied into the output.
-fn impact_chart(s: &Statistics, c0: u16, outlines: &[Outline]) -> Chart {
-    let mut chart = Chart::new(ChartType::Scatter);
-    chart
-        .title()
-        .set_name("Impact points and 1σ/2σ/3σ ellipses");
-    chart
-        .x_axis()
-        .set_name("crossrange, ft (right of the azimuth)");
-    chart.y_axis().set_name("downrange, ft");
-    // Labels at the plot's edges, not along the zero lines through the cloud.
-    for y in [false, true] {
-        let axis = if y { chart.y_axis() } else { chart.x_axis() };
-        axis.set_label_position(ChartAxisLabelPosition::Low)
-            .set_crossing(ChartAxisCrossing::Min)
-            .set_num_format("#,##0");
-    }
-    if let Some(a) = square_axes(s, outlines) {
-        let (x0, x1) = a.crossrange_ft;
-        let (y0, y1) = a.downrange_ft;
-        chart
-            .x_axis()
-            .set_min(x0)
-            .set_max(x1)
-            .set_major_unit(a.tick_ft);
-        chart
-            .y_axis()
-            .set_min(y0)
-            .set_max(y1)
-            .set_major_unit(a.tick_ft);
-    }
-    chart.legend().set_position(ChartLegendPosition::Bottom);
-    chart.set_width(CHART_PX).set_height(CHART_PX);
-    chart
-        .add_series()
-        .set_name("impacts")
-        .set_categories(("Runs", 1, CHART_X_COL, 1, CHART_X_COL))
-        .set_values(("Runs", 1, CHART_Y_COL, 1, CHART_Y_COL))
-        .set_marker(
-            ChartMarker::new()
-                .set_type(ChartMarkerType::Circle)
-                .set_size(3)
-                .set_format(
-                    ChartFormat::new()
-                        .set_solid_fill(ChartSolidFill::new().set_color("#4472C4"))
-                        .set_border(ChartLine::new().set_hidden(true)),
-                ),
-        )
-        .set_format(ChartFormat::new().set_line(ChartLine::new().set_hidden(true)));
-    // The outlines, the ellipses, the mean and the launcher come after the impacts, so that
-    // they are drawn above them.
-    for (k, o) in outlines.iter().enumerate() {
-        let c = c0 + OUTLINES_OFFSET + 2 * k as u16;
-        let last = o.points.len().max(1) as u32;
-        chart
-            .add_series()
-            .set_name(&o.name)
-            .set_categories(("Dispersion", 1, c + 1, last, c + 1))
-            .set_values(("Dispersion", 1, c, last, c))
-            .set_marker(ChartMarker::new().set_none())
-            .set_format(
-                ChartFormat::new().set_line(ChartLine::new().set_color("#00A040").set_width(2.0)),
-            );
-    }
-    let colours = ["#C00000", "#ED7D31", "#7F6000"];
-    for (k, e) in s.ellipses.iter().enumerate() {
-        let c = c0 + 2 + 2 * k as u16;
-        let name = format!("{}σ ellipse", e.sigma);
-        chart
-            .add_series()
-            .set_name(&name)
-            .set_categories(("Dispersion", 1, c + 1, OUTLINE_POINTS as u32 + 1, c + 1))
-            .set_values(("Dispersion", 1, c, OUTLINE_POINTS as u32 + 1, c))
-            .set_marker(ChartMarker::new().set_none())
-            .set_format(
-                ChartFormat::new().set_line(ChartLine::new().set_color(colours[k]).set_width(1.5)),
-            );
-    }
-    chart
-        .add_series()
-        .set_name("mean impact")
-        .set_categories(("Dispersion", 1, c0 + 1, 1, c0 + 1))
-        .set_values(("Dispersion", 1, c0, 1, c0))
-        .set_marker(
-            ChartMarker::new()
-                .set_type(ChartMarkerType::Diamond)
-                .set_size(10)
-                .set_format(
-                    ChartFormat::new()
-                        .set_solid_fill(ChartSolidFill::new().set_color("#000000"))
-                        .set_border(ChartLine::new().set_color("#FFFFFF")),
-                ),
-        )
-        .set_format(ChartFormat::new().set_line(ChartLine::new().set_hidden(true)));
-    let l = c0 + LAUNCHER_OFFSET;
-    chart
-        .add_series()
-        .set_name("launcher")
-        .set_categories(("Dispersion", 1, l + 1, 1, l + 1))
-        .set_values(("Dispersion", 1, l, 1, l))
-        .set_marker(
-            ChartMarker::new()
-                .set_type(ChartMarkerType::Triangle)
-                .set_size(11)
-                .set_format(
-                    ChartFormat::new()
-                        .set_solid_fill(ChartSolidFill::new().set_color("#000000"))
-                        .set_border(ChartLine::new().set_color("#FFFFFF")),
-                ),
-        )
-        .set_format(ChartFormat::new().set_line(ChartLine::new().set_hidden(true)));
-    chart
 }
 
 #[cfg(test)]
@@ -759,7 +993,7 @@ mod tests {
             series("F"),
             series("E")
         );
-        let wide = widen_impact_series(&xml, 100_000).unwrap();
+        let wide = widen_impact_series(&xml, &[(2, 100_001)]).unwrap();
         assert_eq!(
             wide,
             "<c:xVal><c:numRef><c:f>Runs!$F$2:$F$100001</c:f></c:numRef></c:xVal>\
@@ -778,7 +1012,7 @@ mod tests {
             ser(1, "1σ ellipse"),
             ser(2, "mean impact")
         );
-        let moved = impacts_drawn_first(&xml).unwrap();
+        let moved = impacts_drawn_first(&xml, &["impacts".into()]).unwrap();
         assert_eq!(
             moved,
             format!(
@@ -788,14 +1022,50 @@ mod tests {
                 ser(0, "impacts")
             )
         );
-        assert_eq!(impacts_drawn_first(&ser(1, "mean impact")), None);
+        assert_eq!(
+            impacts_drawn_first(&ser(1, "mean impact"), &["impacts".into()]),
+            None
+        );
+    }
+
+    #[test]
+    fn each_scenario_series_is_widened_to_its_own_rows_and_drawn_first() {
+        let one = |row: u32| {
+            format!(
+                "<c:xVal><c:numRef><c:f>Runs!$F${row}</c:f></c:numRef></c:xVal>\
+                 <c:yVal><c:numRef><c:f>Runs!$E${row}</c:f></c:numRef></c:yVal>"
+            )
+        };
+        let xml = format!("{}{}", one(2), one(12));
+        let wide = widen_impact_series(&xml, &[(2, 11), (12, 21)]).unwrap();
+        assert!(wide.contains("Runs!$F$2:$F$11") && wide.contains("Runs!$E$2:$E$11"));
+        assert!(wide.contains("Runs!$F$12:$F$21") && wide.contains("Runs!$E$12:$E$21"));
+        let ser = |name: &str| format!("<c:ser><c:tx><c:v>{name}</c:v></c:tx></c:ser>");
+        let xml = format!(
+            "{}{}{}{}",
+            ser("nominal impacts"),
+            ser("ballistic impacts"),
+            ser("nominal 1σ/2σ/3σ ellipses"),
+            ser("launcher")
+        );
+        let names = ["nominal impacts".into(), "ballistic impacts".into()];
+        assert_eq!(
+            impacts_drawn_first(&xml, &names).unwrap(),
+            format!(
+                "{}{}{}{}",
+                ser("nominal 1σ/2σ/3σ ellipses"),
+                ser("launcher"),
+                ser("nominal impacts"),
+                ser("ballistic impacts")
+            )
+        );
     }
 
     #[test]
     fn a_chart_not_as_expected_is_refused() {
         // A series missing, or found twice, is an error rather than a chart of one run.
-        assert_eq!(widen_impact_series(&series("F"), 10), None);
+        assert_eq!(widen_impact_series(&series("F"), &[(2, 11)]), None);
         let twice = format!("{}{}{}", series("F"), series("F"), series("E"));
-        assert_eq!(widen_impact_series(&twice, 10), None);
+        assert_eq!(widen_impact_series(&twice, &[(2, 11)]), None);
     }
 }

@@ -4,9 +4,10 @@
 
 use super::writer::{Feature, Layer, MapError, MapFormat, MapWriter, Shape};
 use crate::deck::Deck;
-use crate::dispersion::{Outline, RunRecord, Statistics};
+use crate::dispersion::{records_of, Outline, RunRecord, StudyStatistics};
 use crate::geodesy::boundary::Boundary;
 use crate::geodesy::{site_of, GeoPoint, LaunchSite, M_PER_FT};
+use crate::report::BoosterSummary;
 use crate::sim::{AnglesSolution, GroundPoint, Run};
 use serde_json::{json, Value as Json};
 use std::io::Write;
@@ -126,11 +127,41 @@ fn at_time(times: &[f64], track: &[GroundPoint], t: f64) -> Option<GroundPoint> 
     }
 }
 
-/// `run --map`: the trajectory as a 3-D line, the events, the predicted impact, the launcher.
-pub fn write_run_map<W: Write>(w: W, format: MapFormat, run: &Run) -> Result<(), MapError> {
+/// `run --map`: the trajectory as a 3-D line, the events, the predicted impact, the launcher,
+/// and the impact of every stage the flight drops (`boosters`, as the run's report gives them;
+/// one that was not flown to the ground has no point).
+pub fn write_run_map<W: Write>(
+    w: W,
+    format: MapFormat,
+    run: &Run,
+    boosters: &[BoosterSummary],
+) -> Result<(), MapError> {
     let site = site_of(run.deck())?;
     let mut map = MapWriter::new(format, w, &run.deck().title)?;
     run_features(site, run, &mut |f| map.feature(&f))?;
+    for b in boosters.iter().filter(|b| b.error.is_none()) {
+        let g = GroundPoint {
+            downrange_ft: b.downrange_ft,
+            crossrange_ft: b.crossrange_ft,
+            north_ft: b.north_ft,
+            east_ft: b.east_ft,
+        };
+        let p = site.place(g.north_ft, g.east_ft);
+        let mut properties = vec![
+            ("stage", json!(b.stage)),
+            ("separation_time_s", json!(b.separation_time_s)),
+            ("weight_lb", json!(b.weight_lb)),
+            ("time_s", json!(b.time_s)),
+            ("impact_speed_fps", json!(b.impact_speed_fps)),
+        ];
+        properties.extend(point_properties(p, &g));
+        map.feature(&Feature {
+            name: format!("Stage {} booster impact", b.stage),
+            layer: Layer::BoosterImpact,
+            shape: Shape::Point(p, None),
+            properties,
+        })?;
+    }
     map.finish()
 }
 
@@ -183,11 +214,9 @@ pub fn write_angles_map<W: Write>(
 pub struct DispersionMap<'a> {
     /// The nominal deck (site, launcher, azimuth, title).
     pub nominal: &'a Deck,
-    /// The study's statistics (mean impact, ellipses).
-    pub statistics: &'a Statistics,
-    /// Keep-out radii about the launcher, ft.
-    pub keep_out_ft: &'a [f64],
-    /// The range boundary; impacts outside are drawn in their own layer.
+    /// Every scenario's statistics (mean impact, ellipses, keep-out radius): one layer each.
+    pub study: &'a StudyStatistics,
+    /// The range boundary; impacts flagged outside it are drawn in their own style.
     pub boundary: Option<&'a Boundary>,
 }
 
@@ -208,27 +237,50 @@ impl DispersionMap<'_> {
     }
 }
 
-/// Whether a study impact (nominal launcher frame, ft) lies outside a boundary.
-pub fn outside(
+/// Whether study impacts lie outside a range boundary: the one test of a run's impact against
+/// the boundary, made once per run as the study writes it.
+#[derive(Debug, Clone, Copy)]
+pub struct BoundaryTest<'a> {
     site: LaunchSite,
     azimuth_deg: f64,
-    boundary: &Boundary,
-    downrange_ft: f64,
-    crossrange_ft: f64,
-) -> bool {
-    let g = GroundPoint::from_trajectory(downrange_ft, crossrange_ft, azimuth_deg);
-    !boundary.contains(site.place(g.north_ft, g.east_ft))
+    boundary: &'a Boundary,
 }
 
-/// `dispersion --map`: the launcher, the boundary and keep-out circles, every impact (streamed
-/// from `records`, in index order, one feature at a time), then the 1/2/3σ ellipses and the
-/// mean impact last, so that they are drawn above the impacts.
-pub fn write_dispersion_map<W: Write, E: std::fmt::Display>(
+impl<'a> BoundaryTest<'a> {
+    /// The test of a study of `nominal` (its site and azimuth) against `boundary`.
+    pub fn new(nominal: &Deck, boundary: &'a Boundary) -> Result<BoundaryTest<'a>, MapError> {
+        Ok(BoundaryTest {
+            site: site_of(nominal)?,
+            azimuth_deg: nominal.initial.azimuth_deg,
+            boundary,
+        })
+    }
+
+    /// Whether a study impact (nominal launcher frame, ft) lies outside the boundary.
+    pub fn outside(&self, downrange_ft: f64, crossrange_ft: f64) -> bool {
+        let g = GroundPoint::from_trajectory(downrange_ft, crossrange_ft, self.azimuth_deg);
+        !self
+            .boundary
+            .contains(self.site.place(g.north_ft, g.east_ft))
+    }
+}
+
+/// `dispersion --map`: the launcher and the boundary, then one layer per scenario (a KML
+/// `Folder`; in GeoJSON each feature's `scenario` property) holding its keep-out circle, its
+/// impacts (streamed from `runs()`, one pass over the study's records per scenario, in index
+/// order, one feature at a time), then its 1/2/3σ ellipses and mean impact, so that they are
+/// drawn above the impacts. An impact its record flags outside the boundary has its own style.
+pub fn write_dispersion_map<W, I, E>(
     w: W,
     format: MapFormat,
     m: &DispersionMap,
-    records: impl IntoIterator<Item = Result<RunRecord, E>>,
-) -> Result<(), MapError> {
+    mut runs: impl FnMut() -> Result<I, E>,
+) -> Result<(), MapError>
+where
+    W: Write,
+    I: IntoIterator<Item = Result<RunRecord, E>>,
+    E: std::fmt::Display,
+{
     let site = site_of(m.nominal)?;
     let mut map = MapWriter::new(format, w, &format!("{}: dispersion", m.nominal.title))?;
     map.feature(&launcher(site, m.nominal))?;
@@ -242,72 +294,90 @@ pub fn write_dispersion_map<W: Write, E: std::fmt::Display>(
             })?;
         }
     }
-    for &r in m.keep_out_ft {
-        let ring: Vec<GeoPoint> = (0..=OUTLINE_POINTS)
-            .map(|i| site.direct(360.0 * i as f64 / OUTLINE_POINTS as f64, r * M_PER_FT))
-            .collect();
-        map.feature(&Feature {
-            name: format!("Keep-out radius {r:.0} ft"),
-            layer: Layer::KeepOut,
-            shape: Shape::Polygon(ring),
-            properties: vec![("radius_ft", json!(r))],
-        })?;
-    }
-    for rec in records {
-        let rec = rec.map_err(|e| MapError::Runs(e.to_string()))?;
-        let Ok(o) = &rec.outcome else {
-            continue;
-        };
-        let (p, g) = m.place(site, o.downrange_ft, o.crossrange_ft);
-        let out = m.boundary.map(|b| !b.contains(p));
-        let mut properties = vec![("run", json!(rec.run)), ("apogee_ft", json!(o.apogee_ft))];
-        properties.extend(point_properties(p, &g));
-        if let Some(out) = out {
-            properties.push(("outside_boundary", json!(out)));
-        }
-        map.feature(&Feature {
-            name: format!("run {}", rec.run),
-            layer: if out == Some(true) {
-                Layer::ImpactOutside
-            } else {
-                Layer::Impact
-            },
-            shape: Shape::Point(p, None),
-            properties,
-        })?;
-    }
-    let s = m.statistics;
-    if s.runs.ok > 0 {
-        for e in &s.ellipses {
-            let ring: Vec<GeoPoint> = e
-                .outline(s.mean_impact, OUTLINE_POINTS)
-                .into_iter()
-                .map(|(d, c)| m.place(site, d, c).0)
+    let runs_err = |e: E| MapError::Runs(e.to_string());
+    for sc in &m.study.scenarios {
+        let name = sc.scenario.name();
+        let tag = || ("scenario", json!(name));
+        map.begin_folder(name, &format!("scenario: {name}"))?;
+        let s = &sc.statistics;
+        let r = s.hazard.containment.radius_ft;
+        if s.runs.ok > 0 && r.is_finite() {
+            let ring: Vec<GeoPoint> = (0..=OUTLINE_POINTS)
+                .map(|i| site.direct(360.0 * i as f64 / OUTLINE_POINTS as f64, r * M_PER_FT))
                 .collect();
             map.feature(&Feature {
-                name: format!("{}σ ellipse", e.sigma),
-                layer: Layer::Ellipse,
+                name: format!("{name}: keep-out radius {r:.0} ft"),
+                layer: Layer::KeepOut,
                 shape: Shape::Polygon(ring),
                 properties: vec![
-                    ("sigma", json!(e.sigma)),
-                    ("probability", json!(e.probability)),
-                    ("semi_major_ft", json!(e.semi_major_ft)),
-                    ("semi_minor_ft", json!(e.semi_minor_ft)),
-                    ("orientation_deg", json!(e.orientation_deg)),
+                    tag(),
+                    ("radius_ft", json!(r)),
+                    ("share", json!(s.hazard.containment.share)),
                 ],
             })?;
         }
-        let (p, g) = m.place(
-            site,
-            s.mean_impact.downrange_ft,
-            s.mean_impact.crossrange_ft,
-        );
-        map.feature(&Feature {
-            name: "Mean impact".into(),
-            layer: Layer::MeanImpact,
-            shape: Shape::Point(p, None),
-            properties: point_properties(p, &g),
-        })?;
+        for rec in records_of(runs().map_err(runs_err)?, sc.scenario) {
+            let rec = rec.map_err(runs_err)?;
+            let Ok(o) = &rec.outcome else {
+                continue;
+            };
+            let (p, g) = m.place(site, o.downrange_ft, o.crossrange_ft);
+            let mut properties = vec![
+                tag(),
+                ("run", json!(rec.run)),
+                ("apogee_ft", json!(o.apogee_ft)),
+            ];
+            properties.extend(point_properties(p, &g));
+            if let Some(out) = rec.outside_boundary {
+                properties.push(("outside_boundary", json!(out)));
+            }
+            map.feature(&Feature {
+                name: format!("run {}", rec.run),
+                layer: if rec.outside_boundary == Some(true) {
+                    Layer::ImpactOutside
+                } else {
+                    Layer::Impact
+                },
+                shape: Shape::Point(p, None),
+                properties,
+            })?;
+        }
+        if s.runs.ok > 0 {
+            for e in &s.ellipses {
+                let ring: Vec<GeoPoint> = e
+                    .outline(s.mean_impact, OUTLINE_POINTS)
+                    .into_iter()
+                    .map(|(d, c)| m.place(site, d, c).0)
+                    .collect();
+                map.feature(&Feature {
+                    name: format!("{name}: {}σ ellipse", e.sigma),
+                    layer: Layer::Ellipse,
+                    shape: Shape::Polygon(ring),
+                    properties: vec![
+                        tag(),
+                        ("sigma", json!(e.sigma)),
+                        ("probability", json!(e.probability)),
+                        ("semi_major_ft", json!(e.semi_major_ft)),
+                        ("semi_minor_ft", json!(e.semi_minor_ft)),
+                        ("orientation_deg", json!(e.orientation_deg)),
+                    ],
+                })?;
+            }
+            let (p, g) = m.place(
+                site,
+                s.mean_impact.downrange_ft,
+                s.mean_impact.crossrange_ft,
+            );
+            let mut properties = vec![tag()];
+            properties.extend(point_properties(p, &g));
+            map.feature(&Feature {
+                name: format!("{name}: mean impact"),
+                layer: Layer::MeanImpact,
+                shape: Shape::Point(p, None),
+                properties,
+            })?;
+        }
+        map.end_folder()?;
     }
     map.finish()
 }

@@ -18,7 +18,8 @@ pub mod plot;
 mod writer;
 
 pub use content::{
-    chart_outlines, outside, write_angles_map, write_dispersion_map, write_run_map, DispersionMap,
+    chart_outlines, write_angles_map, write_dispersion_map, write_run_map, BoundaryTest,
+    DispersionMap,
 };
 pub use writer::{
     is_skyaero_geojson, is_skyaero_kml, Feature, Layer, MapError, MapFormat, MapWriter, Shape,

@@ -4,9 +4,10 @@
 //! launcher, drawn in that order so that the ellipses and the mean lie above the impacts.
 
 use super::content::DispersionMap;
-use crate::dispersion::RunRecord;
+use crate::dispersion::{records_of, RunRecord};
 use crate::geodesy::LaunchSite;
 use crate::sim::GroundPoint;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -45,18 +46,23 @@ fn draw_err(e: impl std::fmt::Display) -> PlotError {
 }
 
 /// Draw the study's map into `output` (a staged temporary file: drawn beside it under a `.png`
-/// name, which the encoder needs, then moved onto it).
-pub fn write_dispersion_png<E: std::fmt::Display>(
+/// name, which the encoder needs, then moved onto it). `runs()` gives the study's records
+/// afresh: one pass per scenario.
+pub fn write_dispersion_png<I, E>(
     output: &Path,
     m: &DispersionMap,
-    records: impl IntoIterator<Item = Result<RunRecord, E>>,
-) -> Result<(), PlotError> {
+    runs: impl FnMut() -> Result<I, E>,
+) -> Result<(), PlotError>
+where
+    I: IntoIterator<Item = Result<RunRecord, E>>,
+    E: std::fmt::Display,
+{
     plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
         .map_err(|_| PlotError::Font)?;
     let mut name = output.as_os_str().to_owned();
     name.push(".png");
     let png = std::path::PathBuf::from(name);
-    let drawn = draw(&png, m, records);
+    let drawn = draw(&png, m, runs);
     if drawn.is_err() {
         let _ = std::fs::remove_file(&png);
         return drawn;
@@ -92,24 +98,26 @@ fn boundary_rings(m: &DispersionMap) -> Vec<Vec<(f64, f64)>> {
         .collect()
 }
 
-fn draw<E: std::fmt::Display>(
-    path: &Path,
-    m: &DispersionMap,
-    records: impl IntoIterator<Item = Result<RunRecord, E>>,
-) -> Result<(), PlotError> {
-    let s = m.statistics;
-    // Every point drawn fits: the impacts' box, the outer ellipse, the launcher, the boundary
-    // and the keep-out circles; then the spans are made equal.
-    let mut pts: Vec<(f64, f64)> = vec![(0.0, 0.0)];
-    if let Some(x) = s.impact_extent {
-        for d in [x.min_downrange_ft, x.max_downrange_ft] {
-            for c in [x.min_crossrange_ft, x.max_crossrange_ft] {
-                pts.push(north_east(m, d, c));
-            }
-        }
-    }
-    let outlines: Vec<(f64, Vec<(f64, f64)>)> = s
-        .ellipses
+/// A scenario's colours: its impacts' and its lines' (ellipses, mean, keep-out circle). A
+/// study of one scenario keeps the blue impacts and the red-to-brown ellipses.
+struct Colours {
+    impacts: RGBColor,
+    lines: RGBColor,
+}
+
+/// One colour pair per scenario, in the study's order.
+const SCENARIO_COLOURS: [(RGBColor, RGBColor); 4] = [
+    (RGBColor(0x44, 0x72, 0xC4), RGBColor(0x1F, 0x3A, 0x80)),
+    (RGBColor(0xF4, 0xA4, 0x60), RGBColor(0xB0, 0x4A, 0x00)),
+    (RGBColor(0x70, 0xC0, 0x70), RGBColor(0x1E, 0x6E, 0x1E)),
+    (RGBColor(0xB0, 0x90, 0xD8), RGBColor(0x5A, 0x2A, 0x8A)),
+];
+
+/// One scenario's ellipse outlines, (east, north) ft, with their σ.
+type Outlines = Vec<(f64, Vec<(f64, f64)>)>;
+
+fn ellipse_outlines(m: &DispersionMap, s: &crate::dispersion::Statistics) -> Outlines {
+    s.ellipses
         .iter()
         .filter(|e| e.semi_major_ft.is_finite() && s.runs.ok > 0)
         .map(|e| {
@@ -120,13 +128,54 @@ fn draw<E: std::fmt::Display>(
                 .collect();
             (e.sigma, ring)
         })
+        .collect()
+}
+
+/// A scenario's keep-out radius, when it has one to draw.
+fn keep_out_ft(s: &crate::dispersion::Statistics) -> Option<f64> {
+    let r = s.hazard.containment.radius_ft;
+    (s.runs.ok > 0 && r.is_finite() && r > 0.0).then_some(r)
+}
+
+fn draw<I, E>(
+    path: &Path,
+    m: &DispersionMap,
+    mut runs: impl FnMut() -> Result<I, E>,
+) -> Result<(), PlotError>
+where
+    I: IntoIterator<Item = Result<RunRecord, E>>,
+    E: std::fmt::Display,
+{
+    let scenarios = &m.study.scenarios;
+    let several = scenarios.len() > 1;
+    // Every point drawn fits: the impacts' boxes, the outer ellipses, the launcher, the
+    // boundary and the keep-out circles; then the spans are made equal.
+    let mut pts: Vec<(f64, f64)> = vec![(0.0, 0.0)];
+    let outlines: Vec<Outlines> = scenarios
+        .iter()
+        .map(|sc| ellipse_outlines(m, &sc.statistics))
         .collect();
-    let rings = boundary_rings(m);
-    pts.extend(outlines.iter().flat_map(|(_, r)| r.iter().copied()));
-    pts.extend(rings.iter().flatten().copied());
-    for &r in m.keep_out_ft {
-        pts.extend([(r, r), (-r, -r)]);
+    for sc in scenarios {
+        let s = &sc.statistics;
+        if let Some(x) = s.impact_extent {
+            for d in [x.min_downrange_ft, x.max_downrange_ft] {
+                for c in [x.min_crossrange_ft, x.max_crossrange_ft] {
+                    pts.push(north_east(m, d, c));
+                }
+            }
+        }
+        if let Some(r) = keep_out_ft(s) {
+            pts.extend([(r, r), (-r, -r)]);
+        }
     }
+    let rings = boundary_rings(m);
+    pts.extend(
+        outlines
+            .iter()
+            .flatten()
+            .flat_map(|(_, r)| r.iter().copied()),
+    );
+    pts.extend(rings.iter().flatten().copied());
     let pts: Vec<(f64, f64)> = pts
         .into_iter()
         .filter(|(x, y)| x.is_finite() && y.is_finite())
@@ -146,11 +195,16 @@ fn draw<E: std::fmt::Display>(
     if title.len() < m.nominal.title.len() {
         title.push('…');
     }
-    top.titled(
-        &format!("{title}: {} impacts", s.runs.ok),
-        ("sans-serif", 18),
-    )
-    .map_err(draw_err)?;
+    let impacts: u64 = scenarios.iter().map(|sc| sc.statistics.runs.ok).sum();
+    let heading = if several {
+        format!(
+            "{title}: {impacts} impacts in {} scenarios",
+            scenarios.len()
+        )
+    } else {
+        format!("{title}: {impacts} impacts")
+    };
+    top.titled(&heading, ("sans-serif", 18)).map_err(draw_err)?;
     let mut chart = ChartBuilder::on(&body)
         .margin(MARGIN_PX)
         .x_label_area_size(X_LABELS_PX)
@@ -176,70 +230,29 @@ fn draw<E: std::fmt::Display>(
                 .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], GREEN.stroke_width(2)));
         }
     }
-    for &r in m.keep_out_ft {
-        chart
-            .draw_series(LineSeries::new(
-                (0..=72).map(|i| {
-                    let t = std::f64::consts::TAU * i as f64 / 72.0;
-                    (r * t.sin(), r * t.cos())
-                }),
-                RED.stroke_width(1),
-            ))
-            .map_err(draw_err)?;
-    }
-    // The impacts, streamed: each point is drawn as it is read.
-    let mut failed: Option<String> = None;
-    let mut outside_drawn = false;
-    let site = LaunchSite::of(m.nominal);
-    let blue = RGBColor(0x44, 0x72, 0xC4);
-    let mut inside_points = Vec::with_capacity(1024);
-    let mut outside_points = Vec::new();
-    let flush = |chart: &mut ChartContext<_, _>,
-                 inside: &mut Vec<(f64, f64)>,
-                 outside: &mut Vec<(f64, f64)>|
-     -> Result<(), PlotError> {
-        chart
-            .draw_series(inside.drain(..).map(|p| Circle::new(p, 2, blue.filled())))
-            .map_err(draw_err)?;
-        chart
-            .draw_series(outside.drain(..).map(|p| Circle::new(p, 3, RED.filled())))
-            .map_err(draw_err)?;
-        Ok(())
+    let colours = |k: usize| {
+        let (impacts, lines) = SCENARIO_COLOURS[k % SCENARIO_COLOURS.len()];
+        Colours { impacts, lines }
     };
-    for rec in records {
-        let rec = match rec {
-            Ok(r) => r,
-            Err(e) => {
-                failed = Some(e.to_string());
-                break;
-            }
-        };
-        let Ok(o) = &rec.outcome else { continue };
-        let p = north_east(m, o.downrange_ft, o.crossrange_ft);
-        let out = match (m.boundary, site) {
-            (Some(b), Some(site)) => !b.contains(site.place(p.1, p.0)),
-            _ => false,
-        };
-        if out {
-            outside_drawn = true;
-            outside_points.push(p);
+    // Every scenario's impacts first, streamed (each point drawn as it is read, in batches),
+    // so that every ellipse, mean and circle lies above every impact.
+    let mut outside_drawn = false;
+    for (k, sc) in scenarios.iter().enumerate() {
+        let c = colours(k);
+        let records = runs().map_err(|e| PlotError::Runs(e.to_string()))?;
+        outside_drawn |= impacts_of(&mut chart, m, records, sc.scenario, c.impacts)?;
+        let label = if several {
+            format!("{} impacts", sc.scenario)
         } else {
-            inside_points.push(p);
-        }
-        if inside_points.len() >= 1024 {
-            flush(&mut chart, &mut inside_points, &mut outside_points)?;
-        }
+            "impacts".into()
+        };
+        let fill = c.impacts;
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+            .map_err(draw_err)?
+            .label(label)
+            .legend(move |(x, y)| Circle::new((x + 10, y), 3, fill.filled()));
     }
-    flush(&mut chart, &mut inside_points, &mut outside_points)?;
-    if let Some(e) = failed {
-        return Err(PlotError::Runs(e));
-    }
-    // Legend entries for the impacts (their points are drawn above, in batches).
-    chart
-        .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
-        .map_err(draw_err)?
-        .label("impacts")
-        .legend(move |(x, y)| Circle::new((x + 10, y), 3, blue.filled()));
     if outside_drawn {
         chart
             .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
@@ -247,26 +260,74 @@ fn draw<E: std::fmt::Display>(
             .label("outside the boundary")
             .legend(|(x, y)| Circle::new((x + 10, y), 3, RED.filled()));
     }
-    let colours = [
+    let single = [
         RGBColor(0xC0, 0, 0),
         RGBColor(0xED, 0x7D, 0x31),
         RGBColor(0x7F, 0x60, 0),
     ];
-    for (k, (sigma, ring)) in outlines.iter().enumerate() {
-        let c = colours[k % colours.len()];
-        chart
-            .draw_series(LineSeries::new(ring.iter().copied(), c.stroke_width(3)))
-            .map_err(draw_err)?
-            .label(format!("{sigma}σ ellipse"))
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], c.stroke_width(3)));
-    }
-    if s.runs.ok > 0 {
-        let mean = north_east(m, s.mean_impact.downrange_ft, s.mean_impact.crossrange_ft);
-        chart
-            .draw_series(std::iter::once(Cross::new(mean, 8, BLACK.stroke_width(3))))
-            .map_err(draw_err)?
-            .label("mean impact")
-            .legend(|(x, y)| Cross::new((x + 10, y), 6, BLACK.stroke_width(2)));
+    for (k, sc) in scenarios.iter().enumerate() {
+        let s = &sc.statistics;
+        let line = colours(k).lines;
+        if let Some(r) = keep_out_ft(s) {
+            let keep = if several { line } else { RED };
+            let share = crate::dispersion::percent(s.hazard.containment.share);
+            let label = if several {
+                format!("{}: keep-out {r:.0} ft ({share} %)", sc.scenario)
+            } else {
+                format!("keep-out radius {r:.0} ft ({share} % of impacts)")
+            };
+            chart
+                .draw_series(DashedLineSeries::new(
+                    (0..=144).map(|i| {
+                        let t = std::f64::consts::TAU * i as f64 / 144.0;
+                        (r * t.sin(), r * t.cos())
+                    }),
+                    8,
+                    5,
+                    keep.stroke_width(2),
+                ))
+                .map_err(draw_err)?
+                .label(label)
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 8, y)], keep.stroke_width(2)));
+        }
+        for (j, (sigma, ring)) in outlines[k].iter().enumerate() {
+            // One scenario: the ellipses in three colours; several: each scenario's in its own
+            // colour, the 1σ widest, with one legend entry for the three.
+            let (c, width) = if several {
+                (line, 3 - j.min(2) as u32)
+            } else {
+                (single[j % single.len()], 3)
+            };
+            let series = chart
+                .draw_series(LineSeries::new(ring.iter().copied(), c.stroke_width(width)))
+                .map_err(draw_err)?;
+            if !several {
+                series
+                    .label(format!("{sigma}σ ellipse"))
+                    .legend(move |(x, y)| {
+                        PathElement::new([(x, y), (x + 20, y)], c.stroke_width(3))
+                    });
+            } else if j == 0 {
+                series
+                    .label(format!("{}: 1σ/2σ/3σ ellipses", sc.scenario))
+                    .legend(move |(x, y)| {
+                        PathElement::new([(x, y), (x + 20, y)], c.stroke_width(3))
+                    });
+            }
+        }
+        if s.runs.ok > 0 {
+            let mean = north_east(m, s.mean_impact.downrange_ft, s.mean_impact.crossrange_ft);
+            let c = if several { line } else { BLACK };
+            chart
+                .draw_series(std::iter::once(Cross::new(mean, 8, c.stroke_width(3))))
+                .map_err(draw_err)?
+                .label(if several {
+                    format!("{}: mean impact", sc.scenario)
+                } else {
+                    "mean impact".into()
+                })
+                .legend(move |(x, y)| Cross::new((x + 10, y), 6, c.stroke_width(2)));
+        }
     }
     chart
         .draw_series(std::iter::once(TriangleMarker::new(
@@ -288,3 +349,52 @@ fn draw<E: std::fmt::Display>(
     root.present().map_err(draw_err)?;
     Ok(())
 }
+
+/// The plot's chart: feet east and north of the launcher.
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Draw one scenario's impacts from `records` (those of other scenarios skipped), in batches
+/// of a fixed size; an impact its record flags outside the boundary is drawn red. Returns
+/// whether any was.
+fn impacts_of<DB: DrawingBackend, E: std::fmt::Display>(
+    chart: &mut Chart<'_, DB>,
+    m: &DispersionMap,
+    records: impl IntoIterator<Item = Result<RunRecord, E>>,
+    scenario: crate::dispersion::Scenario,
+    fill: RGBColor,
+) -> Result<bool, PlotError> {
+    let mut outside_drawn = false;
+    let mut inside = Vec::with_capacity(BATCH);
+    let mut outside = Vec::new();
+    let flush = |chart: &mut Chart<'_, DB>,
+                 inside: &mut Vec<(f64, f64)>,
+                 outside: &mut Vec<(f64, f64)>|
+     -> Result<(), PlotError> {
+        chart
+            .draw_series(inside.drain(..).map(|p| Circle::new(p, 2, fill.filled())))
+            .map_err(draw_err)?;
+        chart
+            .draw_series(outside.drain(..).map(|p| Circle::new(p, 3, RED.filled())))
+            .map_err(draw_err)?;
+        Ok(())
+    };
+    for rec in records_of(records, scenario) {
+        let rec = rec.map_err(|e| PlotError::Runs(e.to_string()))?;
+        let Ok(o) = &rec.outcome else { continue };
+        let p = north_east(m, o.downrange_ft, o.crossrange_ft);
+        if rec.outside_boundary == Some(true) {
+            outside_drawn = true;
+            outside.push(p);
+        } else {
+            inside.push(p);
+        }
+        if inside.len() + outside.len() >= BATCH {
+            flush(chart, &mut inside, &mut outside)?;
+        }
+    }
+    flush(chart, &mut inside, &mut outside)?;
+    Ok(outside_drawn)
+}
+
+/// Impacts drawn per batch: a fixed buffer whatever the number of runs.
+const BATCH: usize = 1024;

@@ -85,6 +85,8 @@ pub enum Layer {
     Boundary,
     /// A launcher setting's target impact point.
     Target,
+    /// A dropped stage's impact point.
+    BoosterImpact,
 }
 
 impl Layer {
@@ -101,6 +103,7 @@ impl Layer {
             Layer::KeepOut => "keep_out",
             Layer::Boundary => "boundary",
             Layer::Target => "target",
+            Layer::BoosterImpact => "booster_impact",
         }
     }
 
@@ -117,10 +120,11 @@ impl Layer {
             Layer::KeepOut => "ff0000cc",
             Layer::Boundary => "ff00cc00",
             Layer::Target => "ffff00ff",
+            Layer::BoosterImpact => "ff7f00ff",
         }
     }
 
-    const ALL: [Layer; 10] = [
+    const ALL: [Layer; 11] = [
         Layer::Launcher,
         Layer::Trajectory,
         Layer::Event,
@@ -131,6 +135,7 @@ impl Layer {
         Layer::KeepOut,
         Layer::Boundary,
         Layer::Target,
+        Layer::BoosterImpact,
     ];
 }
 
@@ -209,6 +214,27 @@ impl<W: Write> MapWriter<W> {
         }
     }
 
+    /// Open a folder named `name` (a KML `Folder`, which Google Earth shows as a layer to turn
+    /// on and off); GeoJSON has no folders, so there a feature names its layer in its
+    /// properties. `id` is a word (letters, digits, `-`).
+    pub fn begin_folder(&mut self, id: &str, name: &str) -> Result<(), MapError> {
+        if let Out::Kml(w) = &mut self.out {
+            write!(w, "<Folder id=\"{id}\">")?;
+            KmlWriter::<_, f64>::from_writer(w)
+                .write(&Kml::Element(text_element("name", name)))
+                .map_err(|e| MapError::Kml(e.to_string()))?;
+        }
+        Ok(())
+    }
+
+    /// Close the folder [`MapWriter::begin_folder`] opened.
+    pub fn end_folder(&mut self) -> Result<(), MapError> {
+        if let Out::Kml(w) = &mut self.out {
+            w.write_all(b"</Folder>")?;
+        }
+        Ok(())
+    }
+
     /// Close the document and flush it.
     pub fn finish(self) -> Result<(), MapError> {
         match self.out {
@@ -237,7 +263,7 @@ fn style(layer: Layer) -> Style {
     let colour = layer.colour().to_string();
     let (icon_scale, width) = match layer {
         Layer::Impact | Layer::ImpactOutside => (0.5, 1.0),
-        Layer::Launcher | Layer::MeanImpact | Layer::Target => (1.2, 2.0),
+        Layer::Launcher | Layer::MeanImpact | Layer::Target | Layer::BoosterImpact => (1.2, 2.0),
         _ => (0.8, 2.0),
     };
     Style {

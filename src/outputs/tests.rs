@@ -150,6 +150,7 @@ fn our_batch_summaries_and_runs_files_are_recognised_and_lookalikes_are_not() {
         uncertainties: Uncertainties::default(),
         scenarios: Vec::new(),
         boosters: Vec::new(),
+        boundary: false,
     };
     let runs = write(
         "r.runs.csv",

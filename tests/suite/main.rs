@@ -35,6 +35,7 @@ mod output_policy_studies;
 mod prepared;
 mod print;
 mod properties;
+mod range_layers;
 mod reader_cli;
 mod refusals;
 mod robustness;
