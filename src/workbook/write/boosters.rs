@@ -38,7 +38,8 @@ pub(super) fn write_boosters(
     )?;
     write_headers(ws, row + 1, 0, ["Stage", "Impact"], styles)?;
     write_headers(ws, row + 1, EVENTS_VALUE_COL, HEADERS, styles)?;
-    ws.set_row_height(row + 1, 30)?;
+    // Three lines for the longest header.
+    ws.set_row_height(row + 1, 45)?;
     let formats = [
         num("0.000"),
         num("0.00"),
