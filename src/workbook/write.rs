@@ -371,7 +371,7 @@ fn write_events_sheet(ws: &mut Worksheet, run: &Run, styles: &Styles) -> Result<
     row = write_coriolis(ws, row + 1, flight, styles)?;
     row = write_derived(ws, row + 1, run.prepared().provenance(), flight, styles)?;
     row = write_stages(ws, row + 1, deck, flight, styles)?;
-    row = boosters::write_boosters(ws, row + 1, run, styles)?;
+    row = boosters::write_boosters(ws, row, run, styles)?;
     write_warnings(ws, row + 1, run.warnings(), styles)?;
     print::whole_sheet(ws, true, None)?;
     Ok(())

@@ -6,7 +6,7 @@ mod report;
 
 use super::progress::{bar, pool};
 use anyhow::{bail, Context, Result};
-use outputs::{plan_outputs, runs_path, Drawn, RangeBoundary};
+use outputs::{plan_outputs, Drawn, RangeBoundary};
 use report::{Finish, Flown};
 use skyaero::dispersion::{
     read_dispersion_table, shard_range, HazardOptions, RunsReader, Scenario, Study, StudyHeader,
@@ -393,6 +393,11 @@ fn study(a: StudyArgs) -> Result<u64> {
     .commit(set)?;
     wrote(a.json.as_deref(), &a.map, a.plot.as_deref())?;
     Ok(stats.failed())
+}
+
+/// `OUT.xlsx` → `OUT.runs.csv`.
+fn runs_path(output: &Path) -> PathBuf {
+    output.with_extension("runs.csv")
 }
 
 /// The range boundary of `--boundary`, read.

@@ -4,6 +4,7 @@
 //! in memory.
 
 use super::report::{BoundaryCount, BoundaryReport};
+use super::runs_path;
 use anyhow::{Context, Result};
 use skyaero::dispersion::{
     DispersionWorkbook, HazardOptions, RunRecord, RunsFileError, RunsReader, RunsWriter,
@@ -14,11 +15,6 @@ use skyaero::outputs::{Format, Kind, OutputPlan, OutputSet};
 use std::fs::File;
 use std::io::{BufReader, BufWriter, Write};
 use std::path::{Path, PathBuf};
-
-/// `OUT.xlsx` → `OUT.runs.csv`.
-pub(super) fn runs_path(output: &Path) -> PathBuf {
-    output.with_extension("runs.csv")
-}
 
 /// The range boundary of `--boundary`, read, with the file it came from.
 pub(super) struct RangeBoundary {

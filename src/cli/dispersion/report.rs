@@ -1,7 +1,7 @@
 //! What `skyaero dispersion` and `dispersion merge` report: the `--json` document and the
 //! terminal's summary of every scenario and body.
 
-use super::outputs::runs_path;
+use super::runs_path;
 use anyhow::{Context, Result};
 use skyaero::dispersion::{
     runs_for_bound, Exceedance, HazardOptions, Scenario, Statistics, StudyHeader, StudyStatistics,

@@ -18,18 +18,20 @@ const HEADERS: [&str; 7] = [
     "Impact speed, ft/s",
 ];
 
-/// The dropped stages' block at `row`, when the flight drops any; returns the next free row
-/// (`row` itself when it drops none).
+/// The dropped stages' block a blank row below `free` (the sheet's first free row), when the
+/// flight drops any; returns the first free row after it (`free` itself when it drops none,
+/// so the sheet of a flight that drops nothing is as it was).
 pub(super) fn write_boosters(
     ws: &mut Worksheet,
-    row: RowNum,
+    free: RowNum,
     run: &Run,
     styles: &Styles,
 ) -> Result<RowNum, XlsxError> {
     let separations = &run.primary().separations;
     if separations.is_empty() {
-        return Ok(row);
+        return Ok(free);
     }
+    let row = free + 1;
     write_section(
         ws,
         row,
