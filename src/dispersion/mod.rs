@@ -93,7 +93,8 @@ pub struct RunRecord {
 
 impl RunRecord {
     /// A record of run `run` in `scenario`: what a study's flight gives, or the same numbers
-    /// kept elsewhere (a caller's arrays) handed back for the statistics.
+    /// kept elsewhere (a caller's arrays) handed back for the statistics. No boundary has
+    /// judged it yet.
     pub fn new(
         run: u64,
         scenario: Scenario,
@@ -107,6 +108,7 @@ impl RunRecord {
             outcome,
             scenario,
             boosters,
+            outside_boundary: None,
         }
     }
 
