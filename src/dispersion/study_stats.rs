@@ -249,6 +249,7 @@ mod tests {
             uncertainties: study.uncertainties.clone(),
             scenarios: study.scenarios.clone(),
             boosters: study.boosters.clone(),
+            boundary: false,
         };
         let mut file = RunsWriter::new(Vec::new(), &header).unwrap();
         let mut acc = StudyAccumulator::new(&header, &options);
