@@ -71,7 +71,9 @@ mod workbook;
 
 pub use deck::{example, Deck, DeckError, Provenance, Warning, WarningCode, WindComponent};
 pub use report::{events_csv, solution_csv, summary_json};
-pub use sim::{Fidelity, Flight, GroundPoint, ImpactPoint, Prepared, Run, RunError};
+pub use sim::{
+    Fidelity, Flight, GroundPoint, ImpactPoint, ModelComparison, Prepared, Run, RunError,
+};
 pub use workbook::read::{
     read_deck_file as read_deck, read_deck_file_with_labels as read_deck_with_labels, ReadError,
     ReadResult,
@@ -85,7 +87,7 @@ pub mod flight {
     pub use crate::sim::{
         CoriolisApplied, CoriolisCorrections, CriticalEvent, Derived, Event, EventPoint,
         OnlineCoriolis, PhaseSummary, Quantity, ResolvedWind, SolutionRow, StageDerived,
-        SOLUTION_COLUMNS,
+        SOLUTION_COLUMNS, SPACE_COLUMNS,
     };
 }
 

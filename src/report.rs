@@ -7,7 +7,7 @@ use crate::geodesy::{GeoPoint, LaunchSite};
 use crate::physics::launcher_angles::bearing_deg;
 use crate::sim::{
     AnglesIteration, AnglesSolution, CoriolisCorrections, CriticalEvent, Derived, EventPoint,
-    ImpactPoint, PhaseSummary, Run,
+    ImpactPoint, ModelComparison, PhaseSummary, Run,
 };
 use serde::Serialize;
 
@@ -41,6 +41,12 @@ pub struct Summary {
     /// that drops none).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub boosters: Vec<BoosterSummary>,
+    /// `"3d"` when the three-dimensional model flew (model §13); absent for the planar one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub model: Option<&'static str>,
+    /// The planar and three-dimensional impact points side by side (`run --model both`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub model_comparison: Option<ModelComparison>,
 }
 
 /// A dropped stage's impact in the summary: where and when it lands (Coriolis applied), or why
@@ -141,7 +147,11 @@ pub fn summary(run: &Run) -> Summary {
         events: flight.events.clone(),
         apogee: flight.apogee,
         impact: ImpactSummary {
-            event: flight.impact,
+            // A 3-D flight's crossrange is the predicted point's `crossrange_ft` (the same).
+            event: EventPoint {
+                crossrange_ft: None,
+                ..flight.impact
+            },
             predicted: *run.impact(),
             position: LaunchSite::of(run.deck())
                 .map(|site| site.place(run.impact().point.north_ft, run.impact().point.east_ft)),
@@ -151,6 +161,8 @@ pub fn summary(run: &Run) -> Summary {
         warnings: acknowledged.warnings,
         unraised_acknowledgements: acknowledged.unraised,
         boosters: booster_summaries(run),
+        model: (!run.model().is_planar()).then(|| run.model().name()),
+        model_comparison: run.model_comparison().copied(),
     }
 }
 

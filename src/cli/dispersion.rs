@@ -81,6 +81,9 @@ struct StudyArgs {
     /// does), in-plane, cross or none.
     #[arg(long, value_name = "WIND")]
     wind: Option<super::run::WindArg>,
+    /// The equations of motion every run flies [default: the deck's, planar]: planar or 3d.
+    #[arg(long, value_name = "MODEL")]
+    model: Option<super::run::ModelArg>,
     /// The failure cases each run flies with the same draws, each with its own statistics:
     /// nominal, drogue-fails, main-fails, ballistic (no chute opens); repeat or separate by
     /// commas [default: nominal].
@@ -380,6 +383,19 @@ fn study(a: StudyArgs) -> Result<u64> {
     let mut deck = read.deck;
     if let Some(w) = a.wind {
         deck.wind.component = w.into();
+    }
+    match a.model {
+        Some(super::run::ModelArg::Planar) => {
+            deck.options.model = skyaero::deck::FlightModel::Planar
+        }
+        Some(super::run::ModelArg::ThreeD) => {
+            deck.options.model = skyaero::deck::FlightModel::ThreeD
+        }
+        Some(super::run::ModelArg::Both) => bail!(
+            "a dispersion study flies one model: give --model planar or --model 3d (`skyaero run \
+             --model both` compares the two)"
+        ),
+        None => {}
     }
     let uncertainties = match &a.uncertainties {
         Some(path) => {

@@ -1,7 +1,7 @@
 //! `skyaero run`: read a deck, fly it, write the output workbook (and JSON / CSV on request).
 
 use anyhow::{Context, Result};
-use skyaero::deck::{Acknowledged, EventMode};
+use skyaero::deck::{Acknowledged, EventMode, FlightModel};
 use skyaero::outputs::{Format, Kind, OutputPlan, OutputSet};
 use skyaero::{Fidelity, WindComponent};
 use std::io::Write;
@@ -42,6 +42,23 @@ pub struct Args {
     labels: Option<PathBuf>,
     #[arg(long, value_name = "FILE", help = super::maps::HELP)]
     map: Vec<PathBuf>,
+    /// The equations of motion [default: the deck's `options.model`, planar]: planar (SKYAERO's
+    /// superposed wind runs), 3d (one flight with the whole wind vector and the Earth's
+    /// rotation), or both (the planar outputs, and the two impact points compared).
+    #[arg(long, value_name = "MODEL")]
+    model: Option<ModelArg>,
+}
+
+/// The `--model` choices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ModelArg {
+    /// SKYAERO's planar point mass, wind runs superposed.
+    Planar,
+    /// The three-dimensional point mass.
+    #[value(name = "3d")]
+    ThreeD,
+    /// Both: the planar run's outputs with the 3-D impact point beside it.
+    Both,
 }
 
 /// The `--wind` choices.
@@ -123,12 +140,19 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(w) = args.wind {
         deck.wind.component = w.into();
     }
+    match args.model {
+        Some(ModelArg::Planar) => deck.options.model = FlightModel::Planar,
+        Some(ModelArg::ThreeD) => deck.options.model = FlightModel::ThreeD,
+        Some(ModelArg::Both) | None => {}
+    }
     super::maps::need_site(&args.map, &deck, &args.input)?;
     let prepared = skyaero::Prepared::with_provenance(deck, read.provenance)
         .with_context(|| format!("cannot read {}", args.input.display()))?;
-    let run = prepared
-        .fly(Fidelity::Full)
-        .with_context(|| format!("cannot fly {}", args.input.display()))?;
+    let run = match args.model {
+        Some(ModelArg::Both) => prepared.fly_both_models(Fidelity::Full).map(|(p, _)| p),
+        _ => prepared.fly(Fidelity::Full),
+    }
+    .with_context(|| format!("cannot fly {}", args.input.display()))?;
     let flight = run.primary();
     let deck = run.deck();
     // Text outputs are assembled before the first file is written.
@@ -189,7 +213,18 @@ pub fn run(args: Args) -> Result<()> {
         i.time_s, i.range_ft, i.velocity_fps
     )?;
     let p = run.impact();
-    if p.wind != WindComponent::None {
+    if !run.model().is_planar() {
+        writeln!(
+            out,
+            "  predicted impact (3-D model: the whole wind vector and the Earth's rotation in \
+             one flight): {:.1} ft downrange, {:.1} ft crossrange (trajectory azimuth {:.1}° \
+             clockwise from north); {} of the launcher",
+            p.point.downrange_ft,
+            p.point.crossrange_ft,
+            super::directions::bearing(p.azimuth_deg),
+            super::directions::compass(p.point.north_ft, p.point.east_ft)
+        )?;
+    } else if p.wind != WindComponent::None {
         writeln!(
             out,
             "  predicted impact ({} wind, Coriolis applied): {:.1} ft downrange, {:.1} ft \
@@ -205,6 +240,19 @@ pub fn run(args: Args) -> Result<()> {
             out,
             "  predicted impact (Coriolis applied): {} of the launcher",
             super::directions::compass(p.point.north_ft, p.point.east_ft)
+        )?;
+    }
+    if let Some(c) = run.model_comparison() {
+        writeln!(
+            out,
+            "  3-D model: impact {:.1} ft downrange, {:.1} ft crossrange; {:.1} ft from the \
+             planar impact point ({:+.1} ft downrange, {:+.1} ft crossrange), {:.2} % of the range",
+            c.three_d.downrange_ft,
+            c.three_d.crossrange_ft,
+            c.difference_ft,
+            c.downrange_difference_ft,
+            c.crossrange_difference_ft,
+            100.0 * c.share_of_range
         )?;
     }
     if let Some(site) = skyaero::geodesy::LaunchSite::of(deck) {

@@ -380,6 +380,35 @@ pub enum EventMode {
     VbaCompatible,
 }
 
+/// Which equations of motion fly the deck (model §13).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum FlightModel {
+    /// SKYAERO's: a point mass in the trajectory plane, one wind component per run, the runs
+    /// superposed and Coriolis a perturbation about the planar flight.
+    #[default]
+    #[serde(rename = "planar")]
+    Planar,
+    /// A point mass in three dimensions: the whole wind vector at once, and the Earth's
+    /// rotation (−2Ω×v and the centrifugal term) in the equations.
+    #[serde(rename = "3d")]
+    ThreeD,
+}
+
+impl FlightModel {
+    /// True for the default planar model (a deck written out leaves it implied).
+    pub fn is_planar(&self) -> bool {
+        *self == FlightModel::Planar
+    }
+
+    /// The name a deck file and `--model` use.
+    pub fn name(self) -> &'static str {
+        match self {
+            FlightModel::Planar => "planar",
+            FlightModel::ThreeD => "3d",
+        }
+    }
+}
+
 /// Engine options beyond SKYAERO's cells.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -404,6 +433,10 @@ pub struct Options {
     /// state the chute's rated opening load here.
     #[serde(default = "default_opening_limit")]
     pub chute_opening_limit_psf: f64,
+    /// The equations of motion (model §13): a deck file's `"planar"` (the default) or `"3d"`;
+    /// a workbook has no cell for it, and `run --model` sets it.
+    #[serde(default, skip_serializing_if = "FlightModel::is_planar")]
+    pub model: FlightModel,
 }
 
 fn default_print_interval() -> f64 {
@@ -430,6 +463,7 @@ impl Default for Options {
             max_time_s: default_max_time(),
             chute_fine_step_time_constants: default_fine_window(),
             chute_opening_limit_psf: default_opening_limit(),
+            model: FlightModel::default(),
         }
     }
 }

@@ -63,12 +63,14 @@ fn point(e: Option<&CriticalEvent>) -> EventPoint {
             altitude_ft: f64::NAN,
             range_ft: f64::NAN,
             velocity_fps: f64::NAN,
+            crossrange_ft: None,
         },
         |e| EventPoint {
             time_s: e.time_s,
             altitude_ft: e.altitude_ft,
             range_ft: e.range_ft,
             velocity_fps: e.velocity_fps,
+            crossrange_ft: e.crossrange_ft,
         },
     )
 }

@@ -161,7 +161,7 @@ mod tests {
         let boosters = run.boosters().unwrap();
         assert_eq!(boosters.len(), 1);
         let b = boosters[0];
-        let [h, vz, x, vx] = sep.state;
+        let [h, vz, x, vx, ..] = sep.state;
         let flight_s =
             b.impact.predicted_time_s - b.impact.coriolis_applied.time_change_s - sep.time_s;
         // Horizontally nothing acts: x = x_sep + Vx·t.

@@ -5,11 +5,11 @@
 use super::assemble::assemble;
 use super::error::RunError;
 use super::event::Event;
-use super::events::{Recorder, StopReason};
+use super::events::{Recorder, SpaceFrame, StopReason};
 use super::fast::FlyMode;
 use super::flight::{Flight, Separation};
 use super::machine::{Sim, Triggers};
-use super::model::{Burn, Config, Model, OpenChute, Rail, H, VX, VZ, X};
+use super::model::{Burn, Config, Model, OpenChute, Rail, H, VX, VY, VZ, X};
 use super::prepare::Prepared;
 use super::timing::EventTiming;
 use crate::deck::{DeployTrigger, PhaseId, PhaseKind, StepKind, Warning, WarningCode};
@@ -75,7 +75,8 @@ impl<'p> Sim<'p> {
             model,
             mode,
             timing: EventTiming::of(p.is_vba_compatible()),
-            rec: Recorder::new(deck.options.print_interval_s, mode.record_rows),
+            rec: Recorder::new(deck.options.print_interval_s, mode.record_rows)
+                .in_space(model.space.as_ref().map(|_| SpaceFrame::of(deck))),
             cfg: Config {
                 phase: first,
                 stage_index: 0,
@@ -92,6 +93,8 @@ impl<'p> Sim<'p> {
                 deck.initial.vz_fps,
                 deck.initial.range_ft,
                 deck.initial.vx_fps,
+                0.0,
+                0.0,
             ],
             memo: None,
         }
@@ -372,9 +375,11 @@ impl<'p> Sim<'p> {
 
     /// Constrain the velocity to the rail: keep its component along the rail (never backwards).
     fn put_on_rail(&mut self, rail: &Rail) {
-        let (vx, vz) = (self.y[VX], self.y[VZ]);
+        let (vx, vz, vy) = (self.y[VX], self.y[VZ], self.y[VY]);
         let along = (vx * rail.cos + vz * rail.sin).max(0.0);
-        let lost = ((vx - along * rail.cos).powi(2) + (vz - along * rail.sin).powi(2)).sqrt();
+        // Across the plane only in three dimensions; zero (and adding nothing) in the plane.
+        let lost =
+            ((vx - along * rail.cos).powi(2) + vy * vy + (vz - along * rail.sin).powi(2)).sqrt();
         if lost > 1.0 {
             let qe_cell = self
                 .p
@@ -393,6 +398,7 @@ impl<'p> Sim<'p> {
         }
         self.y[VX] = along * rail.cos;
         self.y[VZ] = along * rail.sin;
+        self.y[VY] = 0.0;
     }
 
     /// The integration step of a phase.

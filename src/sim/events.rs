@@ -9,7 +9,8 @@
 
 use super::event::Event;
 use super::flight::{CriticalEvent, SolutionRow};
-use super::model::{Config, Eval, Model, State, H, VX, VZ, X};
+use super::model::{Config, Eval, Model, State, H, VX, VY, VZ, X, Y};
+use crate::deck::Deck;
 use crate::deck::{PhaseId, Warning, PHASE_COUNT};
 
 /// Why a segment of integration stopped.
@@ -40,8 +41,41 @@ struct Moment {
 }
 
 impl Moment {
-    fn event(&self, name: Event) -> CriticalEvent {
-        event_from(name, self.phase, self.t, &self.y, &self.e)
+    fn event(&self, name: Event, space: Option<&SpaceFrame>) -> CriticalEvent {
+        event_from(name, self.phase, self.t, &self.y, &self.e, space)
+    }
+}
+
+/// How a three-dimensional flight's state places the rocket relative to the launcher
+/// (model §13): the trajectory azimuth and the launcher's range and altitude.
+#[derive(Debug, Clone, Copy)]
+pub struct SpaceFrame {
+    sin_az: f64,
+    cos_az: f64,
+    origin_range_ft: f64,
+    origin_altitude_ft: f64,
+}
+
+impl SpaceFrame {
+    /// The frame of a deck's launcher.
+    pub fn of(deck: &Deck) -> SpaceFrame {
+        let (sin_az, cos_az) = deck.initial.azimuth_deg.to_radians().sin_cos();
+        SpaceFrame {
+            sin_az,
+            cos_az,
+            origin_range_ft: deck.initial.range_ft,
+            origin_altitude_ft: deck.initial.altitude_ft,
+        }
+    }
+
+    /// Put the three-dimensional columns into a row.
+    fn place(&self, row: &mut SolutionRow, y: &State) {
+        let (d, c) = (y[X] - self.origin_range_ft, y[Y]);
+        row.crossrange_ft = Some(c);
+        row.vy_fps = Some(y[VY]);
+        row.north_ft = Some(d * self.cos_az - c * self.sin_az);
+        row.east_ft = Some(d * self.sin_az + c * self.cos_az);
+        row.up_ft = Some(y[H] - self.origin_altitude_ft);
     }
 }
 
@@ -82,6 +116,8 @@ pub struct Recorder {
     next_print_s: f64,
     print_count: u64,
     record_rows: bool,
+    /// The three-dimensional model's frame, whose rows and events carry the crossrange.
+    space: Option<SpaceFrame>,
 }
 
 impl Recorder {
@@ -112,7 +148,14 @@ impl Recorder {
             next_print_s: 0.0,
             print_count: 0,
             record_rows,
+            space: None,
         }
+    }
+
+    /// The recorder of a three-dimensional flight in `frame` (or of a planar one, `None`).
+    pub fn in_space(mut self, frame: Option<SpaceFrame>) -> Recorder {
+        self.space = frame;
+        self
     }
 
     /// The critical-event view of a state.
@@ -125,7 +168,7 @@ impl Recorder {
         y: &State,
     ) -> CriticalEvent {
         let e = model.evaluate(cfg, t, y);
-        event_from(name, cfg.phase, t, y, &e)
+        event_from(name, cfg.phase, t, y, &e, self.space.as_ref())
     }
 
     /// Record a named event at (t, y) with a Solution row.
@@ -200,7 +243,8 @@ impl Recorder {
                 return;
             }
         }
-        self.rows.push(solution_row(cfg.phase, t, y, e));
+        self.rows
+            .push(solution_row(cfg.phase, t, y, e, self.space.as_ref()));
     }
 
     fn update_maxima(&mut self, cfg: &Config, t: f64, y: &State, e: &Eval) {
@@ -238,15 +282,17 @@ impl Recorder {
         {
             let at = self.rows.partition_point(|r| r.talo_s <= m.t);
             if !self.rows.iter().any(|r| r.talo_s == m.t) {
-                self.rows.insert(at, solution_row(m.phase, m.t, &m.y, &m.e));
+                let row = solution_row(m.phase, m.t, &m.y, &m.e, self.space.as_ref());
+                self.rows.insert(at, row);
             }
         }
         let mut events = std::mem::take(&mut self.events);
         events.extend(self.apogee.clone());
-        events.extend(ascent_q.map(|m| m.event(Event::MaxQ)));
-        events.extend(ascent_mach.map(|m| m.event(Event::MaxMach)));
-        events.extend(descent_q.map(|m| m.event(Event::MaxQDescent)));
-        events.extend(descent_mach.map(|m| m.event(Event::MaxMachDescent)));
+        let space = self.space.as_ref();
+        events.extend(ascent_q.map(|m| m.event(Event::MaxQ, space)));
+        events.extend(ascent_mach.map(|m| m.event(Event::MaxMach, space)));
+        events.extend(descent_q.map(|m| m.event(Event::MaxQDescent, space)));
+        events.extend(descent_mach.map(|m| m.event(Event::MaxMachDescent, space)));
         events.extend(self.impact.clone());
         events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
         Record {
@@ -262,8 +308,14 @@ impl Recorder {
 }
 
 /// A Solution row from an evaluated state.
-fn solution_row(phase: PhaseId, t: f64, y: &State, e: &Eval) -> SolutionRow {
-    SolutionRow {
+fn solution_row(
+    phase: PhaseId,
+    t: f64,
+    y: &State,
+    e: &Eval,
+    space: Option<&SpaceFrame>,
+) -> SolutionRow {
+    let mut row = SolutionRow {
         talo_s: t,
         phase: phase.0,
         vz_fps: y[VZ],
@@ -282,11 +334,27 @@ fn solution_row(phase: PhaseId, t: f64, y: &State, e: &Eval) -> SolutionRow {
         velocity_fps: e.velocity_fps,
         mach: e.mach,
         dynamic_pressure_psf: e.dynamic_pressure_psf,
+        crossrange_ft: None,
+        vy_fps: None,
+        east_ft: None,
+        north_ft: None,
+        up_ft: None,
+    };
+    if let Some(frame) = space {
+        frame.place(&mut row, y);
     }
+    row
 }
 
 /// A critical event from an evaluated state.
-fn event_from(name: Event, phase: PhaseId, t: f64, y: &State, e: &Eval) -> CriticalEvent {
+fn event_from(
+    name: Event,
+    phase: PhaseId,
+    t: f64,
+    y: &State,
+    e: &Eval,
+    space: Option<&SpaceFrame>,
+) -> CriticalEvent {
     CriticalEvent {
         event: name,
         time_s: t,
@@ -297,5 +365,6 @@ fn event_from(name: Event, phase: PhaseId, t: f64, y: &State, e: &Eval) -> Criti
         flight_path_deg: e.flight_path_rad().to_degrees(),
         dynamic_pressure_psf: e.dynamic_pressure_psf,
         phase: phase.0,
+        crossrange_ft: space.map(|_| y[Y]),
     }
 }

@@ -49,6 +49,22 @@ pub struct SolutionRow {
     pub mach: f64,
     /// Dynamic pressure q = ½ρV², lbf/ft².
     pub dynamic_pressure_psf: f64,
+    /// To the right of the trajectory plane, ft: the three-dimensional model's (model §13);
+    /// `None` in the planar model, whose rows leave these columns out.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub crossrange_ft: Option<f64>,
+    /// Velocity to the right of the plane, ft/s (three-dimensional model).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vy_fps: Option<f64>,
+    /// East of the launcher, ft (three-dimensional model).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub east_ft: Option<f64>,
+    /// North of the launcher, ft (three-dimensional model).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub north_ft: Option<f64>,
+    /// Above the launcher, ft (three-dimensional model).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub up_ft: Option<f64>,
 }
 
 /// One column of the Solution sheet (manual §3.2): the state vector elements, the wind, and the
@@ -91,7 +107,26 @@ pub enum Quantity {
     Mach,
     /// Dynamic pressure.
     DynamicPressure,
+    /// Crossrange (three-dimensional model).
+    Crossrange,
+    /// Crossrange velocity (three-dimensional model).
+    Vy,
+    /// East of the launcher (three-dimensional model).
+    East,
+    /// North of the launcher (three-dimensional model).
+    North,
+    /// Above the launcher (three-dimensional model).
+    Up,
 }
+
+/// The columns a three-dimensional flight's Solution adds after SKYAERO's (model §13).
+pub const SPACE_COLUMNS: [Quantity; 5] = [
+    Quantity::Crossrange,
+    Quantity::Vy,
+    Quantity::East,
+    Quantity::North,
+    Quantity::Up,
+];
 
 /// The Solution sheet's columns, in SKYAERO's order (manual §3.2).
 pub const SOLUTION_COLUMNS: [Quantity; 18] = [
@@ -137,6 +172,11 @@ impl Quantity {
             Quantity::Velocity => "velocity_fps",
             Quantity::Mach => "mach",
             Quantity::DynamicPressure => "dynamic_pressure_psf",
+            Quantity::Crossrange => "crossrange_ft",
+            Quantity::Vy => "vy_fps",
+            Quantity::East => "east_ft",
+            Quantity::North => "north_ft",
+            Quantity::Up => "up_ft",
         }
     }
 
@@ -161,6 +201,11 @@ impl Quantity {
             Quantity::Velocity => row.velocity_fps,
             Quantity::Mach => row.mach,
             Quantity::DynamicPressure => row.dynamic_pressure_psf,
+            Quantity::Crossrange => row.crossrange_ft.unwrap_or(0.0),
+            Quantity::Vy => row.vy_fps.unwrap_or(0.0),
+            Quantity::East => row.east_ft.unwrap_or(f64::NAN),
+            Quantity::North => row.north_ft.unwrap_or(f64::NAN),
+            Quantity::Up => row.up_ft.unwrap_or(f64::NAN),
         }
     }
 }
@@ -190,6 +235,9 @@ pub struct CriticalEvent {
     pub dynamic_pressure_psf: f64,
     /// Phase in which the event happened.
     pub phase: u8,
+    /// Crossrange, ft, to the right of the plane: the three-dimensional model's (model §13).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub crossrange_ft: Option<f64>,
 }
 
 /// One row of Figure 12 plus when the phase was actually flown.
@@ -293,6 +341,9 @@ pub struct EventPoint {
     pub range_ft: f64,
     /// Air-relative speed, ft/s.
     pub velocity_fps: f64,
+    /// Crossrange, ft, to the right of the plane: the three-dimensional model's (model §13).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub crossrange_ft: Option<f64>,
 }
 
 /// Everything one run produces.
@@ -349,9 +400,10 @@ pub struct Separation {
     pub stage: u8,
     /// TALO, s.
     pub time_s: f64,
-    /// Altitude h (ft MSL), vertical velocity Vz (ft/s), range x (ft) and inertial horizontal
-    /// velocity Vx (ft/s) at separation.
-    pub state: [f64; 4],
+    /// Altitude h (ft MSL), vertical velocity Vz (ft/s), range x (ft), inertial horizontal
+    /// velocity Vx (ft/s), crossrange y (ft) and Vy (ft/s) at separation (the last two zero in
+    /// the planar model).
+    pub state: super::model::State,
     /// The weight dropped: the stack's weight then less the stack that flies on, lb (the
     /// stage's structure, its payload and any propellant left).
     pub weight_lb: f64,

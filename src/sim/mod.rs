@@ -14,6 +14,7 @@ mod fast;
 pub mod flight;
 mod machine;
 pub mod model;
+mod models;
 mod plan;
 mod prepare;
 mod run;
@@ -33,8 +34,9 @@ pub use error::RunError;
 pub use event::Event;
 pub use flight::{
     CriticalEvent, Derived, EventPoint, Flight, PhaseSummary, Quantity, Separation, SolutionRow,
-    StageDerived, SOLUTION_COLUMNS,
+    StageDerived, SOLUTION_COLUMNS, SPACE_COLUMNS,
 };
+pub use models::ModelComparison;
 pub use prepare::Prepared;
 pub use run::{flights_per_impact, CoriolisApplied, Fidelity, GroundPoint, ImpactPoint, Run};
 

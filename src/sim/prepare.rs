@@ -80,6 +80,14 @@ impl Prepared {
         Prepared::build(deck, Arc::clone(&self.provenance), self.validated)
     }
 
+    /// The same deck flown by the equations of motion `model` (model §13): not validated again,
+    /// the provenance shared.
+    pub(crate) fn for_model(&self, model: crate::deck::FlightModel) -> Prepared {
+        let mut deck = self.deck.clone();
+        deck.options.model = model;
+        Prepared::build(deck, Arc::clone(&self.provenance), self.validated)
+    }
+
     fn build(deck: Deck, provenance: Arc<Provenance>, validated: bool) -> Prepared {
         let vba = deck.options.event_mode == EventMode::VbaCompatible;
         // VBA-compatible mode flies SKYAERO's own two-layer air (model §4).

@@ -14,8 +14,9 @@
 use super::error::RunError;
 use super::fast::{FAST, FULL};
 use super::flight::{Flight, Separation, SolutionRow};
+use super::models::ModelComparison;
 use super::prepare::Prepared;
-use crate::deck::{Deck, Warning, WindComponent};
+use crate::deck::{Deck, FlightModel, Warning, WindComponent};
 use crate::physics::coriolis_online::OnlineCoriolis;
 use serde::Serialize;
 
@@ -53,6 +54,8 @@ pub struct Run {
     reference: Option<Flight>,
     impact: ImpactPoint,
     warnings: Vec<Warning>,
+    /// The three-dimensional flight's impact beside this planar one (`--model both`).
+    comparison: Option<ModelComparison>,
 }
 
 /// A point of the ground in the trajectory frame and north/east of the launcher, ft.
@@ -98,6 +101,21 @@ pub struct CoriolisApplied {
     pub east_change_ft: f64,
     /// Impact time change, s.
     pub time_change_s: f64,
+}
+
+impl CoriolisApplied {
+    /// The three-dimensional model's: nothing is added to the impact point, since the
+    /// rotation is in its equations of motion (model §13).
+    pub fn in_equations() -> CoriolisApplied {
+        CoriolisApplied {
+            method: "in the 3-D equations of motion",
+            downrange_change_ft: 0.0,
+            crossrange_change_ft: 0.0,
+            north_change_ft: 0.0,
+            east_change_ft: 0.0,
+            time_change_s: 0.0,
+        }
+    }
 }
 
 impl From<OnlineCoriolis> for CoriolisApplied {
@@ -149,7 +167,10 @@ impl Prepared {
     pub fn fly(&self, fidelity: Fidelity) -> Result<Run, RunError> {
         let mode = self.deck().wind.component;
         let fly = |c: WindComponent| self.fly_component(c, fidelity);
+        // The three-dimensional model flies the whole wind vector in one flight (model §13).
+        let space = self.deck().options.model == FlightModel::ThreeD;
         let (primary, cross, reference) = match mode {
+            _ if space => (fly(mode)?, None, None),
             WindComponent::None => (fly(WindComponent::None)?, None, None),
             WindComponent::InPlane => (fly(WindComponent::InPlane)?, None, None),
             WindComponent::CrossPlane => (
@@ -184,6 +205,7 @@ impl Prepared {
             reference,
             impact,
             warnings,
+            comparison: None,
         })
     }
 
@@ -247,6 +269,18 @@ pub(super) fn combine(
     let mode = deck.wind.component;
     let x0 = deck.initial.range_ft;
     let az = deck.initial.azimuth_deg;
+    if let Some(crossrange) = primary.impact.crossrange_ft {
+        // A three-dimensional flight lands where it lands: Coriolis is in its equations.
+        let point = GroundPoint::from_trajectory(primary.impact.range_ft - x0, crossrange, az);
+        return ImpactPoint {
+            wind: mode,
+            azimuth_deg: az,
+            predicted_time_s: primary.impact.time_s,
+            point,
+            before_coriolis: point,
+            coriolis_applied: CoriolisApplied::in_equations(),
+        };
+    }
     let (downrange_run, cross_run) = legs(mode, primary, cross, reference);
     let downrange = downrange_run.impact.range_ft - x0;
     let crossrange = match (cross_run, reference) {
@@ -269,6 +303,21 @@ pub(super) fn combine(
 }
 
 impl Run {
+    /// The planar and three-dimensional impact points side by side, when the deck was flown
+    /// both ways ([`Prepared::fly_both_models`]).
+    pub fn model_comparison(&self) -> Option<&ModelComparison> {
+        self.comparison.as_ref()
+    }
+
+    pub(super) fn set_model_comparison(&mut self, c: ModelComparison) {
+        self.comparison = Some(c);
+    }
+
+    /// The equations of motion this run was flown with (model §13).
+    pub fn model(&self) -> FlightModel {
+        self.deck().options.model
+    }
+
     /// The prepared run flown (its deck, provenance and computed cells).
     pub fn prepared(&self) -> &Prepared {
         &self.prepared
@@ -347,6 +396,7 @@ impl Run {
         rows.iter()
             .map(|r| {
                 let cross = match (cross_run, &self.reference) {
+                    _ if r.crossrange_ft.is_some() => r.crossrange_ft.unwrap_or(0.0),
                     (Some(c), Some(f)) => range_at(&c.rows, r.talo_s) - range_at(&f.rows, r.talo_s),
                     _ => 0.0,
                 };

@@ -84,8 +84,11 @@ impl Sim<'_> {
             on_grid
         };
         let y0 = self.y;
-        self.coriolis
-            .sample(nominal(t, &y0, e0, seg.cfg.rail.is_some()));
+        // The three-dimensional model has the rotation in its equations (model §13).
+        if !seg.model.is_space() {
+            self.coriolis
+                .sample(nominal(t, &y0, e0, seg.cfg.rail.is_some()));
+        }
         let h = t_next - t;
         let mut s = Step {
             t,

@@ -95,13 +95,13 @@ mod tests {
 
     /// y'' = −y (harmonic oscillator in the first two slots), exact solution cos t.
     fn oscillator(_t: f64, y: &State) -> State {
-        [y[1], -y[0], 0.0, 0.0]
+        [y[1], -y[0], 0.0, 0.0, 0.0, 0.0]
     }
 
     /// Error of the state (cos t, −sin t) after integrating to t = 2 with step dt.
     fn error_at_two(dt: f64) -> f64 {
         let n = (2.0 / dt).round() as usize;
-        let mut y = [1.0, 0.0, 0.0, 0.0];
+        let mut y = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
         for k in 0..n {
             y = rk4_step(&oscillator, k as f64 * dt, &y, dt);
         }

@@ -153,8 +153,10 @@ impl Sim<'_> {
         self.y = y;
         match stop.reason {
             StopReason::Impact => {
-                let e = seg.evaluate(t, &y);
-                self.coriolis.sample(nominal(t, &y, &e, false));
+                if !model.is_space() {
+                    let e = seg.evaluate(t, &y);
+                    self.coriolis.sample(nominal(t, &y, &e, false));
+                }
                 let ev = self.timing.impact(&self.rec, model, cfg, (t, &y), &s.y0);
                 self.rec.impact(ev, model, cfg, t, &y);
             }

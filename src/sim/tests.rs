@@ -5,5 +5,6 @@
 
 mod coriolis;
 mod engine;
+mod space;
 mod tables;
 mod wind;

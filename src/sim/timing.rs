@@ -9,7 +9,7 @@
 
 use super::events::Recorder;
 use super::flight::CriticalEvent;
-use super::model::{Config, Model, State, H, VX, VZ, X};
+use super::model::{Config, Model, State, H, VX, VY, VZ, X, Y};
 use super::step::{Segment, Step};
 use super::Event;
 
@@ -120,6 +120,7 @@ impl EventTiming {
         let mut ev = rec.snapshot(Event::Impact, model, cfg, t, y);
         if self == EventTiming::VbaCompatible {
             ev.range_ft = 0.5 * (before[X] + y[X]);
+            ev.crossrange_ft = ev.crossrange_ft.map(|_| 0.5 * (before[Y] + y[Y]));
             ev.altitude_ft = model.ground_altitude_ft;
         }
         ev
@@ -151,5 +152,6 @@ fn apogee_estimate(model: &Model, cfg: &Config, t: f64, y: &State) -> CriticalEv
         flight_path_deg: (e.flight_path_rad() + gamma_rate * dt).to_degrees(),
         dynamic_pressure_psf: 0.5 * air.density_slug_ft3 * v * v,
         phase: cfg.phase.0,
+        crossrange_ft: model.is_space().then(|| y[Y] + y[VY] * dt),
     }
 }

@@ -9,6 +9,7 @@
 //! most of the save). Excel has no NaN or infinity, so a non-finite value (an event that did not
 //! happen) is written as an empty cell.
 
+mod models;
 mod wind;
 
 use super::charts::{
@@ -19,7 +20,7 @@ use super::print;
 use crate::deck::{Deck, EventMode, Provenance, Warning};
 use crate::sim::{
     CriticalEvent, Event, EventPoint, Flight, PhaseSummary, Quantity, Run, SolutionRow,
-    SOLUTION_COLUMNS,
+    SOLUTION_COLUMNS, SPACE_COLUMNS,
 };
 use rust_xlsxwriter::{
     ColNum, Color, Format, FormatAlign, FormatBorder, Formula, RowNum, Workbook, Worksheet,
@@ -61,6 +62,11 @@ impl Quantity {
             Quantity::Velocity => "Velocity, ft/s",
             Quantity::Mach => "Mach",
             Quantity::DynamicPressure => "Dynamic pressure, lbf/ft²",
+            Quantity::Crossrange => "Crossrange, ft (+ right)",
+            Quantity::Vy => "Vy (crossrange), ft/s",
+            Quantity::East => "East of launcher, ft",
+            Quantity::North => "North of launcher, ft",
+            Quantity::Up => "Up (above launcher), ft",
         }
     }
 
@@ -122,7 +128,11 @@ pub fn add_run_sheets(wb: &mut Workbook, run: &Run) -> Result<(), XlsxError> {
     let ws = wb.add_worksheet();
     write_chart_data(ws, flight, &kept, &styles)?;
     let extra = wind::write_chart_columns(ws, run, &kept, &styles)?;
-    charts::add_charts_sheet(wb, &chart_data(flight, &kept), extra)
+    charts::add_charts_sheet(wb, &chart_data(flight, &kept), extra)?;
+    if let Some(c) = run.model_comparison() {
+        models::write_comparison(wb.add_worksheet(), c, &styles)?;
+    }
+    Ok(())
 }
 
 /// The few cell styles of the output sheets, built once: SKYAERO's green headers and orange
@@ -261,15 +271,19 @@ fn write_solution(
     styles: &Styles,
 ) -> Result<(), XlsxError> {
     ws.set_name(name)?;
-    write_table(ws, &SOLUTION_COLUMNS, flight.rows.iter(), styles)?;
-    write_event_values(
-        ws,
-        SOLUTION_COLUMNS.len() as ColNum + 1,
-        &flight.events,
-        styles,
-    )?;
+    // A three-dimensional flight adds its crossrange and east/north/up columns (model §13).
+    let mut columns = SOLUTION_COLUMNS.to_vec();
+    if flight
+        .rows
+        .first()
+        .is_some_and(|r| r.crossrange_ft.is_some())
+    {
+        columns.extend(SPACE_COLUMNS);
+    }
+    write_table(ws, &columns, flight.rows.iter(), styles)?;
+    write_event_values(ws, columns.len() as ColNum + 1, &flight.events, styles)?;
     ws.set_freeze_panes(1, 1)?;
-    let last_col = SOLUTION_COLUMNS.len() as ColNum - 1;
+    let last_col = columns.len() as ColNum - 1;
     ws.set_print_area(0, 0, flight.rows.len() as RowNum, last_col)?;
     print::whole_sheet(ws, true, Some((0, 0)))?;
     Ok(())

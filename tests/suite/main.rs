@@ -29,6 +29,7 @@ mod help;
 mod layers;
 mod legacy_files;
 mod map;
+mod model3d;
 mod one_run;
 mod output_policy;
 mod output_policy_studies;

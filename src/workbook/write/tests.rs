@@ -29,6 +29,11 @@ fn row(t: f64) -> SolutionRow {
         velocity_fps: 0.0,
         mach: 0.0,
         dynamic_pressure_psf: 0.0,
+        crossrange_ft: None,
+        vy_fps: None,
+        east_ft: None,
+        north_ft: None,
+        up_ft: None,
     }
 }
 
@@ -43,6 +48,7 @@ fn event(t: f64) -> CriticalEvent {
         flight_path_deg: 0.0,
         dynamic_pressure_psf: 0.0,
         phase: 4,
+        crossrange_ft: None,
     }
 }
 
@@ -346,6 +352,7 @@ fn non_finite_values_are_written_as_empty_cells() {
         altitude_ft: nan,
         range_ft: nan,
         velocity_fps: f64::INFINITY,
+        crossrange_ft: None,
     };
     flight.rows[1].mach = nan;
     flight.events[0].dynamic_pressure_psf = f64::NEG_INFINITY;

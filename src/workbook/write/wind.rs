@@ -42,6 +42,16 @@ fn wind_label(w: WindComponent) -> &'static str {
     }
 }
 
+/// The wind a run flew, as the impact block names it: the selector's, or the whole vector in
+/// one three-dimensional flight.
+fn wind_flown(run: &Run) -> &'static str {
+    match (run.model().is_planar(), run.impact().wind) {
+        (_, WindComponent::None) => "none",
+        (false, _) => "the whole wind vector in one 3-D flight",
+        (true, w) => wind_label(w),
+    }
+}
+
 /// The predicted impact point block: one row per coordinate, before Coriolis, the applied
 /// correction and after.
 pub(super) fn write_impact_point(
@@ -57,11 +67,20 @@ pub(super) fn write_impact_point(
         0,
         format!(
             "Wind flown: {}; trajectory azimuth {:.3}° from north.",
-            wind_label(p.wind),
+            wind_flown(winds),
             p.azimuth_deg
         ),
     )?;
-    let headers = ["Before Coriolis", "Coriolis (on line)", "Predicted impact"];
+    let space = !winds.model().is_planar();
+    let headers = if space {
+        [
+            "Before Coriolis",
+            "Coriolis (in the 3-D equations)",
+            "Predicted impact",
+        ]
+    } else {
+        ["Before Coriolis", "Coriolis (on line)", "Predicted impact"]
+    };
     write_headers(ws, row + 2, 0, ["Coordinate"], styles)?;
     write_headers(ws, row + 2, EVENTS_VALUE_COL, headers, styles)?;
     ws.set_row_height(row + 2, 30)?;
@@ -114,14 +133,16 @@ pub(super) fn write_impact_point(
     )?;
     put_fmt(ws, r, EVENTS_VALUE_COL + 1, c.time_change_s, &t)?;
     put_fmt(ws, r, EVENTS_VALUE_COL + 2, p.predicted_time_s, &t)?;
-    ws.write_string_with_format(
-        r + 1,
-        0,
+    let note = if space {
+        "One three-dimensional flight with the whole wind vector; the Earth's rotation (−2Ω×v \
+         and the centrifugal term) is in its equations of motion, so nothing is added to its \
+         impact point (model §13)."
+    } else {
         "Downrange from the in-plane run; crossrange from the cross-plane run less a run without \
          wind (SKYAERO flies the cross component in the plane, model §9). Coriolis: −2Ω×v \
-         integrated along the flight with drag acting on the perturbation.",
-        &styles.note,
-    )?;
+         integrated along the flight with drag acting on the perturbation."
+    };
+    ws.write_string_with_format(r + 1, 0, note, &styles.note)?;
     Ok(r + 2)
 }
 
