@@ -41,7 +41,10 @@ unsafe impl GlobalAlloc for Counting {
 static GLOBAL: Counting = Counting;
 
 fn allocations_for(general_step_s: f64) -> (usize, usize) {
-    let mut deck = manual_single_stage();
+    allocations_of(manual_single_stage(), general_step_s)
+}
+
+fn allocations_of(mut deck: skyaero::Deck, general_step_s: f64) -> (usize, usize) {
     deck.steps.general_s = general_step_s;
     deck.options.print_interval_s = 1.0; // rows do not scale with the step count
                                          // Preparing is done once per deck; flying is what a dispersion study repeats.
@@ -62,4 +65,17 @@ fn allocations_do_not_grow_with_the_step_count() {
         "allocations grew with steps: {coarse} → {fine}"
     );
     assert!(coarse < 400, "{coarse} allocations for one flight");
+}
+
+#[test]
+fn the_3d_model_allocates_nothing_per_step_either() {
+    let mut deck = skyaero::example::manual_with_wind();
+    deck.options.model = skyaero::deck::FlightModel::ThreeD;
+    let (coarse, rows_a) = allocations_of(deck.clone(), 0.05);
+    let (fine, rows_b) = allocations_of(deck, 0.005);
+    assert!(rows_a.abs_diff(rows_b) < 5, "{rows_a} vs {rows_b}");
+    assert!(
+        fine <= coarse + 5,
+        "allocations grew with steps: {coarse} → {fine}"
+    );
 }

@@ -1,7 +1,7 @@
 //! The "Planar vs 3-D" sheet (model §13): the planar method's and the three-dimensional
 //! model's impact points of the same deck, and how far apart they are.
 
-use super::{num, put_fmt, write_headers, write_section, Styles};
+use super::{num, print, put_fmt, write_headers, Styles};
 use crate::sim::ModelComparison;
 use rust_xlsxwriter::{Worksheet, XlsxError};
 
@@ -19,12 +19,8 @@ pub(super) fn write_comparison(
     for col in 1..=3 {
         ws.set_column_width(col, 16)?;
     }
-    write_section(
-        ws,
-        0,
-        "Impact point: planar method and 3-D point mass",
-        styles,
-    )?;
+    let title = "Impact point: planar method and 3-D point mass";
+    ws.merge_range(0, 0, 0, 3, title, &styles.section)?;
     write_headers(ws, 1, 0, ["Quantity"], styles)?;
     write_headers(
         ws,
@@ -63,13 +59,17 @@ pub(super) fn write_comparison(
     put_fmt(ws, 9, 3, c.difference_ft, &f)?;
     ws.write_string(10, 0, "As a share of the planar impact range")?;
     put_fmt(ws, 10, 3, c.share_of_range, &num("0.00%"))?;
-    ws.write_string_with_format(
+    ws.merge_range(
         12,
         0,
+        12,
+        3,
         "Planar: SKYAERO's method, one wind component per run, the runs superposed, Coriolis \
          integrated as a perturbation about the planar flight. 3-D: one flight with the whole \
-         wind vector and the Earth's rotation in the equations of motion.",
-        &styles.note,
+         wind vector and the Earth's rotation in the equations of motion (model §13).",
+        &styles.wrapped_note,
     )?;
+    ws.set_row_height(12, 60)?;
+    print::whole_sheet(ws, false, None)?;
     Ok(())
 }
