@@ -382,6 +382,9 @@ impl Model {
     /// and drag along the three-dimensional air-relative velocity, and the rotating frame's
     /// apparent acceleration. On a rail the rocket moves along it (at QE in the trajectory
     /// plane): the rail resists the part of the apparent acceleration across it.
+    // Kept out of line: inlined, it would double the size of `evaluate`, which the planar
+    // engine's stepper inlines four times a step.
+    #[inline(never)]
     fn evaluate_space(&self, space: &Space, cfg: &Config, t: f64, y: &State) -> Eval {
         let h = y[H];
         let (vz, vx, vy) = (y[VZ], y[VX], y[VY]);
