@@ -98,14 +98,14 @@ impl Space {
 
     /// A trajectory-frame vector (x, y, z) in east-north-up.
     #[inline]
-    fn to_enu(&self, v: [f64; 3]) -> [f64; 3] {
+    fn frame_to_enu(&self, v: [f64; 3]) -> [f64; 3] {
         let (s, c) = (self.sin_az, self.cos_az);
         [v[0] * s + v[1] * c, v[0] * c - v[1] * s, v[2]]
     }
 
     /// An east-north-up vector in the trajectory frame.
     #[inline]
-    fn from_enu(&self, a: [f64; 3]) -> [f64; 3] {
+    fn enu_to_frame(&self, a: [f64; 3]) -> [f64; 3] {
         let (s, c) = (self.sin_az, self.cos_az);
         [a[0] * s + a[1] * c, a[0] * c - a[1] * s, a[2]]
     }
@@ -117,13 +117,13 @@ impl Space {
     /// east-north-up.
     #[inline]
     pub fn apparent_fps2(&self, y: &State) -> [f64; 3] {
-        let v = self.to_enu([y[VX], y[VY], y[VZ]]);
-        let r = self.to_enu([y[X] - self.origin_range_ft, y[Y], y[H]]);
+        let v = self.frame_to_enu([y[VX], y[VY], y[VZ]]);
+        let r = self.frame_to_enu([y[X] - self.origin_range_ft, y[Y], y[H]]);
         let m = self.minus_two_omega_enu;
         let w = self.omega_enu;
         let cor = cross(m, v);
         let cf = cross(w, cross(w, r));
-        self.from_enu([cor[0] - cf[0], cor[1] - cf[1], cor[2] - cf[2]])
+        self.enu_to_frame([cor[0] - cf[0], cor[1] - cf[1], cor[2] - cf[2]])
     }
 }
 
