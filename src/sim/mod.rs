@@ -36,9 +36,10 @@ pub use flight::{
     CriticalEvent, Derived, EventPoint, Flight, PhaseSummary, Quantity, Separation, SolutionRow,
     StageDerived, SOLUTION_COLUMNS, SPACE_COLUMNS,
 };
-pub use models::ModelComparison;
 pub use prepare::Prepared;
-pub use run::{flights_per_impact, CoriolisApplied, Fidelity, GroundPoint, ImpactPoint, Run};
+pub use run::{
+    flights_per_impact, CoriolisApplied, Fidelity, GroundPoint, ImpactPoint, ModelComparison, Run,
+};
 
 /// The primary flight of a deck flown in full, as the engine's own tests look at it.
 #[cfg(test)]
