@@ -287,12 +287,17 @@ impl Study {
             .map_err(|e| e.to_string())
     }
 
-    /// Flights per run: the runs the nominal deck's wind selector asks for, for each scenario
-    /// and for the vehicle and each booster.
+    /// Flights per run: the runs the nominal deck's wind selector asks for (one flight in the
+    /// three-dimensional model, which flies the whole wind at once, model §13), for each
+    /// scenario and for the vehicle and each booster.
     pub fn flights_per_run(&self) -> u64 {
-        crate::sim::flights_per_impact(self.nominal.wind.component)
-            * self.scenarios().len() as u64
-            * (1 + self.boosters.len() as u64)
+        let per_impact = match self.nominal.options.model {
+            crate::deck::FlightModel::Planar => {
+                crate::sim::flights_per_impact(self.nominal.wind.component)
+            }
+            crate::deck::FlightModel::ThreeD => 1,
+        };
+        per_impact * self.scenarios().len() as u64 * (1 + self.boosters.len() as u64)
     }
 
     /// Fly the runs of `range` on the current rayon pool, handing each record to `sink` in index

@@ -14,6 +14,7 @@ mod fast;
 pub mod flight;
 mod machine;
 pub mod model;
+mod models;
 mod plan;
 mod prepare;
 mod run;
@@ -33,10 +34,12 @@ pub use error::RunError;
 pub use event::Event;
 pub use flight::{
     CriticalEvent, Derived, EventPoint, Flight, PhaseSummary, Quantity, Separation, SolutionRow,
-    StageDerived, SOLUTION_COLUMNS,
+    StageDerived, SOLUTION_COLUMNS, SPACE_COLUMNS,
 };
 pub use prepare::Prepared;
-pub use run::{flights_per_impact, CoriolisApplied, Fidelity, GroundPoint, ImpactPoint, Run};
+pub use run::{
+    flights_per_impact, CoriolisApplied, Fidelity, GroundPoint, ImpactPoint, ModelComparison, Run,
+};
 
 /// The primary flight of a deck flown in full, as the engine's own tests look at it.
 #[cfg(test)]

@@ -15,7 +15,7 @@ use super::error::RunError;
 use super::fast::{FAST, FULL};
 use super::flight::{Flight, Separation, SolutionRow};
 use super::prepare::Prepared;
-use crate::deck::{Deck, Warning, WindComponent};
+use crate::deck::{Deck, FlightModel, Warning, WindComponent};
 use crate::physics::coriolis_online::OnlineCoriolis;
 use serde::Serialize;
 
@@ -53,6 +53,8 @@ pub struct Run {
     reference: Option<Flight>,
     impact: ImpactPoint,
     warnings: Vec<Warning>,
+    /// The three-dimensional flight's impact beside this planar one (`--model both`).
+    comparison: Option<ModelComparison>,
 }
 
 /// A point of the ground in the trajectory frame and north/east of the launcher, ft.
@@ -98,6 +100,21 @@ pub struct CoriolisApplied {
     pub east_change_ft: f64,
     /// Impact time change, s.
     pub time_change_s: f64,
+}
+
+impl CoriolisApplied {
+    /// The three-dimensional model's: nothing is added to the impact point, since the
+    /// rotation is in its equations of motion (model §13).
+    pub fn in_equations() -> CoriolisApplied {
+        CoriolisApplied {
+            method: "in the 3-D equations of motion",
+            downrange_change_ft: 0.0,
+            crossrange_change_ft: 0.0,
+            north_change_ft: 0.0,
+            east_change_ft: 0.0,
+            time_change_s: 0.0,
+        }
+    }
 }
 
 impl From<OnlineCoriolis> for CoriolisApplied {
@@ -149,7 +166,10 @@ impl Prepared {
     pub fn fly(&self, fidelity: Fidelity) -> Result<Run, RunError> {
         let mode = self.deck().wind.component;
         let fly = |c: WindComponent| self.fly_component(c, fidelity);
+        // The three-dimensional model flies the whole wind vector in one flight (model §13).
+        let space = self.deck().options.model == FlightModel::ThreeD;
         let (primary, cross, reference) = match mode {
+            _ if space => (fly(mode)?, None, None),
             WindComponent::None => (fly(WindComponent::None)?, None, None),
             WindComponent::InPlane => (fly(WindComponent::InPlane)?, None, None),
             WindComponent::CrossPlane => (
@@ -184,6 +204,7 @@ impl Prepared {
             reference,
             impact,
             warnings,
+            comparison: None,
         })
     }
 
@@ -247,6 +268,18 @@ pub(super) fn combine(
     let mode = deck.wind.component;
     let x0 = deck.initial.range_ft;
     let az = deck.initial.azimuth_deg;
+    if let Some(crossrange) = primary.impact.crossrange_ft {
+        // A three-dimensional flight lands where it lands: Coriolis is in its equations.
+        let point = GroundPoint::from_trajectory(primary.impact.range_ft - x0, crossrange, az);
+        return ImpactPoint {
+            wind: mode,
+            azimuth_deg: az,
+            predicted_time_s: primary.impact.time_s,
+            point,
+            before_coriolis: point,
+            coriolis_applied: CoriolisApplied::in_equations(),
+        };
+    }
     let (downrange_run, cross_run) = legs(mode, primary, cross, reference);
     let downrange = downrange_run.impact.range_ft - x0;
     let crossrange = match (cross_run, reference) {
@@ -269,6 +302,21 @@ pub(super) fn combine(
 }
 
 impl Run {
+    /// The planar and three-dimensional impact points side by side, when the deck was flown
+    /// both ways ([`Prepared::fly_both_models`]).
+    pub fn model_comparison(&self) -> Option<&ModelComparison> {
+        self.comparison.as_ref()
+    }
+
+    pub(super) fn set_model_comparison(&mut self, c: ModelComparison) {
+        self.comparison = Some(c);
+    }
+
+    /// The equations of motion this run was flown with (model §13).
+    pub fn model(&self) -> FlightModel {
+        self.deck().options.model
+    }
+
     /// The prepared run flown (its deck, provenance and computed cells).
     pub fn prepared(&self) -> &Prepared {
         &self.prepared
@@ -347,6 +395,7 @@ impl Run {
         rows.iter()
             .map(|r| {
                 let cross = match (cross_run, &self.reference) {
+                    _ if r.crossrange_ft.is_some() => r.crossrange_ft.unwrap_or(0.0),
                     (Some(c), Some(f)) => range_at(&c.rows, r.talo_s) - range_at(&f.rows, r.talo_s),
                     _ => 0.0,
                 };
@@ -366,5 +415,58 @@ fn range_at(rows: &[SolutionRow], t: f64) -> f64 {
         (Some(a), _) => a.range_ft,
         (None, Some(b)) => b.range_ft,
         (None, None) => 0.0,
+    }
+}
+
+/// The planar and the three-dimensional impact points of one deck, and their difference.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[non_exhaustive]
+pub struct ModelComparison {
+    /// The planar method's predicted impact point (superposed wind runs, Coriolis applied).
+    pub planar: GroundPoint,
+    /// Its impact TALO, s.
+    pub planar_time_s: f64,
+    /// Its apogee, ft MSL.
+    pub planar_apogee_ft: f64,
+    /// The three-dimensional flight's impact point.
+    pub three_d: GroundPoint,
+    /// Its impact TALO, s.
+    pub three_d_time_s: f64,
+    /// Its apogee, ft MSL.
+    pub three_d_apogee_ft: f64,
+    /// 3-D less planar, along the azimuth, ft.
+    pub downrange_difference_ft: f64,
+    /// 3-D less planar, across the plane, ft.
+    pub crossrange_difference_ft: f64,
+    /// Horizontal distance between the two impact points, ft.
+    pub difference_ft: f64,
+    /// That distance as a share of the planar impact point's distance from the launcher.
+    pub share_of_range: f64,
+}
+
+impl ModelComparison {
+    /// Compare a planar run with a three-dimensional run of the same deck.
+    pub fn of(planar: &Run, three_d: &Run) -> ModelComparison {
+        let (p, s) = (planar.impact(), three_d.impact());
+        let dd = s.point.downrange_ft - p.point.downrange_ft;
+        let dc = s.point.crossrange_ft - p.point.crossrange_ft;
+        let difference_ft = dd.hypot(dc);
+        let range = p.point.downrange_ft.hypot(p.point.crossrange_ft);
+        ModelComparison {
+            planar: p.point,
+            planar_time_s: p.predicted_time_s,
+            planar_apogee_ft: planar.apogee().altitude_ft,
+            three_d: s.point,
+            three_d_time_s: s.predicted_time_s,
+            three_d_apogee_ft: three_d.apogee().altitude_ft,
+            downrange_difference_ft: dd,
+            crossrange_difference_ft: dc,
+            difference_ft,
+            share_of_range: if range > 0.0 {
+                difference_ft / range
+            } else {
+                f64::NAN
+            },
+        }
     }
 }

@@ -33,15 +33,15 @@ fn an_unknown_code_in_the_acknowledgement_table_is_refused_naming_its_cell() {
     let deck = manual_single_stage();
     assert_eq!(deck.acknowledged_warnings.len(), 1);
     let mut wb = skyaero::files::input_workbook(&deck).unwrap();
-    // The table's first row (B120, under its header row B119) holds the sample's code.
+    // The table's first row (B121, under its header row B120) holds the sample's code.
     wb.worksheet_from_name("Input")
         .unwrap()
-        .write_string(119, 1, "no-such-code")
+        .write_string(120, 1, "no-such-code")
         .unwrap();
     wb.save(&path).unwrap();
     let err = read_err(&path);
     assert!(
-        err.contains("Input!B120")
+        err.contains("Input!B121")
             && err.contains("no-such-code")
             && err.contains("motor-mismatch"),
         "{err}"

@@ -179,7 +179,12 @@ impl Finish<'_> {
             Some(k) => {
                 let scenarios = header.scenarios().len();
                 let bodies = 1 + header.boosters.len();
-                let mut what = skyaero::dispersion::wind_runs(header.wind).to_string();
+                let three_d = flown.is_some_and(|f| !f.nominal.model().is_planar());
+                let mut what = if three_d {
+                    "one 3-D flight, the whole wind at once".to_string()
+                } else {
+                    skyaero::dispersion::wind_runs(header.wind).to_string()
+                };
                 if scenarios > 1 {
                     what += &format!(", in {scenarios} scenarios");
                 }

@@ -27,8 +27,13 @@ impl<'a> Values<'a> {
             s.thrust = Vec::new();
             s.drag = Vec::new();
         }
-        let json = serde_json::to_value(&scalars)
+        let mut json = serde_json::to_value(&scalars)
             .map_err(|e| XlsxError::ParameterError(format!("the deck does not serialise: {e}")))?;
+        // A deck file leaves the planar model implied; the Flight Model cell states it, so the
+        // sheet says which equations fly it.
+        if let Some(options) = json.get_mut("options").and_then(Json::as_object_mut) {
+            options.insert("model".into(), Json::from(deck.options.model.name()));
+        }
         Ok(Values {
             layout,
             prepared,
