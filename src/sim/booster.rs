@@ -97,10 +97,13 @@ impl Run {
 
     fn booster(&self, sep: &Separation) -> Result<BoosterImpact, RunError> {
         let parent = self.deck();
-        let deck = booster_deck(parent, sep).ok_or(RunError::NoImpact {
-            max_time_s: parent.options.max_time_s,
-            altitude_ft: sep.state[0],
-            impact_altitude_ft: parent.initial.impact_altitude_ft,
+        let deck = booster_deck(parent, sep).ok_or_else(|| {
+            RunError::no_impact(
+                parent.options.max_time_s,
+                sep.state[0],
+                parent.initial.impact_altitude_ft,
+            )
+            .locate(self.prepared().provenance())
         })?;
         let prepared = Prepared::new(deck)?;
         let fidelity = self.fidelity();

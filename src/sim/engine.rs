@@ -38,7 +38,7 @@ impl Prepared {
             sim.y = s.state;
             sim.coriolis = s.coriolis;
         }
-        sim.fly()?;
+        sim.fly().map_err(|e| e.locate(self.provenance()))?;
         let coriolis_online = sim.coriolis.impact_correction();
         let mut flight = assemble(self, sim.rec.finish(), mode.warnings);
         flight.coriolis_online = coriolis_online;
@@ -130,11 +130,11 @@ impl<'p> Sim<'p> {
                 break;
             }
         }
-        Err(RunError::NoImpact {
-            max_time_s: self.deck.options.max_time_s,
-            altitude_ft: self.y[H],
-            impact_altitude_ft: self.deck.initial.impact_altitude_ft,
-        })
+        Err(RunError::no_impact(
+            self.deck.options.max_time_s,
+            self.y[H],
+            self.deck.initial.impact_altitude_ft,
+        ))
     }
 
     /// Fly the `i`th enabled phase, started at `start`, until its scheduled end, an adaptive

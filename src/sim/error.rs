@@ -1,7 +1,7 @@
 //! Why a run could not produce a flight: an invalid deck, or a flight that failed physically.
 
 use super::model::State;
-use crate::deck::DeckError;
+use crate::deck::{DeckError, Provenance};
 
 /// Why a run could not produce a flight.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -28,8 +28,10 @@ pub enum RunError {
     /// The flight did not reach the impact altitude within the simulated-time bound.
     #[error(
         "no impact within {max_time_s} s of simulated flight (altitude {altitude_ft:.1} ft, \
-         impact altitude {impact_altitude_ft:.1} ft): the last phase never returns to the \
-         desired impact altitude; check it and the phase durations, or raise options.max_time_s"
+         desired impact altitude {impact_altitude_ft:.1} ft at {impact_altitude_cell}): the \
+         last phase never returns to the desired impact altitude; check it against the launch \
+         altitude ({launch_altitude_cell}) and the apogee, and the phase durations, or raise \
+         options.max_time_s"
     )]
     NoImpact {
         /// The bound, s.
@@ -38,6 +40,10 @@ pub enum RunError {
         altitude_ft: f64,
         /// Desired impact altitude, ft.
         impact_altitude_ft: f64,
+        /// Where the desired impact altitude came from: its cell, or its deck field.
+        impact_altitude_cell: String,
+        /// Where the launch altitude came from: its cell, or its deck field.
+        launch_altitude_cell: String,
     },
     /// The state became non-finite.
     #[error("the integration diverged at {time_s:.3} s TALO in phase {phase} (state {state:?}); a time step may be too large for a parachute phase")]
@@ -49,4 +55,42 @@ pub enum RunError {
         /// The offending state.
         state: State,
     },
+}
+
+impl RunError {
+    /// The failure of a flight whose impact altitude is never reached, naming the two inputs
+    /// to check by their deck fields (see [`RunError::locate`] for their cells).
+    pub(super) fn no_impact(
+        max_time_s: f64,
+        altitude_ft: f64,
+        impact_altitude_ft: f64,
+    ) -> RunError {
+        RunError::NoImpact {
+            max_time_s,
+            altitude_ft,
+            impact_altitude_ft,
+            impact_altitude_cell: "initial.impact_altitude_ft".into(),
+            launch_altitude_cell: "initial.altitude_ft".into(),
+        }
+    }
+
+    /// The error with the inputs it names placed by `cells` (a workbook's cells).
+    pub(super) fn locate(self, cells: &Provenance) -> RunError {
+        match self {
+            RunError::NoImpact {
+                max_time_s,
+                altitude_ft,
+                impact_altitude_ft,
+                impact_altitude_cell,
+                launch_altitude_cell,
+            } => RunError::NoImpact {
+                max_time_s,
+                altitude_ft,
+                impact_altitude_ft,
+                impact_altitude_cell: cells.cell_of(&impact_altitude_cell),
+                launch_altitude_cell: cells.cell_of(&launch_altitude_cell),
+            },
+            e => e,
+        }
+    }
 }

@@ -52,11 +52,11 @@ impl Sim<'_> {
                 state: s.y1,
             };
         }
-        RunError::NoImpact {
-            max_time_s: self.deck.options.max_time_s,
-            altitude_ft: s.y1[H],
-            impact_altitude_ft: self.deck.initial.impact_altitude_ft,
-        }
+        RunError::no_impact(
+            self.deck.options.max_time_s,
+            s.y1[H],
+            self.deck.initial.impact_altitude_ft,
+        )
     }
 
     /// The adaptive events of step `s`: the first stop lands the run there (recorded) and is

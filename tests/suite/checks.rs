@@ -406,3 +406,34 @@ fn an_impact_altitude_below_a_moved_launch_site_is_named_with_both_cells() {
     high.initial.impact_altitude_ft = 30_000.0;
     assert!(high.prepare().is_err());
 }
+
+#[test]
+fn an_air_launch_whose_impact_altitude_lies_above_its_apogee_fails_naming_both_cells() {
+    // A balloon launch released at 60,000 ft with the impact altitude typed above anything it
+    // reaches: the flight never comes back down to it, so it has no impact. The error names
+    // the impact altitude's cell and the launch altitude's, the two inputs to check.
+    let mut deck = rockoon();
+    deck.initial.impact_altitude_ft = 400_000.0;
+    deck.options.max_time_s = 2_000.0;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("high-impact.xlsx");
+    skyaero::files::input_workbook(&deck)
+        .unwrap()
+        .save(&path)
+        .unwrap();
+    let read = read_deck(&path).unwrap();
+    let (impact_cell, launch_cell) = (
+        read.provenance.cell_of("initial.impact_altitude_ft"),
+        read.provenance.cell_of("initial.altitude_ft"),
+    );
+    assert!(impact_cell.starts_with("Input!"), "{impact_cell}");
+    let e = read
+        .prepare()
+        .unwrap()
+        .fly(skyaero::Fidelity::Full)
+        .unwrap_err();
+    let said = e.to_string();
+    assert!(said.contains("no impact within 2000 s"), "{said}");
+    assert!(said.contains(&impact_cell), "{said}");
+    assert!(said.contains(&launch_cell), "{said}");
+}
