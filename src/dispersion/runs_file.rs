@@ -127,9 +127,9 @@ pub struct StudyHeader {
     /// draws).
     #[serde(default)]
     pub boosters: Vec<u8>,
-    /// The rows carry an `outside_boundary` column: the study was given a range boundary. Not part of
-    /// the study's identity ([`StudyHeader::same_study`]): a merge flags its runs against its
-    /// own boundary, or none.
+    /// The rows carry an `outside_boundary` column: the study was given a range boundary.
+    /// Not part of the study's identity ([`StudyHeader::same_study`]): a merge flags its runs
+    /// against its own boundary, or none.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub boundary: bool,
 }
