@@ -218,12 +218,18 @@ def test_impact_positions_are_the_maps(manual, tmp_path):
     cli("dispersion", deck_file, "--uncertainties", UNCERTAINTIES, "--runs", 50, "--seed", 5,
         "--scenario", "ballistic,nominal", "-o", tmp_path / "s.xlsx", "--map", geojson)
     features = json.loads(geojson.read_text())["features"]
-    runs = {f["properties"]["run"]: f["properties"] for f in features if f["properties"].get("run") is not None}
-    # The map shows the first scenario's impacts.
-    assert sorted(runs) == study.run[study.ok].tolist()
-    for i in np.flatnonzero(study.ok):
-        p = runs[int(study.run[i])]
-        assert (p["latitude_deg"], p["longitude_deg"]) == (study.latitude_deg[i], study.longitude_deg[i])
+    # The map holds each scenario's impacts in its own layer, at the study's positions.
+    for name in ("ballistic", "nominal"):
+        sub = study.scenario(name)
+        runs = {
+            f["properties"]["run"]: f["properties"]
+            for f in features
+            if f["properties"].get("run") is not None and f["properties"].get("scenario") == name
+        }
+        assert sorted(runs) == sub.run[sub.ok].tolist(), name
+        for i in np.flatnonzero(sub.ok):
+            p = runs[int(sub.run[i])]
+            assert (p["latitude_deg"], p["longitude_deg"]) == (sub.latitude_deg[i], sub.longitude_deg[i])
     # Farther downrange is farther from the site; north of a site whose azimuth is north.
     nominal = study.scenario("nominal")
     assert nominal.latitude_deg is not None and np.all(np.isfinite(nominal.latitude_deg[nominal.ok]))
