@@ -154,6 +154,23 @@ impl Rail {
     pub fn travelled_ft(&self, y: &State) -> f64 {
         (y[X] - self.origin_ft.0) * self.cos + (y[H] - self.origin_ft.1) * self.sin
     }
+
+    /// The motion constrained to the rail (model §2) under the acceleration `drive_fps2` along
+    /// it: the rocket sits until the drive is positive, and never slides back.
+    #[inline]
+    fn constrain(&self, e: &mut Eval, drive_fps2: f64, vx: f64, vz: f64) {
+        let speed = vx * self.cos + vz * self.sin;
+        let a = if drive_fps2 <= 0.0 && speed <= 0.0 {
+            0.0
+        } else {
+            drive_fps2
+        };
+        e.rail_drive_fps2 = drive_fps2;
+        e.deriv = [vz, a * self.sin, vx, a * self.cos, 0.0, 0.0];
+        e.acceleration_fps2 = a;
+        e.sin_gamma = self.sin;
+        e.cos_gamma = self.cos;
+    }
 }
 
 /// A motor burning: whose, and since when.
@@ -347,18 +364,7 @@ impl Model {
             Some(rail) => {
                 // Constrained motion along the rail (model §2): the rocket sits until the drive
                 // exceeds gravity's component along the rail, and never slides back.
-                let drive = (thrust - drag) / mass - g * rail.sin;
-                let speed = vx * rail.cos + vz * rail.sin;
-                let a = if drive <= 0.0 && speed <= 0.0 {
-                    0.0
-                } else {
-                    drive
-                };
-                e.rail_drive_fps2 = drive;
-                e.deriv = [vz, a * rail.sin, vx, a * rail.cos, 0.0, 0.0];
-                e.acceleration_fps2 = a;
-                e.sin_gamma = rail.sin;
-                e.cos_gamma = rail.cos;
+                rail.constrain(&mut e, (thrust - drag) / mass - g * rail.sin, vx, vz);
             }
             None => {
                 // Free flight: thrust and drag along the air-relative velocity (zero lift).
@@ -434,17 +440,7 @@ impl Model {
             Some(rail) => {
                 let along = apparent[0] * rail.cos + apparent[2] * rail.sin;
                 let drive = (thrust - drag) / mass - g * rail.sin + along;
-                let speed = vx * rail.cos + vz * rail.sin;
-                let a = if drive <= 0.0 && speed <= 0.0 {
-                    0.0
-                } else {
-                    drive
-                };
-                e.rail_drive_fps2 = drive;
-                e.deriv = [vz, a * rail.sin, vx, a * rail.cos, 0.0, 0.0];
-                e.acceleration_fps2 = a;
-                e.sin_gamma = rail.sin;
-                e.cos_gamma = rail.cos;
+                rail.constrain(&mut e, drive, vx, vz);
             }
             None => {
                 let (ux, uy, uz) = if v > 1e-9 {

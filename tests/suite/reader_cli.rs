@@ -148,16 +148,44 @@ fn a_label_map_from_the_template_flies_a_workbook_with_changed_labels() {
     assert_eq!(flown["impact"], reference["impact"]);
 }
 
-/// The manual's workbook with W_p's label renamed past recognition, and a map placing W_p.
-fn renamed_propellant_weight(dir: &Path) -> (std::path::PathBuf, std::path::PathBuf) {
-    let custom = dir.join("custom.xlsx");
+/// The manual's input workbook with stage 1's W_p label (Input!Q7, its value R7) renamed past
+/// recognition.
+fn renamed_workbook() -> rust_xlsxwriter::Workbook {
     let mut wb = skyaero::files::input_workbook(&manual_single_stage()).unwrap();
-    // Stage 1's W_p label is Input!Q7, its value R7.
     wb.worksheet_from_name("Input")
         .unwrap()
         .write_string(6, 16, "Grain, total")
         .unwrap();
-    wb.save(&custom).unwrap();
+    wb
+}
+
+/// `args` refused (exit 2, naming W_p) without the label map, and succeeding with it: the
+/// successful run's output.
+fn refused_then_mapped(args: &[&str], map: &Path) -> std::process::Output {
+    let refused = skyaero(args);
+    assert_eq!(
+        refused.status.code(),
+        Some(2),
+        "{}",
+        crate::support::text(&refused)
+    );
+    assert!(crate::support::text(&refused).contains("W_p"));
+    let mut mapped_args = args.to_vec();
+    mapped_args.extend(["--labels", map.to_str().unwrap()]);
+    let mapped = skyaero(&mapped_args);
+    assert_eq!(
+        mapped.status.code(),
+        Some(0),
+        "{}",
+        crate::support::text(&mapped)
+    );
+    mapped
+}
+
+/// The manual's workbook with W_p's label renamed past recognition, and a map placing W_p.
+fn renamed_propellant_weight(dir: &Path) -> (std::path::PathBuf, std::path::PathBuf) {
+    let custom = dir.join("custom.xlsx");
+    renamed_workbook().save(&custom).unwrap();
     let map = dir.join("map.toml");
     std::fs::write(&map, "\"stages[0].propellant_weight_lb\" = \"Input!R7\"\n").unwrap();
     (custom, map)
@@ -250,35 +278,8 @@ fn dispersion_applies_a_label_map() {
 fn angles_applies_a_label_map() {
     let dir = tempfile::tempdir().unwrap();
     let (custom, map) = renamed_propellant_weight(dir.path());
-    let args = |labels: bool| {
-        let mut a = vec![
-            "angles",
-            custom.to_str().unwrap(),
-            "--downrange",
-            "2000",
-            "--json",
-            "-",
-        ];
-        if labels {
-            a.extend(["--labels", map.to_str().unwrap()]);
-        }
-        a
-    };
-    let refused = skyaero(&args(false));
-    assert_eq!(
-        refused.status.code(),
-        Some(2),
-        "{}",
-        crate::support::text(&refused)
-    );
-    assert!(crate::support::text(&refused).contains("W_p"));
-    let mapped = skyaero(&args(true));
-    assert_eq!(
-        mapped.status.code(),
-        Some(0),
-        "{}",
-        crate::support::text(&mapped)
-    );
+    let c = custom.to_str().unwrap();
+    let mapped = refused_then_mapped(&["angles", c, "--downrange", "2000", "--json", "-"], &map);
     let report: serde_json::Value = serde_json::from_slice(&mapped.stdout).unwrap();
     assert!(report.is_object(), "{report}");
 }
@@ -291,11 +292,7 @@ fn validate_applies_a_label_map_to_every_case() {
     // The customised workbook as a validation case: its input sheet and a Validation sheet.
     let cases = dir.path().join("cases");
     std::fs::create_dir(&cases).unwrap();
-    let mut wb = skyaero::files::input_workbook(&manual_single_stage()).unwrap();
-    wb.worksheet_from_name("Input")
-        .unwrap()
-        .write_string(6, 16, "Grain, total")
-        .unwrap();
+    let mut wb = renamed_workbook();
     let case = Case {
         name: "Renamed".into(),
         kind: CaseKind::Published,
@@ -309,21 +306,6 @@ fn validate_applies_a_label_map_to_every_case() {
     };
     add_case_sheet(&mut wb, &case).unwrap();
     wb.save(cases.join("renamed.xlsx")).unwrap();
-    let c = cases.to_str().unwrap();
-    let refused = skyaero(&["validate", c]);
-    assert_eq!(
-        refused.status.code(),
-        Some(2),
-        "{}",
-        crate::support::text(&refused)
-    );
-    assert!(crate::support::text(&refused).contains("W_p"));
-    let mapped = skyaero(&["validate", c, "--labels", map.to_str().unwrap()]);
-    assert_eq!(
-        mapped.status.code(),
-        Some(0),
-        "{}",
-        crate::support::text(&mapped)
-    );
+    let mapped = refused_then_mapped(&["validate", cases.to_str().unwrap()], &map);
     assert!(String::from_utf8_lossy(&mapped.stdout).contains("Renamed"));
 }
